@@ -1,0 +1,2 @@
+//! criterion benchmarks: fd (placeholder)
+fn main() {}

@@ -1,0 +1,2 @@
+//! criterion benchmarks: ga (placeholder)
+fn main() {}

@@ -1,0 +1,2 @@
+//! criterion benchmarks: nn (placeholder)
+fn main() {}

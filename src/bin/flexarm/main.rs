@@ -1,0 +1,60 @@
+//! `flexarm`: the native command line over the same engine as the page.
+//! Subcommands and their contracts are in INTERFACES.md.
+
+#[cfg(not(target_arch = "wasm32"))]
+mod cli {
+    use clap::{Parser, Subcommand};
+
+    #[derive(Parser)]
+    #[command(name = "flexarm", version, about = "FlexArm Lab: flexible manipulator simulation, identification and validation")]
+    struct Cli {
+        #[command(subcommand)]
+        command: Command,
+    }
+
+    #[derive(Subcommand)]
+    enum Command {
+        /// Simulate the arm with the FD method; CSV to --out or stdout.
+        Simulate(super::simulate::SimulateArgs),
+        /// Analytic natural frequencies (Hz) as JSON.
+        Modes(super::modes::ModesArgs),
+        /// Identify a model from a CSV data set; JSON report.
+        Identify(super::identify::IdentifyArgs),
+        /// Closed-loop hub-angle control test-bed; CSV and JSON figures.
+        Control(super::control::ControlArgs),
+    }
+
+    pub fn main() -> std::process::ExitCode {
+        let cli = Cli::parse();
+        let result = match cli.command {
+            Command::Simulate(a) => super::simulate::run(a),
+            Command::Modes(a) => super::modes::run(a),
+            Command::Identify(a) => super::identify::run(a),
+            Command::Control(a) => super::control::run(a),
+        };
+        match result {
+            Ok(()) => std::process::ExitCode::SUCCESS,
+            Err(message) => {
+                eprintln!("flexarm: {message}");
+                std::process::ExitCode::from(2)
+            }
+        }
+    }
+}
+
+#[cfg(not(target_arch = "wasm32"))]
+mod control;
+#[cfg(not(target_arch = "wasm32"))]
+mod identify;
+#[cfg(not(target_arch = "wasm32"))]
+mod modes;
+#[cfg(not(target_arch = "wasm32"))]
+mod simulate;
+
+#[cfg(not(target_arch = "wasm32"))]
+fn main() -> std::process::ExitCode {
+    cli::main()
+}
+
+#[cfg(target_arch = "wasm32")]
+fn main() {}

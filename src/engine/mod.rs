@@ -1,0 +1,24 @@
+//! The numerical core. Everything here builds and tests natively and in wasm;
+//! nothing here touches the web, a clock, a global RNG or the file system.
+//!
+//! - [`params`]: user text → validated arm, simulation and excitation settings
+//! - [`arm`]: the arm model, the FD solver, analytic natural frequencies
+//! - [`signal`]: excitations, anti-alias resampling, spectra, statistics
+//! - [`simulate`]: one open-loop FD run → a [`data::DataSet`] and the y(x, t) surface
+//! - [`data`]: named input-output columns, CSV in and out
+//! - [`model`]: the NARX predictor interface every model implements
+//! - [`ident`]: least-squares ARX, NARX MLP and RBF networks and their training
+//! - [`ga`]: the genetic algorithm fitting parametric ARX models
+//! - [`validation`]: OSA / MPO predictions, metrics, correlation tests, reports
+//! - [`control`]: closed-loop hub-angle control test-bed
+
+pub mod arm;
+pub mod control;
+pub mod data;
+pub mod ga;
+pub mod ident;
+pub mod model;
+pub mod params;
+pub mod signal;
+pub mod simulate;
+pub mod validation;

@@ -1,0 +1,19 @@
+//! Native integration tests, one binary. Modules:
+//! - fd: analytic limits, FD convergence to the analytic modes, stability, divergence, excitations
+//! - signal: spectra (Welch, Parseval, peaks), CSV round trip and refusal of malformed files
+//! - validation: metrics, OSA/MPO, correlation tests, LS ARX recovery, the identify report
+//! - nn: MLP/RBF, Jacobian, LM, NARX recovery
+//! - ga: operators, convergence, ARX fitting against least squares
+//! - control: closed-loop PD, input shaping, saturation
+#[path = "integration/fd.rs"]
+mod fd;
+#[path = "integration/signal.rs"]
+mod signal;
+#[path = "integration/validation.rs"]
+mod validation;
+#[path = "integration/nn.rs"]
+mod nn;
+#[path = "integration/ga.rs"]
+mod ga;
+#[path = "integration/control.rs"]
+mod control;

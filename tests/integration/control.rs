@@ -1,0 +1,1 @@
+//! control integration tests (placeholder: being written)

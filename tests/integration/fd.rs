@@ -1,0 +1,1 @@
+//! fd integration tests (placeholder: being written)

@@ -1,0 +1,1 @@
+//! ga integration tests (placeholder: being written)

@@ -1,0 +1,1 @@
+//! nn integration tests (placeholder: being written)

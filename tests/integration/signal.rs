@@ -1,0 +1,1 @@
+//! signal integration tests (placeholder: being written)

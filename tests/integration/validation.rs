@@ -1,0 +1,1 @@
+//! validation integration tests (placeholder: being written)
