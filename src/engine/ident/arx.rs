@@ -1,10 +1,19 @@
-//! Linear ARX models in the NARX predictor form:
+//! Linear ARX models in the NARX predictor form, and their least-squares fit
+//! (the reference every other identification method is compared against):
 //!
 //! ```text
 //! ŷ(t) = Σ_{k=1..ny} a_k y(t-k) + Σ_{k=0..nu-1} b_k u(t-d-k)
 //! ```
 //!
 //! (note the `+` convention on `a`, unlike MATLAB's `A(q)` polynomial).
+//!
+//! The least-squares fit stacks one regressor row per estimation sample,
+//! `φ(t) = [y(t-1) … y(t-ny), u(t-d) … u(t-d-nu+1)]`, and solves
+//! `min ‖Φ θ - y‖²` by a singular value decomposition of the column-scaled
+//! `Φ` — never by the normal equations `ΦᵀΦ θ = Φᵀy`, which square the
+//! condition number (lightly damped arm data are already ill conditioned).
+//! No constant term is fitted: the model is `ArxModel` exactly as the GA and
+//! the page use it. Units are the data's own.
 
 use serde::{Deserialize, Serialize};
 
@@ -30,5 +39,336 @@ impl Predictor for ArxModel {
         let ay: f64 = self.a.iter().zip(y_past).map(|(a, y)| a * y).sum();
         let bu: f64 = self.b.iter().zip(u_past).map(|(b, u)| b * u).sum();
         ay + bu
+    }
+}
+
+/// Why a least-squares ARX fit could not be made.
+#[derive(Clone, Debug, PartialEq)]
+pub enum IdentError {
+    /// The input and output columns differ in length.
+    LengthMismatch {
+        /// Samples in the input.
+        inputs: usize,
+        /// Samples in the output.
+        outputs: usize,
+    },
+    /// The estimation range does not lie inside the data.
+    BadRange {
+        /// First estimation sample.
+        start: usize,
+        /// One past the last estimation sample.
+        end: usize,
+        /// Samples in the data.
+        len: usize,
+    },
+    /// Fewer usable regressor rows than parameters.
+    TooFewSamples {
+        /// Rows available (estimation samples at or after `lags.start()`).
+        rows: usize,
+        /// Parameters to estimate (`ny + nu`).
+        params: usize,
+        /// The first sample at which every regressor exists.
+        first: usize,
+    },
+    /// A sample in the estimation range is NaN or infinite.
+    NonFinite {
+        /// `"input"` or `"output"`.
+        column: &'static str,
+        /// Sample index.
+        index: usize,
+    },
+    /// The regressor matrix is rank deficient (e.g. a column of zeros, an
+    /// input that does not excite the system, or an order far too high for
+    /// noise-free data).
+    Singular {
+        /// Name of the offending regressor when one column is identically
+        /// zero, else `None`.
+        regressor: Option<String>,
+        /// `σ_min / σ_max` of the column-scaled regressor matrix.
+        reciprocal_condition: f64,
+    },
+}
+
+impl std::fmt::Display for IdentError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            IdentError::LengthMismatch { inputs, outputs } => write!(
+                f,
+                "input and output must have the same number of samples (input has {inputs}, output has {outputs})"
+            ),
+            IdentError::BadRange { start, end, len } => write!(
+                f,
+                "estimation range {start}..{end} is not inside the data (0..{len} samples)"
+            ),
+            IdentError::TooFewSamples {
+                rows,
+                params,
+                first,
+            } => write!(
+                f,
+                "too few estimation samples: {rows} usable rows (from sample {first} on) for {params} parameters (ny + nu); need at least {params}"
+            ),
+            IdentError::NonFinite { column, index } => {
+                write!(f, "{column} sample {index} is not a finite number")
+            }
+            IdentError::Singular {
+                regressor: Some(name),
+                ..
+            } => write!(
+                f,
+                "singular regressors: {name} is zero over the estimation range (no excitation); reduce ny/nu or use other data"
+            ),
+            IdentError::Singular {
+                regressor: None,
+                reciprocal_condition,
+            } => write!(
+                f,
+                "singular regressors: the lagged inputs and outputs are linearly dependent (reciprocal condition {reciprocal_condition:.1e}); reduce ny/nu or use a richer input"
+            ),
+        }
+    }
+}
+
+impl std::error::Error for IdentError {}
+
+/// Least-squares ARX fit of structure `lags` on the estimation samples
+/// `range` (indices of `ŷ(t)`; rows with `t < lags.start()` are skipped
+/// because their regressors do not exist).
+///
+/// Each column of the regressor matrix is divided by its RMS before the SVD
+/// so that the rank test is independent of the signals' units; rank is
+/// judged numpy-style: `σ_min < σ_max · max(rows, params) · ε` is singular.
+///
+/// # Errors
+/// [`IdentError`] for mismatched lengths, a range outside the data, non-finite
+/// samples, fewer rows than `ny + nu`, or rank-deficient regressors.
+pub fn fit_least_squares(
+    u: &[f64],
+    y: &[f64],
+    lags: Lags,
+    range: std::ops::Range<usize>,
+) -> Result<ArxModel, IdentError> {
+    if u.len() != y.len() {
+        return Err(IdentError::LengthMismatch {
+            inputs: u.len(),
+            outputs: y.len(),
+        });
+    }
+    if range.start > range.end || range.end > y.len() {
+        return Err(IdentError::BadRange {
+            start: range.start,
+            end: range.end,
+            len: y.len(),
+        });
+    }
+    let first = range.start.max(lags.start());
+    let rows = range.end.saturating_sub(first);
+    let params = lags.ny + lags.nu;
+    if params == 0 {
+        return Ok(ArxModel {
+            lags,
+            a: Vec::new(),
+            b: Vec::new(),
+        });
+    }
+    if rows < params {
+        return Err(IdentError::TooFewSamples {
+            rows,
+            params,
+            first,
+        });
+    }
+    // Every sample a regressor or target touches: first - start(lags) .. end.
+    let touched = first - lags.start()..range.end;
+    for i in touched {
+        if !y[i].is_finite() {
+            return Err(IdentError::NonFinite {
+                column: "output",
+                index: i,
+            });
+        }
+        if !u[i].is_finite() {
+            return Err(IdentError::NonFinite {
+                column: "input",
+                index: i,
+            });
+        }
+    }
+
+    let mut phi = nalgebra::DMatrix::<f64>::zeros(rows, params);
+    let mut target = nalgebra::DVector::<f64>::zeros(rows);
+    let mut y_past = vec![0.0; lags.ny];
+    let mut u_past = vec![0.0; lags.nu];
+    for (r, t) in (first..range.end).enumerate() {
+        lags.gather(y, u, t, &mut y_past, &mut u_past);
+        for (c, v) in y_past.iter().chain(u_past.iter()).enumerate() {
+            phi[(r, c)] = *v;
+        }
+        target[r] = y[t];
+    }
+
+    // Column scaling: the SVD's rank test then compares like with like.
+    let mut scale = vec![0.0; params];
+    for (c, s) in scale.iter_mut().enumerate() {
+        let rms = (phi.column(c).norm_squared() / rows as f64).sqrt();
+        if rms == 0.0 {
+            return Err(IdentError::Singular {
+                regressor: Some(regressor_name(lags, c)),
+                reciprocal_condition: 0.0,
+            });
+        }
+        *s = rms;
+        phi.column_mut(c).scale_mut(1.0 / rms);
+    }
+
+    let svd = phi.svd(true, true);
+    let s_max = svd.singular_values.max();
+    let s_min = svd.singular_values.min();
+    let tol = s_max * rows.max(params) as f64 * f64::EPSILON;
+    if s_min.is_nan() || s_min <= tol {
+        return Err(IdentError::Singular {
+            regressor: None,
+            reciprocal_condition: if s_max > 0.0 { s_min / s_max } else { 0.0 },
+        });
+    }
+    let theta = svd.solve(&target, tol).map_err(|_| IdentError::Singular {
+        regressor: None,
+        reciprocal_condition: s_min / s_max,
+    })?;
+
+    let coef: Vec<f64> = theta.iter().zip(&scale).map(|(t, s)| t / s).collect();
+    Ok(ArxModel {
+        lags,
+        a: coef[..lags.ny].to_vec(),
+        b: coef[lags.ny..].to_vec(),
+    })
+}
+
+/// `"y(t-1)"`, `"u(t-2)"`: the name of regressor column `c`.
+fn regressor_name(lags: Lags, c: usize) -> String {
+    if c < lags.ny {
+        format!("y(t-{})", c + 1)
+    } else {
+        let lag = lags.delay + (c - lags.ny);
+        if lag == 0 {
+            "u(t)".into()
+        } else {
+            format!("u(t-{lag})")
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{RngExt, SeedableRng};
+
+    fn lags(ny: usize, nu: usize, delay: usize) -> Lags {
+        Lags { ny, nu, delay }
+    }
+
+    /// Simulates a known ARX system from a seeded uniform input.
+    fn simulate(model: &ArxModel, n: usize, seed: u64) -> (Vec<f64>, Vec<f64>) {
+        let mut rng = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(seed);
+        let u: Vec<f64> = (0..n).map(|_| rng.random_range(-1.0..1.0)).collect();
+        let l = model.lags;
+        let mut y = vec![0.0; n];
+        let mut yp = vec![0.0; l.ny];
+        let mut up = vec![0.0; l.nu];
+        for t in l.start()..n {
+            l.gather(&y, &u, t, &mut yp, &mut up);
+            y[t] = model.predict(&yp, &up);
+        }
+        (u, y)
+    }
+
+    #[test]
+    fn recovers_second_order_system_exactly() {
+        let truth = ArxModel {
+            lags: lags(2, 2, 1),
+            a: vec![1.5, -0.7],
+            b: vec![1.0, 0.5],
+        };
+        let (u, y) = simulate(&truth, 400, 3);
+        let fit = fit_least_squares(&u, &y, truth.lags, 0..400).unwrap();
+        for (e, t) in fit.a.iter().chain(&fit.b).zip(truth.a.iter().chain(&truth.b)) {
+            assert!((e - t).abs() < 1e-9, "{e} vs {t}");
+        }
+    }
+
+    #[test]
+    fn delay_zero_is_supported() {
+        let truth = ArxModel {
+            lags: lags(1, 2, 0),
+            a: vec![0.8],
+            b: vec![0.3, -0.2],
+        };
+        let (u, y) = simulate(&truth, 200, 9);
+        let fit = fit_least_squares(&u, &y, truth.lags, 10..150).unwrap();
+        assert!((fit.a[0] - 0.8).abs() < 1e-10);
+        assert!((fit.b[0] - 0.3).abs() < 1e-10);
+        assert!((fit.b[1] + 0.2).abs() < 1e-10);
+    }
+
+    #[test]
+    fn too_few_samples_is_refused() {
+        let u = vec![0.1, 0.2, 0.3, 0.4];
+        let y = vec![0.0, 0.1, 0.2, 0.3];
+        let err = fit_least_squares(&u, &y, lags(2, 2, 1), 0..4).unwrap_err();
+        assert_eq!(
+            err,
+            IdentError::TooFewSamples {
+                rows: 2,
+                params: 4,
+                first: 2
+            }
+        );
+        assert!(err.to_string().contains("too few estimation samples"));
+    }
+
+    #[test]
+    fn zero_input_is_singular_and_named() {
+        let u = vec![0.0; 50];
+        let y: Vec<f64> = (0..50).map(|k| (k as f64 * 0.3).sin()).collect();
+        let err = fit_least_squares(&u, &y, lags(1, 1, 1), 0..50).unwrap_err();
+        assert!(err.to_string().contains("u(t-1)"), "{err}");
+    }
+
+    #[test]
+    fn overparameterised_noise_free_data_is_singular() {
+        // y = 0.5 y(t-1) + u(t-1) exactly: with ny = 2, nu = 2 the columns
+        // y(t-1) and [y(t-2), u(t-2)] are linearly dependent.
+        let truth = ArxModel {
+            lags: lags(1, 1, 1),
+            a: vec![0.5],
+            b: vec![1.0],
+        };
+        let (u, y) = simulate(&truth, 300, 5);
+        let err = fit_least_squares(&u, &y, lags(2, 2, 1), 0..300).unwrap_err();
+        assert!(matches!(err, IdentError::Singular { regressor: None, .. }), "{err}");
+    }
+
+    #[test]
+    fn bad_inputs_are_refused() {
+        let u = vec![0.0; 10];
+        let y = vec![0.0; 9];
+        assert!(matches!(
+            fit_least_squares(&u, &y, lags(1, 1, 1), 0..9),
+            Err(IdentError::LengthMismatch { .. })
+        ));
+        let y = vec![0.0; 10];
+        assert!(matches!(
+            fit_least_squares(&u, &y, lags(1, 1, 1), 0..11),
+            Err(IdentError::BadRange { .. })
+        ));
+        let mut y2 = vec![1.0; 10];
+        y2[4] = f64::NAN;
+        assert_eq!(
+            fit_least_squares(&u, &y2, lags(1, 1, 1), 0..10),
+            Err(IdentError::NonFinite {
+                column: "output",
+                index: 4
+            })
+        );
     }
 }

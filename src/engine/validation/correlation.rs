@@ -1,0 +1,320 @@
+//! The five correlation-based model validity tests of Billings & Voon (1986),
+//! seed eq. 17, on residuals `ε` and input `u`:
+//!
+//! ```text
+//! φ_εε(τ)     = E[ε(t-τ) ε(t)]                  = δ(τ)
+//! φ_uε(τ)     = E[u(t-τ) ε(t)]                  = 0  ∀τ
+//! φ_u²ε(τ)    = E[(u²(t-τ) - mean u²) ε(t)]     = 0  ∀τ
+//! φ_u²ε²(τ)   = E[(u²(t-τ) - mean u²) ε²'(t)]   = 0  ∀τ
+//! φ_ε(εu)(τ)  = E[ε(t) ε(t-1-τ) u(t-1-τ)]       = 0  τ ≥ 0
+//! ```
+//!
+//! Before correlating, `ε` and `u` are made zero-mean, `u²` and `ε²` are
+//! formed from the zero-mean signals and have their own means removed
+//! (`ε²' = ε² - mean ε²`, as Billings & Voon do; without it the test is
+//! dominated by the mean of `ε²`), and so is the product `εu`. Each
+//! correlation is normalised as seed eq. 18:
+//!
+//! ```text
+//! φ̂_ab(τ) = Σ_{t=1}^{N-τ} a(t) b(t+τ) / sqrt( Σ a² · Σ b² )     ∈ [-1, 1]
+//! ```
+//!
+//! and judged against the 95 % band `±1.96/√N` (N = residual count).
+//!
+//! Lags reported: `ee` and `e_eu` on `0..=max_lag`; `ue`, `u2e`, `u2e2` on
+//! `-max_lag..=max_lag` (negative τ: the residual leads the input, which
+//! shows feedback rather than a model defect). `within_band` is the fraction
+//! with `|φ| ≤ band` over the contract's lags (INTERFACES.md): `1..=max_lag`
+//! for `ee`, `0..=max_lag` for the others.
+//!
+//! Verdict (`passed`). White residuals put each lag outside the band with
+//! probability 0.05, so over m lags the count outside is about Binomial(m,
+//! 0.05): demanding `within_band ≥ 0.95` (at most one of 20 lags outside)
+//! would reject truly white residuals about 27 % of the time. A test passes
+//! when (a) the count outside is at most the 95th percentile of
+//! Binomial(m, 0.05) (3 of 20 or 21 lags) and (b) no lag reaches twice the
+//! band (white noise does that with probability ≈ 0.2 % over 21 lags; a
+//! model of too low an order puts φ_εε(1) far beyond it). Together they
+//! reject white residuals about 2 % of the time.
+//!
+//! A sequence with zero energy after mean removal (e.g. `u²` of a binary
+//! PRBS, or exactly zero residuals) has no structure to test: its
+//! correlations are reported as 0.
+
+use serde::{Deserialize, Serialize};
+
+/// One of the five tests of seed eq. 17.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum CorrelationTest {
+    /// Residual autocorrelation `φ_εε`.
+    #[serde(rename = "ee")]
+    Ee,
+    /// Input–residual cross-correlation `φ_uε`.
+    #[serde(rename = "ue")]
+    Ue,
+    /// `φ_u²ε`.
+    #[serde(rename = "u2e")]
+    U2e,
+    /// `φ_u²ε²`.
+    #[serde(rename = "u2e2")]
+    U2e2,
+    /// `φ_ε(εu)`.
+    #[serde(rename = "e_eu")]
+    EEu,
+}
+
+impl CorrelationTest {
+    /// All five, in the order of seed eq. 17.
+    pub const ALL: [CorrelationTest; 5] = [
+        CorrelationTest::Ee,
+        CorrelationTest::Ue,
+        CorrelationTest::U2e,
+        CorrelationTest::U2e2,
+        CorrelationTest::EEu,
+    ];
+
+    /// The JSON key: `"ee"`, `"ue"`, `"u2e"`, `"u2e2"`, `"e_eu"`.
+    pub fn key(self) -> &'static str {
+        match self {
+            CorrelationTest::Ee => "ee",
+            CorrelationTest::Ue => "ue",
+            CorrelationTest::U2e => "u2e",
+            CorrelationTest::U2e2 => "u2e2",
+            CorrelationTest::EEu => "e_eu",
+        }
+    }
+
+    /// The plot label: `"φee"`, `"φue"`, `"φu²e"`, `"φu²e²"`, `"φe(eu)"`.
+    pub fn label(self) -> &'static str {
+        match self {
+            CorrelationTest::Ee => "φee",
+            CorrelationTest::Ue => "φue",
+            CorrelationTest::U2e => "φu²e",
+            CorrelationTest::U2e2 => "φu²e²",
+            CorrelationTest::EEu => "φe(eu)",
+        }
+    }
+
+    /// Whether the test is defined for negative lags too (`∀τ`).
+    fn two_sided(self) -> bool {
+        matches!(
+            self,
+            CorrelationTest::Ue | CorrelationTest::U2e | CorrelationTest::U2e2
+        )
+    }
+
+    /// The first lag the verdict counts (1 for `ee`: φ_εε(0) = 1 always).
+    fn first_judged_lag(self) -> i64 {
+        if self == CorrelationTest::Ee { 1 } else { 0 }
+    }
+}
+
+/// One normalised correlation function and its verdict.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Correlation {
+    /// Which test.
+    pub test: CorrelationTest,
+    /// Lags τ in samples, ascending.
+    pub lags: Vec<i64>,
+    /// `φ̂(τ)`, index-aligned with `lags`, in [-1, 1].
+    pub values: Vec<f64>,
+    /// The 95 % confidence band `1.96/√N`.
+    pub band: f64,
+    /// Fraction of the judged lags (`1..=max_lag` for ee, `0..=max_lag`
+    /// otherwise) with `|φ| ≤ band`.
+    pub within_band: f64,
+    /// The verdict of the module notes.
+    pub passed: bool,
+    /// Residual samples N.
+    pub n: usize,
+}
+
+/// The five tests of seed eq. 17 on residuals `e` and input `u` (over their
+/// common length N), lags up to `max_lag`.
+pub fn correlation_tests(u: &[f64], e: &[f64], max_lag: usize) -> Vec<Correlation> {
+    let n = u.len().min(e.len());
+    let (u, e) = (&u[..n], &e[..n]);
+
+    // Zero-mean signals and the derived sequences of the module notes.
+    let ec = centred(e.iter().copied());
+    let uc = centred(u.iter().copied());
+    let u2 = centred(uc.iter().map(|v| v * v));
+    let e2 = centred(ec.iter().map(|v| v * v));
+    let eu = centred(ec.iter().zip(&uc).map(|(a, b)| a * b));
+
+    let band = if n > 0 { 1.96 / (n as f64).sqrt() } else { f64::NAN };
+    let max = max_lag as i64;
+
+    CorrelationTest::ALL
+        .iter()
+        .map(|&test| {
+            let lags: Vec<i64> = if test.two_sided() {
+                (-max..=max).collect()
+            } else {
+                (0..=max).collect()
+            };
+            let values: Vec<f64> = lags
+                .iter()
+                .map(|&tau| match test {
+                    CorrelationTest::Ee => normalised(&ec, &ec, tau),
+                    CorrelationTest::Ue => normalised(&uc, &ec, tau),
+                    CorrelationTest::U2e => normalised(&u2, &ec, tau),
+                    CorrelationTest::U2e2 => normalised(&u2, &e2, tau),
+                    // E[ε(t) (εu)(t-1-τ)]: εu leads ε by 1 + τ.
+                    CorrelationTest::EEu => normalised(&eu, &ec, tau + 1),
+                })
+                .collect();
+            let (within_band, passed) = verdict(test, &lags, &values, band, n);
+            Correlation {
+                test,
+                lags,
+                values,
+                band,
+                within_band,
+                passed,
+                n,
+            }
+        })
+        .collect()
+}
+
+/// `v - mean(v)` collected.
+fn centred(v: impl Iterator<Item = f64> + Clone) -> Vec<f64> {
+    let (sum, count) = v.clone().fold((0.0, 0usize), |(s, c), x| (s + x, c + 1));
+    let mean = if count > 0 { sum / count as f64 } else { 0.0 };
+    v.map(|x| x - mean).collect()
+}
+
+/// Seed eq. 18: `Σ_t a(t) b(t+τ) / sqrt(Σa² Σb²)`, τ of either sign; 0 when
+/// either sequence has no energy.
+fn normalised(a: &[f64], b: &[f64], tau: i64) -> f64 {
+    let n = a.len().min(b.len());
+    let ea: f64 = a.iter().map(|x| x * x).sum();
+    let eb: f64 = b.iter().map(|x| x * x).sum();
+    let denom = (ea * eb).sqrt();
+    if !(denom > 0.0) || !denom.is_finite() {
+        return 0.0;
+    }
+    let shift = tau.unsigned_abs() as usize;
+    if shift >= n {
+        return 0.0;
+    }
+    let num: f64 = if tau >= 0 {
+        a[..n - shift].iter().zip(&b[shift..n]).map(|(x, y)| x * y).sum()
+    } else {
+        a[shift..n].iter().zip(&b[..n - shift]).map(|(x, y)| x * y).sum()
+    };
+    num / denom
+}
+
+/// `(within_band, passed)` over the judged lags.
+fn verdict(test: CorrelationTest, lags: &[i64], values: &[f64], band: f64, n: usize) -> (f64, bool) {
+    if n == 0 {
+        return (0.0, false);
+    }
+    let judged = lags
+        .iter()
+        .zip(values)
+        .filter(|(tau, _)| **tau >= test.first_judged_lag())
+        .map(|(_, v)| *v);
+    let (mut m, mut outside, mut worst) = (0usize, 0usize, 0.0_f64);
+    for v in judged {
+        m += 1;
+        if !(v.abs() <= band) {
+            outside += 1;
+        }
+        worst = worst.max(v.abs());
+    }
+    if m == 0 {
+        return (1.0, true);
+    }
+    let within = (m - outside) as f64 / m as f64;
+    let passed = outside <= binomial_quantile_95(m) && worst < 2.0 * band;
+    (within, passed)
+}
+
+/// Smallest k with P(Binomial(m, 0.05) ≤ k) ≥ 0.95.
+fn binomial_quantile_95(m: usize) -> usize {
+    let p: f64 = 0.05;
+    let mut pmf = (1.0 - p).powi(m as i32); // P(X = 0)
+    let mut cdf = pmf;
+    let mut k = 0;
+    while cdf < 0.95 && k < m {
+        // P(X = k+1) = P(X = k) · (m-k)/(k+1) · p/(1-p)
+        pmf *= (m - k) as f64 / (k + 1) as f64 * p / (1.0 - p);
+        cdf += pmf;
+        k += 1;
+    }
+    k
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn keys_and_labels() {
+        let keys: Vec<_> = CorrelationTest::ALL.iter().map(|t| t.key()).collect();
+        assert_eq!(keys, ["ee", "ue", "u2e", "u2e2", "e_eu"]);
+        assert_eq!(CorrelationTest::U2e2.label(), "φu²e²");
+        assert_eq!(
+            serde_json::to_string(&CorrelationTest::EEu).unwrap(),
+            "\"e_eu\""
+        );
+    }
+
+    #[test]
+    fn binomial_quantiles() {
+        // Bin(20, .05): P(≤2) = 0.9245, P(≤3) = 0.9841.
+        assert_eq!(binomial_quantile_95(20), 3);
+        // Bin(21, .05): P(≤2) = 0.9151, P(≤3) = 0.9811.
+        assert_eq!(binomial_quantile_95(21), 3);
+        // Bin(1, .05): P(0) = 0.95.
+        assert_eq!(binomial_quantile_95(1), 0);
+        assert_eq!(binomial_quantile_95(0), 0);
+    }
+
+    #[test]
+    fn normalisation_by_hand() {
+        // a = [1, -1, 1, -1] (zero mean): φ_aa(1) = (-1-1-1)/4 = -0.75
+        let a = [1.0, -1.0, 1.0, -1.0];
+        assert_eq!(normalised(&a, &a, 0), 1.0);
+        assert_eq!(normalised(&a, &a, 1), -0.75);
+        assert_eq!(normalised(&a, &a, -1), -0.75);
+        assert_eq!(normalised(&a, &a, 4), 0.0);
+        // b = a shifted right by one: φ_ab(1) = Σ a(t) b(t+1) = 3 / 4
+        let b = [0.0, 1.0, -1.0, 1.0];
+        assert!((normalised(&a, &b, 1) - 3.0 / (4.0_f64 * 3.0).sqrt()).abs() < 1e-15);
+    }
+
+    #[test]
+    fn e_eu_picks_up_a_product_term() {
+        // ε(t) = 0.8 ε(t-1) u(t-1) + white: φ_ε(εu)(0) is large.
+        use rand::{RngExt, SeedableRng};
+        let mut rng = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(11);
+        let n = 2000;
+        let u: Vec<f64> = (0..n).map(|_| rng.random_range(-1.0..1.0)).collect();
+        let mut e = vec![0.0; n];
+        for t in 1..n {
+            e[t] = 0.8 * e[t - 1] * u[t - 1] + rng.random_range(-1.0..1.0);
+        }
+        let c = correlation_tests(&u, &e, 10);
+        let eeu = &c[4];
+        assert_eq!(eeu.test, CorrelationTest::EEu);
+        assert!(eeu.values[0] > 5.0 * eeu.band, "{}", eeu.values[0]);
+        assert!(!eeu.passed);
+    }
+
+    #[test]
+    fn empty_and_flat_inputs_do_not_panic() {
+        let c = correlation_tests(&[], &[], 5);
+        assert!(c.iter().all(|t| !t.passed && t.within_band == 0.0));
+        // Binary input: u² is constant, so φu²e has nothing to test (all 0).
+        let u: Vec<f64> = (0..100).map(|k| if k % 2 == 0 { 1.0 } else { -1.0 }).collect();
+        let e: Vec<f64> = (0..100).map(|k| ((k * 37 % 17) as f64) - 8.0).collect();
+        let c = correlation_tests(&u, &e, 5);
+        assert!(c[2].values.iter().all(|v| *v == 0.0));
+        assert!(c.iter().all(|t| t.values.iter().all(|v| v.is_finite())));
+        assert!(c[2].passed && c[2].within_band == 1.0);
+    }
+}
