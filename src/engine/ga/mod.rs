@@ -1,1 +1,269 @@
-//! (placeholder: being written)
+//! The genetic algorithm of the Sheffield GA Toolbox (Chipperfield, Fleming,
+//! Pohlheim & Fonseca, 1994), re-implemented from its published description,
+//! and its use to fit parametric ARX models (seed eq. 13).
+//!
+//! One generation, exactly as the toolbox's simple GA (`sga`) runs it:
+//!
+//! ```text
+//! FitnV  = ranking(ObjV, SP)                 linear ranking, SP ∈ [1, 2]
+//! SelCh  = sus(Chrom, FitnV, round(GGAP·N))  stochastic universal sampling, shuffled
+//! SelCh  = xovsp(SelCh, Px)                  single-point crossover of rows (1,2), (3,4), …
+//! SelCh  = mut(SelCh, Pm)                    each bit flips with Pm (default 0.7/L)
+//! ObjVSel = objective(bs2rv(SelCh))          decode PRECI bits per parameter into [lo, hi]
+//! Chrom, ObjV = reins(Chrom, SelCh, ObjV, ObjVSel)   offspring replace the worst parents
+//! ```
+//!
+//! The objective is minimised. With `GGAP < 1` the `N - round(GGAP·N)` best
+//! parents survive each generation (elitism is implicit in fitness-based
+//! reinsertion); the engine also remembers the best individual ever seen, so
+//! `GGAP = 1` cannot lose it.
+//!
+//! - [`chromosome`]: binary / Gray chromosomes, decoding with bounds (`crtbp`, `bs2rv`)
+//! - [`operators`]: ranking, SUS, single-point crossover, bit mutation, reinsertion
+//! - [`engine`]: [`Ga`], the seeded generation loop, one [`Ga::step`] per generation
+//! - [`arx_fit`]: the ARX objective (one-step-ahead or free-run SSE), [`ArxGa`],
+//!   [`best_of_orders`]
+//!
+//! Everything is deterministic for a seed (Xoshiro256++), allocation-free per
+//! generation after construction, and wasm-safe (no clock, no threads).
+
+pub mod arx_fit;
+pub mod chromosome;
+pub mod engine;
+pub mod operators;
+
+use std::fmt;
+
+use serde::{Deserialize, Serialize};
+
+pub use arx_fit::{ArxGa, ArxGaConfig, ArxObjective, Fitness, best_of_orders};
+pub use chromosome::Layout;
+pub use engine::{Ga, GenerationStats, Objective};
+
+/// Largest population accepted (keeps the chromosome matrix within memory).
+pub const MAX_POPULATION: usize = 100_000;
+/// Largest generation budget accepted.
+pub const MAX_GENERATIONS: usize = 10_000_000;
+/// Largest number of bits per parameter (an f64 mantissa holds 52 exactly).
+pub const MAX_PRECISION: u32 = 52;
+
+/// Settings of the genetic algorithm. Defaults are the Sheffield toolbox's
+/// (`sga` demo and operator defaults).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct GaConfig {
+    /// Number of individuals N (default 40; 2 ..= 100 000).
+    pub population: usize,
+    /// Number of generations to run (default 100; 1 ..= 10 000 000).
+    pub generations: usize,
+    /// Generation gap GGAP: the fraction of the population replaced by
+    /// offspring each generation, `round(GGAP·N)` (at least 2) (default 0.9; (0, 1]).
+    pub generation_gap: f64,
+    /// Binary precision PRECI: bits per parameter (default 20; 1 ..= 52).
+    pub precision: u32,
+    /// Gray-code the parameters instead of plain binary (default false, as the
+    /// toolbox's `sga`).
+    pub gray: bool,
+    /// Selective pressure SP of linear ranking (default 2; [1, 2]).
+    pub selective_pressure: f64,
+    /// Probability that a pair of parents is crossed (default 0.7; [0, 1]).
+    pub crossover_rate: f64,
+    /// Probability that a bit flips; `None` = 0.7 / chromosome length, the
+    /// toolbox's default (otherwise [0, 1]).
+    pub mutation_rate: Option<f64>,
+    /// Seed of the Xoshiro256++ generator (default 1).
+    pub seed: u64,
+}
+
+impl Default for GaConfig {
+    fn default() -> Self {
+        Self {
+            population: 40,
+            generations: 100,
+            generation_gap: 0.9,
+            precision: 20,
+            gray: false,
+            selective_pressure: 2.0,
+            crossover_rate: 0.7,
+            mutation_rate: None,
+            seed: 1,
+        }
+    }
+}
+
+impl GaConfig {
+    /// Checks every field against its allowed range.
+    pub fn validate(&self) -> Result<(), GaError> {
+        let range = |field: &'static str, value: f64, min: f64, max: f64, unit: &'static str| {
+            if value.is_finite() && value >= min && value <= max {
+                Ok(())
+            } else {
+                Err(GaError::OutOfRange {
+                    field,
+                    value,
+                    min,
+                    max,
+                    unit,
+                })
+            }
+        };
+        range(
+            "population",
+            self.population as f64,
+            2.0,
+            MAX_POPULATION as f64,
+            "individuals",
+        )?;
+        range(
+            "generations",
+            self.generations as f64,
+            1.0,
+            MAX_GENERATIONS as f64,
+            "generations",
+        )?;
+        if !(self.generation_gap > 0.0 && self.generation_gap <= 1.0) {
+            return Err(GaError::OutOfRange {
+                field: "generation_gap",
+                value: self.generation_gap,
+                min: 0.0,
+                max: 1.0,
+                unit: "fraction of the population, above 0",
+            });
+        }
+        range(
+            "precision",
+            f64::from(self.precision),
+            1.0,
+            f64::from(MAX_PRECISION),
+            "bits per parameter",
+        )?;
+        range(
+            "selective_pressure",
+            self.selective_pressure,
+            1.0,
+            2.0,
+            "(dimensionless)",
+        )?;
+        range(
+            "crossover_rate",
+            self.crossover_rate,
+            0.0,
+            1.0,
+            "probability",
+        )?;
+        if let Some(pm) = self.mutation_rate {
+            range("mutation_rate", pm, 0.0, 1.0, "probability per bit")?;
+        }
+        Ok(())
+    }
+}
+
+/// Everything that can be wrong with a GA run's inputs.
+#[derive(Clone, Debug, PartialEq)]
+pub enum GaError {
+    /// A setting outside its allowed range.
+    OutOfRange {
+        /// Field name (as in the config and, with dashes, the CLI).
+        field: &'static str,
+        /// The value given.
+        value: f64,
+        /// Smallest allowed value.
+        min: f64,
+        /// Largest allowed value.
+        max: f64,
+        /// Unit or meaning of the value.
+        unit: &'static str,
+    },
+    /// No parameter to search.
+    NoParameters,
+    /// The bounds of parameter `index` are not finite with `lo < hi`.
+    InvalidBounds {
+        /// Parameter index.
+        index: usize,
+        /// Lower bound given.
+        lo: f64,
+        /// Upper bound given.
+        hi: f64,
+    },
+    /// Input and output have different lengths.
+    LengthMismatch {
+        /// Samples of the input.
+        input: usize,
+        /// Samples of the output.
+        output: usize,
+    },
+    /// The estimation range does not lie inside the data.
+    BadRange {
+        /// Range start (sample index).
+        start: usize,
+        /// Range end (exclusive).
+        end: usize,
+        /// Samples available.
+        len: usize,
+    },
+    /// Too few samples in the estimation range for the model's lags.
+    TooFewSamples {
+        /// Samples needed (lags + coefficients).
+        needed: usize,
+        /// Samples in the estimation range.
+        available: usize,
+    },
+    /// A NaN or infinite sample in the data.
+    NonFinite {
+        /// "input" or "output".
+        signal: &'static str,
+        /// Sample index.
+        index: usize,
+    },
+    /// An empty range of model orders.
+    NoOrders,
+    /// A fitness name other than "osa" or "mpo".
+    UnknownFitness {
+        /// The text given.
+        given: String,
+    },
+}
+
+impl fmt::Display for GaError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::OutOfRange {
+                field,
+                value,
+                min,
+                max,
+                unit,
+            } => write!(
+                f,
+                "ga parameter '{field}' is {value}, not in the allowed range {min} ..= {max} ({unit})"
+            ),
+            Self::NoParameters => write!(f, "ga needs at least one parameter to search"),
+            Self::InvalidBounds { index, lo, hi } => write!(
+                f,
+                "ga bounds of parameter {index} are [{lo}, {hi}]; they must be finite with lower < upper"
+            ),
+            Self::LengthMismatch { input, output } => write!(
+                f,
+                "input has {input} samples but output has {output}; they must be equally long"
+            ),
+            Self::BadRange { start, end, len } => write!(
+                f,
+                "estimation range {start}..{end} is not inside the data's 0..{len} samples"
+            ),
+            Self::TooFewSamples { needed, available } => write!(
+                f,
+                "estimation range has {available} samples; this model order needs at least {needed}"
+            ),
+            Self::NonFinite { signal, index } => {
+                write!(f, "{signal} sample {index} is not a finite number")
+            }
+            Self::NoOrders => write!(f, "the range of model orders to attempt is empty"),
+            Self::UnknownFitness { given } => write!(
+                f,
+                "ga fitness '{given}' is unknown; use 'osa' (one-step-ahead) or 'mpo' (free-run)"
+            ),
+        }
+    }
+}
+
+impl std::error::Error for GaError {}
