@@ -1,0 +1,617 @@
+//! Power spectral density estimates: Welch's averaged, Hann-windowed
+//! periodogram and the plain (boxcar) periodogram, plus peak picking with
+//! sub-bin interpolation. Used for the "Spectrum" plot and to compare the
+//! arm's resonances against the analytic modes.
+//!
+//! # Definitions
+//! For a segment `x_n`, `n = 0 … L-1`, sampled every `Δt` seconds, with its
+//! mean removed (constant detrend) and a window `w_n`:
+//!
+//! ```text
+//! X_k   = Σ_n (x_n - x̄) w_n e^{-2πi kn/L}              k = 0 … L/2
+//! P_k   = c_k · Δt · |X_k|² / Σ_n w_n²                    [units²/Hz]
+//! c_k   = 1 for k = 0 and (L even) k = L/2, else 2      (one-sided)
+//! f_k   = k / (L Δt)                                    [Hz]
+//! ```
+//!
+//! Welch averages `P_k` over segments of length `L` that overlap by a
+//! fraction `overlap` (default ½, periodic Hann window). By Parseval,
+//! `Σ_k P_k Δf = Σ_n ((x_n - x̄) w_n)² / Σ_n w_n²`, the window-weighted
+//! variance, so `∫ PSD df` estimates the signal variance; for the boxcar
+//! periodogram it equals the population variance `Σ (x_n - x̄)² / N` exactly
+//! (up to rounding).
+//!
+//! # Limits
+//! - `N < 2` samples, or a sample period that is not a positive finite number
+//!   of seconds, gives an empty spectrum (no panic).
+//! - `N < L`: one segment of length `N` (no zero padding, so the scaling above
+//!   holds unchanged; rustfft handles any length).
+//! - Samples after the last whole segment are not used (as in SciPy's `welch`).
+//! - Non-finite samples propagate to NaN bins; nothing is checked here.
+//!
+//! The [`SpectrumAnalyzer`] caches the FFT plan, the window, the transform
+//! buffer and scratch: reuse one across calls (each call allocates only its
+//! output vectors, never per segment).
+
+use std::fmt;
+use std::sync::Arc;
+
+use rustfft::num_complex::Complex;
+use rustfft::{Fft, FftPlanner};
+use serde::{Deserialize, Serialize};
+
+/// How a spectrum is shown: linear density or decibels (`10 log10 P`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Scale {
+    /// Power spectral density in units²/Hz.
+    Linear,
+    /// `10·log10(PSD)`, in dB relative to 1 unit²/Hz.
+    #[default]
+    Decibel,
+}
+
+/// Settings of Welch's method.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct WelchConfig {
+    /// Segment length `L` in samples; `0` (the default) chooses it from the
+    /// signal length with [`WelchConfig::auto_segment_len`]. Values above the
+    /// signal length are reduced to it (one segment); values below 2 other
+    /// than 0 are raised to 2.
+    pub segment_len: usize,
+    /// Fraction of a segment shared with the next one, in `[0, 1)`
+    /// (default 0.5, which with the periodic Hann window weights every
+    /// sample equally). Out-of-range values are clamped to `[0, 0.95]`.
+    pub overlap: f64,
+}
+
+impl Default for WelchConfig {
+    fn default() -> Self {
+        WelchConfig {
+            segment_len: 0,
+            overlap: 0.5,
+        }
+    }
+}
+
+/// Invalid spectrum settings (for a form to show beside the field).
+#[derive(Clone, Debug, PartialEq)]
+pub enum SpectrumError {
+    /// A setting outside its allowed range.
+    OutOfRange {
+        field: &'static str,
+        value: f64,
+        min: f64,
+        max: f64,
+    },
+}
+
+impl fmt::Display for SpectrumError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            SpectrumError::OutOfRange {
+                field,
+                value,
+                min,
+                max,
+            } => write!(
+                f,
+                "parameter '{field}' is {value}, not in the allowed range {min}..{max}"
+            ),
+        }
+    }
+}
+
+impl std::error::Error for SpectrumError {}
+
+/// Largest overlap fraction used; above it the segment step would collapse.
+const MAX_OVERLAP: f64 = 0.95;
+
+impl WelchConfig {
+    /// The default segment length for `n` samples: the largest power of two
+    /// not above `n / 8` (about 15 half-overlapping segments), kept within
+    /// 256 … 1024, and never above `n` (then one segment of all `n` samples).
+    pub fn auto_segment_len(n: usize) -> usize {
+        let target = (n / 8).max(1);
+        let pow2 = 1usize << (usize::BITS - 1 - target.leading_zeros());
+        pow2.clamp(256, 1024).min(n)
+    }
+
+    /// Checks the settings as a form would (the analyser itself clamps).
+    pub fn validate(&self) -> Result<(), SpectrumError> {
+        if !(self.overlap.is_finite() && (0.0..=MAX_OVERLAP).contains(&self.overlap)) {
+            return Err(SpectrumError::OutOfRange {
+                field: "overlap",
+                value: self.overlap,
+                min: 0.0,
+                max: MAX_OVERLAP,
+            });
+        }
+        if self.segment_len == 1 {
+            return Err(SpectrumError::OutOfRange {
+                field: "segment_len",
+                value: 1.0,
+                min: 2.0,
+                max: f64::INFINITY,
+            });
+        }
+        Ok(())
+    }
+
+    /// The segment length actually used for `n ≥ 2` samples.
+    fn effective_segment_len(&self, n: usize) -> usize {
+        let l = if self.segment_len == 0 {
+            Self::auto_segment_len(n)
+        } else {
+            self.segment_len
+        };
+        l.clamp(2, n.max(2)).min(n)
+    }
+
+    /// Samples between segment starts (≥ 1).
+    fn step(&self, l: usize) -> usize {
+        let ov = if self.overlap.is_finite() {
+            self.overlap.clamp(0.0, MAX_OVERLAP)
+        } else {
+            0.0
+        };
+        let shared = (ov * l as f64).floor() as usize;
+        (l - shared.min(l - 1)).max(1)
+    }
+}
+
+/// A one-sided power spectral density.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Spectrum {
+    /// Bin frequencies in Hz, `k / (L Δt)`, from 0 to (at most) Nyquist.
+    pub freqs: Vec<f64>,
+    /// One-sided PSD in units²/Hz, index-aligned with `freqs`.
+    pub psd: Vec<f64>,
+    /// Number of segments averaged (0 for an empty spectrum).
+    pub segments: usize,
+}
+
+/// A spectral peak, interpolated between bins.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Peak {
+    /// Peak frequency in Hz (parabola through the log PSD of three bins).
+    pub freq: f64,
+    /// Interpolated PSD at the peak, units²/Hz.
+    pub level: f64,
+}
+
+impl Spectrum {
+    fn empty() -> Self {
+        Spectrum::default()
+    }
+
+    /// True when there are no bins (signal shorter than 2 samples or an
+    /// invalid sample period).
+    pub fn is_empty(&self) -> bool {
+        self.psd.is_empty()
+    }
+
+    /// Bin spacing Δf in Hz (0 for fewer than two bins).
+    pub fn bin_width(&self) -> f64 {
+        if self.freqs.len() >= 2 {
+            self.freqs[1] - self.freqs[0]
+        } else {
+            0.0
+        }
+    }
+
+    /// `Σ PSD_k Δf`: the variance the spectrum accounts for (Parseval).
+    pub fn power(&self) -> f64 {
+        self.psd.iter().sum::<f64>() * self.bin_width()
+    }
+
+    /// `10·log10(PSD)` per bin. Bins are floored at 300 dB below the largest
+    /// one (and at the smallest positive f64 when all are zero), so every
+    /// value is finite and plottable.
+    pub fn in_db(&self) -> Vec<f64> {
+        let max = self.psd.iter().copied().fold(0.0_f64, f64::max);
+        let floor = (max * 1e-30).max(f64::MIN_POSITIVE);
+        self.psd
+            .iter()
+            .map(|&p| 10.0 * p.max(floor).log10())
+            .collect()
+    }
+
+    /// The PSD in the requested scale.
+    pub fn scaled(&self, scale: Scale) -> Vec<f64> {
+        match scale {
+            Scale::Linear => self.psd.clone(),
+            Scale::Decibel => self.in_db(),
+        }
+    }
+
+    /// The `count` strongest local maxima (excluding the end bins), at least
+    /// `min_separation_hz` apart (a weaker peak closer than that to a stronger
+    /// one is skipped), returned in ascending frequency.
+    ///
+    /// Each frequency is refined by a parabola through the natural log of
+    /// the PSD at the peak bin and its two neighbours:
+    /// `p = ½ (a - c) / (a - 2b + c)`, `f = (k + p) Δf`,
+    /// `level = exp(b - ¼ (a - c) p)`, with `|p| ≤ ½`. For a Hann window the
+    /// error is a few hundredths of a bin.
+    pub fn peaks(&self, count: usize, min_separation_hz: f64) -> Vec<Peak> {
+        let n = self.psd.len();
+        if count == 0 || n < 3 {
+            return Vec::new();
+        }
+        let df = self.bin_width();
+        let ln = |p: f64| p.max(f64::MIN_POSITIVE).ln();
+        let mut candidates: Vec<Peak> = (1..n - 1)
+            .filter(|&k| self.psd[k] > self.psd[k - 1] && self.psd[k] >= self.psd[k + 1])
+            .map(|k| {
+                let (a, b, c) = (ln(self.psd[k - 1]), ln(self.psd[k]), ln(self.psd[k + 1]));
+                let denom = a - 2.0 * b + c;
+                let p = if denom < 0.0 {
+                    (0.5 * (a - c) / denom).clamp(-0.5, 0.5)
+                } else {
+                    0.0
+                };
+                Peak {
+                    freq: self.freqs[k] + p * df,
+                    level: (b - 0.25 * (a - c) * p).exp(),
+                }
+            })
+            .collect();
+        candidates.sort_by(|x, y| y.level.total_cmp(&x.level));
+        let sep = if min_separation_hz.is_finite() {
+            min_separation_hz.max(0.0)
+        } else {
+            0.0
+        };
+        let mut chosen: Vec<Peak> = Vec::with_capacity(count.min(candidates.len()));
+        for c in candidates {
+            if chosen.len() == count {
+                break;
+            }
+            if chosen.iter().all(|s| (s.freq - c.freq).abs() >= sep) {
+                chosen.push(c);
+            }
+        }
+        chosen.sort_by(|x, y| x.freq.total_cmp(&y.freq));
+        chosen
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Window {
+    /// Periodic Hann, `w_n = ½ (1 - cos 2πn/L)`.
+    Hann,
+    /// All ones.
+    Boxcar,
+}
+
+/// Reusable spectrum estimator: caches the FFT plan, window and buffers.
+pub struct SpectrumAnalyzer {
+    planner: FftPlanner<f64>,
+    fft: Option<Arc<dyn Fft<f64>>>,
+    window_kind: Window,
+    window: Vec<f64>,
+    /// `Σ w_n²` of the cached window.
+    window_power: f64,
+    buffer: Vec<Complex<f64>>,
+    scratch: Vec<Complex<f64>>,
+}
+
+impl fmt::Debug for SpectrumAnalyzer {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_struct("SpectrumAnalyzer")
+            .field("len", &self.window.len())
+            .field("window", &self.window_kind)
+            .finish_non_exhaustive()
+    }
+}
+
+impl Default for SpectrumAnalyzer {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl SpectrumAnalyzer {
+    /// An analyser with nothing planned yet.
+    pub fn new() -> Self {
+        SpectrumAnalyzer {
+            planner: FftPlanner::new(),
+            fft: None,
+            window_kind: Window::Hann,
+            window: Vec::new(),
+            window_power: 0.0,
+            buffer: Vec::new(),
+            scratch: Vec::new(),
+        }
+    }
+
+    /// Welch PSD of `x` sampled every `sample_period` seconds (module docs).
+    pub fn welch(&mut self, x: &[f64], sample_period: f64, cfg: &WelchConfig) -> Spectrum {
+        let n = x.len();
+        if n < 2 || !(sample_period.is_finite() && sample_period > 0.0) {
+            return Spectrum::empty();
+        }
+        let l = cfg.effective_segment_len(n);
+        let step = cfg.step(l);
+        let segments = (n - l) / step + 1;
+        self.estimate(x, sample_period, l, step, segments, Window::Hann)
+    }
+
+    /// Boxcar periodogram of all of `x` (mean removed), one segment: its
+    /// integral is exactly the population variance.
+    pub fn periodogram(&mut self, x: &[f64], sample_period: f64) -> Spectrum {
+        let n = x.len();
+        if n < 2 || !(sample_period.is_finite() && sample_period > 0.0) {
+            return Spectrum::empty();
+        }
+        self.estimate(x, sample_period, n, n, 1, Window::Boxcar)
+    }
+
+    /// Plans length `l` and builds the window, unless already cached.
+    fn prepare(&mut self, l: usize, kind: Window) {
+        if self.window.len() == l && self.window_kind == kind && self.fft.is_some() {
+            return;
+        }
+        let fft = self.planner.plan_fft_forward(l);
+        self.window.clear();
+        match kind {
+            Window::Hann => self.window.extend((0..l).map(|i| {
+                0.5 - 0.5 * (2.0 * std::f64::consts::PI * i as f64 / l as f64).cos()
+            })),
+            Window::Boxcar => self.window.resize(l, 1.0),
+        }
+        self.window_power = self.window.iter().map(|w| w * w).sum();
+        self.window_kind = kind;
+        self.buffer.resize(l, Complex::new(0.0, 0.0));
+        self.scratch
+            .resize(fft.get_inplace_scratch_len(), Complex::new(0.0, 0.0));
+        self.fft = Some(fft);
+    }
+
+    fn estimate(
+        &mut self,
+        x: &[f64],
+        dt: f64,
+        l: usize,
+        step: usize,
+        segments: usize,
+        kind: Window,
+    ) -> Spectrum {
+        self.prepare(l, kind);
+        let Some(fft) = self.fft.clone() else {
+            return Spectrum::empty();
+        };
+        let bins = l / 2 + 1;
+        let mut psd = vec![0.0; bins];
+        for s in 0..segments {
+            let seg = &x[s * step..s * step + l];
+            let mean = seg.iter().sum::<f64>() / l as f64;
+            for ((b, &v), &w) in self.buffer.iter_mut().zip(seg).zip(&self.window) {
+                *b = Complex::new((v - mean) * w, 0.0);
+            }
+            fft.process_with_scratch(&mut self.buffer, &mut self.scratch);
+            for (p, b) in psd.iter_mut().zip(&self.buffer) {
+                *p += b.norm_sqr();
+            }
+        }
+        // One-sided density: Δt / Σw², averaged over segments; every bin but
+        // DC and (for even L) Nyquist stands for its negative-frequency twin.
+        let scale = dt / (self.window_power * segments as f64);
+        let nyquist_bin = if l % 2 == 0 { Some(l / 2) } else { None };
+        for (k, p) in psd.iter_mut().enumerate() {
+            let twin = if k == 0 || Some(k) == nyquist_bin {
+                1.0
+            } else {
+                2.0
+            };
+            *p *= scale * twin;
+        }
+        let df = 1.0 / (l as f64 * dt);
+        Spectrum {
+            freqs: (0..bins).map(|k| k as f64 * df).collect(),
+            psd,
+            segments,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Naive O(L²) DFT periodogram of one segment with the given window.
+    fn naive_segment_psd(seg: &[f64], w: &[f64], dt: f64) -> Vec<f64> {
+        let l = seg.len();
+        let mean = seg.iter().sum::<f64>() / l as f64;
+        let wp: f64 = w.iter().map(|v| v * v).sum();
+        (0..l / 2 + 1)
+            .map(|k| {
+                let (mut re, mut im) = (0.0, 0.0);
+                for (i, (&v, &wi)) in seg.iter().zip(w).enumerate() {
+                    let ang = -2.0 * std::f64::consts::PI * (k * i) as f64 / l as f64;
+                    re += (v - mean) * wi * ang.cos();
+                    im += (v - mean) * wi * ang.sin();
+                }
+                let twin = if k == 0 || (l % 2 == 0 && k == l / 2) {
+                    1.0
+                } else {
+                    2.0
+                };
+                twin * dt * (re * re + im * im) / wp
+            })
+            .collect()
+    }
+
+    fn test_signal(n: usize) -> Vec<f64> {
+        // Deterministic, broadband, with an offset (exercises detrending).
+        (0..n)
+            .map(|i| {
+                let t = i as f64;
+                3.0 + (0.37 * t).sin() + 0.5 * (1.91 * t + 0.3).cos() + ((i * 7919) % 13) as f64 * 0.1
+            })
+            .collect()
+    }
+
+    fn assert_close(a: &[f64], b: &[f64], rel: f64) {
+        assert_eq!(a.len(), b.len());
+        let scale = b.iter().copied().fold(0.0_f64, f64::max);
+        for (k, (x, y)) in a.iter().zip(b).enumerate() {
+            assert!((x - y).abs() <= rel * scale, "bin {k}: {x} vs {y}");
+        }
+    }
+
+    #[test]
+    fn periodogram_matches_naive_dft_even_and_odd() {
+        let mut an = SpectrumAnalyzer::new();
+        for n in [2, 3, 17, 200, 256] {
+            let x = test_signal(n);
+            let s = an.periodogram(&x, 0.01);
+            let naive = naive_segment_psd(&x, &vec![1.0; n], 0.01);
+            assert_close(&s.psd, &naive, 1e-12);
+            assert_eq!(s.segments, 1);
+            assert!((s.bin_width() - 1.0 / (n as f64 * 0.01)).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn welch_matches_naive_average_of_segments() {
+        let x = test_signal(300);
+        let cfg = WelchConfig {
+            segment_len: 64,
+            overlap: 0.5,
+        };
+        let s = SpectrumAnalyzer::new().welch(&x, 0.002, &cfg);
+        // step 32: segments start at 0, 32, …, 224 → 8 segments.
+        assert_eq!(s.segments, 8);
+        let w: Vec<f64> = (0..64)
+            .map(|i| 0.5 - 0.5 * (2.0 * std::f64::consts::PI * i as f64 / 64.0).cos())
+            .collect();
+        let mut avg = vec![0.0; 33];
+        for seg in 0..8 {
+            let p = naive_segment_psd(&x[seg * 32..seg * 32 + 64], &w, 0.002);
+            for (a, v) in avg.iter_mut().zip(p) {
+                *a += v / 8.0;
+            }
+        }
+        assert_close(&s.psd, &avg, 1e-12);
+    }
+
+    #[test]
+    fn periodogram_parseval_is_exact() {
+        let mut an = SpectrumAnalyzer::new();
+        for n in [2, 5, 64, 999, 1000] {
+            let x = test_signal(n);
+            let mean = x.iter().sum::<f64>() / n as f64;
+            let var = x.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / n as f64;
+            let s = an.periodogram(&x, 0.5);
+            assert!((s.power() - var).abs() <= 1e-12 * var, "n={n}: {} vs {var}", s.power());
+        }
+    }
+
+    #[test]
+    fn short_and_invalid_inputs_do_not_panic() {
+        let mut an = SpectrumAnalyzer::new();
+        let cfg = WelchConfig::default();
+        assert!(an.welch(&[], 0.1, &cfg).is_empty());
+        assert!(an.welch(&[1.0], 0.1, &cfg).is_empty());
+        assert!(an.periodogram(&[1.0], 0.1).is_empty());
+        assert!(an.welch(&[1.0, 2.0, 3.0], 0.0, &cfg).is_empty());
+        assert!(an.welch(&[1.0, 2.0, 3.0], f64::NAN, &cfg).is_empty());
+        assert!(an.periodogram(&[1.0, 2.0, 3.0], -1.0).is_empty());
+        let s = an.welch(&[1.0, 2.0], 0.1, &cfg);
+        assert_eq!((s.psd.len(), s.segments), (2, 1));
+        // Shorter than the segment: one segment of all samples.
+        let x = test_signal(100);
+        let big = WelchConfig {
+            segment_len: 4096,
+            overlap: 0.5,
+        };
+        let s = an.welch(&x, 0.1, &big);
+        assert_eq!((s.psd.len(), s.segments), (51, 1));
+        // Silly settings are clamped, not fatal.
+        for cfg in [
+            WelchConfig { segment_len: 1, overlap: 2.0 },
+            WelchConfig { segment_len: 7, overlap: f64::NAN },
+            WelchConfig { segment_len: 7, overlap: -1.0 },
+        ] {
+            let s = an.welch(&x, 0.1, &cfg);
+            assert!(!s.is_empty() && s.psd.iter().all(|p| p.is_finite()));
+            assert!(cfg.validate().is_err());
+        }
+        assert!(WelchConfig::default().validate().is_ok());
+        assert!(Spectrum::default().peaks(3, 1.0).is_empty());
+        assert!(Spectrum::default().in_db().is_empty());
+    }
+
+    #[test]
+    fn auto_segment_len_rule() {
+        assert_eq!(WelchConfig::auto_segment_len(2), 2);
+        assert_eq!(WelchConfig::auto_segment_len(100), 100);
+        assert_eq!(WelchConfig::auto_segment_len(300), 256);
+        assert_eq!(WelchConfig::auto_segment_len(4096), 512);
+        assert_eq!(WelchConfig::auto_segment_len(5000), 512);
+        assert_eq!(WelchConfig::auto_segment_len(1 << 20), 1024);
+    }
+
+    #[test]
+    fn analyzer_reuse_is_bit_identical_to_fresh() {
+        let mut reused = SpectrumAnalyzer::new();
+        let cfg = WelchConfig::default();
+        for n in [5000, 300, 5000, 17] {
+            let x = test_signal(n);
+            let a = reused.welch(&x, 0.001, &cfg);
+            let b = SpectrumAnalyzer::new().welch(&x, 0.001, &cfg);
+            assert!(a.psd.iter().zip(&b.psd).all(|(p, q)| p.to_bits() == q.to_bits()));
+            let c = reused.periodogram(&x, 0.001);
+            let d = SpectrumAnalyzer::new().periodogram(&x, 0.001);
+            assert_eq!(c, d);
+        }
+    }
+
+    #[test]
+    fn db_is_finite_and_floored() {
+        let s = Spectrum {
+            freqs: vec![0.0, 1.0, 2.0],
+            psd: vec![0.0, 1.0, 100.0],
+            segments: 1,
+        };
+        let db = s.in_db();
+        assert_eq!(db[1], 0.0);
+        assert!((db[2] - 20.0).abs() < 1e-12);
+        assert!((db[0] - (20.0 - 300.0)).abs() < 1e-9);
+        let zero = Spectrum {
+            freqs: vec![0.0, 1.0],
+            psd: vec![0.0, 0.0],
+            segments: 1,
+        };
+        assert!(zero.in_db().iter().all(|v| v.is_finite()));
+        assert_eq!(s.scaled(Scale::Linear), s.psd);
+    }
+
+    #[test]
+    fn peaks_interpolate_exact_parabola_and_respect_separation() {
+        // ln P an exact parabola peaking at 10.3 Hz: interpolation is exact.
+        let freqs: Vec<f64> = (0..40).map(|k| k as f64 * 0.5).collect();
+        let psd: Vec<f64> = freqs
+            .iter()
+            .map(|&f| 3.0 * (-(f - 10.3_f64).powi(2) * 0.2).exp())
+            .collect();
+        let s = Spectrum { freqs: freqs.clone(), psd, segments: 1 };
+        let one = s.peaks(5, 0.0);
+        assert_eq!(one.len(), 1);
+        assert!((one[0].freq - 10.3).abs() < 1e-9, "{one:?}");
+        assert!((one[0].level - 3.0).abs() < 1e-9, "{one:?}");
+        // Three local maxima: 2 Hz (weak), 3 Hz (strong), 10 Hz (medium).
+        let mut psd = vec![0.1; 40];
+        psd[4] = 1.0;
+        psd[6] = 5.0;
+        psd[20] = 2.0;
+        let s = Spectrum { freqs, psd, segments: 1 };
+        let f = |p: Vec<Peak>| p.iter().map(|p| p.freq.round() as i64).collect::<Vec<_>>();
+        assert_eq!(f(s.peaks(2, 0.0)), vec![3, 10]);
+        assert_eq!(f(s.peaks(3, 0.0)), vec![2, 3, 10]);
+        assert_eq!(f(s.peaks(3, 1.5)), vec![3, 10], "2 Hz is within 1.5 Hz of 3 Hz");
+        assert_eq!(f(s.peaks(1, 0.0)), vec![3]);
+        assert!(s.peaks(0, 0.0).is_empty());
+    }
+}

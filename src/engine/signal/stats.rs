@@ -1,0 +1,197 @@
+//! Per-signal summary statistics and min-max decimation for drawing.
+//!
+//! ```text
+//! mean = Σ x / N          rms = sqrt(Σ x² / N)
+//! std  = sqrt(Σ (x - mean)² / N)      (population form: rms² = mean² + std²)
+//! peak_to_peak = max - min
+//! ```
+//!
+//! The variance is computed in two passes (mean first), which stays accurate
+//! for signals with a large offset. Units are those of the signal.
+//!
+//! Limits: an empty slice gives `count = 0` and every statistic 0 (check
+//! `count`). NaN samples make `mean`, `rms` and `std` NaN; `min` and `max`
+//! skip NaN (they are NaN only when every sample is).
+//!
+//! [`minmax_decimate`] reduces a long trace to one (t, min, max) triple per
+//! pixel column, so narrow peaks survive drawing (plain every-k-th picking
+//! loses them).
+
+use serde::{Deserialize, Serialize};
+
+/// Summary of one signal, in its own units.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SignalStats {
+    /// Number of samples summarised.
+    pub count: usize,
+    pub mean: f64,
+    /// Root mean square `sqrt(Σx²/N)`.
+    pub rms: f64,
+    /// Population standard deviation `sqrt(Σ(x-mean)²/N)`.
+    pub std: f64,
+    pub min: f64,
+    pub max: f64,
+    /// `max - min`.
+    pub peak_to_peak: f64,
+}
+
+/// Statistics of `x` (module docs for the definitions and limits).
+pub fn stats(x: &[f64]) -> SignalStats {
+    if x.is_empty() {
+        return SignalStats {
+            count: 0,
+            mean: 0.0,
+            rms: 0.0,
+            std: 0.0,
+            min: 0.0,
+            max: 0.0,
+            peak_to_peak: 0.0,
+        };
+    }
+    let n = x.len() as f64;
+    let mean = x.iter().sum::<f64>() / n;
+    let (mut sq, mut dev, mut min, mut max) = (0.0, 0.0, f64::NAN, f64::NAN);
+    for &v in x {
+        sq += v * v;
+        dev += (v - mean) * (v - mean);
+        min = v.min(min);
+        max = v.max(max);
+    }
+    SignalStats {
+        count: x.len(),
+        mean,
+        rms: (sq / n).sqrt(),
+        std: (dev / n).sqrt(),
+        min,
+        max,
+        peak_to_peak: max - min,
+    }
+}
+
+/// Min-max decimation of `y` sampled at `t0 + k·dt` into at most `buckets`
+/// triples `(t, min, max)`, `t` the time of the bucket's first sample.
+///
+/// Bucket `i` holds samples `⌊iN/B⌋ … ⌊(i+1)N/B⌋ - 1`, so sizes differ by at
+/// most one and every sample is in exactly one bucket: the global min and max
+/// always survive. With `N ≤ buckets` every sample is its own bucket
+/// `(t_k, y_k, y_k)`; `buckets = 0` gives nothing. To draw a zoomed range,
+/// pass the sub-slice and its start time.
+pub fn minmax_decimate(t0: f64, dt: f64, y: &[f64], buckets: usize) -> Vec<(f64, f64, f64)> {
+    let mut out = Vec::with_capacity(buckets.min(y.len()));
+    minmax_decimate_into(t0, dt, y, buckets, &mut out);
+    out
+}
+
+/// [`minmax_decimate`] into a reused buffer (cleared first): no allocation
+/// once `out` has grown, for redrawing every frame.
+pub fn minmax_decimate_into(
+    t0: f64,
+    dt: f64,
+    y: &[f64],
+    buckets: usize,
+    out: &mut Vec<(f64, f64, f64)>,
+) {
+    out.clear();
+    let n = y.len();
+    if buckets == 0 || n == 0 {
+        return;
+    }
+    let b = buckets.min(n);
+    for i in 0..b {
+        // u128 so i·N cannot overflow for any slice length.
+        let lo = (i as u128 * n as u128 / b as u128) as usize;
+        let hi = ((i as u128 + 1) * n as u128 / b as u128) as usize;
+        let (mn, mx) = y[lo..hi]
+            .iter()
+            .fold((f64::NAN, f64::NAN), |(a, c), &v| (v.min(a), v.max(c)));
+        out.push((t0 + lo as f64 * dt, mn, mx));
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn hand_computed_values() {
+        let s = stats(&[1.0, 2.0, 3.0, 4.0]);
+        assert_eq!(s.count, 4);
+        assert_eq!(s.mean, 2.5);
+        assert_eq!(s.rms, 7.5_f64.sqrt()); // (1+4+9+16)/4
+        assert_eq!(s.std, 1.25_f64.sqrt()); // (2.25+0.25+0.25+2.25)/4
+        assert_eq!((s.min, s.max, s.peak_to_peak), (1.0, 4.0, 3.0));
+
+        let s = stats(&[-3.0]);
+        assert_eq!((s.mean, s.rms, s.std, s.peak_to_peak), (-3.0, 3.0, 0.0, 0.0));
+
+        // Sine over whole periods: mean 0, rms = std = A/√2, p2p = 2A.
+        let x: Vec<f64> = (0..1000)
+            .map(|k| 2.0 * (2.0 * std::f64::consts::PI * k as f64 / 100.0).sin())
+            .collect();
+        let s = stats(&x);
+        assert!(s.mean.abs() < 1e-12);
+        assert!((s.rms - 2.0_f64.sqrt()).abs() < 1e-12);
+        assert!((s.std - 2.0_f64.sqrt()).abs() < 1e-12);
+        assert!((s.peak_to_peak - 4.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn large_offset_keeps_std_accurate() {
+        // One-pass Σx² - N·mean² would lose every digit here.
+        let x: Vec<f64> = (0..1000).map(|k| 1e9 + if k % 2 == 0 { 1.0 } else { -1.0 }).collect();
+        let s = stats(&x);
+        assert!((s.std - 1.0).abs() < 1e-6, "{}", s.std);
+    }
+
+    #[test]
+    fn empty_and_nan() {
+        let s = stats(&[]);
+        assert_eq!(s.count, 0);
+        assert_eq!(s.rms, 0.0);
+        let s = stats(&[1.0, f64::NAN, 3.0]);
+        assert!(s.mean.is_nan() && s.std.is_nan());
+        assert_eq!((s.min, s.max), (1.0, 3.0));
+        assert!(stats(&[f64::NAN]).min.is_nan());
+        let json = serde_json::to_string(&stats(&[1.0, 2.0])).unwrap();
+        let back: SignalStats = serde_json::from_str(&json).unwrap();
+        assert_eq!(back, stats(&[1.0, 2.0]));
+    }
+
+    #[test]
+    fn decimation_partitions_and_keeps_extremes() {
+        let mut y: Vec<f64> = (0..10_007).map(|k| (k as f64 * 0.01).sin()).collect();
+        y[4321] = 7.0; // a one-sample spike
+        y[9999] = -5.0;
+        let d = minmax_decimate(1.0, 0.5, &y, 300);
+        assert_eq!(d.len(), 300);
+        assert_eq!(d.iter().map(|b| b.2).fold(f64::MIN, f64::max), 7.0);
+        assert_eq!(d.iter().map(|b| b.1).fold(f64::MAX, f64::min), -5.0);
+        assert_eq!(d[0].0, 1.0);
+        // Bucket times strictly increase and each bucket brackets its samples.
+        for w in d.windows(2) {
+            assert!(w[1].0 > w[0].0);
+        }
+        for b in &d {
+            assert!(b.1 <= b.2);
+        }
+        // Bucket 0 holds samples 0..33 (10007/300 = 33.36).
+        let lo = y[..33].iter().copied().fold(f64::MAX, f64::min);
+        assert_eq!(d[0].1, lo);
+        assert_eq!(d[1].0, 1.0 + 33.0 * 0.5);
+    }
+
+    #[test]
+    fn decimation_small_and_degenerate() {
+        let y = [1.0, 3.0, 2.0];
+        assert_eq!(
+            minmax_decimate(0.0, 1.0, &y, 10),
+            vec![(0.0, 1.0, 1.0), (1.0, 3.0, 3.0), (2.0, 2.0, 2.0)]
+        );
+        assert!(minmax_decimate(0.0, 1.0, &y, 0).is_empty());
+        assert!(minmax_decimate(0.0, 1.0, &[], 5).is_empty());
+        assert_eq!(minmax_decimate(0.0, 1.0, &y, 1), vec![(0.0, 1.0, 3.0)]);
+        let mut buf = Vec::new();
+        minmax_decimate_into(0.0, 1.0, &y, 2, &mut buf);
+        assert_eq!(buf, vec![(0.0, 1.0, 1.0), (1.0, 2.0, 3.0)]);
+    }
+}
