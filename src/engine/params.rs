@@ -1,1 +1,413 @@
-//! (placeholder: being written)
+//! User text → validated settings, in exactly this one place: the CLI and
+//! the page both call [`Setup::from_text`], so their error messages are the
+//! same.
+//!
+//! [`FIELDS`] lists every parameter with its CLI option name (also the URL
+//! query key), label, SI unit, valid range, default (the Sheffield preset of
+//! PHYSICS.md) and help. Per-field checks reject text that is not a number,
+//! NaN, infinities, values out of range and non-integers for integer fields.
+//! Cross-field checks then apply the FD limits, reported on the field a user
+//! would change:
+//! - `stability`: `c + d/2 ≤ 1/4`, `d ≤ 1/2` ([`arm::stability_limit`]);
+//! - `hub-inertia`: 0 or above the explicit hub row limit ([`arm::hub_inertia_limit`]);
+//! - `sample-period`: 0 or at least one FD step, at most the duration, at
+//!   most [`MAX_ROWS`] rows;
+//! - `duration`: at most [`MAX_POINT_UPDATES`] FD point updates (segments × steps).
+
+use crate::engine::arm::{self, ArmParams, SimParams};
+use crate::engine::signal::excitation::{DEFAULT_AMPLITUDE, DEFAULT_PULSE_WIDTH, DEFAULT_SEED};
+use crate::engine::signal::{Excitation, ExcitationKind};
+use serde::{Deserialize, Serialize};
+use std::fmt;
+
+/// Most output rows a run may produce (memory guard).
+pub const MAX_ROWS: f64 = 1_000_000.0;
+/// Most FD point updates (segments × steps) a run may cost (about 15 s natively).
+pub const MAX_POINT_UPDATES: f64 = 5e9;
+
+/// One user-settable parameter.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FieldSpec {
+    /// CLI option name and URL query key, e.g. "hub-inertia".
+    pub key: &'static str,
+    /// Label on the page, e.g. "Hub inertia".
+    pub label: &'static str,
+    /// SI unit, "" for dimensionless.
+    pub unit: &'static str,
+    /// Smallest valid value.
+    pub min: f64,
+    /// Largest valid value.
+    pub max: f64,
+    /// Whole numbers only.
+    pub integer: bool,
+    /// Default (Sheffield preset).
+    pub default: f64,
+    /// One-line help.
+    pub help: &'static str,
+}
+
+const fn spec(
+    key: &'static str,
+    label: &'static str,
+    unit: &'static str,
+    min: f64,
+    max: f64,
+    integer: bool,
+    default: f64,
+    help: &'static str,
+) -> FieldSpec {
+    FieldSpec {
+        key,
+        label,
+        unit,
+        min,
+        max,
+        integer,
+        default,
+        help,
+    }
+}
+
+/// Every parameter, in form order: arm, simulation, excitation.
+pub const FIELDS: &[FieldSpec] = &[
+    spec("length", "Length", "m", 0.05, 5.0, false, 0.96, "beam length from the hub axis to the tip"),
+    spec("width", "Width", "m", 1e-3, 0.5, false, 19.008e-3, "beam width (the stiff direction)"),
+    spec("thickness", "Thickness", "m", 1e-4, 0.05, false, 3.2004e-3, "beam thickness (the bending direction)"),
+    spec("hub-inertia", "Hub inertia", "kg·m²", 0.0, 10.0, false, 5.8598e-4, "hub inertia I_h; 0 = a pin without inertia"),
+    spec("payload", "Payload", "kg", 0.0, 10.0, false, 0.0, "tip payload mass M_p"),
+    spec("damping", "Damping", "N·s", 0.0, 10.0, false, 0.0, "structural damping D_s of the -D_s y_xxt term"),
+    spec("youngs-modulus", "Young's modulus", "Pa", 1e6, 1e12, false, 71e9, "Young's modulus E"),
+    spec("density", "Density", "kg/m³", 100.0, 25000.0, false, 2710.0, "mass density per unit volume"),
+    spec("duration", "Duration", "s", 0.01, 60.0, false, 5.0, "simulated time"),
+    spec("segments", "Segments", "", 4.0, 200.0, true, 20.0, "number of FD segments n along the beam"),
+    spec("stability", "Stability factor", "", 1e-4, 0.25, false, 0.25, "λ = EI Δt²/(m Δx⁴); sets the FD step Δt"),
+    spec(
+        "sample-period",
+        "Sample period",
+        "s",
+        0.0,
+        1.0,
+        false,
+        0.005,
+        "output sample period, rounded to whole FD steps, anti-alias filtered; 0 = every FD step",
+    ),
+    spec("amplitude", "Amplitude", "N·m", 0.0, 100.0, false, DEFAULT_AMPLITUDE, "peak hub torque"),
+    spec(
+        "pulse-width",
+        "Pulse width",
+        "s",
+        1e-4,
+        10.0,
+        false,
+        DEFAULT_PULSE_WIDTH,
+        "PRBS clock period / random hold time / bang-bang half-width",
+    ),
+    spec("seed", "Seed", "", 0.0, 4294967295.0, true, DEFAULT_SEED as f64, "seed of the PRBS registers and the random torque"),
+];
+
+/// The field called `key`.
+pub fn field(key: &str) -> Option<&'static FieldSpec> {
+    FIELDS.iter().find(|f| f.key == key)
+}
+
+/// A field's text or value is invalid.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FieldError {
+    /// The field's key.
+    pub key: &'static str,
+    /// Lowercase message naming the parameter, unit and valid range.
+    pub message: String,
+}
+
+impl fmt::Display for FieldError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.message)
+    }
+}
+
+impl std::error::Error for FieldError {}
+
+/// A number as people read it in a range: plain for integers and moderate
+/// magnitudes, exponent form for very large or small ones (1e12, 1e-4).
+fn num(v: f64) -> String {
+    let a = v.abs();
+    if v == v.trunc() && a < 1e15 && (a < 1e6 || a % 1e6 != 0.0) {
+        format!("{v}")
+    } else if a >= 1e6 || (a != 0.0 && a < 1e-3) {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
+    }
+}
+
+impl FieldSpec {
+    /// "length (m)" or "segments": the lowercase name with its unit.
+    pub fn name(&self) -> String {
+        let label = self.label.to_lowercase();
+        if self.unit.is_empty() {
+            label
+        } else {
+            format!("{label} ({})", self.unit)
+        }
+    }
+
+    /// "0.05..=5".
+    pub fn range(&self) -> String {
+        format!("{}..={}", num(self.min), num(self.max))
+    }
+
+    fn error(&self, message: String) -> FieldError {
+        FieldError { key: self.key, message }
+    }
+
+    fn range_error(&self, text: &str) -> FieldError {
+        let kind = if self.integer { "a whole number" } else { "a number" };
+        self.error(format!("{} must be {kind} in {}, got '{}'", self.name(), self.range(), text))
+    }
+}
+
+/// Parses one field's text: a finite number in range (whole for integer fields).
+pub fn parse_field(spec: &FieldSpec, text: &str) -> Result<f64, FieldError> {
+    let t = text.trim();
+    match t.parse::<f64>() {
+        Ok(v) if v.is_finite() && v >= spec.min && v <= spec.max && (!spec.integer || v == v.trunc()) => Ok(v),
+        _ => Err(spec.range_error(t)),
+    }
+}
+
+/// Everything one simulation needs, validated. `Default` is the Sheffield
+/// preset with the default excitation.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Setup {
+    pub arm: ArmParams,
+    pub sim: SimParams,
+    pub excitation: Excitation,
+}
+
+impl Setup {
+    /// Builds a setup from raw field text: `text(key)` gives a field's text
+    /// (`None` = use its default). Runs the per-field checks, then (on
+    /// fields that passed) the cross-field checks. Returns every error.
+    pub fn from_text(text: impl Fn(&str) -> Option<String>, excitation: ExcitationKind) -> Result<Setup, Vec<FieldError>> {
+        let mut errors = Vec::new();
+        let mut values = [0.0; FIELDS.len()];
+        for (v, spec) in values.iter_mut().zip(FIELDS) {
+            *v = match text(spec.key) {
+                None => spec.default,
+                Some(t) => match parse_field(spec, &t) {
+                    Ok(x) => x,
+                    Err(e) => {
+                        errors.push(e);
+                        spec.default
+                    }
+                },
+            };
+        }
+        let get = |key: &str| values[FIELDS.iter().position(|f| f.key == key).expect("known key")];
+        let setup = Setup {
+            arm: ArmParams {
+                length: get("length"),
+                width: get("width"),
+                thickness: get("thickness"),
+                hub_inertia: get("hub-inertia"),
+                payload: get("payload"),
+                damping: get("damping"),
+                youngs_modulus: get("youngs-modulus"),
+                density: get("density"),
+            },
+            sim: SimParams {
+                duration: get("duration"),
+                segments: get("segments") as usize,
+                stability: get("stability"),
+                sample_period: get("sample-period"),
+            },
+            excitation: Excitation {
+                kind: excitation,
+                amplitude: get("amplitude"),
+                pulse_width: get("pulse-width"),
+                seed: get("seed") as u64,
+            },
+        };
+        // Cross-field checks use other fields' values; skip them when those
+        // are themselves invalid (their own error already says why).
+        let bad = |keys: &[&str]| errors.iter().any(|e: &FieldError| keys.contains(&e.key));
+        let arm_keys = ["length", "width", "thickness", "hub-inertia", "damping", "youngs-modulus", "density"];
+        let mut cross = Vec::new();
+        if !bad(&arm_keys) && !bad(&["stability", "segments"]) {
+            let skip: Vec<&'static str> = errors.iter().map(|e| e.key).collect();
+            cross.extend(setup.cross_check(&skip));
+        }
+        errors.extend(cross);
+        if errors.is_empty() { Ok(setup) } else { Err(errors) }
+    }
+
+    /// The cross-field checks of a setup whose fields are each in range.
+    fn cross_check(&self, skip: &[&'static str]) -> Vec<FieldError> {
+        let mut errors = Vec::new();
+        let spec = |k| field(k).expect("known key");
+        let (arm, sim) = (&self.arm, &self.sim);
+        let limit = arm::stability_limit(arm);
+        if sim.stability > limit {
+            errors.push(spec("stability").error(format!(
+                "stability factor must be at most {limit:.6} with damping {} N·s (c + d/2 ≤ 1/4 and d ≤ 1/2), got {}",
+                num(arm.damping),
+                num(sim.stability)
+            )));
+            return errors;
+        }
+        if arm.hub_inertia > 0.0 {
+            let limit = arm::hub_inertia_limit(arm, sim.segments, sim.stability);
+            if arm.hub_inertia < limit {
+                errors.push(spec("hub-inertia").error(format!(
+                    "hub inertia (kg·m²) must be 0 or at least {limit:.4e} with {} segments and stability factor {} (explicit hub row limit), got {}",
+                    sim.segments,
+                    num(sim.stability),
+                    num(arm.hub_inertia)
+                )));
+            }
+        }
+        let dt = self.fd_dt();
+        if !skip.contains(&"duration") {
+            let updates = sim.duration / dt * sim.segments as f64;
+            if updates > MAX_POINT_UPDATES {
+                let most = (MAX_POINT_UPDATES / sim.segments as f64 * dt * 1000.0).floor() / 1000.0;
+                errors.push(spec("duration").error(format!(
+                    "duration (s) must be at most {} s with {} segments and stability factor {} ({updates:.3e} FD point updates, at most {MAX_POINT_UPDATES:e}), got {}",
+                    num(most),
+                    sim.segments,
+                    num(sim.stability),
+                    num(sim.duration)
+                )));
+            }
+        }
+        if !skip.contains(&"sample-period") && !skip.contains(&"duration") {
+            let ts = sim.sample_period;
+            if ts > 0.0 && ts < dt {
+                errors.push(spec("sample-period").error(format!(
+                    "sample period (s) must be 0 (every FD step) or at least the FD step {dt:.4e} s at these settings, got {}",
+                    num(ts)
+                )));
+            } else if ts > sim.duration {
+                errors.push(spec("sample-period").error(format!(
+                    "sample period (s) must be at most the duration {} s, got {}",
+                    num(sim.duration),
+                    num(ts)
+                )));
+            } else {
+                let period = if ts == 0.0 { dt } else { ts };
+                let rows = sim.duration / period;
+                if rows > MAX_ROWS {
+                    errors.push(spec("sample-period").error(format!(
+                        "sample period (s) gives {rows:.0} rows over {} s; at most {MAX_ROWS:.0}: use at least {:.3e} s, got {}",
+                        num(sim.duration),
+                        sim.duration / MAX_ROWS,
+                        num(ts)
+                    )));
+                }
+            }
+        }
+        errors
+    }
+
+    /// The FD step Δt of these settings, s: `sqrt(λ m Δx⁴/EI)`.
+    pub fn fd_dt(&self) -> f64 {
+        let dx = self.arm.length / self.sim.segments as f64;
+        (self.sim.stability * self.arm.mass_per_length() * dx.powi(4) / self.arm.flexural_rigidity()).sqrt()
+    }
+
+    /// The current numeric value of the field `key` (the inverse of
+    /// [`Setup::from_text`], for the URL / CLI round trip).
+    pub fn value(&self, key: &str) -> Option<f64> {
+        let (a, s, e) = (&self.arm, &self.sim, &self.excitation);
+        Some(match key {
+            "length" => a.length,
+            "width" => a.width,
+            "thickness" => a.thickness,
+            "hub-inertia" => a.hub_inertia,
+            "payload" => a.payload,
+            "damping" => a.damping,
+            "youngs-modulus" => a.youngs_modulus,
+            "density" => a.density,
+            "duration" => s.duration,
+            "segments" => s.segments as f64,
+            "stability" => s.stability,
+            "sample-period" => s.sample_period,
+            "amplitude" => e.amplitude,
+            "pulse-width" => e.pulse_width,
+            "seed" => e.seed as f64,
+            _ => return None,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::collections::HashMap;
+
+    fn from(pairs: &[(&str, &str)]) -> Result<Setup, Vec<FieldError>> {
+        let map: HashMap<String, String> = pairs.iter().map(|(k, v)| (k.to_string(), v.to_string())).collect();
+        Setup::from_text(|k| map.get(k).cloned(), ExcitationKind::Prbs)
+    }
+
+    #[test]
+    fn defaults_are_the_sheffield_preset() {
+        let s = from(&[]).unwrap();
+        assert_eq!(s, Setup::default());
+        assert_eq!(s.arm, ArmParams::sheffield());
+        for f in FIELDS {
+            assert_eq!(s.value(f.key), Some(f.default), "{}", f.key);
+            assert!(f.min <= f.default && f.default <= f.max, "{}", f.key);
+        }
+    }
+
+    #[test]
+    fn round_trip_through_value() {
+        let s = from(&[("length", "0.8"), ("payload", "0.02"), ("segments", "40"), ("seed", "7")]).unwrap();
+        let again = Setup::from_text(|k| s.value(k).map(|v| v.to_string()), ExcitationKind::Prbs).unwrap();
+        assert_eq!(s, again);
+        assert_eq!(s.arm.length, 0.8);
+        assert_eq!(s.sim.segments, 40);
+        assert_eq!(s.excitation.seed, 7);
+    }
+
+    #[test]
+    fn per_field_messages() {
+        let e = from(&[("length", "abc")]).unwrap_err();
+        assert_eq!(e.len(), 1);
+        assert_eq!(e[0].key, "length");
+        assert_eq!(e[0].to_string(), "length (m) must be a number in 0.05..=5, got 'abc'");
+        let e = from(&[("segments", "3.5")]).unwrap_err();
+        assert_eq!(e[0].to_string(), "segments must be a whole number in 4..=200, got '3.5'");
+        let e = from(&[("youngs-modulus", "inf"), ("payload", "NaN")]).unwrap_err();
+        assert_eq!(e[0].to_string(), "payload (kg) must be a number in 0..=10, got 'NaN'");
+        assert_eq!(e[1].to_string(), "young's modulus (Pa) must be a number in 1e6..=1e12, got 'inf'");
+        let e = from(&[("pulse-width", "")]).unwrap_err();
+        assert_eq!(e[0].to_string(), "pulse width (s) must be a number in 1e-4..=10, got ''");
+    }
+
+    #[test]
+    fn stability_bound_with_damping() {
+        let e = from(&[("damping", "0.5")]).unwrap_err();
+        assert_eq!(e.len(), 1);
+        assert_eq!(e[0].key, "stability");
+        let limit = arm::stability_limit(&ArmParams {
+            damping: 0.5,
+            ..ArmParams::sheffield()
+        });
+        assert!(e[0].message.contains(&format!("{limit:.6}")), "{}", e[0]);
+        assert!(from(&[("damping", "0.5"), ("stability", &format!("{limit}"))]).is_ok());
+    }
+
+    #[test]
+    fn hub_row_limit_and_sample_period() {
+        let e = from(&[("hub-inertia", "1e-6")]).unwrap_err();
+        assert_eq!(e[0].key, "hub-inertia");
+        assert!(e[0].message.starts_with("hub inertia (kg·m²) must be 0 or at least"), "{}", e[0]);
+        assert!(from(&[("hub-inertia", "0")]).is_ok());
+        let e = from(&[("sample-period", "1e-4")]).unwrap_err();
+        assert_eq!(e[0].key, "sample-period");
+        assert!(e[0].message.contains("FD step 2.4"), "{}", e[0]);
+        assert!(from(&[("sample-period", "0")]).is_ok());
+    }
+}

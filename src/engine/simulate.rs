@@ -1,1 +1,211 @@
-//! (placeholder: being written)
+//! One open-loop FD run of the arm: the excitation at the FD step drives
+//! [`FdSolver`]; the torque and the seven outputs pass the same causal
+//! anti-alias filter ([`AntiAlias`]) and are kept every `k = round(T/Δt)`
+//! steps (T = the sample period; `T = 0` keeps every step unfiltered), into a
+//! [`DataSet`] with the columns [`SIGNALS`]; the beam shape `y(x, t)` is
+//! recorded (unfiltered) for the 3D view.
+//!
+//! Row `r` is at `t_r = r·kΔt` (first row at t = 0): the torque applied at
+//! that FD level and the outputs of that level.
+
+use crate::engine::arm::{FdError, FdSolver, natural_frequencies};
+use crate::engine::data::{DataSet, SIGNALS};
+use crate::engine::params::Setup;
+use crate::engine::signal::AntiAlias;
+use crate::engine::signal::resample::decimation_factor;
+use serde::{Deserialize, Serialize};
+use std::fmt;
+
+/// Most rows of the recorded surface (the 3D view needs no more).
+pub const MAX_SURFACE_ROWS: usize = 2000;
+
+/// Number of analytic modes reported with a run.
+pub const MODES_REPORTED: usize = 5;
+
+/// The beam's motion: total displacement `y` and elastic deflection
+/// `w = y - xθ` at the grid points, over time.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Surface {
+    /// Grid positions `x_i = iL/n`, i = 0..=n, m.
+    pub x: Vec<f64>,
+    /// Times of the rows, s.
+    pub times: Vec<f64>,
+    /// Total displacement, row-major `[time][x]`, m.
+    pub total: Vec<f64>,
+    /// Elastic deflection `w = y - xθ`, row-major `[time][x]`, m.
+    pub elastic: Vec<f64>,
+}
+
+impl Surface {
+    /// Number of time rows.
+    pub fn rows(&self) -> usize {
+        self.times.len()
+    }
+
+    /// Total displacement of row `r` (n+1 values).
+    pub fn total_row(&self, r: usize) -> &[f64] {
+        let w = self.x.len();
+        &self.total[r * w..(r + 1) * w]
+    }
+
+    /// Elastic deflection of row `r` (n+1 values).
+    pub fn elastic_row(&self, r: usize) -> &[f64] {
+        let w = self.x.len();
+        &self.elastic[r * w..(r + 1) * w]
+    }
+}
+
+/// The result of [`simulate`].
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Simulation {
+    /// Torque and outputs at the sample period (columns [`SIGNALS`]).
+    pub data: DataSet,
+    /// The beam's motion, at most [`MAX_SURFACE_ROWS`] rows.
+    pub surface: Surface,
+    /// The FD step Δt, s.
+    pub fd_dt: f64,
+    /// FD steps taken.
+    pub fd_steps: usize,
+    /// FD steps per output row.
+    pub decimation: usize,
+    /// The anti-alias cutoff, Hz (`None` when unfiltered).
+    pub cutoff_hz: Option<f64>,
+    /// The first analytic natural frequencies of the arm, Hz.
+    pub modes_hz: Vec<f64>,
+}
+
+/// Why a simulation failed.
+#[derive(Clone, Debug, PartialEq)]
+pub enum SimError {
+    /// The FD solver refused the settings or diverged.
+    Fd(FdError),
+}
+
+impl fmt::Display for SimError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            SimError::Fd(e) => e.fmt(f),
+        }
+    }
+}
+
+impl std::error::Error for SimError {}
+
+impl From<FdError> for SimError {
+    fn from(e: FdError) -> SimError {
+        SimError::Fd(e)
+    }
+}
+
+/// Runs the FD simulation of `setup` (validate it with
+/// [`Setup::from_text`] first; the solver re-checks its own limits).
+pub fn simulate(setup: &Setup) -> Result<Simulation, SimError> {
+    let mut solver = FdSolver::new(&setup.arm, setup.sim.segments, setup.sim.stability)?;
+    let dt = solver.dt();
+    let n = solver.segments();
+    let factor = decimation_factor(dt, setup.sim.sample_period);
+    let period = factor as f64 * dt;
+    // Rows at t = 0, T, …, ≤ duration (at least two).
+    let rows = ((setup.sim.duration / period + 1e-9).floor() as usize + 1).max(2);
+    // Output level r·k needs step r·k + 1 (central differences).
+    let steps = (rows - 1) * factor + 1;
+    let torque = setup.excitation.generate(dt, steps);
+
+    let surface_every = rows.div_ceil(MAX_SURFACE_ROWS);
+    let surface_rows = rows.div_ceil(surface_every);
+    let x: Vec<f64> = (0..=n).map(|i| i as f64 * setup.arm.length / n as f64).collect();
+    let mut surface = Surface {
+        x,
+        times: Vec::with_capacity(surface_rows),
+        total: Vec::with_capacity(surface_rows * (n + 1)),
+        elastic: Vec::with_capacity(surface_rows * (n + 1)),
+    };
+    let mut profile = vec![0.0; n + 1];
+
+    let mut filter = AntiAlias::new(dt, factor, SIGNALS.len());
+    let mut columns: Vec<Vec<f64>> = (0..SIGNALS.len()).map(|_| Vec::with_capacity(rows)).collect();
+    let mut frame = [0.0; SIGNALS.len()];
+    let mut filtered = [0.0; SIGNALS.len()];
+    for (j, &tau) in torque.iter().enumerate() {
+        solver.step(tau)?;
+        frame[0] = tau;
+        frame[1..].copy_from_slice(&solver.outputs().to_array());
+        if filter.push(&frame, &mut filtered) {
+            for (col, &v) in columns.iter_mut().zip(&filtered) {
+                col.push(v);
+            }
+        }
+        if j % (factor * surface_every) == 0 {
+            solver.profile(&mut profile);
+            let theta = solver.hub_angle();
+            surface.times.push(solver.time());
+            surface.total.extend_from_slice(&profile);
+            surface
+                .elastic
+                .extend(profile.iter().zip(&surface.x).map(|(y, x)| y - x * theta));
+        }
+    }
+
+    let e = &setup.excitation;
+    let source = format!(
+        "FD simulation: {} s, n = {n}, λ = {}, Δt = {dt:.4e} s, sample period {period:.4e} s; {} torque, amplitude {} N·m, pulse width {} s, seed {}",
+        setup.sim.duration,
+        setup.sim.stability,
+        e.kind.label(),
+        e.amplitude,
+        e.pulse_width,
+        e.seed
+    );
+    Ok(Simulation {
+        data: DataSet {
+            names: SIGNALS.iter().map(|s| s.to_string()).collect(),
+            columns,
+            sample_period: period,
+            source,
+        },
+        surface,
+        fd_dt: dt,
+        fd_steps: steps,
+        decimation: factor,
+        cutoff_hz: filter.cutoff_hz(),
+        modes_hz: natural_frequencies(&setup.arm, MODES_REPORTED),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn default_run_shape() {
+        let sim = simulate(&Setup::default()).unwrap();
+        let k = sim.decimation;
+        assert_eq!(k, 21); // round(5 ms / 0.2436 ms)
+        assert_eq!(sim.data.len(), (5.0 / sim.data.sample_period) as usize + 1);
+        assert_eq!(sim.data.names, SIGNALS);
+        assert!(sim.surface.rows() <= MAX_SURFACE_ROWS);
+        assert_eq!(sim.surface.total.len(), sim.surface.rows() * 21);
+        assert_eq!(sim.surface.times[0], 0.0);
+        assert!(sim.data.columns.iter().flatten().all(|v| v.is_finite()));
+        // Elastic deflection at the hub is zero, at the tip it is the output's.
+        assert!(sim.surface.elastic_row(3)[0].abs() < 1e-15);
+    }
+
+    #[test]
+    fn unfiltered_rows_are_the_solver_outputs() {
+        let mut setup = Setup::default();
+        setup.sim.duration = 0.05;
+        setup.sim.sample_period = 0.0;
+        let sim = simulate(&setup).unwrap();
+        let mut solver = FdSolver::new(&setup.arm, 20, 0.25).unwrap();
+        let torque = setup.excitation.generate(sim.fd_dt, sim.fd_steps);
+        for (r, &tau) in torque.iter().enumerate() {
+            solver.step(tau).unwrap();
+            let o = solver.outputs().to_array();
+            assert_eq!(sim.data.columns[0][r], tau);
+            for c in 0..7 {
+                assert_eq!(sim.data.columns[c + 1][r].to_bits(), o[c].to_bits());
+            }
+        }
+    }
+}

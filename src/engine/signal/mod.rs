@@ -1,1 +1,11 @@
-//! (placeholder: being written)
+//! Signals: hub-torque excitations ([`excitation`]), causal anti-alias
+//! resampling of FD output to the identification sample period
+//! ([`resample`]), spectra and statistics.
+
+pub mod excitation;
+pub mod resample;
+
+pub use excitation::{Excitation, ExcitationKind, ParseExcitationError};
+pub use resample::{AntiAlias, resample};
+pub mod spectrum;
+pub mod stats;

@@ -1,0 +1,520 @@
+//! The explicit finite-difference solver of the arm (PHYSICS.md, "Finite
+//! differences"), O(n) per step with three preallocated level buffers.
+//!
+//! Grid `x_i = iΔx`, `Δx = L/n`, unknowns `y_1 … y_n` (total displacement,
+//! m), `y_0 = 0`, fictitious points `y_{-1}`, `y_{n+1}`, `y_{n+2}`. With
+//! `c = λ = EI Δt²/(m Δx⁴)` and `d = D_s Δt/(m Δx²)`:
+//!
+//! ```text
+//! y_i^{j+1} = -c (y_{i+2} + y_{i-2}) + 4c (y_{i+1} + y_{i-1}) + (2 - 6c) y_i - y_i^{j-1}
+//!             + d (δ²y_i^j - δ²y_i^{j-1})                           i = 1..n
+//! tip:  y_{n+1} = 2y_n - y_{n-1}   (EI y_xx(L) = 0)
+//!       y_{n+2} = 2y_{n+1} - 2y_{n-1} + y_{n-2} + K (y_n^{j+1} - 2y_n^j + y_n^{j-1}),
+//!       K = 2Δx³ M_p/(EI Δt²)      (M_p y_tt = EI y_xxx), solved exactly for y_n^{j+1}
+//! hub:  I_h (s^{j+1} - 2s^j + s^{j-1})/Δt² = τ^j + EI (y_1^j + y_{-1}^j)/Δx²,
+//!       y_{-1}^{j+1} = y_1^{j+1} - 2Δx s^{j+1},    θ = s = (y_1 - y_{-1})/(2Δx)
+//! I_h = 0: EI y_xx(0) = -τ, i.e. y_{-1} = -y_1 - τΔx²/EI (pinned; y_{-1} = -y_1 unforced)
+//! ```
+//!
+//! `Δt = sqrt(λ m Δx⁴/EI)`. Stable for `c + d/2 ≤ 1/4`, `d ≤ 1/2`
+//! ([`stability_limit`]), and, for a small positive hub inertia, for
+//! `I_h` above the explicit hub row's own limit ([`hub_inertia_limit`]).
+//! Outputs are central differences of the levels `j-1, j, j+1`, so they
+//! describe the level one step behind the newest one.
+
+use super::ArmParams;
+use std::fmt;
+
+/// Largest number of segments the solver accepts (memory and cost guard;
+/// the parameter form allows 4..=200).
+pub const MAX_SEGMENTS: usize = 10_000;
+
+/// Elastic tip deflection, in arm lengths, above which a run is called a
+/// runaway even while the numbers are still finite (the model is linear and
+/// no physical deflection comes near it; an unstable run passes it within a
+/// few hundred steps of growing).
+const RUNAWAY_LENGTHS: f64 = 1e6;
+
+/// Margin of the hub-row limit over the measured stability edge of the
+/// coupled hub/beam rows (see [`hub_inertia_limit`]).
+const HUB_LIMIT_FACTOR: f64 = 1.0;
+
+/// Why the solver refused settings or stopped.
+#[derive(Clone, Debug, PartialEq)]
+pub enum FdError {
+    /// A parameter outside its physically meaningful range.
+    OutOfRange {
+        field: &'static str,
+        unit: &'static str,
+        value: f64,
+        min: f64,
+        max: f64,
+    },
+    /// The stability factor exceeds the bound `c + d/2 ≤ 1/4`, `d ≤ 1/2`.
+    Unstable {
+        /// The requested λ.
+        factor: f64,
+        /// The largest stable λ for this arm's damping.
+        limit: f64,
+    },
+    /// A positive hub inertia below the explicit hub row's stability limit.
+    HubInertia {
+        /// The requested `I_h`, kg·m².
+        value: f64,
+        /// The smallest stable positive `I_h` at these segments and λ, kg·m².
+        limit: f64,
+    },
+    /// Non-finite or runaway values appeared.
+    Diverged {
+        /// The 1-based FD step that produced them.
+        step: u64,
+        /// The simulated time of that step's new level, s.
+        time: f64,
+    },
+}
+
+impl fmt::Display for FdError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            FdError::OutOfRange {
+                field,
+                unit,
+                value,
+                min,
+                max,
+            } => {
+                let unit = if unit.is_empty() {
+                    String::new()
+                } else {
+                    format!(" ({unit})")
+                };
+                write!(f, "{field}{unit} must be in {min}..={max}, got {value}")
+            }
+            FdError::Unstable { factor, limit } => write!(
+                f,
+                "stability factor must be at most {limit:.6} for this damping (c + d/2 ≤ 1/4 and d ≤ 1/2), got {factor}"
+            ),
+            FdError::HubInertia { value, limit } => write!(
+                f,
+                "hub inertia (kg·m²) must be 0 or at least {limit:.4e} at these segments and stability factor (explicit hub row limit), got {value}"
+            ),
+            FdError::Diverged { step, time } => write!(
+                f,
+                "the simulation diverged at FD step {step} (t = {time:.6} s): non-finite or runaway values"
+            ),
+        }
+    }
+}
+
+impl std::error::Error for FdError {}
+
+/// The seven outputs at one FD level, SI units.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Outputs {
+    /// Hub angle θ = y_x(0), rad.
+    pub hub_angle: f64,
+    /// Hub angular velocity, rad/s.
+    pub hub_velocity: f64,
+    /// Hub angular acceleration, rad/s².
+    pub hub_acceleration: f64,
+    /// Tip total displacement y(L), m.
+    pub end_displacement: f64,
+    /// Tip elastic deflection w(L) = y(L) - Lθ, m.
+    pub end_deflection: f64,
+    /// Tip velocity of y(L), m/s.
+    pub end_velocity: f64,
+    /// Tip acceleration of y(L), m/s².
+    pub end_acceleration: f64,
+}
+
+impl Outputs {
+    /// The outputs in the order of `data::SIGNALS[1..]`.
+    pub fn to_array(&self) -> [f64; 7] {
+        [
+            self.hub_angle,
+            self.hub_velocity,
+            self.hub_acceleration,
+            self.end_displacement,
+            self.end_deflection,
+            self.end_velocity,
+            self.end_acceleration,
+        ]
+    }
+}
+
+/// The largest stable stability factor λ for this arm (independent of n).
+///
+/// `d = D_s Δt/(m Δx²) = 2q sqrt(λ)` with `q = D_s/(2 sqrt(m EI))`, so
+/// `c + d/2 ≤ 1/4` reads `λ + q sqrt(λ) ≤ 1/4`, i.e.
+/// `sqrt(λ) ≤ (sqrt(q² + 1) - q)/2`; then `d = q (sqrt(q²+1) - q) < 1/2` holds
+/// by itself.
+pub fn stability_limit(arm: &ArmParams) -> f64 {
+    let q = arm.damping / (2.0 * (arm.mass_per_length() * arm.flexural_rigidity()).sqrt());
+    let r = ((q * q + 1.0).sqrt() - q) / 2.0;
+    r * r
+}
+
+/// The smallest stable positive hub inertia, kg·m², at `segments` and λ.
+///
+/// The hub row alone is a leapfrog oscillator `I_h s'' = -(2EI/Δx) s + …`
+/// (from `y_{-1} = y_1 - 2Δx s`), stable for `ω²Δt² = 2EIΔt²/(I_h Δx) ≤ 4`,
+/// i.e. `I_h ≥ EIΔt²/(2Δx) = λ m Δx³/2`. Its coupling to the beam rows moves
+/// the edge a little; [`HUB_LIMIT_FACTOR`] carries the measured ratio
+/// (tests bracket it from both sides).
+pub fn hub_inertia_limit(arm: &ArmParams, segments: usize, stability: f64) -> f64 {
+    let dx = arm.length / segments.max(1) as f64;
+    HUB_LIMIT_FACTOR * stability * arm.mass_per_length() * dx.powi(3) / 2.0
+}
+
+/// The explicit FD solver. Build with [`FdSolver::new`], advance with
+/// [`FdSolver::step`] / [`FdSolver::step_n`], read [`FdSolver::outputs`] and
+/// [`FdSolver::profile`]. Starts at rest.
+#[derive(Clone, Debug)]
+pub struct FdSolver {
+    n: usize,
+    length: f64,
+    dx: f64,
+    dt: f64,
+    // Interior stencil with the damping term folded in:
+    // y^{j+1} = k2 (y_{i+2}+y_{i-2}) + k1 (y_{i±1}) + k0 y_i + p1 (y^{j-1}_{i±1}) + p0 y^{j-1}_i
+    k2: f64,
+    k1: f64,
+    k0: f64,
+    p1: f64,
+    p0: f64,
+    c: f64,
+    d: f64,
+    /// `c·K = 2 M_p/(m Δx)`: the payload's weight in the implicit tip row.
+    kappa: f64,
+    /// `Δt²/I_h`, or 0 for a pinned hub without inertia.
+    hub_gain: f64,
+    pinned: bool,
+    /// `EI/Δx²`, N·m/m² → the hub moment from `y_1 + y_{-1}`.
+    ei_dx2: f64,
+    /// `Δx²/EI`: the torque's ghost-point offset of a pinned hub.
+    dx2_ei: f64,
+    // Levels j-1 (y0), j (y1, the output level), j+1 (y2, the newest), each
+    // indexed by i+1 for i = -1..=n+2 (length n+4); s = hub slope per level.
+    y0: Vec<f64>,
+    y1: Vec<f64>,
+    y2: Vec<f64>,
+    s: [f64; 3],
+    steps: u64,
+}
+
+fn check(field: &'static str, unit: &'static str, value: f64, min: f64, max: f64) -> Result<(), FdError> {
+    if value.is_finite() && value >= min && value <= max {
+        Ok(())
+    } else {
+        Err(FdError::OutOfRange {
+            field,
+            unit,
+            value,
+            min,
+            max,
+        })
+    }
+}
+
+fn check_positive(field: &'static str, unit: &'static str, value: f64) -> Result<(), FdError> {
+    if value.is_finite() && value > 0.0 {
+        Ok(())
+    } else {
+        Err(FdError::OutOfRange {
+            field,
+            unit,
+            value,
+            min: f64::MIN_POSITIVE,
+            max: f64::MAX,
+        })
+    }
+}
+
+impl FdSolver {
+    /// A solver at rest. Validates the arm, `segments` (4..=10000), the
+    /// stability bound ([`stability_limit`]) and the hub-row limit
+    /// ([`hub_inertia_limit`]) before anything runs.
+    pub fn new(arm: &ArmParams, segments: usize, stability: f64) -> Result<FdSolver, FdError> {
+        let solver = FdSolver::new_unchecked(arm, segments, stability)?;
+        let limit = stability_limit(arm);
+        if stability > limit {
+            return Err(FdError::Unstable {
+                factor: stability,
+                limit,
+            });
+        }
+        if arm.hub_inertia > 0.0 {
+            let limit = hub_inertia_limit(arm, segments, stability);
+            if arm.hub_inertia < limit {
+                return Err(FdError::HubInertia {
+                    value: arm.hub_inertia,
+                    limit,
+                });
+            }
+        }
+        Ok(solver)
+    }
+
+    /// Like [`FdSolver::new`] but without the stability and hub-row checks:
+    /// for demonstrating and testing divergence. Basic validity (positive,
+    /// finite parameters, 4..=10000 segments, λ > 0) is still checked.
+    pub fn new_unchecked(arm: &ArmParams, segments: usize, stability: f64) -> Result<FdSolver, FdError> {
+        check_positive("length", "m", arm.length)?;
+        check_positive("width", "m", arm.width)?;
+        check_positive("thickness", "m", arm.thickness)?;
+        check_positive("youngs modulus", "Pa", arm.youngs_modulus)?;
+        check_positive("density", "kg/m³", arm.density)?;
+        check("hub inertia", "kg·m²", arm.hub_inertia, 0.0, f64::MAX)?;
+        check("payload", "kg", arm.payload, 0.0, f64::MAX)?;
+        check("damping", "N·s", arm.damping, 0.0, f64::MAX)?;
+        check_positive("stability factor", "", stability)?;
+        if !(4..=MAX_SEGMENTS).contains(&segments) {
+            return Err(FdError::OutOfRange {
+                field: "segments",
+                unit: "",
+                value: segments as f64,
+                min: 4.0,
+                max: MAX_SEGMENTS as f64,
+            });
+        }
+        let n = segments;
+        let m = arm.mass_per_length();
+        let ei = arm.flexural_rigidity();
+        let dx = arm.length / n as f64;
+        let dt = (stability * m * dx.powi(4) / ei).sqrt();
+        let c = stability;
+        let d = arm.damping * dt / (m * dx * dx);
+        let (a, b) = (2.0 - 6.0 * c, 4.0 * c);
+        let pinned = arm.hub_inertia == 0.0;
+        Ok(FdSolver {
+            n,
+            length: arm.length,
+            dx,
+            dt,
+            // d(δ²y^j - δ²y^{j-1}) expanded into the neighbour weights.
+            k2: -c,
+            k1: b + d,
+            k0: a - 2.0 * d,
+            p1: -d,
+            p0: -(1.0 - 2.0 * d),
+            c,
+            d,
+            kappa: 2.0 * arm.payload / (m * dx),
+            hub_gain: if pinned { 0.0 } else { dt * dt / arm.hub_inertia },
+            pinned,
+            ei_dx2: ei / (dx * dx),
+            dx2_ei: dx * dx / ei,
+            y0: vec![0.0; n + 4],
+            y1: vec![0.0; n + 4],
+            y2: vec![0.0; n + 4],
+            s: [0.0; 3],
+            steps: 0,
+        })
+    }
+
+    /// FD time step Δt, s.
+    pub fn dt(&self) -> f64 {
+        self.dt
+    }
+
+    /// Grid spacing Δx = L/n, m.
+    pub fn dx(&self) -> f64 {
+        self.dx
+    }
+
+    /// Number of segments n.
+    pub fn segments(&self) -> usize {
+        self.n
+    }
+
+    /// Steps taken so far.
+    pub fn steps(&self) -> u64 {
+        self.steps
+    }
+
+    /// The interior stencil constants `(c, d)`.
+    pub fn constants(&self) -> (f64, f64) {
+        (self.c, self.d)
+    }
+
+    /// Time of the level [`FdSolver::outputs`] and [`FdSolver::profile`]
+    /// describe, s: `(steps - 1)·Δt` (central differences need the level
+    /// after it), 0 before the first step (the rest state). So after
+    /// `step(τ_k)` the outputs belong to `t_k = kΔt`, the time of `τ_k`.
+    pub fn time(&self) -> f64 {
+        self.steps.saturating_sub(1) as f64 * self.dt
+    }
+
+    /// Advances one FD step with hub torque `torque` (N·m) applied at the
+    /// newest level. O(n), no allocation.
+    pub fn step(&mut self, torque: f64) -> Result<(), FdError> {
+        let n = self.n;
+        let len = n + 4;
+        let (k2, k1, k0, p1, p0) = (self.k2, self.k1, self.k0, self.p1, self.p0);
+        {
+            // x: the new level j+1 (overwrites j-1's buffer); c: level j; p: level j-1.
+            let x = &mut self.y0[..len];
+            let p = &self.y1[..len];
+            let c = &self.y2[..len];
+
+            // Interior rows i = 1..n-1 (buffer index k = i+1).
+            for k in 2..=n {
+                x[k] = k2 * (c[k + 2] + c[k - 2])
+                    + k1 * (c[k + 1] + c[k - 1])
+                    + k0 * c[k]
+                    + p1 * (p[k + 1] + p[k - 1])
+                    + p0 * p[k];
+            }
+
+            // Tip row i = n: y_{n+2} = P + K y_n^{j+1}; moving -c K y_n^{j+1}
+            // to the left gives the factor (1 + cK) = (1 + κ).
+            let t = n + 1;
+            let (yn, ym1, ym2, yp1) = (c[t], c[t - 1], c[t - 2], c[t + 1]);
+            let ghost_known = 2.0 * yp1 - 2.0 * ym1 + ym2; // P without the payload term
+            let rhs = k2 * (ghost_known + ym2)
+                + self.kappa * (2.0 * yn - p[t])
+                + k1 * (yp1 + ym1)
+                + k0 * yn
+                + p1 * (p[t + 1] + p[t - 1])
+                + p0 * p[t];
+            let tip = rhs / (1.0 + self.kappa);
+            x[t] = tip;
+            x[t + 1] = 2.0 * tip - x[t - 1];
+            x[1] = 0.0;
+
+            // Hub.
+            let s_new = if self.pinned {
+                // Zero-order hold of the torque over the step.
+                x[0] = -x[2] - torque * self.dx2_ei;
+                (x[2] - x[0]) / (2.0 * self.dx)
+            } else {
+                let s_new = 2.0 * self.s[2] - self.s[1]
+                    + self.hub_gain * (torque + self.ei_dx2 * (c[2] + c[0]));
+                x[0] = x[2] - 2.0 * self.dx * s_new;
+                s_new
+            };
+            self.s = [self.s[1], self.s[2], s_new];
+            self.steps += 1;
+
+            let w = tip - self.length * s_new;
+            if !(w.is_finite() && tip.is_finite()) || w.abs() > RUNAWAY_LENGTHS * self.length {
+                return Err(FdError::Diverged {
+                    step: self.steps,
+                    time: self.steps as f64 * self.dt,
+                });
+            }
+        }
+        // Rotate (j-1, j, j+1) ← (j, j+1, new): pointer swaps only.
+        std::mem::swap(&mut self.y0, &mut self.y1); // (j, new, j+1)
+        std::mem::swap(&mut self.y1, &mut self.y2); // (j, j+1, new)
+        Ok(())
+    }
+
+    /// [`FdSolver::step`] once per torque, stopping at the first error.
+    pub fn step_n(&mut self, torques: &[f64]) -> Result<(), FdError> {
+        for &tau in torques {
+            self.step(tau)?;
+        }
+        Ok(())
+    }
+
+    /// The seven outputs at [`FdSolver::time`], by central differences of
+    /// the levels around it.
+    pub fn outputs(&self) -> Outputs {
+        let t = self.n + 1;
+        let (dt, s) = (self.dt, self.s);
+        let (a, b, c) = (self.y0[t], self.y1[t], self.y2[t]);
+        Outputs {
+            hub_angle: s[1],
+            hub_velocity: (s[2] - s[0]) / (2.0 * dt),
+            hub_acceleration: (s[2] - 2.0 * s[1] + s[0]) / (dt * dt),
+            end_displacement: b,
+            end_deflection: b - self.length * s[1],
+            end_velocity: (c - a) / (2.0 * dt),
+            end_acceleration: (c - 2.0 * b + a) / (dt * dt),
+        }
+    }
+
+    /// Hub angle θ at [`FdSolver::time`], rad.
+    pub fn hub_angle(&self) -> f64 {
+        self.s[1]
+    }
+
+    /// Total displacement `y(x_i)`, i = 0..=n, at [`FdSolver::time`], m.
+    ///
+    /// # Panics
+    /// If `total.len() != segments() + 1`.
+    pub fn profile(&self, total: &mut [f64]) {
+        assert_eq!(total.len(), self.n + 1, "profile buffer must hold n+1 points");
+        total.copy_from_slice(&self.y1[1..self.n + 2]);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn dt_matches_physics_md() {
+        // PHYSICS.md: 0.24 ms at n = 20, λ = 0.25; 15 µs at n = 80.
+        let arm = ArmParams::sheffield();
+        let s = FdSolver::new(&arm, 20, 0.25).unwrap();
+        assert!((s.dt() - 2.436e-4).abs() < 2e-7, "{}", s.dt());
+        let s = FdSolver::new(&arm, 80, 0.25).unwrap();
+        assert!((s.dt() - 1.52e-5).abs() < 1e-7, "{}", s.dt());
+    }
+
+    #[test]
+    fn rest_stays_at_rest() {
+        let mut s = FdSolver::new(&ArmParams::sheffield(), 20, 0.25).unwrap();
+        s.step_n(&[0.0; 1000]).unwrap();
+        assert_eq!(s.outputs(), Outputs::default());
+    }
+
+    #[test]
+    fn first_step_acceleration_is_torque_over_hub_inertia() {
+        // At t = 0 only the hub row sees the torque: θ̈ = τ/I_h exactly.
+        let arm = ArmParams::sheffield();
+        let mut s = FdSolver::new(&arm, 20, 0.25).unwrap();
+        s.step(0.3).unwrap();
+        let o = s.outputs();
+        assert_eq!(s.time(), 0.0);
+        let expect = 0.3 / arm.hub_inertia;
+        assert!((o.hub_acceleration - expect).abs() < 1e-9 * expect);
+    }
+
+    #[test]
+    fn rigid_body_limit_for_a_stiff_arm() {
+        // A very stiff arm turns as one body: θ̈ = τ / (I_h + mL³/3 + M_p L²).
+        let arm = ArmParams {
+            youngs_modulus: 71e12,
+            payload: 0.02,
+            ..ArmParams::sheffield()
+        };
+        let mut s = FdSolver::new(&arm, 10, 0.25).unwrap();
+        let steps = (0.2 / s.dt()) as usize;
+        s.step_n(&vec![0.1; steps]).unwrap();
+        let t = s.time();
+        let expect = 0.5 * 0.1 / arm.rigid_inertia() * t * t;
+        let got = s.hub_angle();
+        assert!((got - expect).abs() < 0.01 * expect, "{got} vs {expect}");
+    }
+
+    #[test]
+    fn stability_limit_without_and_with_damping() {
+        let arm = ArmParams::sheffield();
+        assert_eq!(stability_limit(&arm), 0.25);
+        let damped = ArmParams {
+            damping: 0.5,
+            ..arm
+        };
+        let lim = stability_limit(&damped);
+        let s = FdSolver::new(&damped, 20, lim).unwrap();
+        let (c, d) = s.constants();
+        assert!((c + d / 2.0 - 0.25).abs() < 1e-12, "{c} {d}");
+        assert!(matches!(
+            FdSolver::new(&damped, 20, lim * 1.001),
+            Err(FdError::Unstable { .. })
+        ));
+    }
+}
