@@ -47,13 +47,28 @@ pub struct IdentifyArgs {
     pub model: ModelArgs,
     /// Fraction of the samples used for estimation (0 < F < 1); the rest
     /// is the test part.
-    #[arg(long, value_name = "F", default_value_t = 0.5, allow_negative_numbers = true)]
+    #[arg(
+        long,
+        value_name = "F",
+        default_value_t = 0.5,
+        allow_negative_numbers = true
+    )]
     pub split: f64,
     /// Largest lag of the correlation tests, samples (1..=10000).
-    #[arg(long, value_name = "N", default_value_t = 20)]
+    #[arg(
+        long,
+        value_name = "N",
+        default_value_t = 20,
+        allow_negative_numbers = true
+    )]
     pub max_lag: usize,
     /// Seed of the method's random generator (initial weights, GA population).
-    #[arg(long, value_name = "N", default_value_t = 1)]
+    #[arg(
+        long,
+        value_name = "N",
+        default_value_t = 1,
+        allow_negative_numbers = true
+    )]
     pub seed: u64,
     /// Sample period in seconds, for a file without a `t` column.
     #[arg(long, value_name = "S", allow_negative_numbers = true)]
@@ -76,13 +91,28 @@ pub struct IdentifyArgs {
 #[derive(clap::Args)]
 pub struct ModelArgs {
     /// Past outputs y(t-1)…y(t-ny), samples (0..=100).
-    #[arg(long, value_name = "N", default_value_t = 4)]
+    #[arg(
+        long,
+        value_name = "N",
+        default_value_t = 4,
+        allow_negative_numbers = true
+    )]
     pub ny: usize,
     /// Past inputs u(t-d)…u(t-d-nu+1), samples (0..=100; ny + nu ≥ 1).
-    #[arg(long, value_name = "N", default_value_t = 4)]
+    #[arg(
+        long,
+        value_name = "N",
+        default_value_t = 4,
+        allow_negative_numbers = true
+    )]
     pub nu: usize,
     /// Input delay d, samples (0..=100; 1 is the seed's form).
-    #[arg(long, value_name = "N", default_value_t = 1)]
+    #[arg(
+        long,
+        value_name = "N",
+        default_value_t = 1,
+        allow_negative_numbers = true
+    )]
     pub delay: usize,
 }
 
@@ -215,16 +245,20 @@ impl<'a> Problem<'a> {
 
 /// `ls`: least-squares ARX on the estimation part (the reference).
 fn fit_ls(p: &Problem<'_>) -> Result<Fitted, String> {
-    let model = fit_least_squares(p.u, p.y, p.lags, 0..p.split)
-        .map_err(|e| format!("method 'ls': {e}"))?;
+    let model =
+        fit_least_squares(p.u, p.y, p.lags, 0..p.split).map_err(|e| format!("method 'ls': {e}"))?;
     let json = p.model_json("ls", AnyModel::Arx(model.clone()), &[]);
     Ok((Box::new(model), Vec::new(), json))
 }
 
 /// Runs `flexarm identify`.
 pub fn run(args: IdentifyArgs) -> Result<(), String> {
-    let text = std::fs::read_to_string(&args.data)
-        .map_err(|e| format!("option '--data': cannot read '{}': {e}", args.data.display()))?;
+    let text = std::fs::read_to_string(&args.data).map_err(|e| {
+        format!(
+            "option '--data': cannot read '{}': {e}",
+            args.data.display()
+        )
+    })?;
     if let Some(dt) = args.sample_period
         && !(dt.is_finite() && dt > 0.0)
     {

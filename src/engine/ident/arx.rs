@@ -291,7 +291,12 @@ mod tests {
         };
         let (u, y) = simulate(&truth, 400, 3);
         let fit = fit_least_squares(&u, &y, truth.lags, 0..400).unwrap();
-        for (e, t) in fit.a.iter().chain(&fit.b).zip(truth.a.iter().chain(&truth.b)) {
+        for (e, t) in fit
+            .a
+            .iter()
+            .chain(&fit.b)
+            .zip(truth.a.iter().chain(&truth.b))
+        {
             assert!((e - t).abs() < 1e-9, "{e} vs {t}");
         }
     }
@@ -345,7 +350,16 @@ mod tests {
         };
         let (u, y) = simulate(&truth, 300, 5);
         let err = fit_least_squares(&u, &y, lags(2, 2, 1), 0..300).unwrap_err();
-        assert!(matches!(err, IdentError::Singular { regressor: None, .. }), "{err}");
+        assert!(
+            matches!(
+                err,
+                IdentError::Singular {
+                    regressor: None,
+                    ..
+                }
+            ),
+            "{err}"
+        );
     }
 
     #[test]

@@ -142,7 +142,11 @@ pub fn correlation_tests(u: &[f64], e: &[f64], max_lag: usize) -> Vec<Correlatio
     let e2 = centred(ec.iter().map(|v| v * v));
     let eu = centred(ec.iter().zip(&uc).map(|(a, b)| a * b));
 
-    let band = if n > 0 { 1.96 / (n as f64).sqrt() } else { f64::NAN };
+    let band = if n > 0 {
+        1.96 / (n as f64).sqrt()
+    } else {
+        f64::NAN
+    };
     let max = max_lag as i64;
 
     CorrelationTest::ALL
@@ -192,7 +196,7 @@ fn normalised(a: &[f64], b: &[f64], tau: i64) -> f64 {
     let ea: f64 = a.iter().map(|x| x * x).sum();
     let eb: f64 = b.iter().map(|x| x * x).sum();
     let denom = (ea * eb).sqrt();
-    if !(denom > 0.0) || !denom.is_finite() {
+    if denom.is_nan() || denom <= 0.0 || denom.is_infinite() {
         return 0.0;
     }
     let shift = tau.unsigned_abs() as usize;
@@ -200,15 +204,29 @@ fn normalised(a: &[f64], b: &[f64], tau: i64) -> f64 {
         return 0.0;
     }
     let num: f64 = if tau >= 0 {
-        a[..n - shift].iter().zip(&b[shift..n]).map(|(x, y)| x * y).sum()
+        a[..n - shift]
+            .iter()
+            .zip(&b[shift..n])
+            .map(|(x, y)| x * y)
+            .sum()
     } else {
-        a[shift..n].iter().zip(&b[..n - shift]).map(|(x, y)| x * y).sum()
+        a[shift..n]
+            .iter()
+            .zip(&b[..n - shift])
+            .map(|(x, y)| x * y)
+            .sum()
     };
     num / denom
 }
 
 /// `(within_band, passed)` over the judged lags.
-fn verdict(test: CorrelationTest, lags: &[i64], values: &[f64], band: f64, n: usize) -> (f64, bool) {
+fn verdict(
+    test: CorrelationTest,
+    lags: &[i64],
+    values: &[f64],
+    band: f64,
+    n: usize,
+) -> (f64, bool) {
     if n == 0 {
         return (0.0, false);
     }
@@ -220,7 +238,7 @@ fn verdict(test: CorrelationTest, lags: &[i64], values: &[f64], band: f64, n: us
     let (mut m, mut outside, mut worst) = (0usize, 0usize, 0.0_f64);
     for v in judged {
         m += 1;
-        if !(v.abs() <= band) {
+        if v.is_nan() || v.abs() > band {
             outside += 1;
         }
         worst = worst.max(v.abs());
@@ -310,7 +328,9 @@ mod tests {
         let c = correlation_tests(&[], &[], 5);
         assert!(c.iter().all(|t| !t.passed && t.within_band == 0.0));
         // Binary input: u² is constant, so φu²e has nothing to test (all 0).
-        let u: Vec<f64> = (0..100).map(|k| if k % 2 == 0 { 1.0 } else { -1.0 }).collect();
+        let u: Vec<f64> = (0..100)
+            .map(|k| if k % 2 == 0 { 1.0 } else { -1.0 })
+            .collect();
         let e: Vec<f64> = (0..100).map(|k| ((k * 37 % 17) as f64) - 8.0).collect();
         let c = correlation_tests(&u, &e, 5);
         assert!(c[2].values.iter().all(|v| *v == 0.0));

@@ -54,9 +54,9 @@ pub fn one_step_ahead_into(model: &dyn Predictor, u: &[f64], y: &[f64], out: &mu
     out[..start].copy_from_slice(&y[..start]);
     let mut y_past = vec![0.0; lags.ny];
     let mut u_past = vec![0.0; lags.nu];
-    for t in start..n {
+    for (t, o) in out[..n].iter_mut().enumerate().skip(start) {
         lags.gather(y, u, t, &mut y_past, &mut u_past);
-        out[t] = model.predict(&y_past, &u_past);
+        *o = model.predict(&y_past, &u_past);
     }
 }
 
@@ -89,7 +89,10 @@ pub fn model_predicted_into(
     let seeded = from.saturating_add(lags.start()).min(n);
     out[..seeded].copy_from_slice(&y[..seeded]);
 
-    let max_abs = y[..n].iter().filter(|v| v.is_finite()).fold(0.0_f64, |m, v| m.max(v.abs()));
+    let max_abs = y[..n]
+        .iter()
+        .filter(|v| v.is_finite())
+        .fold(0.0_f64, |m, v| m.max(v.abs()));
     let cap = DIVERGENCE_FACTOR * if max_abs > 0.0 { max_abs } else { 1.0 };
 
     let mut y_past = vec![0.0; lags.ny];

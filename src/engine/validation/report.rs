@@ -230,7 +230,17 @@ mod tests {
         let ev = evaluate(&m, &u, &y, 200, 20);
         let r = Report::new("ls", "hub_angle", "torque", lags, &ev, vec![3.0, 2.0]);
         let v = serde_json::to_value(&r).unwrap();
-        for key in ["method", "output", "input", "ny", "nu", "train", "test", "correlation", "history"] {
+        for key in [
+            "method",
+            "output",
+            "input",
+            "ny",
+            "nu",
+            "train",
+            "test",
+            "correlation",
+            "history",
+        ] {
             assert!(v.get(key).is_some(), "missing {key}");
         }
         assert!(v["train"]["osa"]["rrse"].is_number());
@@ -240,7 +250,10 @@ mod tests {
         assert_eq!(v["correlation"]["max_lag"], 20);
         assert!((v["correlation"]["band"].as_f64().unwrap() - 1.96 / 200f64.sqrt()).abs() < 1e-15);
         for key in ["ee", "ue", "u2e", "u2e2", "e_eu"] {
-            assert!(v["correlation"]["tests"][key]["within_band"].is_number(), "{key}");
+            assert!(
+                v["correlation"]["tests"][key]["within_band"].is_number(),
+                "{key}"
+            );
         }
         assert!(v.get("model").is_none());
         let back: Report = serde_json::from_value(v).unwrap();
