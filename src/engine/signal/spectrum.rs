@@ -355,9 +355,10 @@ impl SpectrumAnalyzer {
         let fft = self.planner.plan_fft_forward(l);
         self.window.clear();
         match kind {
-            Window::Hann => self.window.extend((0..l).map(|i| {
-                0.5 - 0.5 * (2.0 * std::f64::consts::PI * i as f64 / l as f64).cos()
-            })),
+            Window::Hann => self.window.extend(
+                (0..l)
+                    .map(|i| 0.5 - 0.5 * (2.0 * std::f64::consts::PI * i as f64 / l as f64).cos()),
+            ),
             Window::Boxcar => self.window.resize(l, 1.0),
         }
         self.window_power = self.window.iter().map(|w| w * w).sum();
@@ -397,7 +398,11 @@ impl SpectrumAnalyzer {
         // One-sided density: Δt / Σw², averaged over segments; every bin but
         // DC and (for even L) Nyquist stands for its negative-frequency twin.
         let scale = dt / (self.window_power * segments as f64);
-        let nyquist_bin = if l % 2 == 0 { Some(l / 2) } else { None };
+        let nyquist_bin = if l.is_multiple_of(2) {
+            Some(l / 2)
+        } else {
+            None
+        };
         for (k, p) in psd.iter_mut().enumerate() {
             let twin = if k == 0 || Some(k) == nyquist_bin {
                 1.0
@@ -432,7 +437,7 @@ mod tests {
                     re += (v - mean) * wi * ang.cos();
                     im += (v - mean) * wi * ang.sin();
                 }
-                let twin = if k == 0 || (l % 2 == 0 && k == l / 2) {
+                let twin = if k == 0 || (l.is_multiple_of(2) && k == l / 2) {
                     1.0
                 } else {
                     2.0
@@ -447,7 +452,9 @@ mod tests {
         (0..n)
             .map(|i| {
                 let t = i as f64;
-                3.0 + (0.37 * t).sin() + 0.5 * (1.91 * t + 0.3).cos() + ((i * 7919) % 13) as f64 * 0.1
+                3.0 + (0.37 * t).sin()
+                    + 0.5 * (1.91 * t + 0.3).cos()
+                    + ((i * 7919) % 13) as f64 * 0.1
             })
             .collect()
     }
@@ -504,7 +511,11 @@ mod tests {
             let mean = x.iter().sum::<f64>() / n as f64;
             let var = x.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / n as f64;
             let s = an.periodogram(&x, 0.5);
-            assert!((s.power() - var).abs() <= 1e-12 * var, "n={n}: {} vs {var}", s.power());
+            assert!(
+                (s.power() - var).abs() <= 1e-12 * var,
+                "n={n}: {} vs {var}",
+                s.power()
+            );
         }
     }
 
@@ -530,9 +541,18 @@ mod tests {
         assert_eq!((s.psd.len(), s.segments), (51, 1));
         // Silly settings are clamped, not fatal.
         for cfg in [
-            WelchConfig { segment_len: 1, overlap: 2.0 },
-            WelchConfig { segment_len: 7, overlap: f64::NAN },
-            WelchConfig { segment_len: 7, overlap: -1.0 },
+            WelchConfig {
+                segment_len: 1,
+                overlap: 2.0,
+            },
+            WelchConfig {
+                segment_len: 7,
+                overlap: f64::NAN,
+            },
+            WelchConfig {
+                segment_len: 7,
+                overlap: -1.0,
+            },
         ] {
             let s = an.welch(&x, 0.1, &cfg);
             assert!(!s.is_empty() && s.psd.iter().all(|p| p.is_finite()));
@@ -561,7 +581,12 @@ mod tests {
             let x = test_signal(n);
             let a = reused.welch(&x, 0.001, &cfg);
             let b = SpectrumAnalyzer::new().welch(&x, 0.001, &cfg);
-            assert!(a.psd.iter().zip(&b.psd).all(|(p, q)| p.to_bits() == q.to_bits()));
+            assert!(
+                a.psd
+                    .iter()
+                    .zip(&b.psd)
+                    .all(|(p, q)| p.to_bits() == q.to_bits())
+            );
             let c = reused.periodogram(&x, 0.001);
             let d = SpectrumAnalyzer::new().periodogram(&x, 0.001);
             assert_eq!(c, d);
@@ -596,7 +621,11 @@ mod tests {
             .iter()
             .map(|&f| 3.0 * (-(f - 10.3_f64).powi(2) * 0.2).exp())
             .collect();
-        let s = Spectrum { freqs: freqs.clone(), psd, segments: 1 };
+        let s = Spectrum {
+            freqs: freqs.clone(),
+            psd,
+            segments: 1,
+        };
         let one = s.peaks(5, 0.0);
         assert_eq!(one.len(), 1);
         assert!((one[0].freq - 10.3).abs() < 1e-9, "{one:?}");
@@ -606,11 +635,19 @@ mod tests {
         psd[4] = 1.0;
         psd[6] = 5.0;
         psd[20] = 2.0;
-        let s = Spectrum { freqs, psd, segments: 1 };
+        let s = Spectrum {
+            freqs,
+            psd,
+            segments: 1,
+        };
         let f = |p: Vec<Peak>| p.iter().map(|p| p.freq.round() as i64).collect::<Vec<_>>();
         assert_eq!(f(s.peaks(2, 0.0)), vec![3, 10]);
         assert_eq!(f(s.peaks(3, 0.0)), vec![2, 3, 10]);
-        assert_eq!(f(s.peaks(3, 1.5)), vec![3, 10], "2 Hz is within 1.5 Hz of 3 Hz");
+        assert_eq!(
+            f(s.peaks(3, 1.5)),
+            vec![3, 10],
+            "2 Hz is within 1.5 Hz of 3 Hz"
+        );
         assert_eq!(f(s.peaks(1, 0.0)), vec![3]);
         assert!(s.peaks(0, 0.0).is_empty());
     }

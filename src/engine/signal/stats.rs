@@ -122,7 +122,10 @@ mod tests {
         assert_eq!((s.min, s.max, s.peak_to_peak), (1.0, 4.0, 3.0));
 
         let s = stats(&[-3.0]);
-        assert_eq!((s.mean, s.rms, s.std, s.peak_to_peak), (-3.0, 3.0, 0.0, 0.0));
+        assert_eq!(
+            (s.mean, s.rms, s.std, s.peak_to_peak),
+            (-3.0, 3.0, 0.0, 0.0)
+        );
 
         // Sine over whole periods: mean 0, rms = std = A/√2, p2p = 2A.
         let x: Vec<f64> = (0..1000)
@@ -138,7 +141,9 @@ mod tests {
     #[test]
     fn large_offset_keeps_std_accurate() {
         // One-pass Σx² - N·mean² would lose every digit here.
-        let x: Vec<f64> = (0..1000).map(|k| 1e9 + if k % 2 == 0 { 1.0 } else { -1.0 }).collect();
+        let x: Vec<f64> = (0..1000)
+            .map(|k: u32| 1e9 + if k.is_multiple_of(2) { 1.0 } else { -1.0 })
+            .collect();
         let s = stats(&x);
         assert!((s.std - 1.0).abs() < 1e-6, "{}", s.std);
     }
