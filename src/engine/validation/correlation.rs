@@ -37,9 +37,11 @@
 //! model of too low an order puts φ_εε(1) far beyond it). Together they
 //! reject white residuals about 2 % of the time.
 //!
-//! A sequence with zero energy after mean removal (e.g. `u²` of a binary
-//! PRBS, or exactly zero residuals) has no structure to test: its
-//! correlations are reported as 0.
+//! A sequence with zero energy after mean removal (e.g. exactly zero
+//! residuals) has no structure to test: its correlations are reported as 0.
+//! For a two-level input (PRBS, bang-bang) `u²` is an affine function of `u`,
+//! so φu²ε and φu²ε² would only repeat φuε: they are marked not
+//! `applicable`, their values are 0 and they pass.
 
 use serde::{Deserialize, Serialize};
 
@@ -125,6 +127,9 @@ pub struct Correlation {
     pub within_band: f64,
     /// The verdict of the module notes.
     pub passed: bool,
+    /// False when the test cannot say anything on this input: the u² tests
+    /// on a two-level input (then `values` are 0 and the test passes).
+    pub applicable: bool,
     /// Residual samples N.
     pub n: usize,
 }
@@ -138,7 +143,20 @@ pub fn correlation_tests(u: &[f64], e: &[f64], max_lag: usize) -> Vec<Correlatio
     // Zero-mean signals and the derived sequences of the module notes.
     let ec = centred(e.iter().copied());
     let uc = centred(u.iter().copied());
-    let u2 = centred(uc.iter().map(|v| v * v));
+    let mut u2 = centred(uc.iter().map(|v| v * v));
+    // A two-level input (PRBS, bang-bang) makes u² an affine function of u:
+    // the u² tests would only repeat φuε (or correlate rounding noise), so
+    // they are void. Detected as u² having no energy of its own (relative to
+    // Σ u⁴, so that rounding of the mean does not count) or |corr(u², u)| ≈ 1.
+    let u2_applicable = {
+        let raw: f64 = uc.iter().map(|v| v.powi(4)).sum();
+        let (eu2, euc) = (energy(&u2), energy(&uc));
+        let dot: f64 = u2.iter().zip(&uc).map(|(a, b)| a * b).sum();
+        eu2 > 1e-12 * raw && dot.abs() < (1.0 - 1e-9) * (eu2 * euc).sqrt()
+    };
+    if !u2_applicable {
+        u2.iter_mut().for_each(|v| *v = 0.0);
+    }
     let e2 = centred(ec.iter().map(|v| v * v));
     let eu = centred(ec.iter().zip(&uc).map(|(a, b)| a * b));
 
@@ -157,17 +175,22 @@ pub fn correlation_tests(u: &[f64], e: &[f64], max_lag: usize) -> Vec<Correlatio
             } else {
                 (0..=max).collect()
             };
+            // (a, b, offset): φ(τ) = Σ a(t) b(t + τ + offset) / sqrt(Σa² Σb²).
+            let (a, b, offset) = match test {
+                CorrelationTest::Ee => (&ec, &ec, 0),
+                CorrelationTest::Ue => (&uc, &ec, 0),
+                CorrelationTest::U2e => (&u2, &ec, 0),
+                CorrelationTest::U2e2 => (&u2, &e2, 0),
+                // E[ε(t) (εu)(t-1-τ)]: εu leads ε by 1 + τ.
+                CorrelationTest::EEu => (&eu, &ec, 1),
+            };
+            let (ea, eb) = (energy(a), energy(b));
             let values: Vec<f64> = lags
                 .iter()
-                .map(|&tau| match test {
-                    CorrelationTest::Ee => normalised(&ec, &ec, tau),
-                    CorrelationTest::Ue => normalised(&uc, &ec, tau),
-                    CorrelationTest::U2e => normalised(&u2, &ec, tau),
-                    CorrelationTest::U2e2 => normalised(&u2, &e2, tau),
-                    // E[ε(t) (εu)(t-1-τ)]: εu leads ε by 1 + τ.
-                    CorrelationTest::EEu => normalised(&eu, &ec, tau + 1),
-                })
+                .map(|&tau| normalised_with(a, b, tau + offset, ea, eb))
                 .collect();
+            let applicable =
+                u2_applicable || !matches!(test, CorrelationTest::U2e | CorrelationTest::U2e2);
             let (within_band, passed) = verdict(test, &lags, &values, band, n);
             Correlation {
                 test,
@@ -176,6 +199,7 @@ pub fn correlation_tests(u: &[f64], e: &[f64], max_lag: usize) -> Vec<Correlatio
                 band,
                 within_band,
                 passed,
+                applicable,
                 n,
             }
         })
@@ -192,9 +216,17 @@ fn centred(v: impl Iterator<Item = f64> + Clone) -> Vec<f64> {
 /// Seed eq. 18: `Σ_t a(t) b(t+τ) / sqrt(Σa² Σb²)`, τ of either sign; 0 when
 /// either sequence has no energy.
 fn normalised(a: &[f64], b: &[f64], tau: i64) -> f64 {
+    normalised_with(a, b, tau, energy(a), energy(b))
+}
+
+/// `Σ x²`.
+fn energy(x: &[f64]) -> f64 {
+    x.iter().map(|v| v * v).sum()
+}
+
+/// [`normalised`] with the energies `Σa²`, `Σb²` computed once per test.
+fn normalised_with(a: &[f64], b: &[f64], tau: i64, ea: f64, eb: f64) -> f64 {
     let n = a.len().min(b.len());
-    let ea: f64 = a.iter().map(|x| x * x).sum();
-    let eb: f64 = b.iter().map(|x| x * x).sum();
     let denom = (ea * eb).sqrt();
     if denom.is_nan() || denom <= 0.0 || denom.is_infinite() {
         return 0.0;
@@ -324,6 +356,27 @@ mod tests {
     }
 
     #[test]
+    fn u2_tests_are_void_for_any_two_level_input() {
+        // ±0.3 balanced: the mean is zero up to rounding only.
+        let e: Vec<f64> = (0..400).map(|k| ((k * 37 % 17) as f64) - 8.0).collect();
+        for (a, period) in [(0.3, 2), (0.3, 5), (1.0, 7), (2.5, 3)] {
+            let u: Vec<f64> = (0..400)
+                .map(|k| if (k / period) % 2 == 0 { a } else { -a })
+                .collect();
+            let c = correlation_tests(&u, &e, 10);
+            assert!(
+                !c[2].applicable && !c[3].applicable,
+                "a = {a}, period {period}"
+            );
+            assert!(c[2].values.iter().chain(&c[3].values).all(|v| *v == 0.0));
+        }
+        // A three-level input keeps them.
+        let u: Vec<f64> = (0..400).map(|k| [0.0, 1.0, -1.0, 1.0][k % 4]).collect();
+        let c = correlation_tests(&u, &e, 10);
+        assert!(c[2].applicable && c[3].applicable);
+    }
+
+    #[test]
     fn empty_and_flat_inputs_do_not_panic() {
         let c = correlation_tests(&[], &[], 5);
         assert!(c.iter().all(|t| !t.passed && t.within_band == 0.0));
@@ -335,6 +388,8 @@ mod tests {
         let c = correlation_tests(&u, &e, 5);
         assert!(c[2].values.iter().all(|v| *v == 0.0));
         assert!(c.iter().all(|t| t.values.iter().all(|v| v.is_finite())));
-        assert!(c[2].passed && c[2].within_band == 1.0);
+        assert!(c[2].passed && c[2].within_band == 1.0 && !c[2].applicable);
+        assert!(c[3].values.iter().all(|v| *v == 0.0) && !c[3].applicable);
+        assert!(c[1].applicable && c[1].values.iter().any(|v| *v != 0.0));
     }
 }

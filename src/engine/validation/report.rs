@@ -8,7 +8,8 @@
 //!  "mpo_diverged", "mpo_diverged_at",
 //!  "correlation": {"band", "max_lag", "n", "passed",
 //!                  "tests": {"ee" | "ue" | "u2e" | "u2e2" | "e_eu":
-//!                            {"label", "within_band", "passed", "lags", "values"}}},
+//!                            {"label", "within_band", "passed", "applicable",
+//!                             "lags", "values"}}},
 //!  "history": [...], "model": {...}?}
 //! ```
 //!
@@ -54,6 +55,9 @@ pub struct TestReport {
     pub within_band: f64,
     /// The verdict.
     pub passed: bool,
+    /// False for the u² tests on a two-level input (see [`super::correlation`]).
+    #[serde(default = "yes")]
+    pub applicable: bool,
     /// Lags τ in samples.
     pub lags: Vec<i64>,
     /// Normalised correlation at each lag.
@@ -66,6 +70,7 @@ impl From<&Correlation> for TestReport {
             label: c.test.label().to_string(),
             within_band: c.within_band,
             passed: c.passed,
+            applicable: c.applicable,
             lags: c.lags.clone(),
             values: c.values.clone(),
         }
@@ -140,6 +145,10 @@ pub struct Report {
     pub model: Option<serde_json::Value>,
 }
 
+fn yes() -> bool {
+    true
+}
+
 fn vec_f64_or_nan<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<f64>, D::Error> {
     let v = Vec::<Option<f64>>::deserialize(d)?;
     Ok(v.into_iter().map(|x| x.unwrap_or(f64::NAN)).collect())
@@ -165,6 +174,7 @@ impl Report {
                     label: t.label().to_string(),
                     within_band: 0.0,
                     passed: false,
+                    applicable: true,
                     lags: Vec::new(),
                     values: Vec::new(),
                 })
