@@ -214,7 +214,9 @@ fn centred(v: impl Iterator<Item = f64> + Clone) -> Vec<f64> {
 }
 
 /// Seed eq. 18: `Σ_t a(t) b(t+τ) / sqrt(Σa² Σb²)`, τ of either sign; 0 when
-/// either sequence has no energy.
+/// either sequence has no energy. (The tests use it; the engine computes the
+/// energies once per test with [`normalised_with`].)
+#[cfg(test)]
 fn normalised(a: &[f64], b: &[f64], tau: i64) -> f64 {
     normalised_with(a, b, tau, energy(a), energy(b))
 }
