@@ -508,6 +508,9 @@ const T_REL_TOLERANCE: f64 = 1e-6;
 /// `unit` is the finest last-digit unit printed in the column.
 fn uniform_period(t: &[f64], unit: f64, lines: &[usize]) -> Result<f64, CsvError> {
     let n = t.len();
+    if n < 2 {
+        return Err(whole("a 't' column needs at least two rows"));
+    }
     for k in 1..n {
         if t[k] <= t[k - 1] {
             return Err(at(
