@@ -1,4 +1,22 @@
 //! System identification: least-squares ARX (the reference), NARX MLP and
 //! RBF networks and their trainers.
+//!
+//! - [`arx`]: linear ARX models and their least-squares fit
+//! - [`narx`]: normalised NARX regressors, activations, [`NnError`]
+//! - [`mlp`]: the MLP network, its backpropagated Jacobian, [`MlpModel`]
+//! - [`train`]: [`MlpTrainer`] (Levenberg–Marquardt, iRprop−, Adam), one epoch per step
+//! - [`rbf`]: Gaussian RBF networks, centres by k-means or OLS, [`fit_rbf`]
+//! - [`any`]: [`AnyModel`] and the JSON [`ModelFile`]
 
+pub mod any;
 pub mod arx;
+pub mod mlp;
+pub mod narx;
+pub mod rbf;
+pub mod train;
+
+pub use any::{AnyModel, MODEL_FILE_FORMAT, MODEL_FILE_VERSION, ModelFile, ModelMeta};
+pub use mlp::{DenseLayer, MlpModel, Net, NetBuffers};
+pub use narx::{Activation, NnError, Normalisation, Normaliser, Regressors, build_regressors};
+pub use rbf::{CentreSelection, RbfConfig, RbfModel, fit_rbf};
+pub use train::{EpochReport, MlpConfig, MlpTrainer, StopReason, TrainerKind};

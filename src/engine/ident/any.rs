@@ -1,0 +1,187 @@
+//! Any identified model ([`AnyModel`]: ARX, MLP or RBF) and the model file
+//! a user exports and imports ([`ModelFile`], JSON):
+//!
+//! ```text
+//! {"format": "flexarm-model", "version": 1,
+//!  "model": {"kind": "mlp", ...the model's fields...},
+//!  "meta": {"method": "mlp", "output": "end_acceleration", "input": "torque",
+//!           "source": "...", "history": [...]}}
+//! ```
+//!
+//! Reading refuses, with a reason: text that is not JSON of this shape, a
+//! different `format`, a `version` newer than [`MODEL_FILE_VERSION`], and
+//! models whose sizes do not fit their lags and layers or that hold a
+//! non-finite number.
+
+use serde::{Deserialize, Serialize};
+
+use crate::engine::ident::arx::ArxModel;
+use crate::engine::ident::mlp::{MAX_WIDTH, MlpModel};
+use crate::engine::ident::narx::NnError;
+use crate::engine::ident::rbf::RbfModel;
+use crate::engine::model::{Lags, Predictor};
+
+/// The `format` string of a model file.
+pub const MODEL_FILE_FORMAT: &str = "flexarm-model";
+/// The newest model-file version this build reads and the one it writes.
+pub const MODEL_FILE_VERSION: u32 = 1;
+
+/// One identified model of any kind.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "lowercase")]
+pub enum AnyModel {
+    /// Linear ARX (least squares or GA).
+    Arx(ArxModel),
+    /// NARX multilayer perceptron.
+    Mlp(MlpModel),
+    /// NARX radial-basis-function network.
+    Rbf(RbfModel),
+}
+
+impl AnyModel {
+    /// "arx", "mlp" or "rbf".
+    pub fn kind(&self) -> &'static str {
+        match self {
+            AnyModel::Arx(_) => "arx",
+            AnyModel::Mlp(_) => "mlp",
+            AnyModel::Rbf(_) => "rbf",
+        }
+    }
+
+    /// Checks that sizes fit the lags (and layers) and that all numbers are finite.
+    pub fn validate(&self) -> Result<(), NnError> {
+        match self {
+            AnyModel::Arx(m) => {
+                let w = m.lags.ny + m.lags.nu;
+                if w == 0 || w > MAX_WIDTH {
+                    return Err(NnError::Inconsistent {
+                        what: format!(
+                            "arx regressor width ny + nu = {w} is outside 1..={MAX_WIDTH}"
+                        ),
+                    });
+                }
+                if m.a.len() != m.lags.ny || m.b.len() != m.lags.nu {
+                    return Err(NnError::Inconsistent {
+                        what: format!(
+                            "arx has {} a and {} b coefficients, ny = {} and nu = {} expected",
+                            m.a.len(),
+                            m.b.len(),
+                            m.lags.ny,
+                            m.lags.nu
+                        ),
+                    });
+                }
+                if m.a.iter().chain(&m.b).any(|v| !v.is_finite()) {
+                    return Err(NnError::Inconsistent {
+                        what: "arx has a non-finite coefficient".into(),
+                    });
+                }
+                Ok(())
+            }
+            AnyModel::Mlp(m) => m.validate(),
+            AnyModel::Rbf(m) => m.validate(),
+        }
+    }
+}
+
+impl Predictor for AnyModel {
+    fn lags(&self) -> Lags {
+        match self {
+            AnyModel::Arx(m) => m.lags(),
+            AnyModel::Mlp(m) => m.lags(),
+            AnyModel::Rbf(m) => m.lags(),
+        }
+    }
+
+    fn predict(&self, y_past: &[f64], u_past: &[f64]) -> f64 {
+        match self {
+            AnyModel::Arx(m) => m.predict(y_past, u_past),
+            AnyModel::Mlp(m) => m.predict(y_past, u_past),
+            AnyModel::Rbf(m) => m.predict(y_past, u_past),
+        }
+    }
+}
+
+/// Where a model came from.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, Default)]
+#[serde(default)]
+pub struct ModelMeta {
+    /// Identification method ("ls", "ga", "mlp", "rbf").
+    pub method: String,
+    /// Output column name.
+    pub output: String,
+    /// Input column name.
+    pub input: String,
+    /// Data source (file name or simulation settings).
+    pub source: String,
+    /// SSE per epoch or generation.
+    pub history: Vec<f64>,
+}
+
+/// A model file: format tag, version, the model, metadata.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ModelFile {
+    /// Always [`MODEL_FILE_FORMAT`].
+    pub format: String,
+    /// [`MODEL_FILE_VERSION`] when written by this build.
+    pub version: u32,
+    /// The model.
+    pub model: AnyModel,
+    /// Where it came from.
+    #[serde(default)]
+    pub meta: ModelMeta,
+}
+
+impl ModelFile {
+    /// A file of the current format and version.
+    pub fn new(model: AnyModel, meta: ModelMeta) -> ModelFile {
+        ModelFile {
+            format: MODEL_FILE_FORMAT.into(),
+            version: MODEL_FILE_VERSION,
+            model,
+            meta,
+        }
+    }
+
+    /// Pretty JSON. Non-finite numbers cannot occur in a validated model.
+    pub fn to_json(&self) -> String {
+        serde_json::to_string_pretty(self).expect("a model file always serialises")
+    }
+
+    /// Parses and checks a model file; the error says why it was refused.
+    pub fn from_json(text: &str) -> Result<ModelFile, String> {
+        // Look at format and version first, so a future file is refused for
+        // its version rather than for fields this build does not know.
+        let value: serde_json::Value =
+            serde_json::from_str(text).map_err(|e| format!("model file is not valid json: {e}"))?;
+        let format = value.get("format").and_then(|v| v.as_str());
+        match format {
+            Some(MODEL_FILE_FORMAT) => {}
+            Some(other) => {
+                return Err(format!(
+                    "model file format is '{other}', '{MODEL_FILE_FORMAT}' expected"
+                ));
+            }
+            None => {
+                return Err(format!(
+                    "model file has no 'format' field ('{MODEL_FILE_FORMAT}' expected)"
+                ));
+            }
+        }
+        let version = value
+            .get("version")
+            .and_then(|v| v.as_u64())
+            .ok_or("model file has no unsigned integer 'version' field")?;
+        if version == 0 || version > MODEL_FILE_VERSION as u64 {
+            return Err(format!(
+                "model file version {version} is not supported: this build reads versions 1..={MODEL_FILE_VERSION}"
+            ));
+        }
+        let file: ModelFile =
+            serde_json::from_value(value).map_err(|e| format!("model file is malformed: {e}"))?;
+        file.model
+            .validate()
+            .map_err(|e| format!("model file is inconsistent: {e}"))?;
+        Ok(file)
+    }
+}

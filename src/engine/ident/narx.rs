@@ -1,0 +1,443 @@
+//! NARX regressors for the neural models, their z-score normalisation, and
+//! the error type of the neural-network area ([`NnError`]).
+//!
+//! A regressor row at sample `t` (seed eq. 12) is
+//!
+//! ```text
+//! x(t) = [ y(t-1) … y(t-ny),  u(t-d) … u(t-d-nu+1) ]      target  y(t)
+//! ```
+//!
+//! Networks see normalised values `(v - mean) / std`, with one mean and one
+//! standard deviation for the output `y` (all its lags share them) and one for
+//! the input `u`, both taken from the estimation part only, so nothing of the
+//! held-out part leaks into the model. Units: whatever the data carry; the
+//! normalised values are dimensionless.
+
+use std::fmt;
+use std::ops::Range;
+
+use serde::{Deserialize, Serialize};
+
+use crate::engine::model::Lags;
+
+/// Errors of the neural identification area (MLP, RBF, trainers, model files).
+#[derive(Clone, Debug, PartialEq)]
+pub enum NnError {
+    /// A numeric setting outside its allowed range.
+    OutOfRange {
+        /// Setting name, as the user sees it (e.g. "hidden").
+        field: &'static str,
+        /// The value given.
+        value: f64,
+        /// Smallest allowed value.
+        min: f64,
+        /// Largest allowed value.
+        max: f64,
+    },
+    /// Input and output columns of different lengths.
+    LengthMismatch {
+        /// Samples in `u`.
+        input: usize,
+        /// Samples in `y`.
+        output: usize,
+    },
+    /// The estimation range is not inside the data.
+    BadRange {
+        /// Range start (sample index).
+        start: usize,
+        /// Range end (exclusive).
+        end: usize,
+        /// Samples available.
+        len: usize,
+    },
+    /// Too few regressor rows for the number of parameters.
+    TooFewSamples {
+        /// Rows needed.
+        needed: usize,
+        /// Rows available in the estimation range.
+        got: usize,
+    },
+    /// A signal is constant over the estimation part (cannot be normalised).
+    ConstantSignal {
+        /// "input" or "output".
+        signal: &'static str,
+    },
+    /// A NaN or infinite sample.
+    NonFinite {
+        /// "input" or "output".
+        signal: &'static str,
+        /// Sample index.
+        index: usize,
+    },
+    /// Two settings that do not fit together (e.g. activations vs layers).
+    Inconsistent {
+        /// What is wrong, lowercase.
+        what: String,
+    },
+}
+
+impl fmt::Display for NnError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            NnError::OutOfRange {
+                field,
+                value,
+                min,
+                max,
+            } => write!(
+                f,
+                "parameter '{field}' is {value}, not in the required range of {min}..={max}"
+            ),
+            NnError::LengthMismatch { input, output } => write!(
+                f,
+                "input has {input} samples but output has {output}: they must be equally long"
+            ),
+            NnError::BadRange { start, end, len } => write!(
+                f,
+                "estimation range {start}..{end} is not inside the {len} samples of the data"
+            ),
+            NnError::TooFewSamples { needed, got } => write!(
+                f,
+                "too few samples: the estimation part gives {got} regressor rows, at least {needed} are needed"
+            ),
+            NnError::ConstantSignal { signal } => write!(
+                f,
+                "the {signal} is constant over the estimation part and cannot be normalised"
+            ),
+            NnError::NonFinite { signal, index } => {
+                write!(f, "the {signal} is not finite at sample {index}")
+            }
+            NnError::Inconsistent { what } => write!(f, "{what}"),
+        }
+    }
+}
+
+impl std::error::Error for NnError {}
+
+/// Hidden-layer activation functions (the output layer is always linear).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum Activation {
+    /// `tanh(z)`, derivative `1 - a²`.
+    #[default]
+    Tanh,
+    /// `1 / (1 + e^-z)`, derivative `a (1 - a)`.
+    Logistic,
+    /// `z`, derivative 1.
+    Linear,
+}
+
+impl Activation {
+    /// The activation of a net input `z`.
+    #[inline]
+    pub fn apply(self, z: f64) -> f64 {
+        match self {
+            Activation::Tanh => z.tanh(),
+            Activation::Logistic => 1.0 / (1.0 + (-z).exp()),
+            Activation::Linear => z,
+        }
+    }
+
+    /// `df/dz` expressed through the activation's output `a = f(z)`.
+    #[inline]
+    pub fn derivative_from_output(self, a: f64) -> f64 {
+        match self {
+            Activation::Tanh => 1.0 - a * a,
+            Activation::Logistic => a * (1.0 - a),
+            Activation::Linear => 1.0,
+        }
+    }
+
+    /// Lowercase name, as parsed by `FromStr`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Activation::Tanh => "tanh",
+            Activation::Logistic => "logistic",
+            Activation::Linear => "linear",
+        }
+    }
+}
+
+impl fmt::Display for Activation {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl std::str::FromStr for Activation {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s.trim().to_ascii_lowercase().as_str() {
+            "tanh" => Ok(Activation::Tanh),
+            "logistic" | "sigmoid" | "logsig" => Ok(Activation::Logistic),
+            "linear" | "purelin" => Ok(Activation::Linear),
+            other => Err(format!(
+                "activation '{other}' is unknown: use tanh, logistic or linear"
+            )),
+        }
+    }
+}
+
+/// z-score normalisation of one signal: `v_n = (v - mean) / std`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Normaliser {
+    /// Mean over the estimation part, in the signal's units.
+    pub mean: f64,
+    /// Standard deviation over the estimation part (> 0), in the signal's units.
+    pub std: f64,
+}
+
+impl Default for Normaliser {
+    fn default() -> Self {
+        Normaliser {
+            mean: 0.0,
+            std: 1.0,
+        }
+    }
+}
+
+impl Normaliser {
+    /// Mean and (population) standard deviation of `v`; `None` if `v` is
+    /// empty or constant (relative spread below 1e-12).
+    pub fn fit(v: &[f64]) -> Option<Normaliser> {
+        if v.is_empty() {
+            return None;
+        }
+        let n = v.len() as f64;
+        let mean = v.iter().sum::<f64>() / n;
+        let var = v.iter().map(|x| (x - mean) * (x - mean)).sum::<f64>() / n;
+        let std = var.sqrt();
+        let scale = v.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+        if !(std.is_finite() && std > 1e-12 * scale.max(f64::MIN_POSITIVE)) {
+            return None;
+        }
+        Some(Normaliser { mean, std })
+    }
+
+    /// Raw → normalised.
+    #[inline]
+    pub fn forward(&self, v: f64) -> f64 {
+        (v - self.mean) / self.std
+    }
+
+    /// Normalised → raw.
+    #[inline]
+    pub fn inverse(&self, v: f64) -> f64 {
+        v * self.std + self.mean
+    }
+
+    /// True when both numbers are finite and `std > 0`.
+    pub fn is_valid(&self) -> bool {
+        self.mean.is_finite() && self.std.is_finite() && self.std > 0.0
+    }
+}
+
+/// The normalisation of a NARX network: one [`Normaliser`] for the input `u`
+/// and one for the output `y`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, Default)]
+pub struct Normalisation {
+    /// Of the input `u`.
+    pub input: Normaliser,
+    /// Of the output `y` (also applied to the past outputs in the regressor).
+    pub output: Normaliser,
+}
+
+impl Normalisation {
+    /// Writes the normalised regressor `[y_past…, u_past…]` into `x`.
+    #[inline]
+    pub fn regressor(&self, y_past: &[f64], u_past: &[f64], x: &mut [f64]) {
+        let ny = y_past.len();
+        for (xi, &v) in x[..ny].iter_mut().zip(y_past) {
+            *xi = self.output.forward(v);
+        }
+        for (xi, &v) in x[ny..ny + u_past.len()].iter_mut().zip(u_past) {
+            *xi = self.input.forward(v);
+        }
+    }
+}
+
+/// The normalised regressor matrix of one range of a data set.
+#[derive(Clone, Debug)]
+pub struct Regressors {
+    /// Row-major `rows × width` normalised regressors.
+    pub x: Vec<f64>,
+    /// Normalised targets `y(t)`, one per row.
+    pub target: Vec<f64>,
+    /// Regressor width `ny + nu`.
+    pub width: usize,
+    /// The normalisation used (fitted on the estimation part).
+    pub norm: Normalisation,
+}
+
+impl Regressors {
+    /// Number of rows.
+    pub fn rows(&self) -> usize {
+        self.target.len()
+    }
+
+    /// Row `r` of the regressor matrix.
+    #[inline]
+    pub fn row(&self, r: usize) -> &[f64] {
+        &self.x[r * self.width..(r + 1) * self.width]
+    }
+}
+
+/// Checks the data, fits the normalisation on `estimation`, and builds the
+/// normalised regressors of every `t` in `estimation` with `t ≥ lags.start()`.
+/// `min_rows` is the number of rows the caller needs at least.
+pub fn build_regressors(
+    u: &[f64],
+    y: &[f64],
+    lags: Lags,
+    estimation: Range<usize>,
+    min_rows: usize,
+) -> Result<Regressors, NnError> {
+    if u.len() != y.len() {
+        return Err(NnError::LengthMismatch {
+            input: u.len(),
+            output: y.len(),
+        });
+    }
+    if estimation.start >= estimation.end || estimation.end > y.len() {
+        return Err(NnError::BadRange {
+            start: estimation.start,
+            end: estimation.end,
+            len: y.len(),
+        });
+    }
+    if lags.ny + lags.nu == 0 {
+        return Err(NnError::OutOfRange {
+            field: "ny + nu",
+            value: 0.0,
+            min: 1.0,
+            max: 256.0,
+        });
+    }
+    if lags.ny + lags.nu > crate::engine::ident::mlp::MAX_WIDTH {
+        return Err(NnError::OutOfRange {
+            field: "ny + nu",
+            value: (lags.ny + lags.nu) as f64,
+            min: 1.0,
+            max: crate::engine::ident::mlp::MAX_WIDTH as f64,
+        });
+    }
+    for (i, &v) in u[estimation.clone()].iter().enumerate() {
+        if !v.is_finite() {
+            return Err(NnError::NonFinite {
+                signal: "input",
+                index: estimation.start + i,
+            });
+        }
+    }
+    for (i, &v) in y[estimation.clone()].iter().enumerate() {
+        if !v.is_finite() {
+            return Err(NnError::NonFinite {
+                signal: "output",
+                index: estimation.start + i,
+            });
+        }
+    }
+    let first = estimation.start.max(lags.start());
+    let rows = estimation.end.saturating_sub(first);
+    if rows < min_rows.max(1) {
+        return Err(NnError::TooFewSamples {
+            needed: min_rows.max(1),
+            got: rows,
+        });
+    }
+    let output = Normaliser::fit(&y[estimation.clone()])
+        .ok_or(NnError::ConstantSignal { signal: "output" })?;
+    let input = if lags.nu == 0 {
+        Normaliser::default()
+    } else {
+        Normaliser::fit(&u[estimation.clone()])
+            .ok_or(NnError::ConstantSignal { signal: "input" })?
+    };
+    let norm = Normalisation { input, output };
+    let width = lags.ny + lags.nu;
+    let mut x = vec![0.0; rows * width];
+    let mut target = Vec::with_capacity(rows);
+    let mut yp = vec![0.0; lags.ny];
+    let mut up = vec![0.0; lags.nu];
+    for (r, t) in (first..estimation.end).enumerate() {
+        lags.gather(y, u, t, &mut yp, &mut up);
+        norm.regressor(&yp, &up, &mut x[r * width..(r + 1) * width]);
+        target.push(output.forward(y[t]));
+    }
+    Ok(Regressors {
+        x,
+        target,
+        width,
+        norm,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn regressor_rows_match_hand_built_lags() {
+        let u: Vec<f64> = (0..10).map(|k| k as f64).collect();
+        let y: Vec<f64> = (0..10).map(|k| (k * k) as f64).collect();
+        let lags = Lags {
+            ny: 2,
+            nu: 2,
+            delay: 1,
+        };
+        let r = build_regressors(&u, &y, lags, 0..10, 1).unwrap();
+        // start = max(2, 1 + 2 - 1) = 2, so rows t = 2..10.
+        assert_eq!(r.rows(), 8);
+        let row = r.row(1); // t = 3: y(2), y(1), u(2), u(1)
+        let n = r.norm;
+        assert_eq!(row[0], n.output.forward(4.0));
+        assert_eq!(row[1], n.output.forward(1.0));
+        assert_eq!(row[2], n.input.forward(2.0));
+        assert_eq!(row[3], n.input.forward(1.0));
+        assert_eq!(r.target[1], n.output.forward(9.0));
+        // Normaliser of 0..9: mean 4.5, population std sqrt(8.25).
+        assert!((n.input.mean - 4.5).abs() < 1e-15);
+        assert!((n.input.std - 8.25_f64.sqrt()).abs() < 1e-15);
+    }
+
+    #[test]
+    fn refuses_bad_data() {
+        let lags = Lags {
+            ny: 1,
+            nu: 1,
+            delay: 1,
+        };
+        let u = vec![1.0; 5];
+        let y = vec![0.0, 1.0, 2.0, 3.0, 4.0];
+        assert_eq!(
+            build_regressors(&u, &y, lags, 0..5, 1).unwrap_err(),
+            NnError::ConstantSignal { signal: "input" }
+        );
+        assert!(matches!(
+            build_regressors(&u[..4], &y, lags, 0..4, 1),
+            Err(NnError::LengthMismatch { .. })
+        ));
+        let mut y2 = y.clone();
+        y2[2] = f64::NAN;
+        let u2: Vec<f64> = (0..5).map(|k| k as f64).collect();
+        assert_eq!(
+            build_regressors(&u2, &y2, lags, 0..5, 1).unwrap_err(),
+            NnError::NonFinite {
+                signal: "output",
+                index: 2
+            }
+        );
+        assert!(matches!(
+            build_regressors(&u2, &y, lags, 0..9, 1),
+            Err(NnError::BadRange { .. })
+        ));
+    }
+
+    #[test]
+    fn activation_parses_and_displays() {
+        for a in [Activation::Tanh, Activation::Logistic, Activation::Linear] {
+            assert_eq!(a.name().parse::<Activation>().unwrap(), a);
+        }
+        assert!("relu".parse::<Activation>().is_err());
+    }
+}
