@@ -70,17 +70,116 @@ const fn spec(
 
 /// Every parameter, in form order: arm, simulation, excitation.
 pub const FIELDS: &[FieldSpec] = &[
-    spec("length", "Length", "m", 0.05, 5.0, false, 0.96, "beam length from the hub axis to the tip"),
-    spec("width", "Width", "m", 1e-3, 0.5, false, 19.008e-3, "beam width (the stiff direction)"),
-    spec("thickness", "Thickness", "m", 1e-4, 0.05, false, 3.2004e-3, "beam thickness (the bending direction)"),
-    spec("hub-inertia", "Hub inertia", "kg·m²", 0.0, 10.0, false, 5.8598e-4, "hub inertia I_h; 0 = a pin without inertia"),
-    spec("payload", "Payload", "kg", 0.0, 10.0, false, 0.0, "tip payload mass M_p"),
-    spec("damping", "Damping", "N·s", 0.0, 10.0, false, 0.0, "structural damping D_s of the -D_s y_xxt term"),
-    spec("youngs-modulus", "Young's modulus", "Pa", 1e6, 1e12, false, 71e9, "Young's modulus E"),
-    spec("density", "Density", "kg/m³", 100.0, 25000.0, false, 2710.0, "mass density per unit volume"),
-    spec("duration", "Duration", "s", 0.01, 60.0, false, 5.0, "simulated time"),
-    spec("segments", "Segments", "", 4.0, 200.0, true, 20.0, "number of FD segments n along the beam"),
-    spec("stability", "Stability factor", "", 1e-4, 0.25, false, 0.25, "λ = EI Δt²/(m Δx⁴); sets the FD step Δt"),
+    spec(
+        "length",
+        "Length",
+        "m",
+        0.05,
+        5.0,
+        false,
+        0.96,
+        "beam length from the hub axis to the tip",
+    ),
+    spec(
+        "width",
+        "Width",
+        "m",
+        1e-3,
+        0.5,
+        false,
+        19.008e-3,
+        "beam width (the stiff direction)",
+    ),
+    spec(
+        "thickness",
+        "Thickness",
+        "m",
+        1e-4,
+        0.05,
+        false,
+        3.2004e-3,
+        "beam thickness (the bending direction)",
+    ),
+    spec(
+        "hub-inertia",
+        "Hub inertia",
+        "kg·m²",
+        0.0,
+        10.0,
+        false,
+        5.8598e-4,
+        "hub inertia I_h; 0 = a pin without inertia",
+    ),
+    spec(
+        "payload",
+        "Payload",
+        "kg",
+        0.0,
+        10.0,
+        false,
+        0.0,
+        "tip payload mass M_p",
+    ),
+    spec(
+        "damping",
+        "Damping",
+        "N·s",
+        0.0,
+        10.0,
+        false,
+        0.0,
+        "structural damping D_s of the -D_s y_xxt term",
+    ),
+    spec(
+        "youngs-modulus",
+        "Young's modulus",
+        "Pa",
+        1e6,
+        1e12,
+        false,
+        71e9,
+        "Young's modulus E",
+    ),
+    spec(
+        "density",
+        "Density",
+        "kg/m³",
+        100.0,
+        25000.0,
+        false,
+        2710.0,
+        "mass density per unit volume",
+    ),
+    spec(
+        "duration",
+        "Duration",
+        "s",
+        0.01,
+        60.0,
+        false,
+        5.0,
+        "simulated time",
+    ),
+    spec(
+        "segments",
+        "Segments",
+        "",
+        4.0,
+        200.0,
+        true,
+        20.0,
+        "number of FD segments n along the beam",
+    ),
+    spec(
+        "stability",
+        "Stability factor",
+        "",
+        1e-4,
+        0.25,
+        false,
+        0.25,
+        "λ = EI Δt²/(m Δx⁴); sets the FD step Δt",
+    ),
     spec(
         "sample-period",
         "Sample period",
@@ -91,7 +190,16 @@ pub const FIELDS: &[FieldSpec] = &[
         0.005,
         "output sample period, rounded to whole FD steps, anti-alias filtered; 0 = every FD step",
     ),
-    spec("amplitude", "Amplitude", "N·m", 0.0, 100.0, false, DEFAULT_AMPLITUDE, "peak hub torque"),
+    spec(
+        "amplitude",
+        "Amplitude",
+        "N·m",
+        0.0,
+        100.0,
+        false,
+        DEFAULT_AMPLITUDE,
+        "peak hub torque",
+    ),
     spec(
         "pulse-width",
         "Pulse width",
@@ -102,7 +210,16 @@ pub const FIELDS: &[FieldSpec] = &[
         DEFAULT_PULSE_WIDTH,
         "PRBS clock period / random hold time / bang-bang half-width",
     ),
-    spec("seed", "Seed", "", 0.0, 4294967295.0, true, DEFAULT_SEED as f64, "seed of the PRBS registers and the random torque"),
+    spec(
+        "seed",
+        "Seed",
+        "",
+        0.0,
+        4294967295.0,
+        true,
+        DEFAULT_SEED as f64,
+        "seed of the PRBS registers and the random torque",
+    ),
 ];
 
 /// The field called `key`.
@@ -157,12 +274,24 @@ impl FieldSpec {
     }
 
     fn error(&self, message: String) -> FieldError {
-        FieldError { key: self.key, message }
+        FieldError {
+            key: self.key,
+            message,
+        }
     }
 
     fn range_error(&self, text: &str) -> FieldError {
-        let kind = if self.integer { "a whole number" } else { "a number" };
-        self.error(format!("{} must be {kind} in {}, got '{}'", self.name(), self.range(), text))
+        let kind = if self.integer {
+            "a whole number"
+        } else {
+            "a number"
+        };
+        self.error(format!(
+            "{} must be {kind} in {}, got '{}'",
+            self.name(),
+            self.range(),
+            text
+        ))
     }
 }
 
@@ -170,7 +299,14 @@ impl FieldSpec {
 pub fn parse_field(spec: &FieldSpec, text: &str) -> Result<f64, FieldError> {
     let t = text.trim();
     match t.parse::<f64>() {
-        Ok(v) if v.is_finite() && v >= spec.min && v <= spec.max && (!spec.integer || v == v.trunc()) => Ok(v),
+        Ok(v)
+            if v.is_finite()
+                && v >= spec.min
+                && v <= spec.max
+                && (!spec.integer || v == v.trunc()) =>
+        {
+            Ok(v)
+        }
         _ => Err(spec.range_error(t)),
     }
 }
@@ -188,7 +324,10 @@ impl Setup {
     /// Builds a setup from raw field text: `text(key)` gives a field's text
     /// (`None` = use its default). Runs the per-field checks, then (on
     /// fields that passed) the cross-field checks. Returns every error.
-    pub fn from_text(text: impl Fn(&str) -> Option<String>, excitation: ExcitationKind) -> Result<Setup, Vec<FieldError>> {
+    pub fn from_text(
+        text: impl Fn(&str) -> Option<String>,
+        excitation: ExcitationKind,
+    ) -> Result<Setup, Vec<FieldError>> {
         let mut errors = Vec::new();
         let mut values = [0.0; FIELDS.len()];
         for (v, spec) in values.iter_mut().zip(FIELDS) {
@@ -231,14 +370,26 @@ impl Setup {
         // Cross-field checks use other fields' values; skip them when those
         // are themselves invalid (their own error already says why).
         let bad = |keys: &[&str]| errors.iter().any(|e: &FieldError| keys.contains(&e.key));
-        let arm_keys = ["length", "width", "thickness", "hub-inertia", "damping", "youngs-modulus", "density"];
+        let arm_keys = [
+            "length",
+            "width",
+            "thickness",
+            "hub-inertia",
+            "damping",
+            "youngs-modulus",
+            "density",
+        ];
         let mut cross = Vec::new();
         if !bad(&arm_keys) && !bad(&["stability", "segments"]) {
             let skip: Vec<&'static str> = errors.iter().map(|e| e.key).collect();
             cross.extend(setup.cross_check(&skip));
         }
         errors.extend(cross);
-        if errors.is_empty() { Ok(setup) } else { Err(errors) }
+        if errors.is_empty() {
+            Ok(setup)
+        } else {
+            Err(errors)
+        }
     }
 
     /// The cross-field checks of a setup whose fields are each in range.
@@ -309,10 +460,54 @@ impl Setup {
         errors
     }
 
+    /// Only the arm fields (per-field checks, no FD limits): for the
+    /// analytic modes, which need no FD step.
+    pub fn arm_from_text(
+        text: impl Fn(&str) -> Option<String>,
+    ) -> Result<ArmParams, Vec<FieldError>> {
+        const ARM_KEYS: [&str; 8] = [
+            "length",
+            "width",
+            "thickness",
+            "hub-inertia",
+            "payload",
+            "damping",
+            "youngs-modulus",
+            "density",
+        ];
+        let mut errors = Vec::new();
+        let mut v = [0.0; 8];
+        for (slot, key) in v.iter_mut().zip(ARM_KEYS) {
+            let spec = field(key).expect("known key");
+            *slot = match text(key) {
+                None => spec.default,
+                Some(t) => parse_field(spec, &t).unwrap_or_else(|e| {
+                    errors.push(e);
+                    spec.default
+                }),
+            };
+        }
+        if !errors.is_empty() {
+            return Err(errors);
+        }
+        Ok(ArmParams {
+            length: v[0],
+            width: v[1],
+            thickness: v[2],
+            hub_inertia: v[3],
+            payload: v[4],
+            damping: v[5],
+            youngs_modulus: v[6],
+            density: v[7],
+        })
+    }
+
     /// The FD step Δt of these settings, s: `sqrt(λ m Δx⁴/EI)`.
     pub fn fd_dt(&self) -> f64 {
         let dx = self.arm.length / self.sim.segments as f64;
-        (self.sim.stability * self.arm.mass_per_length() * dx.powi(4) / self.arm.flexural_rigidity()).sqrt()
+        (self.sim.stability * self.arm.mass_per_length() * dx.powi(4)
+            / self.arm.flexural_rigidity())
+        .sqrt()
     }
 
     /// The current numeric value of the field `key` (the inverse of
@@ -346,7 +541,10 @@ mod tests {
     use std::collections::HashMap;
 
     fn from(pairs: &[(&str, &str)]) -> Result<Setup, Vec<FieldError>> {
-        let map: HashMap<String, String> = pairs.iter().map(|(k, v)| (k.to_string(), v.to_string())).collect();
+        let map: HashMap<String, String> = pairs
+            .iter()
+            .map(|(k, v)| (k.to_string(), v.to_string()))
+            .collect();
         Setup::from_text(|k| map.get(k).cloned(), ExcitationKind::Prbs)
     }
 
@@ -363,8 +561,15 @@ mod tests {
 
     #[test]
     fn round_trip_through_value() {
-        let s = from(&[("length", "0.8"), ("payload", "0.02"), ("segments", "40"), ("seed", "7")]).unwrap();
-        let again = Setup::from_text(|k| s.value(k).map(|v| v.to_string()), ExcitationKind::Prbs).unwrap();
+        let s = from(&[
+            ("length", "0.8"),
+            ("payload", "0.02"),
+            ("segments", "40"),
+            ("seed", "7"),
+        ])
+        .unwrap();
+        let again =
+            Setup::from_text(|k| s.value(k).map(|v| v.to_string()), ExcitationKind::Prbs).unwrap();
         assert_eq!(s, again);
         assert_eq!(s.arm.length, 0.8);
         assert_eq!(s.sim.segments, 40);
@@ -376,14 +581,29 @@ mod tests {
         let e = from(&[("length", "abc")]).unwrap_err();
         assert_eq!(e.len(), 1);
         assert_eq!(e[0].key, "length");
-        assert_eq!(e[0].to_string(), "length (m) must be a number in 0.05..=5, got 'abc'");
+        assert_eq!(
+            e[0].to_string(),
+            "length (m) must be a number in 0.05..=5, got 'abc'"
+        );
         let e = from(&[("segments", "3.5")]).unwrap_err();
-        assert_eq!(e[0].to_string(), "segments must be a whole number in 4..=200, got '3.5'");
+        assert_eq!(
+            e[0].to_string(),
+            "segments must be a whole number in 4..=200, got '3.5'"
+        );
         let e = from(&[("youngs-modulus", "inf"), ("payload", "NaN")]).unwrap_err();
-        assert_eq!(e[0].to_string(), "payload (kg) must be a number in 0..=10, got 'NaN'");
-        assert_eq!(e[1].to_string(), "young's modulus (Pa) must be a number in 1e6..=1e12, got 'inf'");
+        assert_eq!(
+            e[0].to_string(),
+            "payload (kg) must be a number in 0..=10, got 'NaN'"
+        );
+        assert_eq!(
+            e[1].to_string(),
+            "young's modulus (Pa) must be a number in 1e6..=1e12, got 'inf'"
+        );
         let e = from(&[("pulse-width", "")]).unwrap_err();
-        assert_eq!(e[0].to_string(), "pulse width (s) must be a number in 1e-4..=10, got ''");
+        assert_eq!(
+            e[0].to_string(),
+            "pulse width (s) must be a number in 1e-4..=10, got ''"
+        );
     }
 
     #[test]
@@ -403,7 +623,12 @@ mod tests {
     fn hub_row_limit_and_sample_period() {
         let e = from(&[("hub-inertia", "1e-6")]).unwrap_err();
         assert_eq!(e[0].key, "hub-inertia");
-        assert!(e[0].message.starts_with("hub inertia (kg·m²) must be 0 or at least"), "{}", e[0]);
+        assert!(
+            e[0].message
+                .starts_with("hub inertia (kg·m²) must be 0 or at least"),
+            "{}",
+            e[0]
+        );
         assert!(from(&[("hub-inertia", "0")]).is_ok());
         let e = from(&[("sample-period", "1e-4")]).unwrap_err();
         assert_eq!(e[0].key, "sample-period");

@@ -113,7 +113,9 @@ pub fn simulate(setup: &Setup) -> Result<Simulation, SimError> {
 
     let surface_every = rows.div_ceil(MAX_SURFACE_ROWS);
     let surface_rows = rows.div_ceil(surface_every);
-    let x: Vec<f64> = (0..=n).map(|i| i as f64 * setup.arm.length / n as f64).collect();
+    let x: Vec<f64> = (0..=n)
+        .map(|i| i as f64 * setup.arm.length / n as f64)
+        .collect();
     let mut surface = Surface {
         x,
         times: Vec::with_capacity(surface_rows),
@@ -123,7 +125,9 @@ pub fn simulate(setup: &Setup) -> Result<Simulation, SimError> {
     let mut profile = vec![0.0; n + 1];
 
     let mut filter = AntiAlias::new(dt, factor, SIGNALS.len());
-    let mut columns: Vec<Vec<f64>> = (0..SIGNALS.len()).map(|_| Vec::with_capacity(rows)).collect();
+    let mut columns: Vec<Vec<f64>> = (0..SIGNALS.len())
+        .map(|_| Vec::with_capacity(rows))
+        .collect();
     let mut frame = [0.0; SIGNALS.len()];
     let mut filtered = [0.0; SIGNALS.len()];
     for (j, &tau) in torque.iter().enumerate() {

@@ -6,7 +6,11 @@ mod cli {
     use clap::{Parser, Subcommand};
 
     #[derive(Parser)]
-    #[command(name = "flexarm", version, about = "FlexArm Lab: flexible manipulator simulation, identification and validation")]
+    #[command(
+        name = "flexarm",
+        version,
+        about = "FlexArm Lab: flexible manipulator simulation, identification and validation"
+    )]
     struct Cli {
         #[command(subcommand)]
         command: Command,
@@ -42,6 +46,8 @@ mod cli {
     }
 }
 
+#[cfg(not(target_arch = "wasm32"))]
+mod args;
 #[cfg(not(target_arch = "wasm32"))]
 mod control;
 #[cfg(not(target_arch = "wasm32"))]

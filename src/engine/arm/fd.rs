@@ -35,9 +35,9 @@ pub const MAX_SEGMENTS: usize = 10_000;
 /// few hundred steps of growing).
 const RUNAWAY_LENGTHS: f64 = 1e6;
 
-/// Margin of the hub-row limit over the measured stability edge of the
+/// Margin of the hub-row limit over the exact stability edge of the
 /// coupled hub/beam rows (see [`hub_inertia_limit`]).
-const HUB_LIMIT_FACTOR: f64 = 1.0;
+pub const HUB_LIMIT_MARGIN: f64 = 1.01;
 
 /// Why the solver refused settings or stopped.
 #[derive(Clone, Debug, PartialEq)]
@@ -154,16 +154,96 @@ pub fn stability_limit(arm: &ArmParams) -> f64 {
     r * r
 }
 
-/// The smallest stable positive hub inertia, kg·m², at `segments` and λ.
+/// The smallest stable positive hub inertia, kg·m², at `segments` and λ
+/// (times a 1 % margin, [`HUB_LIMIT_MARGIN`]).
 ///
-/// The hub row alone is a leapfrog oscillator `I_h s'' = -(2EI/Δx) s + …`
-/// (from `y_{-1} = y_1 - 2Δx s`), stable for `ω²Δt² = 2EIΔt²/(I_h Δx) ≤ 4`,
-/// i.e. `I_h ≥ EIΔt²/(2Δx) = λ m Δx³/2`. Its coupling to the beam rows moves
-/// the edge a little; [`HUB_LIMIT_FACTOR`] carries the measured ratio
-/// (tests bracket it from both sides).
+/// Derivation. Without damping and torque the scheme is
+/// `δ_t² u = -A u` for `u = (σ, y_1 … y_n)`, `σ = Δx·s`, and leapfrog is
+/// stable while every eigenvalue of `A` lies in `[0, 4]`. With
+/// `G = EIΔt²/Δx = λ m Δx³` the rows of `A` are
+///
+/// ```text
+/// hub:    (2G σ - 2G y_1)/I_h                      (from y_{-1} = y_1 - 2σ)
+/// i = 1:  c (-2σ + 7y_1 - 4y_2 + y_3)
+/// i = 2:  c (-4y_1 + 6y_2 - 4y_3 + y_4)
+/// i = 3..n-2: c (y_{i-2} - 4y_{i-1} + 6y_i - 4y_{i+1} + y_{i+2})
+/// i = n-1: c (y_{n-3} - 4y_{n-2} + 5y_{n-1} - 2y_n)
+/// i = n:  c (2y_{n-2} - 4y_{n-1} + 2y_n)/(1 + κ),  κ = 2M_p/(mΔx)
+/// ```
+///
+/// As `I_h` falls, the top eigenvalue rises through 4; the edge is where
+/// `det(A - 4·1) = 0`. Multiplying the hub row by `I_h` makes that
+/// determinant affine in `I_h`; with the Schur complement over the beam
+/// block `C = (A - 4·1)_{yy}`, `b = -2c e_1`, `C z = b`:
+/// `I_edge = (G/2)(1 + z_1)`. `G/2` alone is the hub row's own leapfrog
+/// limit (`2G/I_h ≤ 4`); the beam's coupling raises it (by 6 % at λ = 0.1,
+/// 39 % at λ = 0.25 for n = 20). `C` is banded (bandwidth 2), so this costs
+/// O(n). The damping term is left out: the limit is that of the undamped
+/// scheme.
 pub fn hub_inertia_limit(arm: &ArmParams, segments: usize, stability: f64) -> f64 {
-    let dx = arm.length / segments.max(1) as f64;
-    HUB_LIMIT_FACTOR * stability * arm.mass_per_length() * dx.powi(3) / 2.0
+    let n = segments.max(4);
+    let m = arm.mass_per_length();
+    let dx = arm.length / n as f64;
+    let c = stability;
+    let g = c * m * dx.powi(3);
+    let kappa = 2.0 * arm.payload / (m * dx);
+    // Band rows of C: band[r][q] is the coefficient of y_{r+1+q-2} in row r.
+    let mut band = vec![[0.0f64; 5]; n];
+    for (r, row) in band.iter_mut().enumerate() {
+        let i = r + 1;
+        let coeffs: [f64; 5] = if i == 1 {
+            [0.0, 0.0, 7.0, -4.0, 1.0]
+        } else if i == 2 {
+            [0.0, -4.0, 6.0, -4.0, 1.0]
+        } else if i == n - 1 {
+            [1.0, -4.0, 5.0, -2.0, 0.0]
+        } else if i == n {
+            let w = 1.0 / (1.0 + kappa);
+            [2.0 * w, -4.0 * w, 2.0 * w, 0.0, 0.0]
+        } else {
+            [1.0, -4.0, 6.0, -4.0, 1.0]
+        };
+        for (q, v) in row.iter_mut().enumerate() {
+            *v = c * coeffs[q];
+        }
+        row[2] -= 4.0;
+    }
+    let mut rhs = vec![0.0; n];
+    rhs[0] = -2.0 * c;
+    let z = solve_banded(&mut band, &mut rhs);
+    HUB_LIMIT_MARGIN * 0.5 * g * (1.0 + z)
+}
+
+/// Solves the bandwidth-2 system in place by Gaussian elimination without
+/// pivoting (C is similar to a negative-definite matrix for a stable
+/// interior, so its leading minors do not vanish) and returns `x_1`.
+fn solve_banded(band: &mut [[f64; 5]], rhs: &mut [f64]) -> f64 {
+    let n = band.len();
+    for k in 0..n {
+        let pivot = band[k][2];
+        for i in (k + 1)..(k + 3).min(n) {
+            // Entry (i, k) sits at q = k - i + 2.
+            let q = k + 2 - i;
+            let f = band[i][q] / pivot;
+            if f == 0.0 {
+                continue;
+            }
+            for col in k..(k + 3).min(n) {
+                let (qi, qk) = (col + 2 - i, col + 2 - k);
+                band[i][qi] -= f * band[k][qk];
+            }
+            rhs[i] -= f * rhs[k];
+        }
+    }
+    let mut x = vec![0.0; n];
+    for k in (0..n).rev() {
+        let mut acc = rhs[k];
+        for col in (k + 1)..(k + 3).min(n) {
+            acc -= band[k][col + 2 - k] * x[col];
+        }
+        x[k] = acc / band[k][2];
+    }
+    x[0]
 }
 
 /// The explicit FD solver. Build with [`FdSolver::new`], advance with
@@ -202,7 +282,13 @@ pub struct FdSolver {
     steps: u64,
 }
 
-fn check(field: &'static str, unit: &'static str, value: f64, min: f64, max: f64) -> Result<(), FdError> {
+fn check(
+    field: &'static str,
+    unit: &'static str,
+    value: f64,
+    min: f64,
+    max: f64,
+) -> Result<(), FdError> {
     if value.is_finite() && value >= min && value <= max {
         Ok(())
     } else {
@@ -258,7 +344,11 @@ impl FdSolver {
     /// Like [`FdSolver::new`] but without the stability and hub-row checks:
     /// for demonstrating and testing divergence. Basic validity (positive,
     /// finite parameters, 4..=10000 segments, λ > 0) is still checked.
-    pub fn new_unchecked(arm: &ArmParams, segments: usize, stability: f64) -> Result<FdSolver, FdError> {
+    pub fn new_unchecked(
+        arm: &ArmParams,
+        segments: usize,
+        stability: f64,
+    ) -> Result<FdSolver, FdError> {
         check_positive("length", "m", arm.length)?;
         check_positive("width", "m", arm.width)?;
         check_positive("thickness", "m", arm.thickness)?;
@@ -300,7 +390,11 @@ impl FdSolver {
             c,
             d,
             kappa: 2.0 * arm.payload / (m * dx),
-            hub_gain: if pinned { 0.0 } else { dt * dt / arm.hub_inertia },
+            hub_gain: if pinned {
+                0.0
+            } else {
+                dt * dt / arm.hub_inertia
+            },
             pinned,
             ei_dx2: ei / (dx * dx),
             dx2_ei: dx * dx / ei,
@@ -445,7 +539,11 @@ impl FdSolver {
     /// # Panics
     /// If `total.len() != segments() + 1`.
     pub fn profile(&self, total: &mut [f64]) {
-        assert_eq!(total.len(), self.n + 1, "profile buffer must hold n+1 points");
+        assert_eq!(
+            total.len(),
+            self.n + 1,
+            "profile buffer must hold n+1 points"
+        );
         total.copy_from_slice(&self.y1[1..self.n + 2]);
     }
 }

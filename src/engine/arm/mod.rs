@@ -16,8 +16,10 @@
 mod fd;
 mod modes;
 
-pub use fd::{FdError, FdSolver, Outputs, hub_inertia_limit, stability_limit};
-pub use modes::{frequency_equation, natural_frequencies};
+pub use fd::{
+    FdError, FdSolver, HUB_LIMIT_MARGIN, MAX_SEGMENTS, Outputs, hub_inertia_limit, stability_limit,
+};
+pub use modes::{MAX_MODES, eigenvalues, frequency_equation, natural_frequencies};
 
 use serde::{Deserialize, Serialize};
 

@@ -34,7 +34,8 @@ pub fn frequency_equation(lambda: f64, eta: f64, mu: f64) -> f64 {
     let th = (1.0 - e) / (1.0 + e);
     let sech = 2.0 * (-lambda).exp() / (1.0 + e);
     let a = s - c * th; // (sin cosh - cos sinh)/cosh
-    a + 2.0 * mu * lambda * s * th + eta * lambda.powi(3) * (sech + c) - eta * mu * lambda.powi(4) * a
+    a + 2.0 * mu * lambda * s * th + eta * lambda.powi(3) * (sech + c)
+        - eta * mu * lambda.powi(4) * a
 }
 
 /// Roots `λ_k = β_k L` of the frequency equation, ascending, rigid mode excluded.
@@ -121,7 +122,8 @@ mod tests {
             [-s, sh, c + ch],
             [-c + r * s, ch + r * sh, -s + sh + r * (ch - c)],
         ];
-        a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1]) - a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0])
+        a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1])
+            - a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0])
             + a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0])
     }
 

@@ -43,7 +43,11 @@ pub enum ExcitationKind {
 
 impl ExcitationKind {
     /// All kinds, in the order the page lists them.
-    pub const ALL: [ExcitationKind; 3] = [ExcitationKind::Prbs, ExcitationKind::Random, ExcitationKind::BangBang];
+    pub const ALL: [ExcitationKind; 3] = [
+        ExcitationKind::Prbs,
+        ExcitationKind::Random,
+        ExcitationKind::BangBang,
+    ];
 
     /// Human label: "Composite PRBS", "Random", "Bang-bang".
     pub fn label(self) -> &'static str {
@@ -76,7 +80,11 @@ pub struct ParseExcitationError(pub String);
 
 impl fmt::Display for ParseExcitationError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "excitation must be one of prbs, random, bang-bang, got '{}'", self.0)
+        write!(
+            f,
+            "excitation must be one of prbs, random, bang-bang, got '{}'",
+            self.0
+        )
     }
 }
 
@@ -159,7 +167,11 @@ impl Lfsr {
 }
 
 /// (bits, tap, clock multiple, weight) of the composite PRBS.
-const PRBS_REGISTERS: [(u32, u32, f64, f64); 3] = [(9, 5, 1.0, 0.5), (7, 6, 3.0, 1.0 / 3.0), (5, 3, 7.0, 1.0 / 6.0)];
+const PRBS_REGISTERS: [(u32, u32, f64, f64); 3] = [
+    (9, 5, 1.0, 0.5),
+    (7, 6, 3.0, 1.0 / 3.0),
+    (5, 3, 7.0, 1.0 / 6.0),
+];
 
 impl Excitation {
     /// The torque at `t_k = k·dt`, k = 0..steps, N·m. Returns zeros for a
@@ -183,7 +195,8 @@ impl Excitation {
         match self.kind {
             ExcitationKind::Prbs => {
                 let mut rng = Xoshiro256PlusPlus::seed_from_u64(self.seed);
-                let mut regs = PRBS_REGISTERS.map(|(bits, tap, _, _)| Lfsr::new(bits, tap, rng.random::<u32>()));
+                let mut regs = PRBS_REGISTERS
+                    .map(|(bits, tap, _, _)| Lfsr::new(bits, tap, rng.random::<u32>()));
                 let mut ticks = [0u64; 3];
                 for (k, u) in out.iter_mut().enumerate() {
                     let mut sum = 0.0;
@@ -292,9 +305,15 @@ mod tests {
         for k in ExcitationKind::ALL {
             assert_eq!(k.key().parse::<ExcitationKind>().unwrap(), k);
             assert_eq!(k.label().parse::<ExcitationKind>().unwrap(), k);
-            assert_eq!(serde_json::to_string(&k).unwrap(), format!("\"{}\"", k.key()));
+            assert_eq!(
+                serde_json::to_string(&k).unwrap(),
+                format!("\"{}\"", k.key())
+            );
         }
         let err = "sine".parse::<ExcitationKind>().unwrap_err();
-        assert_eq!(err.to_string(), "excitation must be one of prbs, random, bang-bang, got 'sine'");
+        assert_eq!(
+            err.to_string(),
+            "excitation must be one of prbs, random, bang-bang, got 'sine'"
+        );
     }
 }

@@ -113,8 +113,16 @@ impl AntiAlias {
     /// # Panics
     /// If `frame` or `out` is not as long as the channel count.
     pub fn push(&mut self, frame: &[f64], out: &mut [f64]) -> bool {
-        assert_eq!(frame.len(), self.state.len(), "frame length must equal the channel count");
-        assert_eq!(out.len(), self.state.len(), "output length must equal the channel count");
+        assert_eq!(
+            frame.len(),
+            self.state.len(),
+            "frame length must equal the channel count"
+        );
+        assert_eq!(
+            out.len(),
+            self.state.len(),
+            "output length must equal the channel count"
+        );
         let keep = self.count.is_multiple_of(self.factor as u64);
         self.count += 1;
         if self.factor == 1 {

@@ -1,0 +1,145 @@
+//! Option groups shared by the `flexarm` subcommands: ARM, SIM and
+//! EXCITATION of INTERFACES.md. Every option is taken as raw text and
+//! validated by `engine::params` (the same code as the page), so a bad
+//! value gets the page's message, prefixed with the option name. Help texts
+//! come from `params::FIELDS`: unit, valid range and default.
+
+use flexarm::engine::arm::ArmParams;
+use flexarm::engine::params::{self, FieldError, Setup};
+use flexarm::engine::signal::ExcitationKind;
+
+/// "Beam length from the hub axis to the tip [m, 0.05..=5, default 0.96]".
+fn help(key: &str) -> String {
+    let f = params::field(key).expect("known key");
+    let mut h = String::new();
+    let mut chars = f.help.chars();
+    if let Some(c) = chars.next() {
+        h.extend(c.to_uppercase());
+        h.push_str(chars.as_str());
+    }
+    let unit = if f.unit.is_empty() {
+        String::new()
+    } else {
+        format!("{}, ", f.unit)
+    };
+    format!("{h} [{unit}{}, default {}]", f.range(), f.default)
+}
+
+/// ARM options.
+#[derive(clap::Args, Debug, Clone, Default)]
+#[command(next_help_heading = "Arm")]
+pub struct ArmArgs {
+    #[arg(long, value_name = "M", allow_hyphen_values = true, help = help("length"))]
+    pub length: Option<String>,
+    #[arg(long, value_name = "M", allow_hyphen_values = true, help = help("width"))]
+    pub width: Option<String>,
+    #[arg(long, value_name = "M", allow_hyphen_values = true, help = help("thickness"))]
+    pub thickness: Option<String>,
+    #[arg(long = "hub-inertia", value_name = "KG_M2", allow_hyphen_values = true, help = help("hub-inertia"))]
+    pub hub_inertia: Option<String>,
+    #[arg(long, value_name = "KG", allow_hyphen_values = true, help = help("payload"))]
+    pub payload: Option<String>,
+    #[arg(long, value_name = "N_S", allow_hyphen_values = true, help = help("damping"))]
+    pub damping: Option<String>,
+    #[arg(long = "youngs-modulus", value_name = "PA", allow_hyphen_values = true, help = help("youngs-modulus"))]
+    pub youngs_modulus: Option<String>,
+    #[arg(long, value_name = "KG_M3", allow_hyphen_values = true, help = help("density"))]
+    pub density: Option<String>,
+}
+
+/// SIM options.
+#[derive(clap::Args, Debug, Clone, Default)]
+#[command(next_help_heading = "Simulation")]
+pub struct SimArgs {
+    #[arg(long, value_name = "S", allow_hyphen_values = true, help = help("duration"))]
+    pub duration: Option<String>,
+    #[arg(long, value_name = "N", allow_hyphen_values = true, help = help("segments"))]
+    pub segments: Option<String>,
+    #[arg(long, value_name = "LAMBDA", allow_hyphen_values = true, help = help("stability"))]
+    pub stability: Option<String>,
+    #[arg(long = "sample-period", value_name = "S", allow_hyphen_values = true, help = help("sample-period"))]
+    pub sample_period: Option<String>,
+}
+
+/// EXCITATION options.
+#[derive(clap::Args, Debug, Clone, Default)]
+#[command(next_help_heading = "Excitation")]
+pub struct ExcitationArgs {
+    /// Hub torque signal: prbs (composite PRBS), random, bang-bang [default prbs]
+    #[arg(long, value_name = "KIND", allow_hyphen_values = true)]
+    pub excitation: Option<String>,
+    #[arg(long, value_name = "N_M", allow_hyphen_values = true, help = help("amplitude"))]
+    pub amplitude: Option<String>,
+    #[arg(long = "pulse-width", value_name = "S", allow_hyphen_values = true, help = help("pulse-width"))]
+    pub pulse_width: Option<String>,
+    #[arg(long, value_name = "N", allow_hyphen_values = true, help = help("seed"))]
+    pub seed: Option<String>,
+}
+
+impl ArmArgs {
+    fn text(&self, key: &str) -> Option<String> {
+        match key {
+            "length" => self.length.clone(),
+            "width" => self.width.clone(),
+            "thickness" => self.thickness.clone(),
+            "hub-inertia" => self.hub_inertia.clone(),
+            "payload" => self.payload.clone(),
+            "damping" => self.damping.clone(),
+            "youngs-modulus" => self.youngs_modulus.clone(),
+            "density" => self.density.clone(),
+            _ => None,
+        }
+    }
+
+    /// The arm alone (per-field checks only).
+    pub fn arm(&self) -> Result<ArmParams, String> {
+        Setup::arm_from_text(|k| self.text(k)).map_err(|e| report(&e))
+    }
+}
+
+impl SimArgs {
+    fn text(&self, key: &str) -> Option<String> {
+        match key {
+            "duration" => self.duration.clone(),
+            "segments" => self.segments.clone(),
+            "stability" => self.stability.clone(),
+            "sample-period" => self.sample_period.clone(),
+            _ => None,
+        }
+    }
+}
+
+impl ExcitationArgs {
+    fn text(&self, key: &str) -> Option<String> {
+        match key {
+            "amplitude" => self.amplitude.clone(),
+            "pulse-width" => self.pulse_width.clone(),
+            "seed" => self.seed.clone(),
+            _ => None,
+        }
+    }
+}
+
+/// One line per error: "--length: length (m) must be a number in 0.05..=5, got 'abc'".
+fn report(errors: &[FieldError]) -> String {
+    errors
+        .iter()
+        .map(|e| format!("--{}: {}", e.key, e.message))
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+/// The validated setup of the three option groups.
+pub fn setup(arm: &ArmArgs, sim: &SimArgs, exc: &ExcitationArgs) -> Result<Setup, String> {
+    let kind = match &exc.excitation {
+        None => ExcitationKind::default(),
+        Some(t) => t
+            .parse::<ExcitationKind>()
+            .map_err(|e| format!("--excitation: {e}"))?,
+    };
+    Setup::from_text(
+        |k| arm.text(k).or_else(|| sim.text(k)).or_else(|| exc.text(k)),
+        kind,
+    )
+    .map_err(|e| report(&e))
+}
