@@ -539,7 +539,9 @@ mod tests {
     #[test]
     fn unstable_free_runs_get_a_finite_ordered_penalty() {
         let u: Vec<f64> = (0..200).map(|k| ((k * 7919) % 13) as f64 - 6.0).collect();
-        let y: Vec<f64> = (0..200).map(|k| ((k * 104_729) % 11) as f64 - 5.0).collect();
+        let y: Vec<f64> = (0..200)
+            .map(|k| ((k * 104_729) % 11) as f64 - 5.0)
+            .collect();
         let lags = Lags {
             ny: 1,
             nu: 1,

@@ -233,7 +233,10 @@ mod tests {
         ));
         assert!(matches!(
             Layout::new(vec![(0.0, 1.0)], 53, false),
-            Err(GaError::OutOfRange { field: "precision", .. })
+            Err(GaError::OutOfRange {
+                field: "precision",
+                ..
+            })
         ));
     }
 }

@@ -122,7 +122,11 @@ impl<F: Objective> Ga<F> {
     // Decodes row i of the population (or of the offspring) into `params`
     // and evaluates it.
     fn evaluate_row(&mut self, i: usize, offspring: bool) -> f64 {
-        let m = if offspring { &self.offspring } else { &self.chrom };
+        let m = if offspring {
+            &self.offspring
+        } else {
+            &self.chrom
+        };
         self.layout
             .decode(&m[i * self.len..(i + 1) * self.len], &mut self.params);
         let v = self.objective.evaluate(&self.params);
@@ -277,7 +281,11 @@ mod tests {
             assert!(s.best_sse <= prev);
             // GGAP = 0.9 of 40 → 36 offspring, 4 parents survive: the best
             // ever seen is always still in the population.
-            let pop_best = ga.objectives().iter().cloned().fold(f64::INFINITY, f64::min);
+            let pop_best = ga
+                .objectives()
+                .iter()
+                .cloned()
+                .fold(f64::INFINITY, f64::min);
             assert_eq!(pop_best, s.best_sse);
             assert!(s.mean_sse.is_finite() && s.mean_sse >= s.best_sse);
             prev = s.best_sse;

@@ -208,7 +208,10 @@ mod tests {
             for (i, &f) in fit.iter().enumerate() {
                 let e = sel.len() as f64 * f / total;
                 let c = sel.iter().filter(|&&s| s == i).count() as f64;
-                assert!(c >= e.floor() && c <= e.ceil(), "individual {i}: {c} vs {e}");
+                assert!(
+                    c >= e.floor() && c <= e.ceil(),
+                    "individual {i}: {c} vs {e}"
+                );
             }
         }
     }
