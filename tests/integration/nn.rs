@@ -53,7 +53,8 @@ fn jacobian_matches_central_differences() {
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(42);
     for hidden in shapes {
         // Every activation in every layer, plus one mixed network per depth.
-        let mut act_sets: Vec<Vec<Activation>> = acts.iter().map(|&a| vec![a; hidden.len()]).collect();
+        let mut act_sets: Vec<Vec<Activation>> =
+            acts.iter().map(|&a| vec![a; hidden.len()]).collect();
         act_sets.push((0..hidden.len()).map(|l| acts[l % 3]).collect());
         for act in act_sets {
             let net = Net::new(3, hidden, &act).unwrap();
@@ -79,7 +80,10 @@ fn jacobian_matches_central_differences() {
                     den += fd * fd;
                 }
                 let rel = (num / den).sqrt();
-                assert!(rel < 1e-6, "hidden {hidden:?} {act:?}: relative error {rel:e}");
+                assert!(
+                    rel < 1e-6,
+                    "hidden {hidden:?} {act:?}: relative error {rel:e}"
+                );
             }
         }
     }
@@ -106,7 +110,10 @@ fn model_forward_equals_net_forward() {
     let p = m.params();
     let mut buf = net.buffers();
     let x = [0.3, -0.2, 0.9, -1.4];
-    assert_eq!(m.forward_normalised(&x).to_bits(), net.forward(&p, &x, &mut buf).to_bits());
+    assert_eq!(
+        m.forward_normalised(&x).to_bits(),
+        net.forward(&p, &x, &mut buf).to_bits()
+    );
 }
 
 #[test]
@@ -148,7 +155,11 @@ fn mlp_recovers_the_narx_system() {
     let mut tr = MlpTrainer::new(&u, &y, &cfg, 0..1000).unwrap();
     let reports = tr.run();
     let fit = test_half_mpo_fit(&tr.model(), &u, &y);
-    eprintln!("mlp lm ny=nu=1: {} epochs, stop {:?}, test mpo fit {fit:.2} %", reports.len(), reports.last().unwrap().stop);
+    eprintln!(
+        "mlp lm ny=nu=1: {} epochs, stop {:?}, test mpo fit {fit:.2} %",
+        reports.len(),
+        reports.last().unwrap().stop
+    );
     assert!(fit >= 95.0, "mlp free-run fit {fit} %");
 
     // Over-parameterised lags and two hidden layers still recover it.
@@ -200,7 +211,10 @@ fn rbf_recovers_the_narx_system() {
         };
         let m = fit_rbf(&u, &y, &cfg, 0..1000).unwrap();
         let fit = test_half_mpo_fit(&m, &u, &y);
-        eprintln!("rbf {selection}: width {:.3}, test mpo fit {fit:.2} %", m.width);
+        eprintln!(
+            "rbf {selection}: width {:.3}, test mpo fit {fit:.2} %",
+            m.width
+        );
         assert!(fit >= 97.0, "rbf {selection} free-run fit {fit} %");
     }
 }
@@ -212,7 +226,11 @@ fn weight_bits(m: &MlpModel) -> Vec<u64> {
 #[test]
 fn training_is_deterministic_for_a_seed() {
     let (u, y) = narx_system(600, 0.01, 5);
-    for trainer in [TrainerKind::LevenbergMarquardt, TrainerKind::Rprop, TrainerKind::Adam] {
+    for trainer in [
+        TrainerKind::LevenbergMarquardt,
+        TrainerKind::Rprop,
+        TrainerKind::Adam,
+    ] {
         let cfg = MlpConfig {
             lags: LAGS_11,
             trainer,
@@ -240,7 +258,11 @@ fn training_is_deterministic_for_a_seed() {
     let a = fit_rbf(&u, &y, &cfg, 0..600).unwrap();
     let b = fit_rbf(&u, &y, &cfg, 0..600).unwrap();
     let bits = |m: &flexarm::engine::ident::RbfModel| -> Vec<u64> {
-        m.centres.iter().chain(&m.weights).map(|v| v.to_bits()).collect()
+        m.centres
+            .iter()
+            .chain(&m.weights)
+            .map(|v| v.to_bits())
+            .collect()
     };
     assert_eq!(bits(&a), bits(&b));
 }
@@ -252,7 +274,17 @@ fn stopping_rules_fire() {
         lags: LAGS_11,
         ..MlpConfig::default()
     };
-    let mut tr = MlpTrainer::new(&u, &y, &MlpConfig { epochs: 3, max_fail: 0, ..base.clone() }, 0..600).unwrap();
+    let mut tr = MlpTrainer::new(
+        &u,
+        &y,
+        &MlpConfig {
+            epochs: 3,
+            max_fail: 0,
+            ..base.clone()
+        },
+        0..600,
+    )
+    .unwrap();
     let reps = tr.run();
     assert_eq!(reps.len(), 3);
     assert_eq!(reps[2].stop, Some(StopReason::Epochs));
@@ -262,19 +294,50 @@ fn stopping_rules_fire() {
     assert_eq!(again.stop, Some(StopReason::Epochs));
     assert_eq!(tr.history().len(), 3);
 
-    let mut tr = MlpTrainer::new(&u, &y, &MlpConfig { goal: 1e9, ..base.clone() }, 0..600).unwrap();
+    let mut tr = MlpTrainer::new(
+        &u,
+        &y,
+        &MlpConfig {
+            goal: 1e9,
+            ..base.clone()
+        },
+        0..600,
+    )
+    .unwrap();
     assert_eq!(tr.step().stop, Some(StopReason::Goal));
 
-    let mut tr = MlpTrainer::new(&u, &y, &MlpConfig { min_grad: 1e12, ..base.clone() }, 0..600).unwrap();
+    let mut tr = MlpTrainer::new(
+        &u,
+        &y,
+        &MlpConfig {
+            min_grad: 1e12,
+            ..base.clone()
+        },
+        0..600,
+    )
+    .unwrap();
     assert_eq!(tr.step().stop, Some(StopReason::MinGradient));
 
     // A long LM run on noisy data ends by validation stop (or μ limit) well
     // before the epoch budget, and the model keeps the best-validation weights.
-    let mut tr = MlpTrainer::new(&u, &y, &MlpConfig { epochs: 2000, hidden: vec![10], ..base }, 0..600).unwrap();
+    let mut tr = MlpTrainer::new(
+        &u,
+        &y,
+        &MlpConfig {
+            epochs: 2000,
+            hidden: vec![10],
+            ..base
+        },
+        0..600,
+    )
+    .unwrap();
     let reps = tr.run();
     let last = reps.last().unwrap();
     assert!(
-        matches!(last.stop, Some(StopReason::ValidationFailures) | Some(StopReason::MuMax)),
+        matches!(
+            last.stop,
+            Some(StopReason::ValidationFailures) | Some(StopReason::MuMax)
+        ),
         "{:?} after {} epochs",
         last.stop,
         reps.len()
@@ -282,7 +345,11 @@ fn stopping_rules_fire() {
     assert!(reps.len() < 2000);
     let best_val = reps.iter().map(|r| r.val_sse).fold(f64::INFINITY, f64::min);
     let best_epoch = reps.iter().find(|r| r.val_sse == best_val).unwrap().epoch;
-    assert!(tr.model().source.contains("epochs"), "{}", tr.model().source);
+    assert!(
+        tr.model().source.contains("epochs"),
+        "{}",
+        tr.model().source
+    );
     assert!(best_epoch <= reps.len());
 }
 
@@ -354,7 +421,14 @@ fn all_numbers(m: &AnyModel) -> Vec<f64> {
         AnyModel::Rbf(m) => {
             let n = m.normalisation;
             let mut v: Vec<f64> = m.centres.iter().chain(&m.weights).copied().collect();
-            v.extend([m.width, m.bias, n.input.mean, n.input.std, n.output.mean, n.output.std]);
+            v.extend([
+                m.width,
+                m.bias,
+                n.input.mean,
+                n.input.std,
+                n.output.mean,
+                n.output.std,
+            ]);
             v
         }
         AnyModel::Arx(m) => m.a.iter().chain(&m.b).copied().collect(),
@@ -380,7 +454,11 @@ fn round_trip(max_ulps: u64) {
         let (a, b) = (all_numbers(&file.model), all_numbers(&back.model));
         assert_eq!(a.len(), b.len());
         for (x, y) in a.iter().zip(&b) {
-            assert!(ulps(*x, *y) <= max_ulps, "{}: {x} came back as {y}", file.model.kind());
+            assert!(
+                ulps(*x, *y) <= max_ulps,
+                "{}: {x} came back as {y}",
+                file.model.kind()
+            );
         }
         assert_eq!(back.meta, file.meta);
         assert_eq!(back.model.lags(), file.model.lags());
@@ -388,7 +466,10 @@ fn round_trip(max_ulps: u64) {
         if max_ulps == 0 {
             assert_eq!(back, file, "{}", file.model.kind());
             let (yp, up) = ([0.1, -0.2, 0.3], [0.4, -0.5, 0.6]);
-            assert_eq!(back.model.predict(&yp, &up).to_bits(), file.model.predict(&yp, &up).to_bits());
+            assert_eq!(
+                back.model.predict(&yp, &up).to_bits(),
+                file.model.predict(&yp, &up).to_bits()
+            );
         }
     }
 }
@@ -402,7 +483,11 @@ fn malformed_or_future_model_files_are_refused() {
         let e = ModelFile::from_json(&v.to_string()).unwrap_err();
         assert!(e.contains(needle), "'{e}' lacks '{needle}'");
     };
-    assert!(ModelFile::from_json("not json").unwrap_err().contains("not valid json"));
+    assert!(
+        ModelFile::from_json("not json")
+            .unwrap_err()
+            .contains("not valid json")
+    );
     assert!(ModelFile::from_json("{}").unwrap_err().contains("format"));
 
     let mut w = v.clone();
@@ -418,7 +503,10 @@ fn malformed_or_future_model_files_are_refused() {
     w["model"]["kind"] = "svm".into();
     refuse(&w, "malformed");
     let mut w = v.clone();
-    w["model"]["layers"][0]["weights"].as_array_mut().unwrap().pop();
+    w["model"]["layers"][0]["weights"]
+        .as_array_mut()
+        .unwrap()
+        .pop();
     refuse(&w, "weights");
     let mut w = v.clone();
     w["model"]["lags"]["ny"] = 4.into();
@@ -445,16 +533,27 @@ fn malformed_or_future_model_files_are_refused() {
         }),
         ModelMeta::default(),
     );
-    assert!(ModelFile::from_json(&arx.to_json()).unwrap_err().contains("arx has 2 a"));
+    assert!(
+        ModelFile::from_json(&arx.to_json())
+            .unwrap_err()
+            .contains("arx has 2 a")
+    );
     // RBF: centre coordinates must match centres × (ny + nu).
-    v = serde_json::to_value(ModelFile::new(sample_models().remove(1), ModelMeta::default())).unwrap();
+    v = serde_json::to_value(ModelFile::new(
+        sample_models().remove(1),
+        ModelMeta::default(),
+    ))
+    .unwrap();
     v["model"]["centres"].as_array_mut().unwrap().pop();
     refuse(&v, "centre coordinates");
 }
 
 #[test]
 fn config_and_model_json_are_plain_data() {
-    let cfg: MlpConfig = serde_json::from_str(r#"{"hidden": [8, 8], "activations": ["tanh", "logistic"], "trainer": "rprop"}"#).unwrap();
+    let cfg: MlpConfig = serde_json::from_str(
+        r#"{"hidden": [8, 8], "activations": ["tanh", "logistic"], "trainer": "rprop"}"#,
+    )
+    .unwrap();
     assert_eq!(cfg.hidden, vec![8, 8]);
     assert_eq!(cfg.trainer, TrainerKind::Rprop);
     assert_eq!(cfg.epochs, 100);

@@ -118,9 +118,8 @@ pub struct ModelArgs {
 
 // ---- mlp / rbf options (owned by the NN engineer) --------------------------
 /// Options of the mlp and rbf methods (--hidden, --activation, --trainer,
-/// --epochs, --centres, --width).
-#[derive(clap::Args)]
-pub struct NnArgs {}
+/// --epochs, --max-fail, --learning-rate, --centres, --centre-selection, --width).
+pub use super::identify_nn::NnArgs;
 // ---- end of mlp / rbf options ----------------------------------------------
 
 // ---- ga options (owned by the GA engineer) ---------------------------------
@@ -279,9 +278,7 @@ pub fn run(args: IdentifyArgs) -> Result<(), String> {
         "ls" => fit_ls(&problem)?,
         // ---- mlp / rbf (NN engineer): replace with a call like
         //      `fit_nn(&problem, &args.nn, &args.method)?` returning `Fitted`.
-        "mlp" | "rbf" => {
-            return Err(format!("method '{}' is not available yet", args.method));
-        }
+        "mlp" | "rbf" => super::identify_nn::fit_nn(&problem, &args.nn, &args.method)?,
         // ---- ga (GA engineer): replace with `fit_ga(&problem, &args.ga)?`.
         "ga" => return Err("method 'ga' is not available yet".into()),
         other => {
