@@ -46,6 +46,7 @@ pub struct FieldSpec {
     pub help: &'static str,
 }
 
+#[allow(clippy::too_many_arguments)] // a table row: positional keeps FIELDS readable
 const fn spec(
     key: &'static str,
     label: &'static str,

@@ -207,8 +207,8 @@ mod tests {
             solver.step(tau).unwrap();
             let o = solver.outputs().to_array();
             assert_eq!(sim.data.columns[0][r], tau);
-            for c in 0..7 {
-                assert_eq!(sim.data.columns[c + 1][r].to_bits(), o[c].to_bits());
+            for (col, v) in sim.data.columns[1..].iter().zip(o) {
+                assert_eq!(col[r].to_bits(), v.to_bits());
             }
         }
     }

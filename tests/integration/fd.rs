@@ -415,7 +415,10 @@ fn cli_modes_json() {
     let (ok, out, _) = flexarm(&["modes", "--payload", "0.05", "--count", "1"]);
     assert!(ok);
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
-    assert!((v["modes_hz"][0].as_f64().unwrap() - 9.28).abs() < 0.005, "{out}");
+    assert!(
+        (v["modes_hz"][0].as_f64().unwrap() - 9.28).abs() < 0.005,
+        "{out}"
+    );
 }
 
 #[test]
@@ -492,4 +495,3 @@ fn cli_help_shows_units_and_defaults() {
     assert!(out.contains("[kg·m², 0..=10, default 0.00058598]"), "{out}");
     assert!(out.contains("[s, 0..=1, default 0.005]"), "{out}");
 }
-

@@ -103,8 +103,12 @@ impl FromStr for ExcitationKind {
     }
 }
 
-/// Default torque amplitude, N·m (see `params` for why).
-pub const DEFAULT_AMPLITUDE: f64 = 0.1;
+/// Default torque amplitude, N·m. On the undamped Sheffield arm the default
+/// composite PRBS then turns the hub by at most about 0.2–0.6 rad over 5 s
+/// (seeds 1–8; the rigid mode drifts as a double integrator) and bends the
+/// tip by at most about 4–6 cm (resonances build up without damping), which
+/// keeps the small-deflection beam model plausible.
+pub const DEFAULT_AMPLITUDE: f64 = 0.05;
 /// Default pulse width / PRBS clock period, s.
 pub const DEFAULT_PULSE_WIDTH: f64 = 0.01;
 /// Default seed.
@@ -115,7 +119,7 @@ pub const DEFAULT_SEED: u64 = 1;
 pub struct Excitation {
     /// Which signal.
     pub kind: ExcitationKind,
-    /// Peak torque A, N·m (default 0.1).
+    /// Peak torque A, N·m (default 0.05).
     pub amplitude: f64,
     /// Pulse width, s (default 0.01): the PRBS base clock period, the hold
     /// time of the random signal, the half-width `w` of the bang-bang doublet.

@@ -49,7 +49,8 @@ impl Biquad {
 /// The number of whole FD steps per output sample: `round(T/Δt)`, at
 /// least 1; `T = 0` means every FD step.
 pub fn decimation_factor(fd_dt: f64, sample_period: f64) -> usize {
-    if !(sample_period > 0.0) || !(fd_dt > 0.0) || !sample_period.is_finite() {
+    let valid = sample_period > 0.0 && fd_dt > 0.0 && sample_period.is_finite();
+    if !valid {
         return 1;
     }
     ((sample_period / fd_dt).round() as usize).max(1)
