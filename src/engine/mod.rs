@@ -9,7 +9,9 @@
 //! - [`model`]: the NARX predictor interface every model implements
 //! - [`ident`]: least-squares ARX, NARX MLP and RBF networks and their training
 //! - [`ga`]: the genetic algorithm fitting parametric ARX models
+//! - [`jobs`]: long identification jobs as data plus a stepped runner (used by the web worker)
 //! - [`validation`]: OSA / MPO predictions, metrics, correlation tests, reports
+//! - [`session`]: versioned session files (form, data, models) for export and storage
 //! - [`control`]: closed-loop hub-angle control test-bed
 
 pub mod arm;
@@ -17,8 +19,10 @@ pub mod control;
 pub mod data;
 pub mod ga;
 pub mod ident;
+pub mod jobs;
 pub mod model;
 pub mod params;
+pub mod session;
 pub mod signal;
 pub mod simulate;
 pub mod validation;

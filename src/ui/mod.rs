@@ -1,3 +1,18 @@
-//! The Leptos page (placeholder)
-pub mod worker { pub fn start() {} }
-pub fn mount() {}
+//! The Leptos page over the engine (wasm32 only). `state` owns the engine
+//! objects the page shows; `panels` are the sections; `plot` and `chart` draw;
+//! `jobs` and `worker` are the two ends of the background worker; `browser`
+//! wraps storage, downloads, the URL and the clock.
+
+mod app;
+mod browser;
+mod chart;
+mod jobs;
+mod panels;
+mod plot;
+mod state;
+pub mod worker;
+
+/// Mounts the app on the page's body.
+pub fn mount() {
+    leptos::mount::mount_to_body(app::App);
+}

@@ -1,0 +1,333 @@
+//! Session files: everything a user would lose on closing the tab — the form's
+//! raw text, the excitation, the current data set and the trained models — as
+//! one versioned JSON document. The page also keeps its state in browser
+//! storage in this same format.
+//!
+//! ```json
+//! {"format": "flexarm-session", "version": 1, "fields": {"length": "0.96"},
+//!  "excitation": "prbs", "data": null, "models": []}
+//! ```
+//!
+//! Files are data only: they are parsed, size-limited and checked field by
+//! field; nothing in them is executed or fetched.
+
+use std::collections::BTreeMap;
+use std::fmt;
+
+use serde::{Deserialize, Serialize};
+
+use crate::engine::data::DataSet;
+
+/// The `format` tag of a session file.
+pub const FORMAT: &str = "flexarm-session";
+/// The newest session version this build reads and writes.
+pub const VERSION: u32 = 1;
+/// Largest session file accepted, in bytes.
+pub const MAX_BYTES: usize = 64 * 1024 * 1024;
+/// Largest number of rows of the embedded data set.
+pub const MAX_ROWS: usize = 2_000_000;
+/// Longest raw text accepted for one form field.
+pub const MAX_FIELD_CHARS: usize = 64;
+
+/// A whole session.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Session {
+    pub format: String,
+    pub version: u32,
+    /// Raw text of the form fields by CLI option name (`"length"` → `"0.96"`).
+    pub fields: BTreeMap<String, String>,
+    /// Excitation key: `prbs`, `random` or `bang-bang`.
+    pub excitation: String,
+    /// The data set the models use (simulated or imported), if any.
+    pub data: Option<DataSet>,
+    /// True when `data` came from an import rather than the form's simulation.
+    #[serde(default)]
+    pub data_imported: bool,
+    /// Trained models as model files (see `ident::ModelFile`).
+    #[serde(default)]
+    pub models: Vec<serde_json::Value>,
+}
+
+/// Why a session file was refused.
+#[derive(Clone, Debug, PartialEq)]
+pub enum SessionError {
+    TooLarge {
+        bytes: usize,
+        max: usize,
+    },
+    Json {
+        line: usize,
+        column: usize,
+        reason: String,
+    },
+    WrongFormat {
+        found: String,
+    },
+    FutureVersion {
+        found: u32,
+    },
+    Invalid {
+        what: String,
+    },
+}
+
+impl fmt::Display for SessionError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            SessionError::TooLarge { bytes, max } => write!(
+                f,
+                "the session file is {:.1} MB; the limit is {:.0} MB",
+                *bytes as f64 / 1e6,
+                *max as f64 / 1e6
+            ),
+            SessionError::Json {
+                line,
+                column,
+                reason,
+            } => {
+                write!(
+                    f,
+                    "line {line}, column {column}: not a valid session file: {reason}"
+                )
+            }
+            SessionError::WrongFormat { found } => write!(
+                f,
+                "not a FlexArm Lab session (format is '{found}', expected '{FORMAT}')"
+            ),
+            SessionError::FutureVersion { found } => write!(
+                f,
+                "the session was saved by a newer FlexArm Lab (version {found}); this one reads version {VERSION} or older"
+            ),
+            SessionError::Invalid { what } => write!(f, "the session is damaged: {what}"),
+        }
+    }
+}
+
+impl std::error::Error for SessionError {}
+
+impl Session {
+    /// A new session at the current version.
+    pub fn new(
+        fields: BTreeMap<String, String>,
+        excitation: &str,
+        data: Option<DataSet>,
+        data_imported: bool,
+        models: Vec<serde_json::Value>,
+    ) -> Session {
+        Session {
+            format: FORMAT.into(),
+            version: VERSION,
+            fields,
+            excitation: excitation.into(),
+            data,
+            data_imported,
+            models,
+        }
+    }
+
+    /// Serialises the session (compact JSON).
+    pub fn to_json(&self) -> String {
+        // Serialising plain data with finite floats cannot fail.
+        serde_json::to_string(self).unwrap_or_default()
+    }
+
+    /// Parses and checks a session file; `known_field` says whether a form key exists.
+    pub fn from_json(
+        text: &str,
+        known_field: impl Fn(&str) -> bool,
+    ) -> Result<Session, SessionError> {
+        if text.len() > MAX_BYTES {
+            return Err(SessionError::TooLarge {
+                bytes: text.len(),
+                max: MAX_BYTES,
+            });
+        }
+        // Look at the header first so a future version is reported as such,
+        // not as whatever its changed layout fails on.
+        #[derive(Deserialize)]
+        struct Header {
+            format: Option<serde_json::Value>,
+            version: Option<serde_json::Value>,
+        }
+        let json_error = |e: serde_json::Error| SessionError::Json {
+            line: e.line(),
+            column: e.column(),
+            reason: e.to_string(),
+        };
+        let header: Header = serde_json::from_str(text).map_err(json_error)?;
+        match header.format.as_ref().and_then(|v| v.as_str()) {
+            Some(FORMAT) => {}
+            Some(other) => {
+                return Err(SessionError::WrongFormat {
+                    found: other.into(),
+                });
+            }
+            None => {
+                return Err(SessionError::WrongFormat {
+                    found: "missing".into(),
+                });
+            }
+        }
+        let version = header
+            .version
+            .as_ref()
+            .and_then(|v| v.as_u64())
+            .ok_or_else(|| SessionError::Invalid {
+                what: "'version' is missing or not a whole number".into(),
+            })?;
+        if version > VERSION as u64 {
+            return Err(SessionError::FutureVersion {
+                found: version.min(u32::MAX as u64) as u32,
+            });
+        }
+        if version == 0 {
+            return Err(SessionError::Invalid {
+                what: "'version' must be 1 or more".into(),
+            });
+        }
+        let session: Session = serde_json::from_str(text).map_err(json_error)?;
+        session.check(known_field)?;
+        Ok(session)
+    }
+
+    fn check(&self, known_field: impl Fn(&str) -> bool) -> Result<(), SessionError> {
+        let invalid = |what: String| Err(SessionError::Invalid { what });
+        for (key, value) in &self.fields {
+            if !known_field(key) {
+                return invalid(format!("unknown field '{key}'"));
+            }
+            if value.chars().count() > MAX_FIELD_CHARS {
+                return invalid(format!(
+                    "field '{key}' is longer than {MAX_FIELD_CHARS} characters"
+                ));
+            }
+        }
+        if !matches!(self.excitation.as_str(), "prbs" | "random" | "bang-bang") {
+            return invalid(format!(
+                "excitation '{}' is not one of prbs, random, bang-bang",
+                self.excitation
+            ));
+        }
+        if let Some(data) = &self.data {
+            check_data(data).map_err(|what| SessionError::Invalid { what })?;
+        }
+        Ok(())
+    }
+}
+
+/// Checks a data set's shape and values (used for sessions and stored state).
+pub fn check_data(data: &DataSet) -> Result<(), String> {
+    if data.names.len() != data.columns.len() {
+        return Err(format!(
+            "the data has {} column names but {} columns",
+            data.names.len(),
+            data.columns.len()
+        ));
+    }
+    if data.columns.is_empty() {
+        return Err("the data has no columns".into());
+    }
+    if !(data.sample_period.is_finite() && data.sample_period > 0.0) {
+        return Err(format!(
+            "the data's sample period must be a positive number of seconds, got {}",
+            data.sample_period
+        ));
+    }
+    let rows = data.columns[0].len();
+    if rows > MAX_ROWS {
+        return Err(format!("the data has {rows} rows; the limit is {MAX_ROWS}"));
+    }
+    for (name, column) in data.names.iter().zip(&data.columns) {
+        if column.len() != rows {
+            return Err(format!(
+                "column '{name}' has {} rows, the first column {rows}",
+                column.len()
+            ));
+        }
+        if let Some(k) = column.iter().position(|v| !v.is_finite()) {
+            return Err(format!(
+                "column '{name}' row {} is not a finite number",
+                k + 1
+            ));
+        }
+    }
+    let mut names: Vec<&String> = data.names.iter().collect();
+    names.sort();
+    if let Some(w) = names.windows(2).find(|w| w[0] == w[1]) {
+        return Err(format!("column '{}' appears twice", w[0]));
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn known(k: &str) -> bool {
+        matches!(k, "length" | "payload")
+    }
+
+    fn sample() -> Session {
+        let mut fields = BTreeMap::new();
+        fields.insert("length".to_string(), "0.8".to_string());
+        let data = DataSet {
+            names: vec!["torque".into(), "hub_angle".into()],
+            columns: vec![vec![0.0, 1.0, -1.0], vec![0.0, 0.5, 0.25]],
+            sample_period: 0.005,
+            source: "test".into(),
+        };
+        Session::new(fields, "random", Some(data), true, vec![])
+    }
+
+    #[test]
+    fn round_trip_is_exact() {
+        let s = sample();
+        let back = Session::from_json(&s.to_json(), known).unwrap();
+        assert_eq!(back, s);
+    }
+
+    #[test]
+    fn refuses_future_versions_wrong_formats_and_damage() {
+        let mut s = sample();
+        s.version = 2;
+        let e = Session::from_json(&s.to_json(), known).unwrap_err();
+        assert!(matches!(e, SessionError::FutureVersion { found: 2 }), "{e}");
+
+        let e = Session::from_json(r#"{"format":"other","version":1}"#, known).unwrap_err();
+        assert!(e.to_string().contains("not a FlexArm Lab session"), "{e}");
+
+        let e = Session::from_json("{\"format\": \"flexarm-session\",\n \"version\": 1,", known)
+            .unwrap_err();
+        assert!(matches!(e, SessionError::Json { line: 2, .. }), "{e}");
+
+        let mut s = sample();
+        s.fields.insert("colour".into(), "red".into());
+        let e = Session::from_json(&s.to_json(), known).unwrap_err();
+        assert!(e.to_string().contains("unknown field 'colour'"), "{e}");
+
+        let mut s = sample();
+        s.data.as_mut().unwrap().columns[1].pop();
+        let e = Session::from_json(&s.to_json(), known).unwrap_err();
+        assert!(
+            e.to_string().contains("column 'hub_angle' has 2 rows"),
+            "{e}"
+        );
+
+        let mut s = sample();
+        s.excitation = "sine".into();
+        assert!(Session::from_json(&s.to_json(), known).is_err());
+
+        let text = sample().to_json().replace("0.005", "-1");
+        let e = Session::from_json(&text, known).unwrap_err();
+        assert!(e.to_string().contains("sample period"), "{e}");
+    }
+
+    #[test]
+    fn refuses_oversized_files_before_parsing() {
+        let big = " ".repeat(MAX_BYTES + 1);
+        assert!(matches!(
+            Session::from_json(&big, known),
+            Err(SessionError::TooLarge { .. })
+        ));
+    }
+}

@@ -1,0 +1,287 @@
+//! The page shell: header with session tools, the tab list, the active
+//! panel, page-level messages, persistence and the offline service worker.
+
+use std::sync::Arc;
+
+use leptos::prelude::*;
+use wasm_bindgen::JsCast;
+use wasm_bindgen::prelude::*;
+
+use crate::engine::session::Session;
+use crate::engine::signal::ExcitationKind;
+
+use super::browser;
+use super::panels;
+use super::state::{self, AppState, Tab};
+
+#[component]
+pub fn App() -> impl IntoView {
+    let state = AppState::new();
+    provide_context(state);
+    restore(state);
+    let problems = state.apply_query(&browser::query_pairs());
+    if !problems.is_empty() {
+        state.error(format!("Link ignored: {}", problems.join("; ")));
+    }
+    if state.embed.get_untracked() {
+        if let Some(body) = web_sys::window()
+            .and_then(|w| w.document())
+            .and_then(|d| d.body())
+        {
+            let _ = body.class_list().add_1("embed");
+        }
+    }
+    // Keep the form, data and models across reloads.
+    Effect::new(move |_| {
+        state.texts.track();
+        state.excitation.track();
+        state.data.track();
+        state.models.track();
+        state.persist();
+    });
+    let update_ready = RwSignal::new(false);
+    register_service_worker(update_ready);
+
+    view! {
+        <Show when=move || update_ready.get()>
+            <div class="update-banner" role="alert">
+                "A new version of FlexArm Lab is available."
+                <button on:click=move |_| activate_update()>"Update now"</button>
+            </div>
+        </Show>
+        <header class="app-header">
+            <h1>"FlexArm Lab"</h1>
+            <span class="muted" style="color:#cfe0ea">"flexible manipulator simulation, identification and validation"</span>
+            <span class="spacer"></span>
+            <SessionTools/>
+        </header>
+        {move || state.notice.get().map(|n| view! {
+            <div class=if n.error { "message-banner" } else { "message-banner info" } role="alert">
+                <span>{n.text}</span>
+                <button on:click=move |_| state.notice.set(None)>"Dismiss"</button>
+            </div>
+        })}
+        <Tabs/>
+        <main id="panel" role="tabpanel" aria-labelledby=move || format!("tab-{}", state.tab.get().id())>
+            {move || match state.tab.get() {
+                Tab::Simulation => view! { <panels::simulation::SimulationPanel/> }.into_any(),
+                Tab::Results => view! { <panels::results::ResultsPanel/> }.into_any(),
+                Tab::Nn => view! { <panels::nn::NnPanel/> }.into_any(),
+                Tab::Ga => view! { <panels::ga::GaPanel/> }.into_any(),
+                Tab::Validation => view! { <panels::validation::ValidationPanel/> }.into_any(),
+                Tab::Control => view! { <panels::control::ControlPanel/> }.into_any(),
+            }}
+        </main>
+        <footer>"FlexArm Lab runs entirely in your browser; nothing is sent anywhere. Rebuilt from SCEFMAS (University of Sheffield)."</footer>
+    }
+}
+
+#[component]
+fn Tabs() -> impl IntoView {
+    let state = expect_context::<AppState>();
+    let on_key = move |ev: web_sys::KeyboardEvent| {
+        let current = Tab::ALL
+            .iter()
+            .position(|t| *t == state.tab.get())
+            .unwrap_or(0);
+        let n = Tab::ALL.len();
+        let next = match ev.key().as_str() {
+            "ArrowRight" => (current + 1) % n,
+            "ArrowLeft" => (current + n - 1) % n,
+            "Home" => 0,
+            "End" => n - 1,
+            _ => return,
+        };
+        ev.prevent_default();
+        state.tab.set(Tab::ALL[next]);
+        if let Some(el) = web_sys::window()
+            .and_then(|w| w.document())
+            .and_then(|d| d.get_element_by_id(&format!("tab-{}", Tab::ALL[next].id())))
+            .and_then(|e| e.dyn_into::<web_sys::HtmlElement>().ok())
+        {
+            let _ = el.focus();
+        }
+    };
+    view! {
+        <nav role="tablist" aria-label="Sections" on:keydown=on_key>
+            {Tab::ALL.iter().map(|&tab| view! {
+                <button role="tab" id=format!("tab-{}", tab.id()) aria-controls="panel"
+                    aria-selected=move || (state.tab.get() == tab).to_string()
+                    tabindex=move || if state.tab.get() == tab { "0" } else { "-1" }
+                    on:click=move |_| state.tab.set(tab)>
+                    {tab.label()}
+                </button>
+            }).collect_view()}
+        </nav>
+    }
+}
+
+/// Export/import of the session, a shareable link and reset to the preset.
+#[component]
+fn SessionTools() -> impl IntoView {
+    let state = expect_context::<AppState>();
+    let file_input = NodeRef::<leptos::html::Input>::new();
+    let export = move |_| {
+        let json = state.to_session().to_json();
+        if let Err(e) = browser::download("flexarm-session.json", "application/json", &json) {
+            state.error(e);
+        }
+    };
+    let on_file = move |_| {
+        let Some(input) = file_input.get() else {
+            return;
+        };
+        let Some(file) = input.files().and_then(|f| f.get(0)) else {
+            return;
+        };
+        input.set_value("");
+        browser::read_file(
+            file,
+            crate::engine::session::MAX_BYTES as f64,
+            move |text| match text
+                .and_then(|t| Session::from_json(&t, state::is_field).map_err(|e| e.to_string()))
+            {
+                Ok(session) => {
+                    apply_session(state, session);
+                    state.info("Session imported.");
+                }
+                Err(e) => state.error(format!("Session not imported: {e}")),
+            },
+        );
+    };
+    let copy_link = move |_| {
+        let q = browser::encode_query(&state.share_query());
+        let url = if q.is_empty() {
+            browser::base_url()
+        } else {
+            format!("{}?{}", browser::base_url(), q)
+        };
+        browser::copy_to_clipboard(&url);
+        state.info(format!("Link copied: {url}"));
+    };
+    view! {
+        <nav class="session-tools actions" aria-label="Session">
+            <button on:click=copy_link>"Copy link"</button>
+            <button on:click=export>"Export session"</button>
+            <button on:click=move |_| { if let Some(i) = file_input.get() { i.click(); } }>"Import session"</button>
+            <input type="file" class="hidden-file" accept=".json,application/json" node_ref=file_input
+                aria-label="Session file" tabindex="-1" on:change=on_file/>
+            <button on:click=move |_| { state.reset_to_preset(); state.info("Form reset to the Sheffield preset."); }>"Reset to preset"</button>
+        </nav>
+    }
+}
+
+/// Replaces the state with a session's (already validated) contents.
+pub fn apply_session(state: AppState, session: Session) {
+    let mut texts = state::default_texts();
+    texts.extend(session.fields);
+    state.texts.set(texts);
+    state.excitation.set(
+        session
+            .excitation
+            .parse::<ExcitationKind>()
+            .unwrap_or_default(),
+    );
+    state.data_imported.set(session.data_imported);
+    let data = session.data.map(Arc::new);
+    state.data.set(data.clone());
+    let models = session
+        .models
+        .iter()
+        .filter_map(|m| panels::models::restore_model(state, &m.to_string(), data.as_deref()).ok())
+        .map(Arc::new)
+        .collect::<Vec<_>>();
+    state.models.set(models);
+    if !session.data_imported {
+        // Re-run the simulation the data came from so every plot is back.
+        panels::simulation::run_simulation(state, false);
+        if let Some(d) = data {
+            state.data.set(Some(d));
+        }
+    }
+}
+
+/// Loads the state saved by a previous visit (a damaged store is reported and left alone).
+fn restore(state: AppState) {
+    let Some(json) = browser::load(state::STORAGE_KEY) else {
+        return;
+    };
+    match Session::from_json(&json, state::is_field) {
+        Ok(session) => apply_session(state, session),
+        Err(e) => state.error(format!("Saved state not restored: {e}")),
+    }
+}
+
+fn register_service_worker(update_ready: RwSignal<bool>) {
+    let Some(window) = web_sys::window() else {
+        return;
+    };
+    let container = window.navigator().service_worker();
+    if container.is_undefined() {
+        return;
+    }
+    let promise = container.register("sw.js");
+    wasm_bindgen_futures::spawn_local(async move {
+        let Ok(reg) = wasm_bindgen_futures::JsFuture::from(promise).await else {
+            return;
+        };
+        let reg: web_sys::ServiceWorkerRegistration = reg.unchecked_into();
+        let has_controller = || {
+            web_sys::window()
+                .map(|w| w.navigator().service_worker().controller().is_some())
+                .unwrap_or(false)
+        };
+        if reg.waiting().is_some() && has_controller() {
+            update_ready.set(true);
+        }
+        let reg2 = reg.clone();
+        let on_found = Closure::<dyn FnMut()>::new(move || {
+            if let Some(installing) = reg2.installing() {
+                let w = installing.clone();
+                let on_state = Closure::<dyn FnMut()>::new(move || {
+                    if w.state() == web_sys::ServiceWorkerState::Installed && has_controller() {
+                        update_ready.set(true);
+                    }
+                });
+                installing.set_onstatechange(Some(on_state.as_ref().unchecked_ref()));
+                on_state.forget();
+            }
+        });
+        reg.set_onupdatefound(Some(on_found.as_ref().unchecked_ref()));
+        on_found.forget();
+        // A new worker taking control of a page that already had one means the
+        // new build is active: reload once. (The first visit's claim is not an update.)
+        let had_controller = has_controller();
+        let on_change = Closure::<dyn FnMut()>::new(move || {
+            if !had_controller {
+                return;
+            }
+            if let Some(w) = web_sys::window() {
+                let _ = w.location().reload();
+            }
+        });
+        if let Some(w) = web_sys::window() {
+            w.navigator()
+                .service_worker()
+                .set_oncontrollerchange(Some(on_change.as_ref().unchecked_ref()));
+        }
+        on_change.forget();
+    });
+}
+
+fn activate_update() {
+    let Some(window) = web_sys::window() else {
+        return;
+    };
+    let container = window.navigator().service_worker();
+    let promise = container.get_registration();
+    wasm_bindgen_futures::spawn_local(async move {
+        if let Ok(reg) = wasm_bindgen_futures::JsFuture::from(promise).await {
+            if let Ok(reg) = reg.dyn_into::<web_sys::ServiceWorkerRegistration>() {
+                if let Some(waiting) = reg.waiting() {
+                    let _ = waiting.post_message(&JsValue::from_str("skip-waiting"));
+                }
+            }
+        }
+    });
+}

@@ -1,0 +1,141 @@
+//! The chart component: a canvas with an accessible name, drawn from a
+//! [`LinePlot`] whenever it changes, with zoom (drag across the plot, or the
+//! range fields), reset and PNG export.
+
+use leptos::prelude::*;
+
+use super::browser;
+use super::plot::LinePlot;
+
+/// Pixels of the canvas taken by the y labels (left) and the right margin:
+/// the same numbers [`LinePlot::draw`] uses, to map a drag to x values.
+const PLOT_LEFT: f64 = 76.0;
+const PLOT_RIGHT: f64 = 16.0;
+
+#[component]
+pub fn Chart(
+    /// Accessible name of the plot (INTERFACES.md), e.g. "Time response".
+    label: &'static str,
+    /// What to draw; `None` draws an empty frame.
+    #[prop(into)]
+    plot: Signal<Option<LinePlot>>,
+    /// File name of the PNG export, without extension.
+    #[prop(into)]
+    file: String,
+    #[prop(default = 300)] height: u32,
+    /// Offer zooming along x.
+    #[prop(default = true)]
+    zoom: bool,
+) -> impl IntoView {
+    let canvas = NodeRef::<leptos::html::Canvas>::new();
+    let range = RwSignal::new(None::<(f64, f64)>);
+    let from_text = RwSignal::new(String::new());
+    let to_text = RwSignal::new(String::new());
+    let drag_start = StoredValue::new(None::<f64>);
+    let last_extent = StoredValue::new(None::<(f64, f64)>);
+
+    Effect::new(move |_| {
+        let Some(el) = canvas.get() else { return };
+        let mut p = plot.get().unwrap_or_default();
+        let extent = data_extent(&p);
+        last_extent.set_value(extent);
+        if let Some(r) = range.get() {
+            p.x_range = Some(r);
+        }
+        if let Err(e) = p.draw(&el) {
+            web_sys::console::warn_1(&e.into());
+        }
+    });
+    // New data (another signal, another run) resets the zoom.
+    Effect::new(move |prev: Option<Option<(f64, f64)>>| {
+        let extent = plot.with(|p| p.as_ref().and_then(data_extent));
+        if prev.is_some() && prev != Some(extent) {
+            range.set(None);
+        }
+        extent
+    });
+    Effect::new(move |_| match range.get() {
+        Some((a, b)) => {
+            from_text.set(super::plot::tick(a));
+            to_text.set(super::plot::tick(b));
+        }
+        None => {
+            from_text.set(String::new());
+            to_text.set(String::new());
+        }
+    });
+
+    let x_at = move |client_x: f64| -> Option<f64> {
+        let el = canvas.get()?;
+        let rect = el.get_bounding_client_rect();
+        let scale = el.width() as f64 / rect.width().max(1.0);
+        let px = (client_x - rect.left()) * scale;
+        let (a, b) = range.get_untracked().or(last_extent.get_value())?;
+        let frac = (px - PLOT_LEFT) / (el.width() as f64 - PLOT_LEFT - PLOT_RIGHT);
+        Some(a + frac.clamp(0.0, 1.0) * (b - a))
+    };
+    let on_down = move |ev: web_sys::PointerEvent| {
+        if zoom {
+            drag_start.set_value(x_at(ev.client_x() as f64));
+        }
+    };
+    let on_up = move |ev: web_sys::PointerEvent| {
+        let (Some(a), Some(b)) = (drag_start.get_value(), x_at(ev.client_x() as f64)) else {
+            return;
+        };
+        drag_start.set_value(None);
+        let (lo, hi) = if a < b { (a, b) } else { (b, a) };
+        let full = last_extent.get_value().map_or(1.0, |(x0, x1)| x1 - x0);
+        if hi - lo > full * 1e-3 {
+            range.set(Some((lo, hi)));
+        }
+    };
+    let apply_typed = move || {
+        let (Ok(a), Ok(b)) = (
+            from_text.get_untracked().trim().parse::<f64>(),
+            to_text.get_untracked().trim().parse::<f64>(),
+        ) else {
+            return;
+        };
+        if a.is_finite() && b.is_finite() && a < b {
+            range.set(Some((a, b)));
+        }
+    };
+    let png = move |_| {
+        if let Some(el) = canvas.get() {
+            let _ = browser::download_canvas_png(&el, &format!("{file}.png"));
+        }
+    };
+    view! {
+        <div class="plot-box">
+            <canvas class="plot" role="img" aria-label=label node_ref=canvas width="900" height=height
+                on:pointerdown=on_down on:pointerup=on_up></canvas>
+            <div class="plot-tools">
+                {zoom.then(|| view! {
+                    <label>"Zoom start " <input type="number" step="any" prop:value=move || from_text.get()
+                        on:input=move |ev| from_text.set(event_target_value(&ev)) on:change=move |_| apply_typed()/></label>
+                    <label>"end " <input type="number" step="any" prop:value=move || to_text.get()
+                        on:input=move |ev| to_text.set(event_target_value(&ev)) on:change=move |_| apply_typed()/></label>
+                    <button on:click=move |_| range.set(None) disabled=move || range.get().is_none()>"Reset zoom"</button>
+                })}
+                <button on:click=png title="Download this plot as a PNG picture">
+                    "PNG" <span class="sr-only">{format!(" of {label}")}</span>
+                </button>
+            </div>
+        </div>
+    }
+}
+
+fn data_extent(p: &LinePlot) -> Option<(f64, f64)> {
+    let mut lo = f64::INFINITY;
+    let mut hi = f64::NEG_INFINITY;
+    for l in &p.lines {
+        for &(x, _) in &l.points {
+            if x.is_finite() {
+                lo = lo.min(x);
+                hi = hi.max(x);
+            }
+        }
+    }
+    (lo < hi).then_some((lo, hi))
+}

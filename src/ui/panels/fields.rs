@@ -1,0 +1,153 @@
+//! Form fields bound to the state's raw text, validated as they are edited:
+//! the message stands beside the field and names its unit and range.
+
+use leptos::prelude::*;
+
+use crate::engine::params;
+use crate::ui::state::AppState;
+
+/// The visible label of a parameter, with its unit (e.g. "Length (m)").
+pub fn label_with_unit(key: &str) -> String {
+    let Some(spec) = params::field(key) else {
+        return key.to_string();
+    };
+    // "Pulse width" would also match a search for the "Width" field: the
+    // bang-bang pulse gets a label of its own.
+    let name = if key == "pulse-width" {
+        "Bang-bang pulse"
+    } else {
+        spec.label
+    };
+    if spec.unit.is_empty() {
+        name.to_string()
+    } else {
+        format!("{name} ({})", spec.unit)
+    }
+}
+
+/// A text field for one parameter of [`params::FIELDS`].
+#[component]
+pub fn ParamField(key: &'static str) -> impl IntoView {
+    let state = expect_context::<AppState>();
+    let id = format!("field-{key}");
+    let err_id = format!("error-{key}");
+    let help = params::field(key).map(|s| s.help).unwrap_or_default();
+    let error = move || state.field_error(key);
+    view! {
+        <div class="field" class:invalid=move || error().is_some()>
+            <label for=id.clone() title=help>{label_with_unit(key)}</label>
+            <input type="text" id=id inputmode="decimal" autocomplete="off" spellcheck="false"
+                prop:value=move || state.text(key)
+                on:input=move |ev| state.set_text(key, event_target_value(&ev))
+                aria-invalid=move || error().is_some().to_string()
+                aria-describedby=err_id.clone()/>
+            <span class="error" id=err_id aria-live="polite">{error}</span>
+        </div>
+    }
+}
+
+/// A local numeric setting (not part of the arm's form) with its own check.
+#[derive(Clone, Copy)]
+pub struct NumberSetting {
+    pub text: RwSignal<String>,
+    pub label: &'static str,
+    pub unit: &'static str,
+    pub min: f64,
+    pub max: f64,
+    pub integer: bool,
+}
+
+impl NumberSetting {
+    pub fn new(
+        label: &'static str,
+        unit: &'static str,
+        value: f64,
+        min: f64,
+        max: f64,
+        integer: bool,
+    ) -> Self {
+        NumberSetting {
+            text: RwSignal::new(format!("{value}")),
+            label,
+            unit,
+            min,
+            max,
+            integer,
+        }
+    }
+
+    pub fn full_label(&self) -> String {
+        if self.unit.is_empty() {
+            self.label.to_string()
+        } else {
+            format!("{} ({})", self.label, self.unit)
+        }
+    }
+
+    /// The value, or a message naming the setting, its unit and range.
+    pub fn value(&self) -> Result<f64, String> {
+        let text = self.text.get();
+        let unit = if self.unit.is_empty() {
+            String::new()
+        } else {
+            format!(" ({})", self.unit)
+        };
+        let kind = if self.integer {
+            "a whole number"
+        } else {
+            "a number"
+        };
+        let range = format!("{}..={}", self.min, self.max);
+        let name = self.label.to_lowercase();
+        let v: f64 = text.trim().parse().map_err(|_| {
+            format!(
+                "{name}{unit} must be {kind} in {range}, got '{}'",
+                text.trim()
+            )
+        })?;
+        if !v.is_finite() || v < self.min || v > self.max || (self.integer && v.fract() != 0.0) {
+            return Err(format!(
+                "{name}{unit} must be {kind} in {range}, got {}",
+                text.trim()
+            ));
+        }
+        Ok(v)
+    }
+}
+
+/// A labelled number field for a [`NumberSetting`]; `slider` adds a range input.
+#[component]
+pub fn SettingField(
+    setting: NumberSetting,
+    #[prop(default = false)] slider: bool,
+    #[prop(optional)] id: &'static str,
+) -> impl IntoView {
+    let id = if id.is_empty() {
+        format!("setting-{}", setting.label.to_lowercase().replace(' ', "-"))
+    } else {
+        id.to_string()
+    };
+    let err_id = format!("{id}-error");
+    let error = move || setting.value().err();
+    let step = if setting.integer {
+        "1".to_string()
+    } else {
+        "any".to_string()
+    };
+    view! {
+        <div class=if slider { "slider-field" } else { "field" } class:invalid=move || error().is_some()>
+            <label for=id.clone()>{setting.full_label()}</label>
+            {slider.then(|| view! {
+                <input type="range" min=setting.min max=setting.max step=step.clone() tabindex="-1" aria-hidden="true"
+                    prop:value=move || setting.text.get()
+                    on:input=move |ev| setting.text.set(event_target_value(&ev))/>
+            })}
+            <input type="text" id=id inputmode="decimal" autocomplete="off"
+                prop:value=move || setting.text.get()
+                on:input=move |ev| setting.text.set(event_target_value(&ev))
+                aria-invalid=move || error().is_some().to_string()
+                aria-describedby=err_id.clone()/>
+            <span class="error" id=err_id aria-live="polite">{error}</span>
+        </div>
+    }
+}

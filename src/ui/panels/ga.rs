@@ -1,0 +1,164 @@
+//! The GA model section (the seed's GA Modeling GUI): the five settings as
+//! sliders with number fields, model type (output), fitness kind, bounds,
+//! "Run GA" in the worker with best and mean SSE drawn live, Cancel, the
+//! least-squares optimum beside the result, and the way on to validation.
+
+use leptos::prelude::*;
+
+use crate::engine::ga::{ArxGaConfig, Fitness, GaConfig};
+use crate::engine::jobs::JobKind;
+use crate::ui::panels::fields::{NumberSetting, SettingField};
+use crate::ui::panels::models::{self, JobView, Slot};
+use crate::ui::panels::nn::{DataChoice, DataChooser};
+use crate::ui::state::{AppState, Tab};
+
+#[component]
+pub fn GaPanel() -> impl IntoView {
+    let state = expect_context::<AppState>();
+    let choice = DataChoice::new();
+    let d = ArxGaConfig::default();
+    let population = NumberSetting::new(
+        "Number of individuals",
+        "",
+        d.ga.population as f64,
+        4.0,
+        1000.0,
+        true,
+    );
+    let generations = NumberSetting::new(
+        "Maximum number of generations",
+        "",
+        d.ga.generations as f64,
+        1.0,
+        5000.0,
+        true,
+    );
+    let gap = NumberSetting::new("Generation gap", "", d.ga.generation_gap, 0.05, 1.0, false);
+    let precision = NumberSetting::new(
+        "Binary precision",
+        "bits",
+        d.ga.precision as f64,
+        4.0,
+        52.0,
+        true,
+    );
+    let order = NumberSetting::new("Order of GA model", "", d.order as f64, 1.0, 20.0, true);
+    let lo = NumberSetting::new(
+        "Lower bound",
+        "normalised",
+        d.bounds.0,
+        -1000.0,
+        1000.0,
+        false,
+    );
+    let hi = NumberSetting::new(
+        "Upper bound",
+        "normalised",
+        d.bounds.1,
+        -1000.0,
+        1000.0,
+        false,
+    );
+    let seed = NumberSetting::new("GA seed", "", d.ga.seed as f64, 0.0, 4294967295.0, true);
+    let fitness = RwSignal::new(Fitness::Osa);
+    let gray = RwSignal::new(d.ga.gray);
+    let problem_error = RwSignal::new(None::<String>);
+
+    let config = move || -> Result<ArxGaConfig, String> {
+        let (lo, hi) = (lo.value()?, hi.value()?);
+        if lo >= hi {
+            return Err(format!(
+                "lower bound must be below the upper bound ({lo} ≥ {hi})"
+            ));
+        }
+        let cfg = ArxGaConfig {
+            ga: GaConfig {
+                population: population.value()? as usize,
+                generations: generations.value()? as usize,
+                generation_gap: gap.value()?,
+                precision: precision.value()? as u32,
+                gray: gray.get(),
+                seed: seed.value()? as u64,
+                ..GaConfig::default()
+            },
+            order: order.value()? as usize,
+            fitness: fitness.get(),
+            bounds: (lo, hi),
+            ..ArxGaConfig::default()
+        };
+        cfg.validate().map_err(|e| e.to_string())?;
+        Ok(cfg)
+    };
+    let running = move || state.ga_job.with(|p| p.running);
+    let ready = move || config().is_ok() && choice.problem(state).is_ok();
+    let run = move |_| match (choice.problem(state), config()) {
+        (Ok(problem), Ok(cfg)) => {
+            problem_error.set(None);
+            models::start_job(state, Slot::Ga, JobKind::Ga(cfg), problem, "ga");
+        }
+        (Err(e), _) | (_, Err(e)) => problem_error.set(Some(e)),
+    };
+    let last_ga = move || {
+        state
+            .models
+            .with(|m| m.iter().rev().find(|m| m.method == "ga").cloned())
+    };
+    view! {
+        <section class="panel" aria-label="GA model">
+            <div class="card">
+                <h2>"Genetic algorithm ARX model"</h2>
+                <DataChooser choice=choice/>
+                <fieldset>
+                    <legend>"GA settings"</legend>
+                    <SettingField setting=population slider=true id="ga-population"/>
+                    <SettingField setting=generations slider=true id="ga-generations"/>
+                    <SettingField setting=gap slider=true id="ga-gap"/>
+                    <SettingField setting=precision slider=true id="ga-precision"/>
+                    <SettingField setting=order slider=true id="ga-order"/>
+                </fieldset>
+                <fieldset>
+                    <legend>"Fitness and search space"</legend>
+                    <div class="field">
+                        <label for="ga-fitness">"Fitness"</label>
+                        <select id="ga-fitness" on:change=move |ev| fitness.set(if event_target_value(&ev) == "mpo" { Fitness::Mpo } else { Fitness::Osa })>
+                            <option value="osa">"One-step-ahead SSE (osa)"</option>
+                            <option value="mpo">"Free-run (model predicted) SSE (mpo)"</option>
+                        </select>
+                    </div>
+                    <SettingField setting=lo id="ga-lo"/>
+                    <SettingField setting=hi id="ga-hi"/>
+                    <div class="field">
+                        <label for="ga-gray">"Gray code"</label>
+                        <input type="checkbox" id="ga-gray" prop:checked=move || gray.get() on:change=move |ev| gray.set(event_target_checked(&ev))/>
+                    </div>
+                    <SettingField setting=seed id="ga-seed"/>
+                    <p class="muted">"Coefficients are searched in normalised units (input and output scaled to unit RMS); ±C(k, k/2) contains every stable model of order k."</p>
+                </fieldset>
+                <div class="actions">
+                    <button class="primary" on:click=run disabled=move || !ready() || running()>"Run GA"</button>
+                    <button on:click=move |_| models::cancel_job(state, Slot::Ga) disabled=move || !running()>"Cancel"</button>
+                    <button on:click=move |_| state.tab.set(Tab::Validation) disabled=move || last_ga().is_none()>"Validation plots"</button>
+                </div>
+                {move || problem_error.get().or_else(|| config().err()).or_else(|| choice.problem(state).err()).map(|e| view! { <p class="error-text" role="alert">{e}</p> })}
+            </div>
+            <div class="card">
+                <h2>"Fitness per generation"</h2>
+                <JobView slot=Slot::Ga label="GA progress" curve_label="GA fitness"/>
+                {move || last_ga().map(|m| {
+                    let ga_sse = m.history.last().copied();
+                    view! {
+                        <table class="data" aria-label="GA against least squares">
+                            <thead><tr><th>{m.name.clone()}</th><th>"Estimation SSE"</th></tr></thead>
+                            <tbody>
+                                <tr><td>"GA best"</td><td>{ga_sse.map(|v| format!("{v:.5e}")).unwrap_or_default()}</td></tr>
+                                <tr><td>"Least-squares ARX optimum (one-step-ahead)"</td><td>{m.ls_sse.map(|v| format!("{v:.5e}")).unwrap_or_else(|| "–".into())}</td></tr>
+                                <tr><td>"GA / LS"</td><td>{match (ga_sse, m.ls_sse) { (Some(g), Some(l)) if l > 0.0 => format!("{:.4}", g / l), _ => "–".into() }}</td></tr>
+                            </tbody>
+                        </table>
+                    }
+                })}
+                <models::ModelFiles/>
+            </div>
+        </section>
+    }
+}

@@ -1,0 +1,11 @@
+//! One module per section of the page. Panels call engine functions and
+//! state methods; the numerical work lives in the engine.
+
+pub mod control;
+pub mod fields;
+pub mod ga;
+pub mod models;
+pub mod nn;
+pub mod results;
+pub mod simulation;
+pub mod validation;

@@ -1,0 +1,374 @@
+//! Trained models in the page: running an identification job in the worker,
+//! turning its result into a validated [`TrainedModel`], restoring models from
+//! sessions and model files, and the job progress view shared by the NN and
+//! GA sections.
+
+use std::sync::Arc;
+
+use leptos::prelude::*;
+
+use crate::engine::data::DataSet;
+use crate::engine::ident::{AnyModel, ModelFile, ModelMeta};
+use crate::engine::jobs::{JobEvent, JobKind, JobRequest};
+use crate::engine::validation::evaluate;
+use crate::ui::browser;
+use crate::ui::chart::Chart;
+use crate::ui::jobs;
+use crate::ui::plot::{Line, LinePlot, PALETTE};
+use crate::ui::state::{AppState, JobProgress, TrainedModel};
+
+/// Default maximum lag of the correlation tests.
+pub const MAX_LAG: usize = 20;
+
+/// A short human name of a model.
+pub fn model_name(file: &ModelFile) -> String {
+    let lags = crate::engine::model::Predictor::lags(&file.model);
+    let shape = match &file.model {
+        AnyModel::Arx(_) => format!("ARX ny={} nu={}", lags.ny, lags.nu),
+        AnyModel::Mlp(m) => {
+            let net = m.net();
+            let sizes: Vec<String> = net.sizes().iter().map(|s| s.to_string()).collect();
+            format!("MLP {}", sizes.join("-"))
+        }
+        AnyModel::Rbf(_) => format!("RBF ny={} nu={}", lags.ny, lags.nu),
+    };
+    let method = match file.meta.method.as_str() {
+        "ga" => "GA ",
+        "ls" => "LS ",
+        _ => "",
+    };
+    format!("{method}{shape} · {}", file.meta.output)
+}
+
+/// Validates a model on a data set that has its input and output columns.
+fn evaluate_on(
+    file: &ModelFile,
+    data: &DataSet,
+    split: usize,
+) -> Option<Arc<crate::engine::validation::Evaluation>> {
+    let u = data.column(&file.meta.input)?;
+    let y = data.column(&file.meta.output)?;
+    Some(Arc::new(evaluate(&file.model, u, y, split, MAX_LAG)))
+}
+
+/// A model from a model file's JSON (session restore, "Import model").
+pub fn restore_model(
+    state: AppState,
+    json: &str,
+    data: Option<&DataSet>,
+) -> Result<TrainedModel, String> {
+    let file = ModelFile::from_json(json)?;
+    let evaluation = data.and_then(|d| evaluate_on(&file, d, d.len() / 2));
+    Ok(TrainedModel {
+        id: state.take_model_id(),
+        name: model_name(&file),
+        method: file.meta.method.clone(),
+        output: file.meta.output.clone(),
+        input: file.meta.input.clone(),
+        history: file.meta.history.clone(),
+        file_json: json.to_string(),
+        evaluation,
+        ls_sse: None,
+        train_ms: 0.0,
+    })
+}
+
+/// Which job slot (NN or GA section) a job reports to.
+#[derive(Clone, Copy, PartialEq, Eq)]
+pub enum Slot {
+    Nn,
+    Ga,
+}
+
+impl Slot {
+    fn progress(self, state: AppState) -> RwSignal<JobProgress> {
+        match self {
+            Slot::Nn => state.nn_job,
+            Slot::Ga => state.ga_job,
+        }
+    }
+}
+
+/// The identification data chosen in a section: input, output, split.
+#[derive(Clone)]
+pub struct Problem {
+    pub data: Arc<DataSet>,
+    pub input: String,
+    pub output: String,
+    pub split: usize,
+}
+
+/// Starts `kind` on `problem` in the worker; progress goes to `slot`.
+pub fn start_job(state: AppState, slot: Slot, kind: JobKind, problem: Problem, method: &str) {
+    let progress = slot.progress(state);
+    let (Some(u), Some(y)) = (
+        problem.data.column(&problem.input),
+        problem.data.column(&problem.output),
+    ) else {
+        progress.set(JobProgress {
+            message: "The data set has no such columns.".into(),
+            failed: true,
+            ..Default::default()
+        });
+        return;
+    };
+    // Only one worker runs at a time: a job of the other section is cancelled.
+    let other = match slot {
+        Slot::Nn => Slot::Ga,
+        Slot::Ga => Slot::Nn,
+    }
+    .progress(state);
+    if other.with_untracked(|p| p.running) {
+        jobs::cancel();
+        other.update(|p| {
+            p.running = false;
+            p.message = "Cancelled: another job was started.".into();
+        });
+    }
+    let request = JobRequest {
+        kind,
+        u: u.to_vec(),
+        y: y.to_vec(),
+        estimation: (0, problem.split),
+        meta: ModelMeta {
+            method: method.to_string(),
+            output: problem.output.clone(),
+            input: problem.input.clone(),
+            source: problem.data.source.clone(),
+            history: Vec::new(),
+        },
+    };
+    let total = match &request.kind {
+        JobKind::Mlp(c) => c.epochs,
+        JobKind::Rbf(_) => 1,
+        JobKind::Ga(c) => c.ga.generations,
+    };
+    let started = browser::now_ms();
+    progress.set(JobProgress {
+        running: true,
+        total,
+        started_ms: started,
+        ..Default::default()
+    });
+    let result = jobs::start(&request, move |event| match event {
+        JobEvent::Progress {
+            done,
+            total,
+            best,
+            mean,
+        } => progress.update(|p| {
+            p.done = done;
+            p.total = total;
+            p.best.push(best);
+            if let Some(m) = mean {
+                p.mean.push(m);
+            }
+        }),
+        JobEvent::Finished {
+            model_json,
+            history,
+            ls_sse,
+            note,
+        } => {
+            let ms = browser::now_ms() - started;
+            match add_model(state, &model_json, &problem, ls_sse, ms) {
+                Ok(name) => progress.update(|p| {
+                    p.running = false;
+                    p.done = p.total;
+                    if p.best.len() < history.len() {
+                        p.best = history.clone();
+                    }
+                    p.message = format!(
+                        "Trained {name} in {ms:.0} ms{}",
+                        if note.is_empty() {
+                            String::new()
+                        } else {
+                            format!(" ({note})")
+                        }
+                    );
+                }),
+                Err(e) => progress.update(|p| {
+                    p.running = false;
+                    p.failed = true;
+                    p.message = format!("The result could not be used: {e}");
+                }),
+            }
+        }
+        JobEvent::Failed { message } => progress.update(|p| {
+            p.running = false;
+            p.failed = true;
+            p.message = format!("Stopped: {message}");
+        }),
+    });
+    if let Err(e) = result {
+        progress.set(JobProgress {
+            message: e,
+            failed: true,
+            ..Default::default()
+        });
+    }
+}
+
+/// Cancels the job of `slot`.
+pub fn cancel_job(state: AppState, slot: Slot) {
+    jobs::cancel();
+    slot.progress(state).update(|p| {
+        p.running = false;
+        p.message = format!("Cancelled after {} of {}.", p.done, p.total);
+    });
+}
+
+fn add_model(
+    state: AppState,
+    json: &str,
+    problem: &Problem,
+    ls_sse: Option<f64>,
+    ms: f64,
+) -> Result<String, String> {
+    let file = ModelFile::from_json(json)?;
+    let name = model_name(&file);
+    let model = TrainedModel {
+        id: state.take_model_id(),
+        name: name.clone(),
+        method: file.meta.method.clone(),
+        output: file.meta.output.clone(),
+        input: file.meta.input.clone(),
+        history: file.meta.history.clone(),
+        evaluation: evaluate_on(&file, &problem.data, problem.split),
+        file_json: json.to_string(),
+        ls_sse,
+        train_ms: ms,
+    };
+    let id = model.id;
+    state.models.update(|m| m.push(Arc::new(model)));
+    state.selected_model.set(Some(id));
+    Ok(name)
+}
+
+/// Progress bar, live error curve, and the last outcome of a job slot.
+#[component]
+pub fn JobView(slot: Slot, label: &'static str, curve_label: &'static str) -> impl IntoView {
+    let state = expect_context::<AppState>();
+    let progress = slot.progress(state);
+    let curve = Signal::derive(move || {
+        progress.with(|p| {
+            if p.best.is_empty() {
+                return None;
+            }
+            let mut lines = vec![Line::new(
+                "best SSE",
+                p.best
+                    .iter()
+                    .enumerate()
+                    .map(|(i, v)| ((i + 1) as f64, *v))
+                    .collect(),
+                PALETTE[0],
+            )];
+            if !p.mean.is_empty() {
+                lines.push(Line::new(
+                    "mean SSE",
+                    p.mean
+                        .iter()
+                        .enumerate()
+                        .map(|(i, v)| ((i + 1) as f64, *v))
+                        .collect(),
+                    PALETTE[1],
+                ));
+            }
+            Some(LinePlot {
+                title: curve_label.to_string(),
+                x_label: if slot == Slot::Ga {
+                    "Generation".into()
+                } else {
+                    "Epoch".into()
+                },
+                y_label: "Sum-squared error (log)".into(),
+                lines,
+                log_y: true,
+                ..Default::default()
+            })
+        })
+    });
+    view! {
+        <div class="progress-row">
+            <div role="progressbar" aria-label=label
+                aria-valuemin="0"
+                aria-valuenow=move || progress.with(|p| p.done).to_string()
+                aria-valuemax=move || progress.with(|p| p.total.max(1)).to_string()
+                style="flex:1">
+                <progress max=move || progress.with(|p| p.total.max(1)) value=move || progress.with(|p| p.done) aria-hidden="true"></progress>
+            </div>
+            <span class="muted">{move || progress.with(|p| format!("{} / {}", p.done, p.total))}</span>
+        </div>
+        <p role="status" class:error=move || progress.with(|p| p.failed)>
+            {move || progress.with(|p| if p.running { format!("Running… best SSE {}", p.best.last().map(|v| format!("{v:.4e}")).unwrap_or_default()) } else { p.message.clone() })}
+        </p>
+        <Chart label=curve_label plot=curve file=curve_label.to_lowercase().replace(' ', "-") height=260/>
+    }
+}
+
+/// The models of this session: export one as JSON, import a model file, remove.
+#[component]
+pub fn ModelFiles() -> impl IntoView {
+    let state = expect_context::<AppState>();
+    let file_input = NodeRef::<leptos::html::Input>::new();
+    let message = RwSignal::new(None::<(bool, String)>);
+    let on_file = move |_| {
+        let Some(input) = file_input.get() else {
+            return;
+        };
+        let Some(file) = input.files().and_then(|f| f.get(0)) else {
+            return;
+        };
+        input.set_value("");
+        let name = file.name();
+        browser::read_file(file, 16e6, move |text| {
+            let data = state.data.get_untracked();
+            match text.and_then(|t| restore_model(state, &t, data.as_deref())) {
+                Ok(m) => {
+                    let id = m.id;
+                    message.set(Some((false, format!("Imported {} from {name}.", m.name))));
+                    state.models.update(|ms| ms.push(Arc::new(m)));
+                    state.selected_model.set(Some(id));
+                }
+                Err(e) => message.set(Some((true, format!("Model not imported: {name}: {e}")))),
+            }
+        });
+    };
+    let export = move |json: String, name: String| {
+        let file = format!(
+            "{}.json",
+            name.replace([' ', '·', '='], "_").replace("__", "_")
+        );
+        if let Err(e) = browser::download(&file, "application/json", &json) {
+            state.error(e);
+        }
+    };
+    view! {
+        <h3>"Models"</h3>
+        <table class="data" aria-label="Models">
+            <thead><tr><th>"Model"</th><th>"Test MPO fit %"</th><th></th></tr></thead>
+            <tbody>
+                {move || state.models.get().into_iter().map(|m| {
+                    let json = m.file_json.clone();
+                    let name = m.name.clone();
+                    let id = m.id;
+                    let fit = m.evaluation.as_ref().map(|e| format!("{:.1}", e.test.mpo.fit_percent)).unwrap_or_else(|| "–".into());
+                    view! { <tr>
+                        <td>{m.name.clone()}</td><td>{fit}</td>
+                        <td>
+                            <button on:click=move |_| export(json.clone(), name.clone())>"Export model"</button>
+                            " "
+                            <button on:click=move |_| state.models.update(|ms| ms.retain(|x| x.id != id))>"Remove"</button>
+                        </td>
+                    </tr> }
+                }).collect_view()}
+            </tbody>
+        </table>
+        <div class="actions">
+            <button on:click=move |_| { if let Some(i) = file_input.get() { i.click(); } }>"Import model"</button>
+            <input type="file" class="hidden-file" accept=".json,application/json" node_ref=file_input aria-label="Model file" tabindex="-1" on:change=on_file/>
+        </div>
+        {move || message.get().map(|(err, m)| view! { <p role="alert" class:error-text=err>{m}</p> })}
+    }
+}

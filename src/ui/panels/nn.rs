@@ -1,0 +1,389 @@
+//! The NN model section (the seed's NN Modeling GUI): data set, NARX lags,
+//! MLP (3, 4 or 5 layers, neurons and activation per layer, trainer) or RBF
+//! network, "Train network" in the worker with a live SSE curve, Cancel,
+//! model export/import and the way on to validation.
+
+use std::sync::Arc;
+
+use leptos::prelude::*;
+
+use crate::engine::ident::{Activation, CentreSelection, MlpConfig, RbfConfig, TrainerKind};
+use crate::engine::jobs::JobKind;
+use crate::engine::model::Lags;
+use crate::engine::signal::ExcitationKind;
+use crate::engine::simulate::simulate;
+use crate::ui::browser;
+use crate::ui::panels::fields::{NumberSetting, SettingField};
+use crate::ui::panels::models::{self, JobView, Problem, Slot};
+use crate::ui::panels::results::signal_label;
+use crate::ui::state::{AppState, Tab};
+
+/// The three model outputs of the seed's GUIs.
+pub const MODEL_OUTPUTS: [&str; 3] = ["hub_angle", "hub_velocity", "end_acceleration"];
+
+/// Data-set choice shared by the NN and GA sections.
+#[derive(Clone, Copy)]
+pub struct DataChoice {
+    pub input: RwSignal<String>,
+    pub output: RwSignal<String>,
+    pub fraction: NumberSetting,
+    pub duration: NumberSetting,
+}
+
+impl DataChoice {
+    pub fn new() -> Self {
+        DataChoice {
+            input: RwSignal::new("torque".into()),
+            output: RwSignal::new("end_acceleration".into()),
+            fraction: NumberSetting::new("Estimation fraction", "", 0.5, 0.1, 0.9, false),
+            duration: NumberSetting::new("Data duration", "s", 15.0, 0.5, 120.0, false),
+        }
+    }
+
+    /// The problem to identify, or why there is none.
+    pub fn problem(&self, state: AppState) -> Result<Problem, String> {
+        let data = state
+            .data
+            .get()
+            .ok_or("no data yet: simulate, generate a data set or import one")?;
+        let fraction = self.fraction.value()?;
+        let input = self.input.get();
+        let output = self.output.get();
+        if data.column(&input).is_none() {
+            return Err(format!("the data have no column '{input}'"));
+        }
+        if data.column(&output).is_none() {
+            return Err(format!("the data have no column '{output}'"));
+        }
+        if input == output {
+            return Err("the input and output columns must differ".into());
+        }
+        let split = (data.len() as f64 * fraction).round() as usize;
+        Ok(Problem {
+            data,
+            input,
+            output,
+            split,
+        })
+    }
+}
+
+impl Default for DataChoice {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+/// "Generate data set": an open-loop FD run of the form's arm with composite
+/// PRBS torque over `duration` seconds, at the form's sample period.
+pub fn generate_data_set(state: AppState, duration: f64) -> Result<String, String> {
+    let mut setup = state
+        .setup
+        .get_untracked()
+        .map_err(|_| "fix the Simulation fields first".to_string())?;
+    setup.sim.duration = duration;
+    setup.excitation.kind = ExcitationKind::Prbs;
+    if setup.sim.sample_period == 0.0 {
+        return Err("set a sample period (s) in the Simulation section: identification needs resampled data".into());
+    }
+    let started = browser::now_ms();
+    let sim = simulate(&setup).map_err(|e| e.to_string())?;
+    let msg = format!(
+        "Generated {} samples ({} s of composite PRBS at {} s) in {:.0} ms.",
+        sim.data.len(),
+        duration,
+        setup.sim.sample_period,
+        browser::now_ms() - started
+    );
+    state.data.set(Some(Arc::new(sim.data.clone())));
+    state.data_imported.set(false);
+    state.simulation.set(Some(Arc::new(sim)));
+    Ok(msg)
+}
+
+/// Data source, input/output columns and the estimation split.
+#[component]
+pub fn DataChooser(choice: DataChoice) -> impl IntoView {
+    let state = expect_context::<AppState>();
+    let message = RwSignal::new(None::<(bool, String)>);
+    let columns = Memo::new(move |_| {
+        state
+            .data
+            .with(|d| d.as_ref().map(|d| d.names.clone()).unwrap_or_default())
+    });
+    let outputs = move || {
+        let cols = columns.get();
+        if state.data_imported.get() {
+            cols.into_iter()
+                .filter(|c| *c != choice.input.get())
+                .collect::<Vec<_>>()
+        } else {
+            MODEL_OUTPUTS
+                .iter()
+                .map(|s| s.to_string())
+                .filter(|s| cols.contains(s))
+                .collect()
+        }
+    };
+    let generate = move |_| match choice
+        .duration
+        .value()
+        .and_then(|d| generate_data_set(state, d))
+    {
+        Ok(m) => message.set(Some((false, m))),
+        Err(e) => message.set(Some((true, e))),
+    };
+    view! {
+        <fieldset>
+            <legend>"Data set"</legend>
+            <p class="muted">{move || state.data.with(|d| d.as_ref().map_or_else(
+                || "No data yet.".to_string(),
+                |d| format!("{} · {} samples at {} s", d.source, d.len(), d.sample_period)))}</p>
+            <SettingField setting=choice.duration id="data-duration"/>
+            <div class="actions">
+                <button on:click=generate disabled=move || state.setup.with(|s| s.is_err())>"Generate data set"</button>
+            </div>
+            {move || message.get().map(|(err, m)| view! { <p role="alert" class:error-text=err>{m}</p> })}
+            <div class="field">
+                <label for="input-column">"Input column"</label>
+                <select id="input-column" on:change=move |ev| choice.input.set(event_target_value(&ev))>
+                    {move || columns.get().into_iter().map(|c| {
+                        let sel = c == choice.input.get();
+                        view! { <option value=c.clone() selected=sel>{signal_label(&c)}</option> }
+                    }).collect_view()}
+                </select>
+            </div>
+            <div class="field">
+                <label for="model-output">"Model output"</label>
+                <select id="model-output" on:change=move |ev| choice.output.set(event_target_value(&ev))>
+                    {move || outputs().into_iter().map(|c| {
+                        let sel = c == choice.output.get();
+                        view! { <option value=c.clone() selected=sel>{signal_label(&c)}</option> }
+                    }).collect_view()}
+                </select>
+            </div>
+            <SettingField setting=choice.fraction id="estimation-fraction"/>
+        </fieldset>
+    }
+}
+
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum NetKind {
+    Mlp,
+    Rbf,
+}
+
+#[component]
+pub fn NnPanel() -> impl IntoView {
+    let state = expect_context::<AppState>();
+    let choice = DataChoice::new();
+    let defaults = MlpConfig::default();
+    let ny = NumberSetting::new(
+        "Output lags ny",
+        "",
+        defaults.lags.ny as f64,
+        0.0,
+        50.0,
+        true,
+    );
+    let nu = NumberSetting::new(
+        "Input lags nu",
+        "",
+        defaults.lags.nu as f64,
+        1.0,
+        50.0,
+        true,
+    );
+    let delay = NumberSetting::new(
+        "Input delay",
+        "samples",
+        defaults.lags.delay as f64,
+        0.0,
+        50.0,
+        true,
+    );
+    let kind = RwSignal::new(NetKind::Mlp);
+    let layers = RwSignal::new(3usize);
+    let neurons = [
+        NumberSetting::new(
+            "Neurons in hidden layer 1",
+            "",
+            defaults.hidden[0] as f64,
+            1.0,
+            256.0,
+            true,
+        ),
+        NumberSetting::new("Neurons in hidden layer 2", "", 5.0, 1.0, 256.0, true),
+        NumberSetting::new("Neurons in hidden layer 3", "", 5.0, 1.0, 256.0, true),
+    ];
+    let activations = [
+        RwSignal::new(Activation::Tanh),
+        RwSignal::new(Activation::Tanh),
+        RwSignal::new(Activation::Tanh),
+    ];
+    let trainer = RwSignal::new(TrainerKind::LevenbergMarquardt);
+    let epochs = NumberSetting::new("Epochs", "", defaults.epochs as f64, 1.0, 100000.0, true);
+    let seed = NumberSetting::new("Network seed", "", 1.0, 0.0, 4294967295.0, true);
+    let rbf_defaults = RbfConfig::default();
+    let centres = NumberSetting::new("Centres", "", rbf_defaults.centres as f64, 1.0, 500.0, true);
+    let selection = RwSignal::new(CentreSelection::KMeans);
+    let width = NumberSetting::new(
+        "Width (0 = auto)",
+        "normalised units",
+        0.0,
+        0.0,
+        100.0,
+        false,
+    );
+    let problem_error = RwSignal::new(None::<String>);
+
+    let config = move || -> Result<JobKind, String> {
+        let lags = Lags {
+            ny: ny.value()? as usize,
+            nu: nu.value()? as usize,
+            delay: delay.value()? as usize,
+        };
+        match kind.get() {
+            NetKind::Mlp => {
+                let hidden_layers = layers.get() - 2;
+                let mut hidden = Vec::new();
+                let mut acts = Vec::new();
+                for i in 0..hidden_layers {
+                    hidden.push(neurons[i].value()? as usize);
+                    acts.push(activations[i].get());
+                }
+                let cfg = MlpConfig {
+                    lags,
+                    hidden,
+                    activations: acts,
+                    trainer: trainer.get(),
+                    epochs: epochs.value()? as usize,
+                    seed: seed.value()? as u64,
+                    ..MlpConfig::default()
+                };
+                cfg.validate().map_err(|e| e.to_string())?;
+                Ok(JobKind::Mlp(cfg))
+            }
+            NetKind::Rbf => Ok(JobKind::Rbf(RbfConfig {
+                lags,
+                centres: centres.value()? as usize,
+                selection: selection.get(),
+                width: width.value()?,
+                seed: seed.value()? as u64,
+            })),
+        }
+    };
+    let running = move || state.nn_job.with(|p| p.running);
+    let ready = move || config().is_ok() && choice.problem(state).is_ok();
+    let train = move |_| {
+        let problem = match choice.problem(state) {
+            Ok(p) => p,
+            Err(e) => {
+                problem_error.set(Some(e));
+                return;
+            }
+        };
+        match config() {
+            Ok(k) => {
+                problem_error.set(None);
+                let method = if matches!(k, JobKind::Rbf(_)) {
+                    "rbf"
+                } else {
+                    "mlp"
+                };
+                models::start_job(state, Slot::Nn, k, problem, method);
+            }
+            Err(e) => problem_error.set(Some(e)),
+        }
+    };
+    let has_nn_model = move || {
+        state
+            .models
+            .with(|m| m.iter().any(|m| m.method == "mlp" || m.method == "rbf"))
+    };
+    let activation_select = move |i: usize| {
+        let id = format!("activation-{}", i + 1);
+        view! {
+            <div class="field">
+                <label for=id.clone()>{format!("Activation of hidden layer {}", i + 1)}</label>
+                <select id=id on:change=move |ev| { if let Ok(a) = event_target_value(&ev).parse::<Activation>() { activations[i].set(a) } }>
+                    {[Activation::Tanh, Activation::Logistic, Activation::Linear].into_iter().map(|a| view! {
+                        <option value=a.name() selected=move || activations[i].get() == a>{a.name()}</option>
+                    }).collect_view()}
+                </select>
+            </div>
+        }
+    };
+    view! {
+        <section class="panel" aria-label="NN model">
+            <div class="card">
+                <h2>"NARX neural network"</h2>
+                <DataChooser choice=choice/>
+                <fieldset>
+                    <legend>"NARX structure"</legend>
+                    <SettingField setting=ny id="nn-ny"/>
+                    <SettingField setting=nu id="nn-nu"/>
+                    <SettingField setting=delay id="nn-delay"/>
+                </fieldset>
+                <fieldset>
+                    <legend>"Network"</legend>
+                    <div class="field">
+                        <label for="net-kind">"Network type"</label>
+                        <select id="net-kind" on:change=move |ev| kind.set(if event_target_value(&ev) == "rbf" { NetKind::Rbf } else { NetKind::Mlp })>
+                            <option value="mlp" selected=move || kind.get() == NetKind::Mlp>"Multilayer perceptron (MLP)"</option>
+                            <option value="rbf" selected=move || kind.get() == NetKind::Rbf>"Radial basis functions (RBF)"</option>
+                        </select>
+                    </div>
+                    <Show when=move || kind.get() == NetKind::Mlp>
+                        <div class="field">
+                            <label for="layers">"Layers"</label>
+                            <select id="layers" on:change=move |ev| { if let Ok(v) = event_target_value(&ev).parse::<usize>() { layers.set(v) } }>
+                                {[3usize, 4, 5].into_iter().map(|n| view! {
+                                    <option value=n.to_string() selected=move || layers.get() == n>{format!("{n} (input, {} hidden, output)", n - 2)}</option>
+                                }).collect_view()}
+                            </select>
+                        </div>
+                        {(0..3).map(|i| view! {
+                            <Show when=move || { layers.get() - 2 > i }>
+                                <SettingField setting=neurons[i] id=["neurons-1", "neurons-2", "neurons-3"][i]/>
+                                {activation_select(i)}
+                            </Show>
+                        }).collect_view()}
+                        <div class="field">
+                            <label for="trainer">"Training algorithm"</label>
+                            <select id="trainer" on:change=move |ev| { if let Ok(t) = event_target_value(&ev).parse::<TrainerKind>() { trainer.set(t) } }>
+                                {[TrainerKind::LevenbergMarquardt, TrainerKind::Rprop, TrainerKind::Adam].into_iter().map(|t| view! {
+                                    <option value=t.name() selected=move || trainer.get() == t>{t.to_string()}</option>
+                                }).collect_view()}
+                            </select>
+                        </div>
+                        <SettingField setting=epochs id="epochs"/>
+                    </Show>
+                    <Show when=move || kind.get() == NetKind::Rbf>
+                        <SettingField setting=centres id="centres"/>
+                        <div class="field">
+                            <label for="centre-selection">"Centre selection"</label>
+                            <select id="centre-selection" on:change=move |ev| { if let Ok(s) = event_target_value(&ev).parse::<CentreSelection>() { selection.set(s) } }>
+                                <option value="kmeans">"k-means"</option>
+                                <option value="ols">"Orthogonal least squares"</option>
+                            </select>
+                        </div>
+                        <SettingField setting=width id="rbf-width"/>
+                    </Show>
+                    <SettingField setting=seed id="nn-seed"/>
+                </fieldset>
+                <div class="actions">
+                    <button class="primary" on:click=train disabled=move || !ready() || running()>"Train network"</button>
+                    <button on:click=move |_| models::cancel_job(state, Slot::Nn) disabled=move || !running()>"Cancel"</button>
+                    <button on:click=move |_| state.tab.set(Tab::Validation) disabled=move || !has_nn_model()>"Model validation"</button>
+                </div>
+                {move || problem_error.get().or_else(|| config().err()).or_else(|| choice.problem(state).err()).map(|e| view! { <p class="error-text" role="alert">{e}</p> })}
+            </div>
+            <div class="card">
+                <h2>"Training"</h2>
+                <JobView slot=Slot::Nn label="Training progress" curve_label="Training error"/>
+                <models::ModelFiles/>
+            </div>
+        </section>
+    }
+}

@@ -1,0 +1,573 @@
+//! The Results section (the seed's Results GUI): any signal in time and
+//! frequency, peak and statistics tables, overlay of a reference run, the 3D
+//! motion y(x, t), the animated top view, and CSV export and import.
+
+use std::sync::Arc;
+
+use leptos::prelude::*;
+
+use crate::engine::data::{DataSet, ImportOptions, SIGNAL_LABELS, SIGNALS};
+use crate::engine::signal::spectrum::{Peak, Scale, SpectrumAnalyzer, WelchConfig};
+use crate::engine::signal::stats::{minmax_decimate, stats};
+use crate::engine::simulate::Simulation;
+use crate::ui::browser;
+use crate::ui::chart::Chart;
+use crate::ui::plot::{self, ColourMap, Line, LinePlot, PALETTE, SurfacePlot};
+use crate::ui::state::AppState;
+
+/// Buckets of min/max decimation: about one per horizontal pixel.
+const PIXELS: usize = 900;
+
+/// Label with units of a column (the contract's names, or the raw name).
+pub fn signal_label(name: &str) -> String {
+    SIGNALS
+        .iter()
+        .position(|s| *s == name)
+        .map_or_else(|| name.to_string(), |i| SIGNAL_LABELS[i].to_string())
+}
+
+/// Decimated (t, y) points keeping each pixel's min and max, so peaks survive.
+pub fn decimated(data: &DataSet, column: &[f64]) -> Vec<(f64, f64)> {
+    let mut pts = Vec::with_capacity(2 * PIXELS);
+    for (t, lo, hi) in minmax_decimate(0.0, data.sample_period, column, PIXELS) {
+        pts.push((t, lo));
+        if hi != lo {
+            pts.push((t, hi));
+        }
+    }
+    pts
+}
+
+/// The time plot of `name`, with a reference run overlaid when given.
+pub fn time_plot(
+    data: &DataSet,
+    name: &str,
+    reference: Option<&DataSet>,
+    _modes: &[f64],
+) -> LinePlot {
+    let mut lines = Vec::new();
+    if let Some(col) = data.column(name) {
+        lines.push(Line::new(
+            if reference.is_some() { "this run" } else { "" },
+            decimated(data, col),
+            PALETTE[0],
+        ));
+    }
+    if let Some(r) = reference {
+        if let Some(col) = r.column(name) {
+            lines.push(Line::new("reference", decimated(r, col), PALETTE[1]));
+        }
+    }
+    LinePlot {
+        title: format!("{} against time", signal_label(name)),
+        x_label: "Time (s)".into(),
+        y_label: signal_label(name),
+        lines,
+        ..Default::default()
+    }
+}
+
+/// Welch PSD of a column and its peaks.
+pub fn psd(column: &[f64], sample_period: f64) -> (Vec<(f64, f64)>, Vec<Peak>) {
+    let mut analyzer = SpectrumAnalyzer::new();
+    let s = analyzer.welch(column, sample_period, &WelchConfig::default());
+    let peaks = s.peaks(6, 2.0 * s.bin_width());
+    (
+        s.freqs.iter().copied().zip(s.psd.iter().copied()).collect(),
+        peaks,
+    )
+}
+
+fn to_scale(points: &[(f64, f64)], scale: Scale) -> Vec<(f64, f64)> {
+    match scale {
+        Scale::Linear => points.to_vec(),
+        Scale::Decibel => points
+            .iter()
+            .map(|&(f, p)| (f, 10.0 * p.max(1e-300).log10()))
+            .collect(),
+    }
+}
+
+/// The spectrum plot of `name` with the analytic modes marked.
+pub fn spectrum_plot(
+    data: &DataSet,
+    name: &str,
+    reference: Option<&DataSet>,
+    scale: Scale,
+    modes: &[f64],
+) -> (LinePlot, Vec<Peak>) {
+    let mut lines = Vec::new();
+    let mut peaks = Vec::new();
+    if let Some(col) = data.column(name) {
+        let (pts, p) = psd(col, data.sample_period);
+        peaks = p;
+        lines.push(Line::new(
+            if reference.is_some() { "this run" } else { "" },
+            to_scale(&pts, scale),
+            PALETTE[0],
+        ));
+    }
+    if let Some(r) = reference {
+        if let Some(col) = r.column(name) {
+            let (pts, _) = psd(col, r.sample_period);
+            lines.push(Line::new("reference", to_scale(&pts, scale), PALETTE[1]));
+        }
+    }
+    let unit = signal_label(name);
+    let unit = unit
+        .rsplit_once('(')
+        .map(|(_, u)| u.trim_end_matches(')').to_string())
+        .unwrap_or_default();
+    let y_label = match scale {
+        Scale::Linear => format!("PSD ({unit}²/Hz)"),
+        Scale::Decibel => format!("PSD (dB re 1 {unit}²/Hz)"),
+    };
+    let markers = modes
+        .iter()
+        .enumerate()
+        .map(|(i, f)| (*f, format!(" mode {}", i + 1)))
+        .collect();
+    (
+        LinePlot {
+            title: format!(
+                "Power spectral density of {} (Welch, Hann)",
+                signal_label(name).to_lowercase()
+            ),
+            x_label: "Frequency (Hz)".into(),
+            y_label,
+            lines,
+            markers,
+            ..Default::default()
+        },
+        peaks,
+    )
+}
+
+#[component]
+pub fn ResultsPanel() -> impl IntoView {
+    let state = expect_context::<AppState>();
+    let signal_name = RwSignal::new("end_deflection".to_string());
+    let scale = RwSignal::new(Scale::Decibel);
+    let import_period = RwSignal::new(String::new());
+    let import_message = RwSignal::new(None::<(bool, String)>);
+    let file_input = NodeRef::<leptos::html::Input>::new();
+
+    let names = Memo::new(move |_| {
+        state
+            .data
+            .with(|d| d.as_ref().map(|d| d.names.clone()).unwrap_or_default())
+    });
+    // Keep the chosen signal valid for the current data.
+    Effect::new(move |_| {
+        let n = names.get();
+        if !n.is_empty() && !n.contains(&signal_name.get_untracked()) {
+            signal_name.set(n.get(1).or(n.first()).cloned().unwrap_or_default());
+        }
+    });
+    let modes = move || {
+        if state.data_imported.get() {
+            Vec::new()
+        } else {
+            state
+                .simulation
+                .with(|s| s.as_ref().map(|s| s.modes_hz.clone()).unwrap_or_default())
+        }
+    };
+    let time = Signal::derive(move || {
+        let data = state.data.get()?;
+        let r = state.reference.get();
+        Some(time_plot(
+            &data,
+            &signal_name.get(),
+            r.as_ref().map(|r| &r.data),
+            &modes(),
+        ))
+    });
+    let spectrum = Memo::new(move |_| {
+        let data = state.data.get()?;
+        let r = state.reference.get();
+        Some(spectrum_plot(
+            &data,
+            &signal_name.get(),
+            r.as_ref().map(|r| &r.data),
+            scale.get(),
+            &modes(),
+        ))
+    });
+    let spectrum_plot_sig = Signal::derive(move || spectrum.get().map(|s| s.0));
+    let peaks = move || spectrum.get().map(|s| s.1).unwrap_or_default();
+
+    let export_csv = move |_| {
+        let Some(data) = state.data.get() else {
+            state.error("Nothing to export yet: simulate or import data first.");
+            return;
+        };
+        if let Err(e) = browser::download("flexarm-run.csv", "text/csv", &data.to_csv()) {
+            state.error(e);
+        }
+    };
+    let on_file = move |_| {
+        let Some(input) = file_input.get() else {
+            return;
+        };
+        let Some(file) = input.files().and_then(|f| f.get(0)) else {
+            return;
+        };
+        input.set_value("");
+        let name = file.name();
+        let period_text = import_period.get_untracked();
+        let period = if period_text.trim().is_empty() {
+            None
+        } else {
+            match period_text.trim().parse::<f64>() {
+                Ok(p) if p.is_finite() && p > 0.0 => Some(p),
+                _ => {
+                    import_message.set(Some((
+                        true,
+                        format!(
+                            "Not imported: sample period (s) must be a positive number, got '{}'",
+                            period_text.trim()
+                        ),
+                    )));
+                    return;
+                }
+            }
+        };
+        let opts = ImportOptions {
+            sample_period: period,
+            ..ImportOptions::default()
+        };
+        browser::read_file(file, opts.max_bytes as f64, move |text| {
+            let result = text.and_then(|t| DataSet::from_csv(&t, &opts).map_err(|e| e.to_string()));
+            match result {
+                Ok(mut data) => {
+                    data.source = format!("imported from {name}");
+                    let msg = format!(
+                        "Imported {} rows × {} columns from {name} (sample period {} s).",
+                        data.len(),
+                        data.names.len(),
+                        data.sample_period
+                    );
+                    state.data.set(Some(Arc::new(data)));
+                    state.data_imported.set(true);
+                    state.reference.set(None);
+                    import_message.set(Some((false, msg)));
+                }
+                Err(e) => import_message.set(Some((true, format!("Not imported: {name}: {e}")))),
+            }
+        });
+    };
+
+    view! {
+        <section class="panel wide" aria-label="Results">
+            <div class="card">
+                <div class="actions">
+                    <label for="results-signal">"Signal"</label>
+                    <select id="results-signal" on:change=move |ev| signal_name.set(event_target_value(&ev))>
+                        {move || names.get().into_iter().map(|n| {
+                            let sel = n == signal_name.get();
+                            view! { <option value=n.clone() selected=sel>{signal_label(&n)}</option> }
+                        }).collect_view()}
+                    </select>
+                    <label for="results-scale">"Spectrum scale"</label>
+                    <select id="results-scale" on:change=move |ev| scale.set(if event_target_value(&ev) == "linear" { Scale::Linear } else { Scale::Decibel })>
+                        <option value="db" selected=move || scale.get() == Scale::Decibel>"dB"</option>
+                        <option value="linear" selected=move || scale.get() == Scale::Linear>"Linear"</option>
+                    </select>
+                    <button on:click=move |_| state.reference.set(state.simulation.get()) disabled=move || state.simulation.with(|s| s.is_none()) || state.data_imported.get()
+                        title="Keep this run to overlay it on the next one (say payload 0 against 0.05)">"Keep as reference"</button>
+                    <button on:click=move |_| state.reference.set(None) disabled=move || state.reference.with(|r| r.is_none())>"Clear reference"</button>
+                    <span class="spacer"></span>
+                    <button on:click=export_csv disabled=move || state.data.with(|d| d.is_none())>"Export CSV"</button>
+                    <button on:click=move |_| { if let Some(i) = file_input.get() { i.click(); } }>"Import data"</button>
+                    <input type="file" class="hidden-file" accept=".csv,text/csv,text/plain" node_ref=file_input aria-label="Data file" tabindex="-1" on:change=on_file/>
+                    <label for="import-period">"Import sample period (s)"</label>
+                    <input id="import-period" type="text" style="width:6rem" placeholder="from t" prop:value=move || import_period.get()
+                        on:input=move |ev| import_period.set(event_target_value(&ev))/>
+                </div>
+                {move || import_message.get().map(|(err, m)| view! { <p role="alert" class:error-text=err>{m}</p> })}
+                <p class="muted">{move || state.data.with(|d| d.as_ref().map_or_else(
+                    || "No data yet: run a simulation (Simulation tab) or import a measured CSV.".to_string(),
+                    |d| format!("Data: {} · {} samples at {} s", d.source, d.len(), d.sample_period)))}
+                    {move || state.reference.with(|r| r.as_ref().map(|r| format!(" · reference: {}", r.data.source)))}
+                </p>
+            </div>
+            <div class="grid2">
+                <div class="card">
+                    <Chart label="Time response" plot=time file="time-response"/>
+                    <StatsTable signal_name=signal_name/>
+                </div>
+                <div class="card">
+                    <Chart label="Spectrum" plot=spectrum_plot_sig file="spectrum"/>
+                    <table class="data" aria-label="Spectral peaks">
+                        <thead><tr><th>"Peak"</th><th>"Frequency (Hz)"</th><th>"Level (dB)"</th><th>"Nearest analytic mode (Hz)"</th></tr></thead>
+                        <tbody>
+                            {move || {
+                                let m = modes();
+                                peaks().into_iter().enumerate().map(|(i, p)| {
+                                    let near = m.iter().copied().min_by(|a, b| (a - p.freq).abs().total_cmp(&(b - p.freq).abs()));
+                                    view! { <tr><td>{i + 1}</td><td>{format!("{:.2}", p.freq)}</td>
+                                        <td>{format!("{:.1}", 10.0 * p.level.max(1e-300).log10())}</td>
+                                        <td>{near.map(|f| format!("{f:.2}")).unwrap_or_else(|| "–".into())}</td></tr> }
+                                }).collect_view()
+                            }}
+                        </tbody>
+                    </table>
+                </div>
+            </div>
+            <div class="grid2">
+                <div class="card"><Motion3d/></div>
+                <div class="card"><ArmAnimation/></div>
+            </div>
+        </section>
+    }
+}
+
+#[component]
+fn StatsTable(signal_name: RwSignal<String>) -> impl IntoView {
+    let state = expect_context::<AppState>();
+    let row = move |data: Option<Arc<DataSet>>, label: &'static str| {
+        let data = data?;
+        let col = data.column(&signal_name.get())?;
+        let s = stats(col);
+        Some(
+            view! { <tr><td>{label}</td><td>{plot::tick(s.mean)}</td><td>{plot::tick(s.rms)}</td>
+            <td>{plot::tick(s.peak_to_peak)}</td><td>{plot::tick(s.min)}</td><td>{plot::tick(s.max)}</td></tr> },
+        )
+    };
+    view! {
+        <table class="data" aria-label="Signal statistics">
+            <thead><tr><th>{move || signal_label(&signal_name.get())}</th><th>"Mean"</th><th>"RMS"</th><th>"Peak-to-peak"</th><th>"Min"</th><th>"Max"</th></tr></thead>
+            <tbody>
+                {move || row(state.data.get(), "this run")}
+                {move || row(state.reference.get().map(|r| Arc::new(r.data.clone())), "reference")}
+            </tbody>
+        </table>
+    }
+}
+
+/// Largest number of time rows drawn in the 3D surface (the data keep all rows).
+const SURFACE_ROWS: usize = 90;
+
+#[component]
+fn Motion3d() -> impl IntoView {
+    let state = expect_context::<AppState>();
+    let canvas = NodeRef::<leptos::html::Canvas>::new();
+    let azimuth = RwSignal::new(35.0_f64);
+    let elevation = RwSignal::new(25.0_f64);
+    let colours = RwSignal::new(ColourMap::Viridis);
+    let elastic = RwSignal::new(false);
+    let t_from = RwSignal::new("0".to_string());
+    let t_to = RwSignal::new(String::new());
+    let draw_ms = RwSignal::new(None::<f64>);
+    let sim = move || {
+        if state.data_imported.get() {
+            None
+        } else {
+            state.simulation.get()
+        }
+    };
+    Effect::new(move |_| {
+        let Some(el) = canvas.get() else { return };
+        let started = browser::now_ms();
+        let sim = sim();
+        let (x, t, z) = sim
+            .as_ref()
+            .map(|s| surface_rows(s, elastic.get(), &t_from.get(), &t_to.get()))
+            .unwrap_or_default();
+        let p = SurfacePlot {
+            title: if elastic.get() {
+                "Elastic deflection w(x, t)".into()
+            } else {
+                "Total displacement y(x, t)".into()
+            },
+            x: &x,
+            t: &t,
+            z: &z,
+            z_label: if elastic.get() {
+                "w (m)".into()
+            } else {
+                "y (m)".into()
+            },
+            azimuth: azimuth.get().to_radians(),
+            elevation: elevation.get().to_radians(),
+            colours: colours.get(),
+        };
+        if let Err(e) = p.draw(&el) {
+            web_sys::console::warn_1(&e.into());
+        }
+        draw_ms.set(Some(browser::now_ms() - started));
+    });
+    view! {
+        <canvas class="plot" role="img" aria-label="3D motion" node_ref=canvas width="900" height="520"></canvas>
+        <div class="plot-tools">
+            <label>"Azimuth (°) " <input type="number" min="-180" max="180" step="5" style="width:4.5rem" prop:value=move || azimuth.get().to_string()
+                on:change=move |ev| { if let Ok(v) = event_target_value(&ev).parse::<f64>() { azimuth.set(v.clamp(-180.0, 180.0)) } }/></label>
+            <label>"Elevation (°) " <input type="number" min="0" max="90" step="5" style="width:4.5rem" prop:value=move || elevation.get().to_string()
+                on:change=move |ev| { if let Ok(v) = event_target_value(&ev).parse::<f64>() { elevation.set(v.clamp(0.0, 90.0)) } }/></label>
+            <label>"Colour map " <select on:change=move |ev| {
+                let v = event_target_value(&ev);
+                if let Some(c) = ColourMap::ALL.iter().find(|c| c.label() == v) { colours.set(*c) }
+            }>{ColourMap::ALL.iter().map(|c| view! { <option selected=move || colours.get() == *c>{c.label()}</option> }).collect_view()}</select></label>
+            <label>"Displacement " <select on:change=move |ev| elastic.set(event_target_value(&ev) == "elastic")>
+                <option value="total">"Total y"</option><option value="elastic">"Elastic w"</option></select></label>
+            <label>"From (s) " <input type="text" style="width:4rem" prop:value=move || t_from.get() on:change=move |ev| t_from.set(event_target_value(&ev))/></label>
+            <label>"To (s) " <input type="text" style="width:4rem" placeholder="end" prop:value=move || t_to.get() on:change=move |ev| t_to.set(event_target_value(&ev))/></label>
+            <button on:click=move |_| { if let Some(el) = canvas.get() { let _ = browser::download_canvas_png(&el, "3d-motion.png"); } }>"PNG" <span class="sr-only">" of 3D motion"</span></button>
+        </div>
+        <p class="muted">{move || if sim().is_none() { "The 3D motion needs an FD simulation (measured data carry no surface).".to_string() } else {
+            format!("Drawn in {:.0} ms; decimated to at most {SURFACE_ROWS} time rows for drawing.", draw_ms.get().unwrap_or(0.0)) }}</p>
+    }
+}
+
+/// The surface's rows within the chosen time range, decimated for drawing.
+fn surface_rows(
+    sim: &Simulation,
+    elastic: bool,
+    from: &str,
+    to: &str,
+) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+    let s = &sim.surface;
+    let nx = s.x.len();
+    let t_end = s.times.last().copied().unwrap_or(0.0);
+    let from = from
+        .trim()
+        .parse::<f64>()
+        .ok()
+        .filter(|v| v.is_finite())
+        .unwrap_or(0.0);
+    let to = to
+        .trim()
+        .parse::<f64>()
+        .ok()
+        .filter(|v| v.is_finite() && *v > from)
+        .unwrap_or(t_end);
+    let rows: Vec<usize> = (0..s.times.len())
+        .filter(|&j| s.times[j] >= from && s.times[j] <= to)
+        .collect();
+    if rows.len() < 2 || nx < 2 {
+        return Default::default();
+    }
+    let stride = rows.len().div_ceil(SURFACE_ROWS).max(1);
+    let source = if elastic { &s.elastic } else { &s.total };
+    let picked: Vec<usize> = rows.iter().copied().step_by(stride).collect();
+    let t: Vec<f64> = picked.iter().map(|&j| s.times[j]).collect();
+    let mut z = Vec::with_capacity(picked.len() * nx);
+    for &j in &picked {
+        z.extend_from_slice(&source[j * nx..(j + 1) * nx]);
+    }
+    (s.x.clone(), t, z)
+}
+
+#[component]
+fn ArmAnimation() -> impl IntoView {
+    let state = expect_context::<AppState>();
+    let canvas = NodeRef::<leptos::html::Canvas>::new();
+    let frame = RwSignal::new(0usize);
+    let playing = RwSignal::new(false);
+    let speed = RwSignal::new(0.25_f64);
+    let magnify = RwSignal::new(10.0_f64);
+    let sim = move || {
+        if state.data_imported.get() {
+            None
+        } else {
+            state.simulation.get()
+        }
+    };
+    let rows = move || sim().map_or(0, |s| s.surface.times.len());
+    Effect::new(move |_| {
+        let Some(el) = canvas.get() else { return };
+        let Some(s) = sim() else {
+            let _ = LinePlot::default().draw(&el);
+            return;
+        };
+        let sf = &s.surface;
+        let nx = sf.x.len();
+        let j = frame.get().min(sf.times.len().saturating_sub(1));
+        if sf.times.is_empty() {
+            return;
+        }
+        let total = &sf.total[j * nx..(j + 1) * nx];
+        let theta = s
+            .data
+            .column("hub_angle")
+            .and_then(|c| {
+                let k = (sf.times[j] / s.data.sample_period).round() as usize;
+                c.get(k.min(c.len().saturating_sub(1))).copied()
+            })
+            .unwrap_or(0.0);
+        if let Err(e) = plot::draw_arm(&el, &sf.x, total, theta, sf.times[j], magnify.get()) {
+            web_sys::console::warn_1(&e.into());
+        }
+    });
+    // Playback: advance frames on animation frames at the chosen speed.
+    let tick_handle = StoredValue::new_local(None::<leptos::prelude::AnimationFrameRequestHandle>);
+    let last = StoredValue::new(0.0_f64);
+    fn schedule(
+        frame: RwSignal<usize>,
+        playing: RwSignal<bool>,
+        speed: RwSignal<f64>,
+        last: StoredValue<f64>,
+        state: AppState,
+        handle: StoredValue<Option<AnimationFrameRequestHandle>, LocalStorage>,
+    ) {
+        let h = request_animation_frame_with_handle(move || {
+            if !playing.get_untracked() {
+                return;
+            }
+            let Some(sim) = state.simulation.get_untracked() else {
+                return;
+            };
+            let times = &sim.surface.times;
+            if times.len() < 2 {
+                return;
+            }
+            let now = browser::now_ms();
+            let dt_wall = (now - last.get_value()).clamp(0.0, 100.0) / 1000.0;
+            last.set_value(now);
+            let dt_row = times[1] - times[0];
+            let advance = ((dt_wall * speed.get_untracked()) / dt_row).max(1.0) as usize;
+            let next = frame.get_untracked() + advance;
+            if next >= times.len() {
+                frame.set(times.len() - 1);
+                playing.set(false);
+                return;
+            }
+            frame.set(next);
+            schedule(frame, playing, speed, last, state, handle);
+        });
+        if let Ok(h) = h {
+            handle.set_value(Some(h));
+        }
+    }
+    let toggle = move |_| {
+        if playing.get() {
+            playing.set(false);
+            if let Some(h) = tick_handle.get_value() {
+                h.cancel();
+            }
+        } else {
+            if frame.get() + 1 >= rows() {
+                frame.set(0);
+            }
+            last.set_value(browser::now_ms());
+            playing.set(true);
+            schedule(frame, playing, speed, last, state, tick_handle);
+        }
+    };
+    view! {
+        <canvas class="plot" role="img" aria-label="Arm animation" node_ref=canvas width="900" height="520"></canvas>
+        <div class="plot-tools">
+            <button on:click=toggle disabled=move || rows() < 2>{move || if playing.get() { "Pause" } else { "Play" }}</button>
+            <label>"Speed " <select on:change=move |ev| { if let Ok(v) = event_target_value(&ev).parse::<f64>() { speed.set(v) } }>
+                {[0.05, 0.1, 0.25, 0.5, 1.0].into_iter().map(|v| view! { <option value=v.to_string() selected=move || speed.get() == v>{format!("{v}×")}</option> }).collect_view()}
+            </select></label>
+            <label>"Deflection ×" <select on:change=move |ev| { if let Ok(v) = event_target_value(&ev).parse::<f64>() { magnify.set(v) } }>
+                {[1.0, 10.0, 50.0].into_iter().map(|v| view! { <option value=v.to_string() selected=move || magnify.get() == v>{format!("{v}")}</option> }).collect_view()}
+            </select></label>
+            <label style="flex:1">"Time " <input type="range" min="0" max=move || rows().saturating_sub(1).to_string() step="1"
+                prop:value=move || frame.get().to_string()
+                on:input=move |ev| { if let Ok(v) = event_target_value(&ev).parse::<usize>() { frame.set(v) } }/></label>
+        </div>
+    }
+}

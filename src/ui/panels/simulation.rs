@@ -1,0 +1,153 @@
+//! The Simulation section (the seed's Initial GUI): the arm, material and
+//! simulation parameters, the excitation, "Simulate", the status line, a time
+//! plot of a chosen output and the analytic natural frequencies.
+
+use std::sync::Arc;
+
+use leptos::prelude::*;
+
+use crate::engine::arm::natural_frequencies;
+use crate::engine::data::{SIGNAL_LABELS, SIGNALS};
+use crate::engine::signal::ExcitationKind;
+use crate::engine::simulate::simulate;
+use crate::ui::browser;
+use crate::ui::chart::Chart;
+use crate::ui::panels::fields::ParamField;
+use crate::ui::panels::results::time_plot;
+use crate::ui::state::AppState;
+
+/// Runs the FD simulation of the form's setup on this thread (the default run
+/// takes milliseconds) and makes it the current data set.
+pub fn run_simulation(state: AppState, announce: bool) {
+    let Ok(setup) = state.setup.get_untracked() else {
+        state
+            .sim_status
+            .set("Fix the highlighted fields first.".into());
+        return;
+    };
+    let started = browser::now_ms();
+    match simulate(&setup) {
+        Ok(sim) => {
+            let ms = browser::now_ms() - started;
+            let status = format!(
+                "Simulated {} s ({} segments, {} FD steps of {:.2} µs, {} samples) in {:.0} ms",
+                setup.sim.duration,
+                setup.sim.segments,
+                sim.fd_steps,
+                sim.fd_dt * 1e6,
+                sim.data.len(),
+                ms.max(1.0)
+            );
+            state.data.set(Some(Arc::new(sim.data.clone())));
+            state.data_imported.set(false);
+            state.simulation.set(Some(Arc::new(sim)));
+            if announce {
+                state.sim_status.set(status);
+            }
+        }
+        Err(e) => {
+            state.sim_status.set(format!("Simulation stopped: {e}"));
+        }
+    }
+}
+
+#[component]
+pub fn SimulationPanel() -> impl IntoView {
+    let state = expect_context::<AppState>();
+    let output = RwSignal::new(5usize); // end deflection
+    let invalid = move || state.setup.with(|s| s.is_err());
+    let modes = Memo::new(move |_| {
+        state
+            .setup
+            .with(|s| s.as_ref().ok().map(|s| natural_frequencies(&s.arm, 5)))
+    });
+    let plot = Signal::derive(move || {
+        let sim = state.simulation.get()?;
+        let k = output.get();
+        Some(time_plot(&sim.data, SIGNALS[k], None, &sim.modes_hz))
+    });
+    view! {
+        <section class="panel" aria-label="Simulation">
+            <div class="card">
+                <h2>"Flexible manipulator"</h2>
+                <form on:submit=move |ev| { ev.prevent_default(); run_simulation(state, true); }>
+                    <fieldset>
+                        <legend>"Manipulator"</legend>
+                        <ParamField key="length"/>
+                        <ParamField key="width"/>
+                        <ParamField key="thickness"/>
+                        <ParamField key="hub-inertia"/>
+                        <ParamField key="payload"/>
+                    </fieldset>
+                    <fieldset>
+                        <legend>"Material"</legend>
+                        <ParamField key="damping"/>
+                        <ParamField key="youngs-modulus"/>
+                        <ParamField key="density"/>
+                    </fieldset>
+                    <fieldset>
+                        <legend>"Simulation"</legend>
+                        <ParamField key="duration"/>
+                        <ParamField key="segments"/>
+                        <ParamField key="stability"/>
+                        <ParamField key="sample-period"/>
+                    </fieldset>
+                    <fieldset>
+                        <legend>"Input"</legend>
+                        <div class="field">
+                            <label for="excitation">"Excitation"</label>
+                            <select id="excitation" on:change=move |ev| {
+                                if let Ok(k) = event_target_value(&ev).parse::<ExcitationKind>() { state.excitation.set(k); }
+                            }>
+                                {[ExcitationKind::Prbs, ExcitationKind::Random, ExcitationKind::BangBang].into_iter().map(|k| view! {
+                                    <option value=k.key() selected=move || state.excitation.get() == k>{k.label()}</option>
+                                }).collect_view()}
+                            </select>
+                        </div>
+                        <ParamField key="amplitude"/>
+                        <Show when=move || state.excitation.get() == ExcitationKind::BangBang>
+                            <ParamField key="pulse-width"/>
+                        </Show>
+                        <ParamField key="seed"/>
+                    </fieldset>
+                    <div class="actions">
+                        <button type="submit" class="primary" disabled=invalid>"Simulate"</button>
+                        <button type="button" on:click=move |_| state.reset_to_preset()>"Reset to preset"</button>
+                    </div>
+                    <p role="status" aria-live="polite" class:error=move || state.sim_status.get().starts_with("Simulation stopped")>
+                        {move || state.sim_status.get()}
+                    </p>
+                </form>
+            </div>
+            <div class="card">
+                <h2>"Response"</h2>
+                <div class="field">
+                    <label for="sim-output">"Output"</label>
+                    <select id="sim-output" on:change=move |ev| {
+                        if let Ok(k) = event_target_value(&ev).parse::<usize>() { output.set(k); }
+                    }>
+                        {(0..SIGNALS.len()).map(|k| view! {
+                            <option value=k.to_string() selected=move || output.get() == k>{SIGNAL_LABELS[k]}</option>
+                        }).collect_view()}
+                    </select>
+                </div>
+                <Chart label="Time response" plot=plot file="time-response"/>
+                <h3>"Analytic natural frequencies"</h3>
+                {move || match modes.get() {
+                    Some(m) => view! {
+                        <table class="data" aria-label="Analytic natural frequencies">
+                            <thead><tr><th>"Mode"</th><th>"Frequency (Hz)"</th></tr></thead>
+                            <tbody>
+                                {m.iter().enumerate().map(|(i, f)| view! {
+                                    <tr><td>{i + 1}</td><td>{format!("{f:.2}")}</td></tr>
+                                }).collect_view()}
+                            </tbody>
+                        </table>
+                    }.into_any(),
+                    None => view! { <p class="muted">"Fix the highlighted fields to see the modes."</p> }.into_any(),
+                }}
+                <p class="muted">"From the characteristic equation of the pinned-free beam with hub inertia and payload (rigid-body mode excluded)."</p>
+            </div>
+        </section>
+    }
+}

@@ -1,0 +1,245 @@
+//! The Validation section (the seed's NN and GA validation GUIs): actual
+//! against predicted (OSA or MPO), the error, spectra compared, the SSE
+//! history, the five correlation tests with their 95 % bands, and a table
+//! comparing every model trained so far.
+
+use leptos::prelude::*;
+
+use crate::engine::validation::Evaluation;
+use crate::ui::chart::Chart;
+use crate::ui::panels::nn::MODEL_OUTPUTS;
+use crate::ui::panels::results::{psd, signal_label};
+use crate::ui::plot::{Line, LinePlot, PALETTE};
+use crate::ui::state::{AppState, TrainedModel};
+
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Prediction {
+    Osa,
+    Mpo,
+}
+
+#[component]
+pub fn ValidationPanel() -> impl IntoView {
+    let state = expect_context::<AppState>();
+    let prediction = RwSignal::new(Prediction::Mpo);
+    let selected = Memo::new(move |_| {
+        let id = state.selected_model.get();
+        state.models.with(|ms| {
+            id.and_then(|id| ms.iter().find(|m| m.id == id).cloned())
+                .or_else(|| ms.last().cloned())
+        })
+    });
+    let series = move |m: &TrainedModel| -> Option<(Vec<f64>, Vec<f64>, f64, usize, std::sync::Arc<Evaluation>)> {
+        let e = m.evaluation.clone()?;
+        let data = state.data.get()?;
+        let y = data.column(&m.output)?.to_vec();
+        let yhat = match prediction.get() {
+            Prediction::Osa => e.osa.clone(),
+            Prediction::Mpo => e.mpo.clone(),
+        };
+        Some((y, yhat, data.sample_period, e.split, e))
+    };
+    let which = move || match prediction.get() {
+        Prediction::Osa => "one-step-ahead",
+        Prediction::Mpo => "model predicted",
+    };
+    let actual_plot = Signal::derive(move || {
+        let m = selected.get()?;
+        let (y, yhat, dt, split, _) = series(&m)?;
+        // Normalised by the actual output's spread, as the seed's plots are.
+        let mean = y.iter().sum::<f64>() / y.len().max(1) as f64;
+        let sd = (y.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / y.len().max(1) as f64)
+            .sqrt()
+            .max(f64::MIN_POSITIVE);
+        let norm = |v: &[f64]| {
+            v.iter()
+                .enumerate()
+                .map(|(k, x)| (k as f64 * dt, (x - mean) / sd))
+                .collect::<Vec<_>>()
+        };
+        Some(LinePlot {
+            title: format!("{}: actual and {} output (normalised)", m.name, which()),
+            x_label: "Time (s)".into(),
+            y_label: format!("{} (normalised)", signal_label(&m.output)),
+            lines: vec![
+                Line::new("actual", norm(&y), PALETTE[0]),
+                Line::new(which(), norm(&yhat), PALETTE[1]),
+            ],
+            markers: vec![(split as f64 * dt, " test part →".into())],
+            ..Default::default()
+        })
+    });
+    let error_plot = Signal::derive(move || {
+        let m = selected.get()?;
+        let (y, yhat, dt, split, _) = series(&m)?;
+        let pts = y
+            .iter()
+            .zip(&yhat)
+            .enumerate()
+            .map(|(k, (a, b))| (k as f64 * dt, a - b))
+            .collect();
+        Some(LinePlot {
+            title: format!("Error of the {} output", which()),
+            x_label: "Time (s)".into(),
+            y_label: signal_label(&m.output),
+            lines: vec![Line::new("", pts, PALETTE[2])],
+            markers: vec![(split as f64 * dt, " test part →".into())],
+            ..Default::default()
+        })
+    });
+    let spectra_plot = Signal::derive(move || {
+        let m = selected.get()?;
+        let (y, yhat, dt, _, _) = series(&m)?;
+        let db = |pts: Vec<(f64, f64)>| {
+            pts.into_iter()
+                .map(|(f, p)| (f, 10.0 * p.max(1e-300).log10()))
+                .collect::<Vec<_>>()
+        };
+        Some(LinePlot {
+            title: format!("Spectra: actual and {} output", which()),
+            x_label: "Frequency (Hz)".into(),
+            y_label: "PSD (dB)".into(),
+            lines: vec![
+                Line::new("actual", db(psd(&y, dt).0), PALETTE[0]),
+                Line::new(which(), db(psd(&yhat, dt).0), PALETTE[1]),
+            ],
+            ..Default::default()
+        })
+    });
+    let history_plot = Signal::derive(move || {
+        let m = selected.get()?;
+        if m.history.is_empty() {
+            return None;
+        }
+        Some(LinePlot {
+            title: "Sum-squared error history".into(),
+            x_label: if m.method == "ga" {
+                "Generation".into()
+            } else {
+                "Epoch".into()
+            },
+            y_label: "SSE (log)".into(),
+            lines: vec![Line::new(
+                "",
+                m.history
+                    .iter()
+                    .enumerate()
+                    .map(|(i, v)| ((i + 1) as f64, *v))
+                    .collect(),
+                PALETTE[0],
+            )],
+            log_y: true,
+            ..Default::default()
+        })
+    });
+    let select_output = move |output: &'static str| {
+        let id = state
+            .models
+            .with(|ms| ms.iter().rev().find(|m| m.output == output).map(|m| m.id));
+        if id.is_some() {
+            state.selected_model.set(id);
+        }
+    };
+    view! {
+        <section class="panel wide" aria-label="Validation">
+            <div class="card">
+                <div class="actions">
+                    <label for="validation-model">"Model"</label>
+                    <select id="validation-model" on:change=move |ev| state.selected_model.set(event_target_value(&ev).parse().ok())>
+                        {move || {
+                            let sel = selected.get().map(|m| m.id);
+                            state.models.get().into_iter().map(|m| view! {
+                                <option value=m.id.to_string() selected=sel == Some(m.id)>{m.name.clone()}</option>
+                            }).collect_view()
+                        }}
+                    </select>
+                    {MODEL_OUTPUTS.into_iter().map(|o| view! {
+                        <button on:click=move |_| select_output(o)
+                            aria-pressed=move || selected.get().is_some_and(|m| m.output == o).to_string()
+                            disabled=move || state.models.with(|ms| !ms.iter().any(|m| m.output == o))>
+                            {match o { "hub_angle" => "Hub angle", "hub_velocity" => "Hub velocity", _ => "End-point acceleration" }}
+                        </button>
+                    }).collect_view()}
+                    <label for="prediction-kind">"Prediction"</label>
+                    <select id="prediction-kind" on:change=move |ev| prediction.set(if event_target_value(&ev) == "osa" { Prediction::Osa } else { Prediction::Mpo })>
+                        <option value="mpo">"Model predicted output (MPO)"</option>
+                        <option value="osa">"One-step-ahead (OSA)"</option>
+                    </select>
+                </div>
+                {move || if state.models.with(|m| m.is_empty()) {
+                    Some(view! { <p class="muted">"No model yet: train a network (NN model) or run the GA (GA model)."</p> })
+                } else { None }}
+                {move || selected.get().and_then(|m| if m.evaluation.is_none() {
+                    Some(view! { <p class="error-text">"This model's data set is not loaded (its input or output column is missing): load or generate matching data to validate it."</p> })
+                } else { None })}
+            </div>
+            <div class="grid2">
+                <div class="card"><Chart label="Actual and predicted" plot=actual_plot file="actual-predicted"/></div>
+                <div class="card"><Chart label="Prediction error" plot=error_plot file="prediction-error"/></div>
+                <div class="card"><Chart label="Spectra compared" plot=spectra_plot file="spectra-compared" zoom=true/></div>
+                <div class="card"><Chart label="SSE history" plot=history_plot file="sse-history"/></div>
+            </div>
+            <div class="card">
+                <h2>"Correlation tests (test part, one-step-ahead residuals, 95 % bands)"</h2>
+                <div class="grid3">
+                    {(0..5).map(|i| {
+                        let plot = Signal::derive(move || {
+                            let e = selected.get()?.evaluation.clone()?;
+                            let c = e.correlations.get(i)?;
+                            Some(LinePlot {
+                                title: format!("{} {}", c.test.label(), if c.passed { "✓ within band" } else { "✗ outside band" }),
+                                x_label: "Lag".into(),
+                                y_label: "Normalised correlation".into(),
+                                lines: vec![Line { label: String::new(), points: c.lags.iter().zip(&c.values).map(|(l, v)| (*l as f64, *v)).collect(), color: PALETTE[0], stems: true }],
+                                band: Some(c.band),
+                                y_range: Some((-1.0, 1.0)),
+                                ..Default::default()
+                            })
+                        });
+                        let label = ["φee correlation", "φue correlation", "φu²e correlation", "φu²e² correlation", "φe(eu) correlation"][i];
+                        view! { <div><Chart label=label plot=plot file=format!("correlation-{}", i + 1) height=260 zoom=false/></div> }
+                    }).collect_view()}
+                </div>
+            </div>
+            <div class="card">
+                <h2>"All models"</h2>
+                <ModelTable/>
+            </div>
+        </section>
+    }
+}
+
+#[component]
+fn ModelTable() -> impl IntoView {
+    let state = expect_context::<AppState>();
+    let pct = |v: f64| format!("{v:.1}");
+    view! {
+        <table class="data" aria-label="Model comparison">
+            <thead><tr>
+                <th>"Model"</th><th>"Output"</th><th>"Train OSA fit %"</th><th>"Train MPO fit %"</th>
+                <th>"Test OSA fit %"</th><th>"Test MPO fit %"</th><th>"Test MPO RRSE"</th><th>"Test MPO MSE"</th>
+                <th>"φee"</th><th>"φue"</th><th>"φu²e"</th><th>"φu²e²"</th><th>"φe(eu)"</th><th>"Time (ms)"</th>
+            </tr></thead>
+            <tbody>
+                {move || state.models.get().into_iter().map(|m| {
+                    let cells = m.evaluation.as_ref().map(|e| {
+                        let verdicts = e.correlations.iter().map(|c| view! {
+                            <td class=if c.passed { "pass" } else { "fail" }>{format!("{} {:.0}%", if c.passed { "pass" } else { "fail" }, 100.0 * c.within_band)}</td>
+                        }).collect_view();
+                        view! {
+                            <td>{pct(e.train.osa.fit_percent)}</td><td>{pct(e.train.mpo.fit_percent)}</td>
+                            <td>{pct(e.test.osa.fit_percent)}</td><td>{pct(e.test.mpo.fit_percent)}{e.mpo_diverged.then_some(" (diverged)")}</td>
+                            <td>{format!("{:.4}", e.test.mpo.rrse)}</td><td>{format!("{:.3e}", e.test.mpo.mse)}</td>
+                            {verdicts}
+                        }
+                    });
+                    view! { <tr>
+                        <td>{m.name.clone()}</td><td>{signal_label(&m.output)}</td>
+                        {cells}
+                        <td>{if m.train_ms > 0.0 { format!("{:.0}", m.train_ms) } else { "–".into() }}</td>
+                    </tr> }
+                }).collect_view()}
+            </tbody>
+        </table>
+    }
+}

@@ -1,0 +1,464 @@
+//! Charts drawn with plotters on a `<canvas>`: line plots (time responses,
+//! spectra, SSE curves), stem plots with confidence bands (correlation tests)
+//! and the 3D surface of y(x, t). Pure drawing: the panels prepare the data.
+//!
+//! Colours are the Okabe–Ito palette, distinguishable with the common forms
+//! of colour blindness.
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use plotters_canvas::CanvasBackend;
+use web_sys::HtmlCanvasElement;
+
+/// Okabe–Ito colours, in the order lines are given them.
+pub const PALETTE: [RGBColor; 7] = [
+    RGBColor(0, 114, 178),   // blue
+    RGBColor(213, 94, 0),    // vermillion
+    RGBColor(0, 158, 115),   // bluish green
+    RGBColor(204, 121, 167), // reddish purple
+    RGBColor(230, 159, 0),   // orange
+    RGBColor(86, 180, 233),  // sky blue
+    RGBColor(0, 0, 0),       // black
+];
+
+const FONT: &str = "sans-serif";
+
+/// One line of a [`LinePlot`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct Line {
+    pub label: String,
+    pub points: Vec<(f64, f64)>,
+    pub color: RGBColor,
+    /// Draw vertical stems from zero instead of a joined line.
+    pub stems: bool,
+}
+
+impl Line {
+    pub fn new(label: impl Into<String>, points: Vec<(f64, f64)>, color: RGBColor) -> Self {
+        Line {
+            label: label.into(),
+            points,
+            color,
+            stems: false,
+        }
+    }
+}
+
+/// A 2D chart: lines, optional log-scaled y, vertical markers and ± bands.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct LinePlot {
+    pub title: String,
+    pub x_label: String,
+    pub y_label: String,
+    pub lines: Vec<Line>,
+    /// Plot log10(y); non-positive values are dropped.
+    pub log_y: bool,
+    /// Fixed x range (zoom); `None` = the data's extent.
+    pub x_range: Option<(f64, f64)>,
+    /// Fixed y range; `None` = the data's extent (with a margin).
+    pub y_range: Option<(f64, f64)>,
+    /// Vertical dashed markers with labels (analytic modes, the data split).
+    pub markers: Vec<(f64, String)>,
+    /// Horizontal dashed lines at ±band (95 % confidence bands).
+    pub band: Option<f64>,
+}
+
+/// The drawing area of a canvas, sized from its width/height attributes.
+fn area(canvas: &HtmlCanvasElement) -> Result<DrawingArea<CanvasBackend, Shift>, String> {
+    let backend = CanvasBackend::with_canvas_object(canvas.clone())
+        .ok_or_else(|| "the canvas has no 2D context".to_string())?;
+    Ok(backend.into_drawing_area())
+}
+
+fn err<E: std::fmt::Debug>(e: E) -> String {
+    format!("drawing failed: {e:?}")
+}
+
+fn extent(values: impl Iterator<Item = f64>) -> Option<(f64, f64)> {
+    let mut lo = f64::INFINITY;
+    let mut hi = f64::NEG_INFINITY;
+    for v in values.filter(|v| v.is_finite()) {
+        lo = lo.min(v);
+        hi = hi.max(v);
+    }
+    (lo <= hi).then_some((lo, hi))
+}
+
+/// Widens a degenerate or tight range so the chart has room.
+fn padded((lo, hi): (f64, f64), frac: f64) -> (f64, f64) {
+    let span = hi - lo;
+    if span <= f64::EPSILON * hi.abs().max(1.0) {
+        let d = if lo == 0.0 { 1.0 } else { lo.abs() * 0.1 };
+        (lo - d, hi + d)
+    } else {
+        (lo - span * frac, hi + span * frac)
+    }
+}
+
+/// Short axis numbers: 3 significant figures, engineering-friendly.
+pub fn tick(v: f64) -> String {
+    if v == 0.0 {
+        return "0".into();
+    }
+    let a = v.abs();
+    if !(1e-3..1e4).contains(&a) {
+        format!("{v:.1e}")
+    } else if a >= 100.0 {
+        format!("{v:.0}")
+    } else if a >= 1.0 {
+        format!("{v:.2}")
+            .trim_end_matches('0')
+            .trim_end_matches('.')
+            .into()
+    } else {
+        format!("{v:.4}")
+            .trim_end_matches('0')
+            .trim_end_matches('.')
+            .into()
+    }
+}
+
+impl LinePlot {
+    /// Draws the chart into `canvas`; an empty plot shows `empty_text`.
+    pub fn draw(&self, canvas: &HtmlCanvasElement) -> Result<(), String> {
+        let root = area(canvas)?;
+        root.fill(&WHITE).map_err(err)?;
+        let transform = |y: f64| -> Option<f64> {
+            if self.log_y {
+                (y > 0.0 && y.is_finite()).then(|| y.log10())
+            } else {
+                y.is_finite().then_some(y)
+            }
+        };
+        let all_x = self.lines.iter().flat_map(|l| l.points.iter().map(|p| p.0));
+        let Some(data_x) = self.x_range.or_else(|| extent(all_x)) else {
+            root.draw(&Text::new(
+                "No data yet",
+                (20, 30),
+                (FONT, 16).into_font().color(&RGBColor(86, 100, 111)),
+            ))
+            .map_err(err)?;
+            root.present().map_err(err)?;
+            return Ok(());
+        };
+        let (x0, x1) = if data_x.0 == data_x.1 {
+            padded(data_x, 0.0)
+        } else {
+            data_x
+        };
+        let visible_y = self.lines.iter().flat_map(|l| {
+            l.points
+                .iter()
+                .filter(move |p| p.0 >= x0 && p.0 <= x1)
+                .filter_map(|p| transform(p.1))
+                .chain(l.stems.then_some(0.0))
+        });
+        let band_y = self.band.into_iter().flat_map(|b| [b, -b]);
+        let (y0, y1) = self
+            .y_range
+            .or_else(|| extent(visible_y.chain(band_y)).map(|r| padded(r, 0.05)))
+            .unwrap_or((-1.0, 1.0));
+        let mut chart = ChartBuilder::on(&root)
+            .margin(8)
+            .margin_right(16)
+            .caption(&self.title, (FONT, 15))
+            .x_label_area_size(38)
+            .y_label_area_size(68)
+            .build_cartesian_2d(x0..x1, y0..y1)
+            .map_err(err)?;
+        let log = self.log_y;
+        chart
+            .configure_mesh()
+            .x_desc(&self.x_label)
+            .y_desc(&self.y_label)
+            .x_label_formatter(&|v| tick(*v))
+            .y_label_formatter(&|v| if log { format!("1e{v:.1}") } else { tick(*v) })
+            .label_style((FONT, 12))
+            .axis_desc_style((FONT, 13))
+            .light_line_style(RGBColor(236, 240, 243))
+            .draw()
+            .map_err(err)?;
+        if let Some(b) = self.band {
+            for level in [b, -b] {
+                chart
+                    .draw_series(DashedLineSeries::new(
+                        [(x0, level), (x1, level)],
+                        6,
+                        4,
+                        RGBColor(213, 94, 0).stroke_width(1),
+                    ))
+                    .map_err(err)?;
+            }
+        }
+        for (x, label) in &self.markers {
+            if *x < x0 || *x > x1 {
+                continue;
+            }
+            chart
+                .draw_series(DashedLineSeries::new(
+                    [(*x, y0), (*x, y1)],
+                    4,
+                    4,
+                    RGBColor(120, 130, 140).stroke_width(1),
+                ))
+                .map_err(err)?;
+            chart
+                .draw_series(std::iter::once(Text::new(
+                    label.clone(),
+                    (*x, y1),
+                    (FONT, 11).into_font().color(&RGBColor(86, 100, 111)),
+                )))
+                .map_err(err)?;
+        }
+        let mut labelled = false;
+        for line in &self.lines {
+            let color = line.color;
+            let pts: Vec<(f64, f64)> = line
+                .points
+                .iter()
+                .filter_map(|&(x, y)| transform(y).map(|y| (x, y)))
+                .collect();
+            let anno = if line.stems {
+                chart
+                    .draw_series(pts.iter().map(|&(x, y)| {
+                        PathElement::new(vec![(x, 0.0), (x, y)], color.stroke_width(2))
+                    }))
+                    .map_err(err)?
+            } else {
+                chart
+                    .draw_series(LineSeries::new(pts, color.stroke_width(1)))
+                    .map_err(err)?
+            };
+            if !line.label.is_empty() {
+                labelled = true;
+                anno.label(line.label.clone()).legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 18, y)], color.stroke_width(2))
+                });
+            }
+        }
+        if labelled {
+            chart
+                .configure_series_labels()
+                .position(SeriesLabelPosition::UpperRight)
+                .background_style(WHITE.mix(0.85))
+                .border_style(RGBColor(200, 200, 200))
+                .label_font((FONT, 12))
+                .draw()
+                .map_err(err)?;
+        }
+        root.present().map_err(err)?;
+        Ok(())
+    }
+}
+
+/// Colour maps for the 3D surface.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum ColourMap {
+    #[default]
+    Viridis,
+    Cividis,
+    Grey,
+}
+
+impl ColourMap {
+    pub const ALL: [ColourMap; 3] = [ColourMap::Viridis, ColourMap::Cividis, ColourMap::Grey];
+
+    pub fn label(self) -> &'static str {
+        match self {
+            ColourMap::Viridis => "Viridis",
+            ColourMap::Cividis => "Cividis",
+            ColourMap::Grey => "Grey",
+        }
+    }
+
+    /// Colour of `v` in 0..=1 (piecewise-linear through a few anchors).
+    pub fn colour(self, v: f64) -> RGBColor {
+        const VIRIDIS: [(u8, u8, u8); 5] = [
+            (68, 1, 84),
+            (59, 82, 139),
+            (33, 145, 140),
+            (94, 201, 98),
+            (253, 231, 37),
+        ];
+        const CIVIDIS: [(u8, u8, u8); 5] = [
+            (0, 32, 77),
+            (65, 77, 107),
+            (124, 123, 120),
+            (188, 175, 111),
+            (255, 234, 70),
+        ];
+        const GREY: [(u8, u8, u8); 2] = [(30, 30, 30), (235, 235, 235)];
+        let anchors: &[(u8, u8, u8)] = match self {
+            ColourMap::Viridis => &VIRIDIS,
+            ColourMap::Cividis => &CIVIDIS,
+            ColourMap::Grey => &GREY,
+        };
+        let v = if v.is_finite() {
+            v.clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        let pos = v * (anchors.len() - 1) as f64;
+        let i = (pos.floor() as usize).min(anchors.len() - 2);
+        let f = pos - i as f64;
+        let mix = |a: u8, b: u8| (a as f64 + (b as f64 - a as f64) * f).round() as u8;
+        let (a, b) = (anchors[i], anchors[i + 1]);
+        RGBColor(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
+    }
+}
+
+/// A surface z(x, t) on a regular grid, row-major `[t][x]`.
+pub struct SurfacePlot<'a> {
+    pub title: String,
+    pub x: &'a [f64],
+    pub t: &'a [f64],
+    pub z: &'a [f64],
+    pub z_label: String,
+    /// View angles in radians.
+    pub azimuth: f64,
+    pub elevation: f64,
+    pub colours: ColourMap,
+}
+
+impl SurfacePlot<'_> {
+    pub fn draw(&self, canvas: &HtmlCanvasElement) -> Result<(), String> {
+        let root = area(canvas)?;
+        root.fill(&WHITE).map_err(err)?;
+        let (nx, nt) = (self.x.len(), self.t.len());
+        if nx < 2 || nt < 2 || self.z.len() != nx * nt {
+            root.draw(&Text::new("No data yet", (20, 30), (FONT, 16)))
+                .map_err(err)?;
+            return root.present().map_err(err);
+        }
+        let (z0, z1) = padded(extent(self.z.iter().copied()).unwrap_or((-1.0, 1.0)), 0.02);
+        let (x0, x1) = (self.x[0], self.x[nx - 1]);
+        let (t0, t1) = (self.t[0], self.t[nt - 1]);
+        let mut chart = ChartBuilder::on(&root)
+            .margin(10)
+            .caption(&self.title, (FONT, 15))
+            .build_cartesian_3d(x0..x1, z0..z1, t0..t1)
+            .map_err(err)?;
+        chart.with_projection(|mut pb| {
+            pb.yaw = self.azimuth;
+            pb.pitch = self.elevation;
+            pb.scale = 0.82;
+            pb.into_matrix()
+        });
+        chart
+            .configure_axes()
+            .label_style((FONT, 11))
+            .x_formatter(&|v| tick(*v))
+            .y_formatter(&|v| tick(*v))
+            .z_formatter(&|v| tick(*v))
+            .light_grid_style(RGBColor(230, 234, 238))
+            .max_light_lines(3)
+            .draw()
+            .map_err(err)?;
+        // Quads drawn back to front as plotters emits them; each takes the
+        // colour of its mean height.
+        let span = (z1 - z0).max(f64::MIN_POSITIVE);
+        let mut quads = Vec::with_capacity((nx - 1) * (nt - 1));
+        for j in 0..nt - 1 {
+            for i in 0..nx - 1 {
+                let z = |jj: usize, ii: usize| self.z[jj * nx + ii];
+                let corners = [
+                    (self.x[i], z(j, i), self.t[j]),
+                    (self.x[i + 1], z(j, i + 1), self.t[j]),
+                    (self.x[i + 1], z(j + 1, i + 1), self.t[j + 1]),
+                    (self.x[i], z(j + 1, i), self.t[j + 1]),
+                ];
+                let mean = corners.iter().map(|c| c.1).sum::<f64>() / 4.0;
+                let colour = self.colours.colour((mean - z0) / span);
+                quads.push(Polygon::new(corners.to_vec(), colour.filled()));
+            }
+        }
+        chart.draw_series(quads).map_err(err)?;
+        // Axis names as plain text: plotters' 3D axes carry no descriptions.
+        let style = (FONT, 12).into_font().color(&RGBColor(60, 70, 80));
+        root.draw(&Text::new(
+            format!("x: position (m)   t: time (s)   vertical: {}", self.z_label),
+            (12, root.dim_in_pixel().1 as i32 - 18),
+            style,
+        ))
+        .map_err(err)?;
+        root.present().map_err(err)
+    }
+}
+
+/// Top view of the arm at one instant: the rigid line at θ and the bent arm.
+pub fn draw_arm(
+    canvas: &HtmlCanvasElement,
+    x: &[f64],
+    total: &[f64],
+    theta: f64,
+    time: f64,
+    deflection_scale: f64,
+) -> Result<(), String> {
+    let root = area(canvas)?;
+    root.fill(&WHITE).map_err(err)?;
+    let length = x.last().copied().unwrap_or(1.0).max(1e-9);
+    let r = length * 1.15;
+    let mut chart = ChartBuilder::on(&root)
+        .margin(10)
+        .caption(format!("Top view at t = {time:.3} s"), (FONT, 15))
+        .x_label_area_size(30)
+        .y_label_area_size(50)
+        .build_cartesian_2d(-r * 0.3..r, -r * 0.65..r * 0.65)
+        .map_err(err)?;
+    chart
+        .configure_mesh()
+        .x_desc("X₀ (m)")
+        .y_desc("Y₀ (m)")
+        .x_label_formatter(&|v| tick(*v))
+        .y_label_formatter(&|v| tick(*v))
+        .label_style((FONT, 11))
+        .light_line_style(RGBColor(240, 243, 246))
+        .draw()
+        .map_err(err)?;
+    let (c, s) = (theta.cos(), theta.sin());
+    // The moving frame rotates with θ; the elastic part w = y − xθ is drawn
+    // perpendicular to the rigid line, magnified by `deflection_scale`.
+    let rigid = vec![(0.0, 0.0), (length * c, length * s)];
+    let bent: Vec<(f64, f64)> = x
+        .iter()
+        .zip(total)
+        .map(|(&xi, &yi)| {
+            let w = (yi - xi * theta) * deflection_scale;
+            (xi * c - w * s, xi * s + w * c)
+        })
+        .collect();
+    chart
+        .draw_series(DashedLineSeries::new(
+            rigid,
+            6,
+            4,
+            RGBColor(120, 130, 140).stroke_width(2),
+        ))
+        .map_err(err)?
+        .label("rigid line at θ")
+        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], RGBColor(120, 130, 140)));
+    let tip = *bent.last().unwrap_or(&(0.0, 0.0));
+    chart
+        .draw_series(LineSeries::new(bent, PALETTE[0].stroke_width(4)))
+        .map_err(err)?
+        .label(if deflection_scale == 1.0 {
+            "arm".to_string()
+        } else {
+            format!("arm (deflection ×{deflection_scale:.0})")
+        })
+        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], PALETTE[0].stroke_width(3)));
+    chart
+        .draw_series([
+            Circle::new((0.0, 0.0), 8, PALETTE[4].filled()),
+            Circle::new(tip, 6, PALETTE[1].filled()),
+        ])
+        .map_err(err)?;
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::LowerRight)
+        .background_style(WHITE.mix(0.85))
+        .label_font((FONT, 12))
+        .draw()
+        .map_err(err)?;
+    root.present().map_err(err)
+}

@@ -1,0 +1,314 @@
+//! The page's state: raw form text, the validated setup derived from it, the
+//! current simulation and data set, trained models, the active tab and the
+//! page-level messages. Panels read and change state only through here.
+
+use std::collections::BTreeMap;
+use std::sync::Arc;
+
+use leptos::prelude::*;
+
+use crate::engine::data::DataSet;
+use crate::engine::params::{self, FieldError, Setup};
+use crate::engine::session::Session;
+use crate::engine::signal::ExcitationKind;
+use crate::engine::simulate::Simulation;
+use crate::engine::validation::Evaluation;
+
+use super::browser;
+
+/// Storage key of the saved state (a session document).
+pub const STORAGE_KEY: &str = "flexarm.session";
+
+/// The sections of the page, in tab order.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Tab {
+    Simulation,
+    Results,
+    Nn,
+    Ga,
+    Validation,
+    Control,
+}
+
+impl Tab {
+    pub const ALL: [Tab; 6] = [
+        Tab::Simulation,
+        Tab::Results,
+        Tab::Nn,
+        Tab::Ga,
+        Tab::Validation,
+        Tab::Control,
+    ];
+
+    /// The tab's accessible name (INTERFACES.md).
+    pub fn label(self) -> &'static str {
+        match self {
+            Tab::Simulation => "Simulation",
+            Tab::Results => "Results",
+            Tab::Nn => "NN model",
+            Tab::Ga => "GA model",
+            Tab::Validation => "Validation",
+            Tab::Control => "Control",
+        }
+    }
+
+    pub fn id(self) -> &'static str {
+        match self {
+            Tab::Simulation => "simulation",
+            Tab::Results => "results",
+            Tab::Nn => "nn",
+            Tab::Ga => "ga",
+            Tab::Validation => "validation",
+            Tab::Control => "control",
+        }
+    }
+}
+
+/// A page-level message (an import refused, storage full, a job failed).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Notice {
+    pub text: String,
+    pub error: bool,
+}
+
+/// A model trained (or imported) in this session, with its validation.
+#[derive(Clone, Debug)]
+pub struct TrainedModel {
+    pub id: u32,
+    /// e.g. "MLP 4-5-1 · end_acceleration".
+    pub name: String,
+    /// The model file (ident::ModelFile) as JSON.
+    pub file_json: String,
+    pub method: String,
+    pub output: String,
+    pub input: String,
+    pub history: Vec<f64>,
+    /// Validation on the data set it was trained on (None if that data is gone).
+    pub evaluation: Option<Arc<Evaluation>>,
+    /// Sum-squared error of the least-squares ARX of the same structure (GA's bar).
+    pub ls_sse: Option<f64>,
+    /// Wall time of the training job in ms.
+    pub train_ms: f64,
+}
+
+/// Progress of a background job, kept in the state so it survives tab changes.
+#[derive(Clone, Debug, PartialEq, Default)]
+pub struct JobProgress {
+    pub running: bool,
+    pub done: usize,
+    pub total: usize,
+    /// Best SSE per epoch / generation so far.
+    pub best: Vec<f64>,
+    /// Population mean SSE per generation (GA only).
+    pub mean: Vec<f64>,
+    pub started_ms: f64,
+    /// The last outcome ("Trained in 840 ms", "Cancelled", an error).
+    pub message: String,
+    pub failed: bool,
+}
+
+/// Models are identified by their id (two trainings never share one).
+impl PartialEq for TrainedModel {
+    fn eq(&self, other: &Self) -> bool {
+        self.id == other.id
+    }
+}
+
+/// Shared state, provided as context to every panel.
+#[derive(Clone, Copy)]
+pub struct AppState {
+    pub texts: RwSignal<BTreeMap<String, String>>,
+    pub excitation: RwSignal<ExcitationKind>,
+    pub setup: Memo<Result<Setup, Vec<FieldError>>>,
+    pub simulation: RwSignal<Option<Arc<Simulation>>>,
+    /// A previous run kept for overlay ("reference").
+    pub reference: RwSignal<Option<Arc<Simulation>>>,
+    /// The data set the models use.
+    pub data: RwSignal<Option<Arc<DataSet>>>,
+    pub data_imported: RwSignal<bool>,
+    pub models: RwSignal<Vec<Arc<TrainedModel>>>,
+    pub selected_model: RwSignal<Option<u32>>,
+    pub tab: RwSignal<Tab>,
+    pub sim_status: RwSignal<String>,
+    pub notice: RwSignal<Option<Notice>>,
+    pub next_model_id: StoredValue<u32>,
+    pub embed: RwSignal<bool>,
+    pub nn_job: RwSignal<JobProgress>,
+    pub ga_job: RwSignal<JobProgress>,
+}
+
+impl AppState {
+    pub fn new() -> AppState {
+        let texts = RwSignal::new(default_texts());
+        let excitation = RwSignal::new(ExcitationKind::default());
+        let setup = Memo::new(move |_| {
+            let t = texts.get();
+            Setup::from_text(|k| t.get(k).cloned(), excitation.get())
+        });
+        AppState {
+            texts,
+            excitation,
+            setup,
+            simulation: RwSignal::new(None),
+            reference: RwSignal::new(None),
+            data: RwSignal::new(None),
+            data_imported: RwSignal::new(false),
+            models: RwSignal::new(Vec::new()),
+            selected_model: RwSignal::new(None),
+            tab: RwSignal::new(Tab::Simulation),
+            sim_status: RwSignal::new(String::new()),
+            notice: RwSignal::new(None),
+            next_model_id: StoredValue::new(1),
+            embed: RwSignal::new(false),
+            nn_job: RwSignal::new(JobProgress::default()),
+            ga_job: RwSignal::new(JobProgress::default()),
+        }
+    }
+
+    /// The raw text of a field.
+    pub fn text(&self, key: &str) -> String {
+        self.texts.with(|t| t.get(key).cloned().unwrap_or_default())
+    }
+
+    pub fn set_text(&self, key: &str, value: String) {
+        self.texts.update(|t| {
+            t.insert(key.to_string(), value);
+        });
+    }
+
+    /// The message for a field, if its text (or a cross-field rule) is invalid.
+    pub fn field_error(&self, key: &str) -> Option<String> {
+        self.setup.with(|s| match s {
+            Ok(_) => None,
+            Err(errors) => errors
+                .iter()
+                .find(|e| e.key == key)
+                .map(|e| e.message.clone()),
+        })
+    }
+
+    pub fn error(&self, text: impl Into<String>) {
+        self.notice.set(Some(Notice {
+            text: text.into(),
+            error: true,
+        }));
+    }
+
+    pub fn info(&self, text: impl Into<String>) {
+        self.notice.set(Some(Notice {
+            text: text.into(),
+            error: false,
+        }));
+    }
+
+    pub fn take_model_id(&self) -> u32 {
+        let id = self.next_model_id.get_value();
+        self.next_model_id.set_value(id + 1);
+        id
+    }
+
+    /// Resets the form to the Sheffield preset.
+    pub fn reset_to_preset(&self) {
+        self.texts.set(default_texts());
+        self.excitation.set(ExcitationKind::default());
+    }
+
+    /// Sets fields from `?key=value` pairs (CLI option names); returns the
+    /// keys that are not parameters, for the caller to report.
+    pub fn apply_query(&self, pairs: &[(String, String)]) -> Vec<String> {
+        let mut unknown = Vec::new();
+        for (k, v) in pairs {
+            if k == "embed" {
+                self.embed.set(v != "0");
+            } else if k == "excitation" {
+                match v.parse::<ExcitationKind>() {
+                    Ok(kind) => self.excitation.set(kind),
+                    Err(_) => unknown.push(format!(
+                        "excitation '{v}' is not one of prbs, random, bang-bang"
+                    )),
+                }
+            } else if k == "tab" {
+                if let Some(tab) = Tab::ALL.iter().find(|t| t.id() == v) {
+                    self.tab.set(*tab);
+                }
+            } else if params::field(k).is_some() {
+                // Raw text as given: the form shows any error beside the field.
+                let v: String = v
+                    .chars()
+                    .take(crate::engine::session::MAX_FIELD_CHARS)
+                    .collect();
+                self.set_text(k, v);
+            } else {
+                unknown.push(format!("'{k}' is not a parameter"));
+            }
+        }
+        unknown
+    }
+
+    /// The current settings as a shareable query (only fields that differ from the preset).
+    pub fn share_query(&self) -> Vec<(String, String)> {
+        let defaults = default_texts();
+        let mut out: Vec<(String, String)> = self.texts.with(|t| {
+            t.iter()
+                .filter(|(k, v)| defaults.get(*k) != Some(*v))
+                .map(|(k, v)| (k.clone(), v.clone()))
+                .collect()
+        });
+        let kind = self.excitation.get();
+        if kind != ExcitationKind::default() {
+            out.push(("excitation".into(), kind.key().into()));
+        }
+        out
+    }
+
+    /// The whole state as a session document.
+    pub fn to_session(&self) -> Session {
+        let models = self.models.with(|ms| {
+            ms.iter()
+                .filter_map(|m| serde_json::from_str(&m.file_json).ok())
+                .collect()
+        });
+        Session::new(
+            self.texts.get(),
+            self.excitation.get().key(),
+            self.data.get().map(|d| (*d).clone()),
+            self.data_imported.get(),
+            models,
+        )
+    }
+
+    /// Writes the state to browser storage, reporting a full quota.
+    pub fn persist(&self) {
+        let json = self.to_session().to_json();
+        if let Err(e) = browser::save(STORAGE_KEY, &json) {
+            self.error(e);
+        }
+    }
+}
+
+impl Default for AppState {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+/// The preset's raw text for every field.
+pub fn default_texts() -> BTreeMap<String, String> {
+    params::FIELDS
+        .iter()
+        .map(|f| (f.key.to_string(), format_default(f.default, f.integer)))
+        .collect()
+}
+
+fn format_default(v: f64, integer: bool) -> String {
+    if integer {
+        format!("{}", v as i64)
+    } else {
+        format!("{v}")
+    }
+}
+
+/// Known form keys (for session files).
+pub fn is_field(key: &str) -> bool {
+    params::field(key).is_some()
+}

@@ -1,0 +1,60 @@
+//! The Web Worker side of long jobs. The worker posts "ready" once its wasm is
+//! running (messages sent before that would be lost), then for each
+//! [`JobRequest`] it receives, steps an [`engine::jobs::Job`](crate::engine::jobs::Job)
+//! and posts every [`JobEvent`]. Cancelling terminates the worker; the page
+//! starts a fresh one for the next job.
+
+use wasm_bindgen::JsCast;
+use wasm_bindgen::prelude::*;
+use web_sys::{DedicatedWorkerGlobalScope, MessageEvent};
+
+use crate::engine::jobs::{Job, JobEvent, JobRequest};
+
+fn post(scope: &DedicatedWorkerGlobalScope, event: &JobEvent) {
+    match serde_wasm_bindgen::to_value(event) {
+        Ok(v) => {
+            let _ = scope.post_message(&v);
+        }
+        Err(e) => {
+            let _ = scope.post_message(&JsValue::from_str(&format!("error: {e}")));
+        }
+    }
+}
+
+/// Entry point of the worker binary.
+pub fn start() {
+    let scope: DedicatedWorkerGlobalScope = js_sys::global().unchecked_into();
+    let reply = scope.clone();
+    let on_message = Closure::<dyn FnMut(MessageEvent)>::new(move |ev: MessageEvent| {
+        let request: JobRequest = match serde_wasm_bindgen::from_value(ev.data()) {
+            Ok(r) => r,
+            Err(e) => {
+                post(
+                    &reply,
+                    &JobEvent::Failed {
+                        message: format!("the job could not be read: {e}"),
+                    },
+                );
+                return;
+            }
+        };
+        let mut job = match Job::new(request) {
+            Ok(j) => j,
+            Err(message) => {
+                post(&reply, &JobEvent::Failed { message });
+                return;
+            }
+        };
+        loop {
+            let event = job.step();
+            let last = !matches!(event, JobEvent::Progress { .. });
+            post(&reply, &event);
+            if last {
+                break;
+            }
+        }
+    });
+    scope.set_onmessage(Some(on_message.as_ref().unchecked_ref()));
+    on_message.forget();
+    let _ = scope.post_message(&JsValue::from_str("ready"));
+}

@@ -1,0 +1,86 @@
+// Shared set-up for the browser tests: Debian's Chromium driven by
+// playwright-core, one fresh context per test, console errors and
+// requests to other origins collected so each test can assert there were none.
+import { chromium } from "playwright-core";
+
+export const BASE = process.env.FLEXARM_URL || "http://127.0.0.1:8765/";
+
+const ARGS = [
+  "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
+  "--disable-background-networking", "--disable-component-update", "--disable-sync",
+];
+
+let browser;
+export async function getBrowser() {
+  if (!browser) {
+    browser = await chromium.launch({
+      executablePath: process.env.CHROMIUM || "/usr/bin/chromium",
+      headless: true,
+      args: ARGS,
+    });
+  }
+  return browser;
+}
+
+export async function closeBrowser() {
+  if (browser) await browser.close();
+  browser = undefined;
+}
+
+/** A new context and page; `watch.errors` and `watch.foreign` collect problems. */
+export async function openPage(query = "", options = {}) {
+  const b = await getBrowser();
+  const context = await b.newContext({ acceptDownloads: true, viewport: { width: 1280, height: 900 }, ...options });
+  const page = await context.newPage();
+  const origin = new URL(BASE).origin;
+  const watch = { errors: [], foreign: [] };
+  page.on("console", (m) => { if (m.type() === "error") watch.errors.push(m.text()); });
+  page.on("pageerror", (e) => watch.errors.push(String(e)));
+  context.on("request", (r) => {
+    const u = r.url();
+    if (!u.startsWith(origin) && !u.startsWith("data:") && !u.startsWith("blob:")) watch.foreign.push(u);
+  });
+  await page.goto(BASE + query);
+  await page.getByRole("button", { name: "Simulate" }).waitFor();
+  return { context, page, watch };
+}
+
+/** Fraction of non-white pixels of a canvas found by accessible name. */
+export async function inkFraction(page, name) {
+  const canvas = page.getByRole("img", { name, exact: true });
+  await canvas.waitFor();
+  return canvas.evaluate((c) => {
+    const ctx = c.getContext("2d");
+    const { data } = ctx.getImageData(0, 0, c.width, c.height);
+    let ink = 0;
+    for (let i = 0; i < data.length; i += 4) {
+      if (data[i] < 235 || data[i + 1] < 235 || data[i + 2] < 235) ink++;
+    }
+    return ink / (data.length / 4);
+  });
+}
+
+/** Distinct colours used in a canvas (a drawn line adds colours beyond the frame's). */
+export async function colourCount(page, name) {
+  return page.getByRole("img", { name, exact: true }).evaluate((c) => {
+    const { data } = c.getContext("2d").getImageData(0, 0, c.width, c.height);
+    const seen = new Set();
+    for (let i = 0; i < data.length; i += 16) seen.add((data[i] << 16) | (data[i + 1] << 8) | data[i + 2]);
+    return seen.size;
+  });
+}
+
+export async function simulate(page) {
+  await page.getByRole("button", { name: "Simulate" }).click();
+  const status = page.getByRole("status").filter({ hasText: "Simulated" });
+  await status.waitFor({ timeout: 30000 });
+  return status.textContent();
+}
+
+export async function chooseFile(page, buttonName, name, content) {
+  const [chooser] = await Promise.all([
+    page.waitForEvent("filechooser"),
+    page.getByRole("button", { name: buttonName, exact: true }).click(),
+  ]);
+  await chooser.setFiles({ name, mimeType: "text/plain", buffer: Buffer.from(content) });
+}

@@ -1,0 +1,81 @@
+// Issues 5–7: a network trained in the worker (progress bar to its maximum,
+// curve drawn, Cancel stops), a GA run, and the five correlation plots with
+// their bands in Validation.
+import { test, after } from "node:test";
+import assert from "node:assert/strict";
+import { openPage, closeBrowser, simulate, inkFraction } from "./helpers.mjs";
+
+after(closeBrowser);
+
+async function progressDone(page, name, timeout = 120000) {
+  const bar = page.getByRole("progressbar", { name });
+  await page.waitForFunction(
+    (n) => {
+      const b = [...document.querySelectorAll('[role="progressbar"]')].find((e) => e.getAttribute("aria-label") === n);
+      return b && Number(b.getAttribute("aria-valuenow")) >= Number(b.getAttribute("aria-valuemax")) && Number(b.getAttribute("aria-valuemax")) > 1;
+    },
+    name,
+    { timeout },
+  );
+  return [await bar.getAttribute("aria-valuenow"), await bar.getAttribute("aria-valuemax")];
+}
+
+test("train a network on the preset, then validate it", async () => {
+  const { context, page, watch } = await openPage();
+  await simulate(page);
+  await page.getByRole("tab", { name: "NN model" }).click();
+  await page.getByRole("button", { name: "Generate data set" }).click();
+  await page.getByText(/^Generated \d+ samples/).waitFor();
+  await page.getByLabel(/^Epochs/).fill("30");
+  await page.getByRole("button", { name: "Train network" }).click();
+  const [now, max] = await progressDone(page, "Training progress");
+  assert.equal(now, max);
+  await page.getByText(/^Trained /).waitFor();
+  assert.ok((await inkFraction(page, "Training error")) > 0.01);
+  await page.getByRole("button", { name: "Model validation" }).click();
+  for (const n of ["φee", "φue", "φu²e", "φu²e²", "φe(eu)"]) {
+    assert.ok((await inkFraction(page, `${n} correlation`)) > 0.01, `${n} drawn`);
+  }
+  assert.ok((await inkFraction(page, "Actual and predicted")) > 0.01);
+  const table = await page.getByRole("table", { name: "Model comparison" }).textContent();
+  assert.match(table, /MLP/);
+  assert.deepEqual(watch.errors, []);
+  await context.close();
+});
+
+test("Cancel stops a long training job and the page stays usable", async () => {
+  const { context, page, watch } = await openPage();
+  await simulate(page);
+  await page.getByRole("tab", { name: "NN model" }).click();
+  await page.getByLabel(/^Epochs/).fill("100000");
+  await page.getByLabel(/^Neurons in hidden layer 1/).fill("30");
+  await page.getByRole("button", { name: "Train network" }).click();
+  await page.waitForFunction(() => Number(document.querySelector('[role="progressbar"]').getAttribute("aria-valuenow")) >= 2, null, { timeout: 60000 });
+  await page.getByRole("button", { name: "Cancel" }).click();
+  await page.getByText(/^Cancelled after/).waitFor();
+  const before = await page.getByRole("progressbar").getAttribute("aria-valuenow");
+  await page.waitForTimeout(1000);
+  assert.equal(await page.getByRole("progressbar").getAttribute("aria-valuenow"), before, "no progress after Cancel");
+  await page.getByRole("tab", { name: "Simulation" }).click();
+  assert.match(await simulate(page), /^Simulated/);
+  assert.deepEqual(watch.errors, []);
+  await context.close();
+});
+
+test("Run GA: the progress bar reaches its maximum and the curve is drawn", async () => {
+  const { context, page, watch } = await openPage();
+  await simulate(page);
+  await page.getByRole("tab", { name: "GA model" }).click();
+  await page.getByRole("button", { name: "Generate data set" }).click();
+  await page.getByText(/^Generated \d+ samples/).waitFor();
+  await page.getByRole("button", { name: "Run GA" }).click();
+  const [now, max] = await progressDone(page, "GA progress");
+  assert.equal(now, "100");
+  assert.equal(max, "100");
+  await page.getByText(/^Trained GA/).waitFor();
+  assert.ok((await inkFraction(page, "GA fitness")) > 0.01);
+  const cmp = await page.getByRole("table", { name: "GA against least squares" }).textContent();
+  assert.match(cmp, /Least-squares/);
+  assert.deepEqual(watch.errors, []);
+  await context.close();
+});

@@ -1,0 +1,84 @@
+// Issue 2 (foundation) and issue 3 (web app): the page loads with the
+// Sheffield preset, validates fields beside them, simulates, keeps state,
+// takes settings from the URL and works offline.
+import { test, after } from "node:test";
+import assert from "node:assert/strict";
+import { openPage, closeBrowser, simulate, inkFraction, BASE } from "./helpers.mjs";
+
+after(closeBrowser);
+
+test("the preset loads, simulates and reports its wall time", async () => {
+  const { context, page, watch } = await openPage();
+  assert.equal(await page.getByLabel(/^Length/).inputValue(), "0.96");
+  assert.equal(await page.getByLabel(/^Hub inertia/).inputValue(), "0.00058598");
+  const status = await simulate(page);
+  assert.match(status, /^Simulated 5 s .* in \d+ ms$/);
+  assert.ok((await inkFraction(page, "Time response")) > 0.01, "time plot drawn");
+  const modes = await page.getByRole("table", { name: "Analytic natural frequencies" }).textContent();
+  assert.match(modes, /11\.85/);
+  assert.deepEqual(watch.errors, []);
+  assert.deepEqual(watch.foreign, []);
+  await context.close();
+});
+
+test("a bad field is explained beside it and blocks Simulate until fixed", async () => {
+  const { context, page, watch } = await openPage();
+  const length = page.getByLabel(/^Length/);
+  await length.fill("abc");
+  const msg = page.locator("#error-length");
+  await assert.doesNotReject(msg.waitFor());
+  assert.match(await msg.textContent(), /length.*\(m\).*\d/i);
+  assert.equal(await page.getByRole("button", { name: "Simulate" }).isDisabled(), true);
+  await length.fill("0.8");
+  assert.equal(await msg.textContent(), "");
+  assert.equal(await page.getByRole("button", { name: "Simulate" }).isDisabled(), false);
+  assert.deepEqual(watch.errors, []);
+  await context.close();
+});
+
+test("the form survives a reload", async () => {
+  const { context, page } = await openPage();
+  await page.getByLabel(/^Payload/).fill("0.05");
+  await page.getByLabel("Excitation").selectOption({ label: "Random" });
+  await page.reload();
+  await page.getByRole("button", { name: "Simulate" }).waitFor();
+  assert.equal(await page.getByLabel(/^Payload/).inputValue(), "0.05");
+  assert.equal(await page.getByLabel("Excitation").inputValue(), "random");
+  await page.getByRole("button", { name: "Reset to preset" }).first().click();
+  assert.equal(await page.getByLabel(/^Payload/).inputValue(), "0");
+  await context.close();
+});
+
+test("the URL query sets fields by their CLI names", async () => {
+  const { context, page, watch } = await openPage("?length=0.8&payload=0.02&excitation=bang-bang");
+  assert.equal(await page.getByLabel(/^Length/).inputValue(), "0.8");
+  assert.equal(await page.getByLabel(/^Payload/).inputValue(), "0.02");
+  assert.equal(await page.getByLabel("Excitation").inputValue(), "bang-bang");
+  const status = await simulate(page);
+  assert.match(status, /^Simulated 5 s/);
+  assert.deepEqual(watch.errors, []);
+  await context.close();
+});
+
+test("embed mode hides everything but the working area", async () => {
+  const { context, page } = await openPage("?embed=1");
+  assert.equal(await page.getByRole("button", { name: "Export session" }).isVisible(), false);
+  assert.equal(await page.getByRole("button", { name: "Simulate" }).isVisible(), true);
+  await context.close();
+});
+
+test("after the first visit the app loads and simulates offline", async () => {
+  const { context, page, watch } = await openPage();
+  await page.evaluate(async () => { await navigator.serviceWorker.ready; });
+  // The page must be controlled before going offline.
+  await page.reload();
+  await page.waitForFunction(() => navigator.serviceWorker.controller !== null);
+  await context.setOffline(true);
+  await page.reload();
+  await page.getByRole("button", { name: "Simulate" }).waitFor();
+  const status = await simulate(page);
+  assert.match(status, /^Simulated/);
+  await context.setOffline(false);
+  assert.deepEqual(watch.foreign, []);
+  await context.close();
+});
