@@ -125,8 +125,7 @@ pub use super::identify_nn::NnArgs;
 // ---- ga options (owned by the GA engineer) ---------------------------------
 /// Options of the ga method (--population, --generations, --generation-gap,
 /// --precision, --order, --fitness, --bounds).
-#[derive(clap::Args)]
-pub struct GaArgs {}
+pub use super::identify_ga::GaArgs;
 // ---- end of ga options -----------------------------------------------------
 
 /// A validated identification problem: the columns, the structure, the split.
@@ -280,7 +279,7 @@ pub fn run(args: IdentifyArgs) -> Result<(), String> {
         //      `fit_nn(&problem, &args.nn, &args.method)?` returning `Fitted`.
         "mlp" | "rbf" => super::identify_nn::fit_nn(&problem, &args.nn, &args.method)?,
         // ---- ga (GA engineer): replace with `fit_ga(&problem, &args.ga)?`.
-        "ga" => return Err("method 'ga' is not available yet".into()),
+        "ga" => super::identify_ga::fit_ga(&problem, &args.ga)?,
         other => {
             return Err(format!(
                 "option '--method' is '{other}'; expected one of mlp, rbf, ga, ls"

@@ -53,6 +53,8 @@ mod control;
 #[cfg(not(target_arch = "wasm32"))]
 mod identify;
 #[cfg(not(target_arch = "wasm32"))]
+mod identify_ga;
+#[cfg(not(target_arch = "wasm32"))]
 mod identify_nn;
 #[cfg(not(target_arch = "wasm32"))]
 mod modes;

@@ -201,7 +201,7 @@ fn arx_sse(
                 for (j, bj) in b.iter().enumerate() {
                     p += bj * u[t - d - j];
                 }
-                if !(p.abs() <= limit) {
+                if p.is_nan() || p.abs() > limit {
                     // Unstable (or NaN): worse than any bounded run, and the
                     // earlier it left the bound the worse.
                     return penalty * (1.0 + (n - t) as f64 / (n - s) as f64);
