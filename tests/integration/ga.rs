@@ -426,8 +426,9 @@ fn best_of_orders_rejects_a_too_low_order() {
     assert!(order >= 2, "chose order {order}");
     assert_eq!(model.a.len(), order);
     assert_eq!(history.len(), 150);
+    let empty = std::ops::RangeInclusive::new(3, 2);
     assert_eq!(
-        best_of_orders(&u, &y, 0..500, &cfg, 3..=2).unwrap_err(),
+        best_of_orders(&u, &y, 0..500, &cfg, empty).unwrap_err(),
         GaError::NoOrders
     );
 }

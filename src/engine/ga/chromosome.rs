@@ -209,7 +209,7 @@ mod tests {
         for gray in [false, true] {
             let layout = Layout::new(vec![(-3.0, 3.0); 3], 20, gray).unwrap();
             let step = 6.0 / ((1u64 << 20) - 1) as f64;
-            let x = [-2.718_281, 0.0, 2.999_999];
+            let x = [-2.5, 0.0, 2.999_999];
             let mut bits = vec![0u8; layout.len()];
             layout.encode(&x, &mut bits);
             let mut back = [0.0; 3];
