@@ -466,9 +466,7 @@ mod tests {
         let u: Vec<f64> = (0..n).map(|_| rng.random_range(-1.0..1.0)).collect();
         // y(t) = u(t-1): a linear map, smooth, well inside the RBF's reach.
         let mut y = vec![0.0; n];
-        for t in 1..n {
-            y[t] = u[t - 1];
-        }
+        y[1..n].copy_from_slice(&u[..n - 1]);
         for sel in [CentreSelection::KMeans, CentreSelection::Ols] {
             let cfg = RbfConfig {
                 lags: Lags {
