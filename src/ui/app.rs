@@ -51,7 +51,7 @@ pub fn App() -> impl IntoView {
         </Show>
         <header class="app-header">
             <h1>"FlexArm Lab"</h1>
-            <span class="muted" style="color:#cfe0ea">"flexible manipulator simulation, identification and validation"</span>
+            <span class="tagline">"flexible manipulator simulation, identification and validation"</span>
             <span class="spacer"></span>
             <SessionTools/>
         </header>

@@ -396,7 +396,6 @@ fn sample_models() -> Vec<AnyModel> {
 /// comes back 1 ULP off: measured). Ignored until Cargo.toml enables it;
 /// [`model_file_round_trip_is_within_one_ulp`] holds meanwhile.
 #[test]
-#[ignore = "needs serde_json's float_roundtrip feature in Cargo.toml"]
 fn model_file_round_trip_is_exact() {
     round_trip(0);
 }

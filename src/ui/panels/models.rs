@@ -295,7 +295,7 @@ pub fn JobView(slot: Slot, label: &'static str, curve_label: &'static str) -> im
                 aria-valuemin="0"
                 aria-valuenow=move || progress.with(|p| p.done).to_string()
                 aria-valuemax=move || progress.with(|p| p.total.max(1)).to_string()
-                style="flex:1">
+                class="grow">
                 <progress max=move || progress.with(|p| p.total.max(1)) value=move || progress.with(|p| p.done) aria-hidden="true"></progress>
             </div>
             <span class="muted">{move || progress.with(|p| format!("{} / {}", p.done, p.total))}</span>

@@ -282,7 +282,7 @@ pub fn ResultsPanel() -> impl IntoView {
                     <button on:click=move |_| { if let Some(i) = file_input.get() { i.click(); } }>"Import data"</button>
                     <input type="file" class="hidden-file" accept=".csv,text/csv,text/plain" node_ref=file_input aria-label="Data file" tabindex="-1" on:change=on_file/>
                     <label for="import-period">"Import sample period (s)"</label>
-                    <input id="import-period" type="text" style="width:6rem" placeholder="from t" prop:value=move || import_period.get()
+                    <input id="import-period" type="text" class="w6" placeholder="from t" prop:value=move || import_period.get()
                         on:input=move |ev| import_period.set(event_target_value(&ev))/>
                 </div>
                 {move || import_message.get().map(|(err, m)| view! { <p role="alert" class:error-text=err>{m}</p> })}
@@ -401,9 +401,9 @@ fn Motion3d() -> impl IntoView {
     view! {
         <canvas class="plot" role="img" aria-label="3D motion" node_ref=canvas width="900" height="520"></canvas>
         <div class="plot-tools">
-            <label>"Azimuth (°) " <input type="number" min="-180" max="180" step="5" style="width:4.5rem" prop:value=move || azimuth.get().to_string()
+            <label>"Azimuth (°) " <input type="number" min="-180" max="180" step="5" class="w4" prop:value=move || azimuth.get().to_string()
                 on:change=move |ev| { if let Ok(v) = event_target_value(&ev).parse::<f64>() { azimuth.set(v.clamp(-180.0, 180.0)) } }/></label>
-            <label>"Elevation (°) " <input type="number" min="0" max="90" step="5" style="width:4.5rem" prop:value=move || elevation.get().to_string()
+            <label>"Elevation (°) " <input type="number" min="0" max="90" step="5" class="w4" prop:value=move || elevation.get().to_string()
                 on:change=move |ev| { if let Ok(v) = event_target_value(&ev).parse::<f64>() { elevation.set(v.clamp(0.0, 90.0)) } }/></label>
             <label>"Colour map " <select on:change=move |ev| {
                 let v = event_target_value(&ev);
@@ -411,8 +411,8 @@ fn Motion3d() -> impl IntoView {
             }>{ColourMap::ALL.iter().map(|c| view! { <option selected=move || colours.get() == *c>{c.label()}</option> }).collect_view()}</select></label>
             <label>"Displacement " <select on:change=move |ev| elastic.set(event_target_value(&ev) == "elastic")>
                 <option value="total">"Total y"</option><option value="elastic">"Elastic w"</option></select></label>
-            <label>"From (s) " <input type="text" style="width:4rem" prop:value=move || t_from.get() on:change=move |ev| t_from.set(event_target_value(&ev))/></label>
-            <label>"To (s) " <input type="text" style="width:4rem" placeholder="end" prop:value=move || t_to.get() on:change=move |ev| t_to.set(event_target_value(&ev))/></label>
+            <label>"From (s) " <input type="text" class="w4" prop:value=move || t_from.get() on:change=move |ev| t_from.set(event_target_value(&ev))/></label>
+            <label>"To (s) " <input type="text" class="w4" placeholder="end" prop:value=move || t_to.get() on:change=move |ev| t_to.set(event_target_value(&ev))/></label>
             <button on:click=move |_| { if let Some(el) = canvas.get() { let _ = browser::download_canvas_png(&el, "3d-motion.png"); } }>"PNG" <span class="sr-only">" of 3D motion"</span></button>
         </div>
         <p class="muted">{move || if sim().is_none() { "The 3D motion needs an FD simulation (measured data carry no surface).".to_string() } else {
@@ -565,7 +565,7 @@ fn ArmAnimation() -> impl IntoView {
             <label>"Deflection ×" <select on:change=move |ev| { if let Ok(v) = event_target_value(&ev).parse::<f64>() { magnify.set(v) } }>
                 {[1.0, 10.0, 50.0].into_iter().map(|v| view! { <option value=v.to_string() selected=move || magnify.get() == v>{format!("{v}")}</option> }).collect_view()}
             </select></label>
-            <label style="flex:1">"Time " <input type="range" min="0" max=move || rows().saturating_sub(1).to_string() step="1"
+            <label class="grow">"Time " <input type="range" min="0" max=move || rows().saturating_sub(1).to_string() step="1"
                 prop:value=move || frame.get().to_string()
                 on:input=move |ev| { if let Ok(v) = event_target_value(&ev).parse::<usize>() { frame.set(v) } }/></label>
         </div>

@@ -105,9 +105,7 @@ pub fn SimulationPanel() -> impl IntoView {
                             </select>
                         </div>
                         <ParamField key="amplitude"/>
-                        <Show when=move || state.excitation.get() == ExcitationKind::BangBang>
-                            <ParamField key="pulse-width"/>
-                        </Show>
+                        <ParamField key="pulse-width"/>
                         <ParamField key="seed"/>
                     </fieldset>
                     <div class="actions">
