@@ -216,7 +216,7 @@ pub const CONTROL_FIELDS: &[ControlField] = &[
         min: 0.01,
         max: 1000.0,
         default: 0.0,
-        help: "natural frequency the shaper cancels; default the analytic mode 1 of the arm with the hub held by Kp",
+        help: "natural frequency of the mode the shaper cancels",
     },
     ControlField {
         key: "shaper-damping",

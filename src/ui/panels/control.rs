@@ -1,14 +1,374 @@
-//! The Control section: closed-loop hub-angle control test-bed (being built).
+//! The Control section: the closed-loop hub-angle controller test-bed
+//! (engine::control). Controller settings validated beside each field,
+//! "Run controller" on the main thread (the default 5 s run at n = 20 is
+//! about 20 000 FD steps), plots of hub angle against reference, end
+//! deflection and torque, the figures table, and a kept "reference design"
+//! drawn as a second line (e.g. PD alone against PD + ZV). The arm and the
+//! simulation settings (duration, segments, λ) come from the Simulation form.
+
+use std::sync::Arc;
 
 use leptos::prelude::*;
 
+use crate::engine::control::{
+    ControlConfig, ControlRun, EndFeedback, Figures, ReferenceKind, ShaperKind, control_field,
+    run_closed_loop,
+};
+use crate::engine::data::DataSet;
+use crate::ui::browser;
+use crate::ui::chart::Chart;
+use crate::ui::panels::fields::{NumberSetting, SettingField};
+use crate::ui::panels::results::decimated;
+use crate::ui::plot::{Line, LinePlot, PALETTE};
+use crate::ui::state::AppState;
+
+/// A setting of [`crate::engine::control::CONTROL_FIELDS`] with its default.
+fn setting(key: &str) -> NumberSetting {
+    let f = control_field(key).expect("known key");
+    NumberSetting::new(f.label, f.unit, f.default, f.min, f.max, false)
+}
+
+/// One run with the label it is shown under.
+#[derive(Clone, Debug)]
+struct Design {
+    label: String,
+    run: ControlRun,
+}
+
+fn design_label(cfg: &ControlConfig) -> String {
+    let mut s = format!("PD {}/{}", cfg.kp, cfg.kd);
+    if cfg.shaper != ShaperKind::None {
+        s.push_str(" + ");
+        s.push_str(cfg.shaper.label());
+    }
+    if cfg.end_feedback != EndFeedback::None {
+        s.push_str(&format!(" + {} {}", cfg.end_feedback.key(), cfg.end_gain));
+    }
+    s
+}
+
+fn points(data: &DataSet, name: &str) -> Vec<(f64, f64)> {
+    data.column(name)
+        .map(|c| decimated(data, c))
+        .unwrap_or_default()
+}
+
+/// A time plot of `name` for the current design and the kept one.
+fn plot(
+    current: Option<&Design>,
+    kept: Option<&Design>,
+    name: &str,
+    y_label: &str,
+    with_reference: bool,
+) -> Option<LinePlot> {
+    let cur = current?;
+    let mut lines = vec![Line::new(
+        cur.label.clone(),
+        points(&cur.run.data, name),
+        PALETTE[0],
+    )];
+    if with_reference {
+        lines.push(Line::new(
+            "reference θ_s",
+            points(&cur.run.data, "reference"),
+            PALETTE[6],
+        ));
+    }
+    if let Some(k) = kept {
+        lines.push(Line::new(
+            format!("{} (kept)", k.label),
+            points(&k.run.data, name),
+            PALETTE[1],
+        ));
+    }
+    Some(LinePlot {
+        title: format!("{y_label} against time"),
+        x_label: "Time (s)".into(),
+        y_label: y_label.into(),
+        lines,
+        ..Default::default()
+    })
+}
+
+fn opt(v: Option<f64>, scale: f64, digits: usize) -> String {
+    v.map_or_else(|| "–".into(), |x| format!("{:.*}", digits, x * scale))
+}
+
+/// Formats one figure of a run (figures, saturated flag).
+type FigureCell = fn(&Figures, bool) -> String;
+
+/// Rows of the figures table: (name with unit, cell of one run).
+fn figure_rows() -> Vec<(&'static str, FigureCell)> {
+    vec![
+        ("Rise time 10–90 % (s)", |f, _| opt(f.rise_time, 1.0, 3)),
+        ("Settling time 2 % (s)", |f, _| opt(f.settling_time, 1.0, 3)),
+        ("Overshoot (%)", |f, _| opt(f.overshoot_percent, 1.0, 2)),
+        ("Peak time (s)", |f, _| opt(f.peak_time, 1.0, 3)),
+        ("Residual end deflection (mm)", |f, _| {
+            opt(f.residual_vibration, 1e3, 4)
+        }),
+        ("Residual frequency (Hz)", |f, _| {
+            opt(f.residual_frequency_hz, 1.0, 3)
+        }),
+        ("Residual damping ratio", |f, _| {
+            opt(f.residual_damping, 1.0, 4)
+        }),
+        ("Peak end deflection (mm)", |f, _| {
+            format!("{:.3}", f.peak_deflection * 1e3)
+        }),
+        ("Peak |torque| (N·m)", |f, _| {
+            format!("{:.4}", f.peak_torque)
+        }),
+        ("Saturated", |f, s| {
+            if s {
+                format!("yes ({:.1} % of updates)", 100.0 * f.saturated_fraction)
+            } else {
+                "no".into()
+            }
+        }),
+        ("Steady-state error (rad)", |f, _| {
+            format!("{:.3e}", f.steady_state_error)
+        }),
+    ]
+}
+
 #[component]
 pub fn ControlPanel() -> impl IntoView {
+    let state = expect_context::<AppState>();
+    let kp = setting("kp");
+    let kd = setting("kd");
+    let target = setting("target");
+    let move_time = setting("move-time");
+    let period = setting("control-period");
+    let limit = setting("torque-limit");
+    let shaper_freq = setting("shaper-frequency");
+    shaper_freq.text.set(String::new()); // empty = analytic default
+    let shaper_damping = setting("shaper-damping");
+    let end_gain = setting("end-gain");
+    let settle = setting("settle-window");
+    let reference = RwSignal::new(ReferenceKind::Smooth);
+    let shaper = RwSignal::new(ShaperKind::None);
+    let end_feedback = RwSignal::new(EndFeedback::None);
+
+    let current = RwSignal::new(None::<Arc<Design>>);
+    let kept = RwSignal::new(None::<Arc<Design>>);
+    let status = RwSignal::new(String::new());
+    let failed = RwSignal::new(false);
+
+    let config = move || -> Result<ControlConfig, String> {
+        let freq_text = shaper_freq.text.get();
+        let shaper_frequency = if freq_text.trim().is_empty() {
+            None
+        } else {
+            Some(shaper_freq.value()?)
+        };
+        let cfg = ControlConfig {
+            kp: kp.value()?,
+            kd: kd.value()?,
+            reference: reference.get(),
+            target: target.value()?,
+            move_time: move_time.value()?,
+            control_period: period.value()?,
+            torque_limit: limit.value()?,
+            shaper: shaper.get(),
+            shaper_frequency,
+            shaper_damping: shaper_damping.value()?,
+            end_feedback: end_feedback.get(),
+            end_gain: end_gain.value()?,
+            sample_period: None,
+            settle_window: settle.value()?,
+        };
+        cfg.validate().map_err(|e| e.to_string())?;
+        Ok(cfg)
+    };
+    let setup_ok = move || state.setup.with(|s| s.is_ok());
+    let ready = move || config().is_ok() && setup_ok();
+
+    let run = move |_| {
+        let Ok(setup) = state.setup.get_untracked() else {
+            failed.set(true);
+            status.set("Fix the highlighted Simulation fields first.".into());
+            return;
+        };
+        let cfg = match config() {
+            Ok(c) => c,
+            Err(e) => {
+                failed.set(true);
+                status.set(e);
+                return;
+            }
+        };
+        let started = browser::now_ms();
+        match run_closed_loop(&setup, &cfg) {
+            Ok(r) => {
+                let ms = browser::now_ms() - started;
+                failed.set(false);
+                status.set(format!(
+                    "Ran {} s of closed loop ({} FD steps, control every {:.3} ms{}) in {:.0} ms",
+                    setup.sim.duration,
+                    r.fd_steps,
+                    r.control_period * 1e3,
+                    r.shaper_frequency_hz
+                        .map(|f| format!(", shaper at {f:.3} Hz"))
+                        .unwrap_or_default(),
+                    ms.max(1.0)
+                ));
+                current.set(Some(Arc::new(Design {
+                    label: design_label(&cfg),
+                    run: r,
+                })));
+            }
+            Err(e) => {
+                failed.set(true);
+                status.set(format!("Controller run stopped: {e}"));
+            }
+        }
+    };
+    let keep = move |_| kept.set(current.get_untracked());
+    let tune = move |_| {
+        if let Some(d) = current.get_untracked() {
+            let f = &d.run.figures;
+            if let (Some(fd), Some(z)) = (f.residual_frequency_hz, f.residual_damping) {
+                let z = z.clamp(0.0, 0.99);
+                shaper_freq
+                    .text
+                    .set(format!("{:.4}", fd / (1.0 - z * z).sqrt()));
+                shaper_damping.text.set(format!("{z:.4}"));
+            }
+        }
+    };
+    let can_tune = move || {
+        current.with(|c| {
+            c.as_ref().is_some_and(|d| {
+                d.run.figures.residual_frequency_hz.is_some()
+                    && d.run.figures.residual_damping.is_some()
+            })
+        })
+    };
+
+    let angle_plot = Signal::derive(move || {
+        plot(
+            current.get().as_deref(),
+            kept.get().as_deref(),
+            "hub_angle",
+            "Hub angle (rad)",
+            true,
+        )
+    });
+    let deflection_plot = Signal::derive(move || {
+        plot(
+            current.get().as_deref(),
+            kept.get().as_deref(),
+            "end_deflection",
+            "End deflection (m)",
+            false,
+        )
+    });
+    let torque_plot = Signal::derive(move || {
+        plot(
+            current.get().as_deref(),
+            kept.get().as_deref(),
+            "torque",
+            "Torque (N·m)",
+            false,
+        )
+    });
+    let figures_table = move || {
+        let cur = current.get()?;
+        let k = kept.get();
+        let rows = figure_rows()
+            .into_iter()
+            .map(|(name, value)| {
+                let a = value(&cur.run.figures, cur.run.saturated);
+                let b = k.as_ref().map(|k| value(&k.run.figures, k.run.saturated));
+                view! { <tr><td>{name}</td><td>{a}</td>{b.map(|b| view! { <td>{b}</td> })}</tr> }
+            })
+            .collect_view();
+        Some(view! {
+            <table class="data" aria-label="Controller figures">
+                <thead><tr><th>"Figure"</th><th>{cur.label.clone()}</th>
+                    {k.as_ref().map(|k| view! { <th>{format!("{} (kept)", k.label)}</th> })}</tr></thead>
+                <tbody>{rows}</tbody>
+            </table>
+        })
+    };
+
     view! {
         <section class="panel wide" aria-label="Control">
             <div class="card">
                 <h2>"Controller test-bed"</h2>
-                <p class="muted">"Closed-loop PD control with input shaping is not in this build yet."</p>
+                <p class="muted">"Collocated PD on hub angle and velocity, u = Kp (θ_s − θ) − Kd θ̇ − G_e·e, clamped to ±τ_max and held between updates; θ_s is the reference passed through the input shaper. The arm, duration, segments and stability factor are those of the Simulation section."</p>
+                <form on:submit=move |ev| { ev.prevent_default(); }>
+                    <fieldset>
+                        <legend>"PD controller"</legend>
+                        <SettingField setting=kp id="control-kp"/>
+                        <SettingField setting=kd id="control-kd"/>
+                        <SettingField setting=period id="control-period"/>
+                        <SettingField setting=limit id="control-torque-limit"/>
+                    </fieldset>
+                    <fieldset>
+                        <legend>"Reference move"</legend>
+                        <div class="field">
+                            <label for="control-reference">"Reference"</label>
+                            <select id="control-reference" on:change=move |ev| {
+                                if let Ok(k) = event_target_value(&ev).parse() { reference.set(k) }
+                            }>
+                                {ReferenceKind::ALL.iter().map(|k| view! {
+                                    <option value=k.key() selected=move || reference.get() == *k>{k.label()}</option>
+                                }).collect_view()}
+                            </select>
+                        </div>
+                        <SettingField setting=target id="control-target"/>
+                        <SettingField setting=move_time id="control-move-time"/>
+                    </fieldset>
+                    <fieldset>
+                        <legend>"Input shaping"</legend>
+                        <div class="field">
+                            <label for="control-shaper">"Shaper"</label>
+                            <select id="control-shaper" on:change=move |ev| {
+                                if let Ok(k) = event_target_value(&ev).parse() { shaper.set(k) }
+                            }>
+                                {ShaperKind::ALL.iter().map(|k| view! {
+                                    <option value=k.key() selected=move || shaper.get() == *k>{k.label()}</option>
+                                }).collect_view()}
+                            </select>
+                        </div>
+                        <SettingField setting=shaper_freq id="control-shaper-frequency"/>
+                        <SettingField setting=shaper_damping id="control-shaper-damping"/>
+                        <p class="muted">"Empty frequency: the analytic mode 1 of the arm with the hub held by the spring Kp. \"Tune to residual\" takes the frequency and damping of the last run's residual vibration."</p>
+                    </fieldset>
+                    <fieldset>
+                        <legend>"End-point feedback"</legend>
+                        <div class="field">
+                            <label for="control-end-feedback">"End feedback"</label>
+                            <select id="control-end-feedback" on:change=move |ev| {
+                                if let Ok(k) = event_target_value(&ev).parse() { end_feedback.set(k) }
+                            }>
+                                {EndFeedback::ALL.iter().map(|k| view! {
+                                    <option value=k.key() selected=move || end_feedback.get() == *k>{k.label()}</option>
+                                }).collect_view()}
+                            </select>
+                        </div>
+                        <SettingField setting=end_gain id="control-end-gain"/>
+                        <SettingField setting=settle id="control-settle-window"/>
+                    </fieldset>
+                    <div class="actions">
+                        <button type="button" class="primary" on:click=run disabled=move || !ready()>"Run controller"</button>
+                        <button type="button" on:click=keep disabled=move || current.with(|c| c.is_none())>"Keep as reference design"</button>
+                        <button type="button" on:click=move |_| kept.set(None) disabled=move || kept.with(|k| k.is_none())>"Clear reference design"</button>
+                        <button type="button" on:click=tune disabled=move || !can_tune()>"Tune shaper to residual"</button>
+                    </div>
+                </form>
+                {move || (!setup_ok()).then(|| view! { <p class="error-text" role="alert">"Fix the highlighted Simulation fields first."</p> })}
+                <p role="status" aria-live="polite" class:error=move || failed.get()>{move || status.get()}</p>
+            </div>
+            <div class="card">
+                <h2>"Closed-loop response"</h2>
+                <Chart label="Hub angle and reference" plot=angle_plot file="flexarm-control-hub-angle"/>
+                <Chart label="End deflection" plot=deflection_plot file="flexarm-control-end-deflection"/>
+                <Chart label="Control torque" plot=torque_plot file="flexarm-control-torque"/>
+                {figures_table}
+                <p class="muted">"Residual: peak |end deflection| from the end of the move (plus the shaper's span) and the settle window to the end of the run. Steady-state error: target minus the mean hub angle over the last 10 % of the run."</p>
             </div>
         </section>
     }
