@@ -266,10 +266,12 @@ pub fn control_field(key: &str) -> Option<&'static ControlField> {
 /// Sheffield arm with Kp = 20 N·m/rad, Kd = 0.8 N·m·s/rad (as a rigid arm,
 /// J = 0.0492 kg·m²: ω_n = sqrt(Kp/J) ≈ 20 rad/s, ζ = Kd/(2 sqrt(Kp J)) ≈ 0.40;
 /// with the hub held by Kp the arm's mode 1 is 2.15 Hz), updated at 1 kHz,
-/// ±1 N·m, no shaping, no end feedback. Measured (n = 20, λ = 0.25, 5 s):
-/// settles (2 %) in 0.87 s, 0.7 % overshoot, peak torque 0.22 N·m (no
-/// saturation), residual end deflection 2.2 mm after the move; with ZV at
-/// the default tuning it falls below 1 µm.
+/// ±1 N·m, no shaping, no end feedback. Measured (n = 20, λ = 0.25, 5 s,
+/// settle window 0): settles (2 %) in 0.87 s, 0.7 % overshoot, peak torque
+/// 0.22 N·m (no saturation), residual end deflection 4.4 mm after the move,
+/// ringing at 2.21 Hz with ζ ≈ 0.11. ZV at the default tuning (2.15 Hz,
+/// ζ = 0): 0.83 mm, settling 1.06 s; ZVD: 0.16 mm, 1.25 s; ZV tuned to the
+/// measured residual (2.227 Hz, ζ = 0.110): 0.056 mm, 1.04 s.
 ///
 /// The sampled loop has a limit of its own: at high frequency the hub is
 /// its inertia I_h alone, and a derivative gain with `Kd·T/I_h` near 2 or
