@@ -1,18 +1,34 @@
-//! One open-loop FD run of the arm: the excitation at the FD step drives
-//! [`FdSolver`]; the torque and the seven outputs pass the same causal
-//! anti-alias filter ([`AntiAlias`]) and are kept every `k = round(T/Δt)`
-//! steps (T = the sample period; `T = 0` keeps every step unfiltered), into a
-//! [`DataSet`] with the columns [`SIGNALS`]; the beam shape `y(x, t)` is
-//! recorded (unfiltered) for the 3D view.
+//! One open-loop FD run of the arm: the excitation drives [`FdSolver`]; the
+//! seven outputs pass a causal anti-alias filter ([`AntiAlias`]) and are
+//! kept every `k = round(T/Δt)` steps (T = the sample period; `T = 0` keeps
+//! every step unfiltered), into a [`DataSet`] with the columns [`SIGNALS`];
+//! the beam shape `y(x, t)` is recorded (unfiltered) for the 3D view.
 //!
 //! Row `r` is at `t_r = r·kΔt` (first row at t = 0): the torque applied at
-//! that FD level and the outputs of that level.
+//! that FD level and the (filtered) outputs of that level.
+//!
+//! **The torque is a zero-order hold at the sample period** (for `k ≥ 2`):
+//! the excitation is generated at `T` (its pulse width / PRBS clock rounded
+//! to whole sample periods), each value is held over the `k` FD steps of
+//! `[t_r, t_{r+1})`, as a DAC would, and the torque column is that held value,
+//! unfiltered. The sampled relation from torque to output is then exactly
+//! the ZOH discretisation of (anti-alias filter × arm), a finite-order,
+//! stable-or-marginal linear system that an ARX of enough order represents
+//! (delay 1). Why not filter the torque too, as the outputs: the samples of
+//! a filtered torque do not tell what it did between samples, and the
+//! sampled relation between filtered torque and filtered output contains
+//! the inverse of the filter's ZOH equivalent, whose sampling zeros lie
+//! outside the unit circle near z = −1. Least squares then finds that
+//! inverse — real poles at z ≈ −1.4 … −25 — and every free run diverges
+//! although one-step fits exceed 99 % (measured on the default run: ARX
+//! 8/8 to 16/16 all diverge with a filtered torque; with the held torque
+//! 10/10 reaches a 99.7 % test free-run fit on end acceleration).
 
 use crate::engine::arm::{FdError, FdSolver, natural_frequencies};
 use crate::engine::data::{DataSet, SIGNALS};
 use crate::engine::params::Setup;
-use crate::engine::signal::AntiAlias;
 use crate::engine::signal::resample::decimation_factor;
+use crate::engine::signal::{AntiAlias, Excitation};
 use serde::{Deserialize, Serialize};
 use std::fmt;
 
@@ -109,7 +125,7 @@ pub fn simulate(setup: &Setup) -> Result<Simulation, SimError> {
     let rows = ((setup.sim.duration / period + 1e-9).floor() as usize + 1).max(2);
     // Output level r·k needs step r·k + 1 (central differences).
     let steps = (rows - 1) * factor + 1;
-    let torque = setup.excitation.generate(dt, steps);
+    let torque = held_torque(&setup.excitation, dt, factor, rows, steps);
 
     let surface_every = rows.div_ceil(MAX_SURFACE_ROWS);
     let surface_rows = rows.div_ceil(surface_every);
@@ -124,18 +140,17 @@ pub fn simulate(setup: &Setup) -> Result<Simulation, SimError> {
     };
     let mut profile = vec![0.0; n + 1];
 
-    let mut filter = AntiAlias::new(dt, factor, SIGNALS.len());
+    // The outputs only: the torque column is the held torque itself.
+    let mut filter = AntiAlias::new(dt, factor, SIGNALS.len() - 1);
     let mut columns: Vec<Vec<f64>> = (0..SIGNALS.len())
         .map(|_| Vec::with_capacity(rows))
         .collect();
-    let mut frame = [0.0; SIGNALS.len()];
-    let mut filtered = [0.0; SIGNALS.len()];
+    let mut filtered = [0.0; SIGNALS.len() - 1];
     for (j, &tau) in torque.iter().enumerate() {
         solver.step(tau)?;
-        frame[0] = tau;
-        frame[1..].copy_from_slice(&solver.outputs().to_array());
-        if filter.push(&frame, &mut filtered) {
-            for (col, &v) in columns.iter_mut().zip(&filtered) {
+        if filter.push(&solver.outputs().to_array(), &mut filtered) {
+            columns[0].push(tau);
+            for (col, &v) in columns[1..].iter_mut().zip(&filtered) {
                 col.push(v);
             }
         }
@@ -152,12 +167,13 @@ pub fn simulate(setup: &Setup) -> Result<Simulation, SimError> {
 
     let e = &setup.excitation;
     let source = format!(
-        "FD simulation: {} s, n = {n}, λ = {}, Δt = {dt:.4e} s, sample period {period:.4e} s; {} torque, amplitude {} N·m, pulse width {} s, seed {}",
+        "FD simulation: {} s, n = {n}, λ = {}, Δt = {dt:.4e} s, sample period {period:.4e} s; {} torque held over the sample period, amplitude {} N·m, pulse width {} s ({:.4e} s used), seed {}",
         setup.sim.duration,
         setup.sim.stability,
         e.kind.label(),
         e.amplitude,
         e.pulse_width,
+        held_pulse_width(e.pulse_width, dt, factor),
         e.seed
     );
     Ok(Simulation {
@@ -174,6 +190,37 @@ pub fn simulate(setup: &Setup) -> Result<Simulation, SimError> {
         cutoff_hz: filter.cutoff_hz(),
         modes_hz: natural_frequencies(&setup.arm, MODES_REPORTED),
     })
+}
+
+/// The pulse width actually used: rounded to whole sample periods `kΔt`
+/// (at least one) when `k ≥ 2`, else as given (the excitation itself rounds
+/// to whole FD steps).
+pub fn held_pulse_width(pulse_width: f64, fd_dt: f64, factor: usize) -> f64 {
+    if factor < 2 {
+        return pulse_width;
+    }
+    let period = factor as f64 * fd_dt;
+    let periods = if pulse_width.is_finite() {
+        (pulse_width / period).round().max(1.0)
+    } else {
+        1.0
+    };
+    periods * period
+}
+
+/// The torque at every FD step: for `factor ≥ 2` the excitation generated at
+/// the sample period (pulse width from [`held_pulse_width`]) and held over
+/// `factor` steps; for `factor = 1` the excitation at the FD step.
+fn held_torque(e: &Excitation, fd_dt: f64, factor: usize, rows: usize, steps: usize) -> Vec<f64> {
+    if factor < 2 {
+        return e.generate(fd_dt, steps);
+    }
+    let held = Excitation {
+        pulse_width: held_pulse_width(e.pulse_width, fd_dt, factor),
+        ..*e
+    };
+    let samples = held.generate(factor as f64 * fd_dt, rows);
+    (0..steps).map(|j| samples[j / factor]).collect()
 }
 
 #[cfg(test)]
@@ -193,6 +240,50 @@ mod tests {
         assert!(sim.data.columns.iter().flatten().all(|v| v.is_finite()));
         // Elastic deflection at the hub is zero, at the tip it is the output's.
         assert!(sim.surface.elastic_row(3)[0].abs() < 1e-15);
+    }
+
+    #[test]
+    fn torque_is_held_over_each_sample_period() {
+        let mut setup = Setup::default();
+        setup.sim.duration = 0.5;
+        let sim = simulate(&setup).unwrap();
+        let (k, dt) = (sim.decimation, sim.fd_dt);
+        // 10 ms at T = 21Δt = 5.1158 ms rounds to two sample periods.
+        assert_eq!(held_pulse_width(0.01, dt, k), 2.0 * k as f64 * dt);
+        let tau = sim.data.column("torque").unwrap();
+        // The column is the torque the FD run applied over [t_r, t_r+1):
+        // the PRBS of clock 2T generated at T, unfiltered.
+        let e = Excitation {
+            pulse_width: 2.0 * k as f64 * dt,
+            ..setup.excitation
+        };
+        assert_eq!(tau, e.generate(k as f64 * dt, tau.len()).as_slice());
+        // Composite PRBS levels only (±A, ±2A/3, ±A/3, 0), changing only
+        // at even rows (the fast register's clock is two samples).
+        let a = setup.excitation.amplitude;
+        for (r, w) in tau.windows(2).enumerate() {
+            let level = w[1] / (a / 6.0);
+            assert!((level - level.round()).abs() < 1e-9, "{}", w[1]);
+            if r % 2 == 0 {
+                assert_eq!(w[0], w[1], "row {r}");
+            }
+        }
+        // The outputs are those of the arm driven by the held torque, through
+        // the anti-alias filter, kept every k-th step.
+        let mut solver = FdSolver::new(&setup.arm, 20, 0.25).unwrap();
+        let mut filter = AntiAlias::new(dt, k, SIGNALS.len() - 1);
+        let mut out = [0.0; SIGNALS.len() - 1];
+        let mut r = 0;
+        for j in 0..sim.fd_steps {
+            solver.step(tau[j / k]).unwrap();
+            if filter.push(&solver.outputs().to_array(), &mut out) {
+                for (col, v) in sim.data.columns[1..].iter().zip(out) {
+                    assert_eq!(col[r].to_bits(), v.to_bits(), "row {r}");
+                }
+                r += 1;
+            }
+        }
+        assert_eq!(r, tau.len());
     }
 
     #[test]
