@@ -23,13 +23,12 @@ pub fn App() -> impl IntoView {
     if !problems.is_empty() {
         state.error(format!("Link ignored: {}", problems.join("; ")));
     }
-    if state.embed.get_untracked() {
-        if let Some(body) = web_sys::window()
+    if state.embed.get_untracked()
+        && let Some(body) = web_sys::window()
             .and_then(|w| w.document())
             .and_then(|d| d.body())
-        {
-            let _ = body.class_list().add_1("embed");
-        }
+    {
+        let _ = body.class_list().add_1("embed");
     }
     // Keep the form, data and models across reloads.
     Effect::new(move |_| {
@@ -122,7 +121,7 @@ fn SessionTools() -> impl IntoView {
     let state = expect_context::<AppState>();
     let file_input = NodeRef::<leptos::html::Input>::new();
     let export = move |_| {
-        let json = state.to_session().to_json();
+        let json = state.snapshot().to_json();
         if let Err(e) = browser::download("flexarm-session.json", "application/json", &json) {
             state.error(e);
         }
@@ -276,12 +275,11 @@ fn activate_update() {
     let container = window.navigator().service_worker();
     let promise = container.get_registration();
     wasm_bindgen_futures::spawn_local(async move {
-        if let Ok(reg) = wasm_bindgen_futures::JsFuture::from(promise).await {
-            if let Ok(reg) = reg.dyn_into::<web_sys::ServiceWorkerRegistration>() {
-                if let Some(waiting) = reg.waiting() {
-                    let _ = waiting.post_message(&JsValue::from_str("skip-waiting"));
-                }
-            }
+        if let Ok(reg) = wasm_bindgen_futures::JsFuture::from(promise).await
+            && let Ok(reg) = reg.dyn_into::<web_sys::ServiceWorkerRegistration>()
+            && let Some(waiting) = reg.waiting()
+        {
+            let _ = waiting.post_message(&JsValue::from_str("skip-waiting"));
         }
     });
 }

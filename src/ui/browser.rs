@@ -42,13 +42,6 @@ pub fn save(key: &str, value: &str) -> Result<(), String> {
     })
 }
 
-/// Removes a stored value.
-pub fn remove(key: &str) {
-    if let Ok(s) = storage() {
-        let _ = s.remove_item(key);
-    }
-}
-
 /// Offers `bytes` as a file download named `name`.
 pub fn download(name: &str, mime: &str, text: &str) -> Result<(), String> {
     let parts = js_sys::Array::of1(&wasm_bindgen::JsValue::from_str(text));

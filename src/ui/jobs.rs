@@ -21,11 +21,6 @@ thread_local! {
     static RUNNING: RefCell<Option<Running>> = const { RefCell::new(None) };
 }
 
-/// True while a job's worker is alive.
-pub fn busy() -> bool {
-    RUNNING.with(|r| r.borrow().is_some())
-}
-
 /// Stops the running job, if any.
 pub fn cancel() {
     RUNNING.with(|r| {

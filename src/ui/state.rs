@@ -81,7 +81,6 @@ pub struct TrainedModel {
     pub file_json: String,
     pub method: String,
     pub output: String,
-    pub input: String,
     pub history: Vec<f64>,
     /// Validation on the data set it was trained on (None if that data is gone).
     pub evaluation: Option<Arc<Evaluation>>,
@@ -262,7 +261,7 @@ impl AppState {
     }
 
     /// The whole state as a session document.
-    pub fn to_session(&self) -> Session {
+    pub fn snapshot(&self) -> Session {
         let models = self.models.with(|ms| {
             ms.iter()
                 .filter_map(|m| serde_json::from_str(&m.file_json).ok())
@@ -279,7 +278,7 @@ impl AppState {
 
     /// Writes the state to browser storage, reporting a full quota.
     pub fn persist(&self) {
-        let json = self.to_session().to_json();
+        let json = self.snapshot().to_json();
         if let Err(e) = browser::save(STORAGE_KEY, &json) {
             self.error(e);
         }

@@ -143,7 +143,7 @@ pub fn GaPanel() -> impl IntoView {
             </div>
             <div class="card">
                 <h2>"Fitness per generation"</h2>
-                <JobView slot=Slot::Ga label="GA progress" curve_label="GA fitness"/>
+                <JobView which=Slot::Ga label="GA progress" curve_label="GA fitness"/>
                 {move || last_ga().map(|m| {
                     let ga_sse = m.history.last().copied();
                     view! {

@@ -64,7 +64,6 @@ pub fn restore_model(
         name: model_name(&file),
         method: file.meta.method.clone(),
         output: file.meta.output.clone(),
-        input: file.meta.input.clone(),
         history: file.meta.history.clone(),
         file_json: json.to_string(),
         evaluation,
@@ -232,7 +231,6 @@ fn add_model(
         name: name.clone(),
         method: file.meta.method.clone(),
         output: file.meta.output.clone(),
-        input: file.meta.input.clone(),
         history: file.meta.history.clone(),
         evaluation: evaluate_on(&file, &problem.data, problem.split),
         file_json: json.to_string(),
@@ -247,9 +245,9 @@ fn add_model(
 
 /// Progress bar, live error curve, and the last outcome of a job slot.
 #[component]
-pub fn JobView(slot: Slot, label: &'static str, curve_label: &'static str) -> impl IntoView {
+pub fn JobView(which: Slot, label: &'static str, curve_label: &'static str) -> impl IntoView {
     let state = expect_context::<AppState>();
-    let progress = slot.progress(state);
+    let progress = which.progress(state);
     let curve = Signal::derive(move || {
         progress.with(|p| {
             if p.best.is_empty() {
@@ -277,7 +275,7 @@ pub fn JobView(slot: Slot, label: &'static str, curve_label: &'static str) -> im
             }
             Some(LinePlot {
                 title: curve_label.to_string(),
-                x_label: if slot == Slot::Ga {
+                x_label: if which == Slot::Ga {
                     "Generation".into()
                 } else {
                     "Epoch".into()

@@ -381,7 +381,7 @@ pub fn NnPanel() -> impl IntoView {
             </div>
             <div class="card">
                 <h2>"Training"</h2>
-                <JobView slot=Slot::Nn label="Training progress" curve_label="Training error"/>
+                <JobView which=Slot::Nn label="Training progress" curve_label="Training error"/>
                 <models::ModelFiles/>
             </div>
         </section>

@@ -53,10 +53,10 @@ pub fn time_plot(
             PALETTE[0],
         ));
     }
-    if let Some(r) = reference {
-        if let Some(col) = r.column(name) {
-            lines.push(Line::new("reference", decimated(r, col), PALETTE[1]));
-        }
+    if let Some(r) = reference
+        && let Some(col) = r.column(name)
+    {
+        lines.push(Line::new("reference", decimated(r, col), PALETTE[1]));
     }
     LinePlot {
         title: format!("{} against time", signal_label(name)),
@@ -107,11 +107,11 @@ pub fn spectrum_plot(
             PALETTE[0],
         ));
     }
-    if let Some(r) = reference {
-        if let Some(col) = r.column(name) {
-            let (pts, _) = psd(col, r.sample_period);
-            lines.push(Line::new("reference", to_scale(&pts, scale), PALETTE[1]));
-        }
+    if let Some(r) = reference
+        && let Some(col) = r.column(name)
+    {
+        let (pts, _) = psd(col, r.sample_period);
+        lines.push(Line::new("reference", to_scale(&pts, scale), PALETTE[1]));
     }
     let unit = signal_label(name);
     let unit = unit

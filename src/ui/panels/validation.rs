@@ -5,12 +5,20 @@
 
 use leptos::prelude::*;
 
-use crate::engine::validation::Evaluation;
 use crate::ui::chart::Chart;
 use crate::ui::panels::nn::MODEL_OUTPUTS;
 use crate::ui::panels::results::{psd, signal_label};
 use crate::ui::plot::{Line, LinePlot, PALETTE};
 use crate::ui::state::{AppState, TrainedModel};
+
+/// What the plots of one model show: actual and predicted output, the
+/// sample period and where the test part starts.
+struct Shown {
+    y: Vec<f64>,
+    yhat: Vec<f64>,
+    dt: f64,
+    split: usize,
+}
 
 #[derive(Clone, Copy, PartialEq, Eq)]
 enum Prediction {
@@ -29,7 +37,7 @@ pub fn ValidationPanel() -> impl IntoView {
                 .or_else(|| ms.last().cloned())
         })
     });
-    let series = move |m: &TrainedModel| -> Option<(Vec<f64>, Vec<f64>, f64, usize, std::sync::Arc<Evaluation>)> {
+    let series = move |m: &TrainedModel| -> Option<Shown> {
         let e = m.evaluation.clone()?;
         let data = state.data.get()?;
         let y = data.column(&m.output)?.to_vec();
@@ -37,7 +45,12 @@ pub fn ValidationPanel() -> impl IntoView {
             Prediction::Osa => e.osa.clone(),
             Prediction::Mpo => e.mpo.clone(),
         };
-        Some((y, yhat, data.sample_period, e.split, e))
+        Some(Shown {
+            y,
+            yhat,
+            dt: data.sample_period,
+            split: e.split,
+        })
     };
     let which = move || match prediction.get() {
         Prediction::Osa => "one-step-ahead",
@@ -45,7 +58,7 @@ pub fn ValidationPanel() -> impl IntoView {
     };
     let actual_plot = Signal::derive(move || {
         let m = selected.get()?;
-        let (y, yhat, dt, split, _) = series(&m)?;
+        let Shown { y, yhat, dt, split } = series(&m)?;
         // Normalised by the actual output's spread, as the seed's plots are.
         let mean = y.iter().sum::<f64>() / y.len().max(1) as f64;
         let sd = (y.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / y.len().max(1) as f64)
@@ -71,7 +84,7 @@ pub fn ValidationPanel() -> impl IntoView {
     });
     let error_plot = Signal::derive(move || {
         let m = selected.get()?;
-        let (y, yhat, dt, split, _) = series(&m)?;
+        let Shown { y, yhat, dt, split } = series(&m)?;
         let pts = y
             .iter()
             .zip(&yhat)
@@ -89,7 +102,7 @@ pub fn ValidationPanel() -> impl IntoView {
     });
     let spectra_plot = Signal::derive(move || {
         let m = selected.get()?;
-        let (y, yhat, dt, _, _) = series(&m)?;
+        let Shown { y, yhat, dt, .. } = series(&m)?;
         let db = |pts: Vec<(f64, f64)>| {
             pts.into_iter()
                 .map(|(f, p)| (f, 10.0 * p.max(1e-300).log10()))
