@@ -59,6 +59,15 @@ pub fn GaPanel() -> impl IntoView {
         1000.0,
         false,
     );
+    // The default search interval follows the order: ±C(k, ⌊k/2⌋) contains
+    // every stable model of order k (edit the bounds after choosing the order).
+    Effect::new(move |_| {
+        if let Ok(k) = order.value() {
+            let bound = ArxGaConfig::stability_bound(k as usize);
+            lo.text.set(format!("{}", -bound));
+            hi.text.set(format!("{bound}"));
+        }
+    });
     let seed = NumberSetting::new("GA seed", "", d.ga.seed as f64, 0.0, 4294967295.0, true);
     let fitness = RwSignal::new(Fitness::Osa);
     let gray = RwSignal::new(d.ga.gray);

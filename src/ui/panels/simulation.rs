@@ -6,7 +6,7 @@ use std::sync::Arc;
 
 use leptos::prelude::*;
 
-use crate::engine::arm::natural_frequencies;
+use crate::engine::arm::{FdSolver, natural_frequencies};
 use crate::engine::data::{SIGNAL_LABELS, SIGNALS};
 use crate::engine::signal::ExcitationKind;
 use crate::engine::simulate::simulate;
@@ -51,11 +51,27 @@ pub fn run_simulation(state: AppState, announce: bool) {
     }
 }
 
+/// Times the bare FD step at n = 200 for the form's arm (the page's figure
+/// beside the native criterion benchmark `arm/step/n=200`).
+fn measure_fd_speed(state: AppState) -> Result<String, String> {
+    let setup = state.setup.get_untracked().map_err(|_| "fix the highlighted fields first".to_string())?;
+    let n = 200;
+    let mut solver = FdSolver::new(&setup.arm, n, setup.sim.stability).map_err(|e| e.to_string())?;
+    // A short bang-bang doublet, then free vibration: the usual workload.
+    let torque: Vec<f64> = (0..20_000).map(|k| if k < 100 { 0.05 } else if k < 200 { -0.05 } else { 0.0 }).collect();
+    let started = browser::now_ms();
+    solver.step_n(&torque).map_err(|e| e.to_string())?;
+    let ms = (browser::now_ms() - started).max(0.01);
+    let rate = (n * torque.len()) as f64 / (ms / 1e3) / 1e6;
+    Ok(format!("FD step at n = {n}: {rate:.0} M point-updates/s ({} steps in {ms:.1} ms)", torque.len()))
+}
+
 #[component]
 pub fn SimulationPanel() -> impl IntoView {
     let state = expect_context::<AppState>();
     let output = RwSignal::new(5usize); // end deflection
     let invalid = move || state.setup.with(|s| s.is_err());
+    let speed = RwSignal::new(String::new());
     let modes = Memo::new(move |_| {
         state
             .setup
@@ -145,6 +161,11 @@ pub fn SimulationPanel() -> impl IntoView {
                     None => view! { <p class="muted">"Fix the highlighted fields to see the modes."</p> }.into_any(),
                 }}
                 <p class="muted">"From the characteristic equation of the pinned-free beam with hub inertia and payload (rigid-body mode excluded)."</p>
+                <div class="actions">
+                    <button on:click=move |_| speed.set(measure_fd_speed(state).unwrap_or_else(|e| e))
+                        disabled=invalid>"Measure FD speed"</button>
+                    <span class="muted" aria-live="polite">{move || speed.get()}</span>
+                </div>
             </div>
         </section>
     }
