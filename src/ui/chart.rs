@@ -23,6 +23,10 @@ pub fn Chart(
     #[prop(into)]
     file: String,
     #[prop(default = 300)] height: u32,
+    /// Canvas width in pixels (smaller for plots shown in narrow columns, so
+    /// their text stays readable).
+    #[prop(default = 900)]
+    width: u32,
     /// Offer zooming along x.
     #[prop(default = true)]
     zoom: bool,
@@ -108,7 +112,7 @@ pub fn Chart(
     };
     view! {
         <div class="plot-box">
-            <canvas class="plot" role="img" aria-label=label node_ref=canvas width="900" height=height
+            <canvas class="plot" role="img" aria-label=label node_ref=canvas width=width height=height
                 on:pointerdown=on_down on:pointerup=on_up></canvas>
             <div class="plot-tools">
                 {zoom.then(|| view! {

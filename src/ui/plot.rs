@@ -97,7 +97,8 @@ fn padded((lo, hi): (f64, f64), frac: f64) -> (f64, f64) {
 
 /// Short axis numbers: 3 significant figures, engineering-friendly.
 pub fn tick(v: f64) -> String {
-    if v == 0.0 {
+    // Ticks computed as sums of steps land at ±1e-17 instead of 0.
+    if v.abs() < 1e-15 {
         return "0".into();
     }
     let a = v.abs();

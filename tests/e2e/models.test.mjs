@@ -79,3 +79,21 @@ test("Run GA: the progress bar reaches its maximum and the curve is drawn", asyn
   assert.deepEqual(watch.errors, []);
   await context.close();
 });
+
+test("the Control section runs a PD move, draws it and overlays a shaped design", async () => {
+  const { context, page, watch } = await openPage();
+  await page.getByRole("tab", { name: "Control" }).click();
+  await page.getByRole("button", { name: "Run controller" }).click();
+  await page.getByText(/^Ran .* in \d+ ms/).waitFor();
+  for (const name of ["Hub angle and reference", "End deflection", "Control torque"]) {
+    assert.ok((await inkFraction(page, name)) > 0.01, `${name} drawn`);
+  }
+  await page.getByRole("button", { name: "Keep as reference design" }).click();
+  await page.getByLabel("Shaper", { exact: true }).selectOption({ index: 1 });
+  await page.getByRole("button", { name: "Run controller" }).click();
+  await page.getByText(/^Ran .* in \d+ ms/).waitFor();
+  const figures = await page.locator("table").last().textContent();
+  assert.match(figures, /Settling time/);
+  assert.deepEqual(watch.errors, []);
+  await context.close();
+});

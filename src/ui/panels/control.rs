@@ -141,7 +141,8 @@ pub fn ControlPanel() -> impl IntoView {
     let move_time = setting("move-time");
     let period = setting("control-period");
     let limit = setting("torque-limit");
-    let shaper_freq = setting("shaper-frequency");
+    let mut shaper_freq = setting("shaper-frequency");
+    shaper_freq.optional = true;
     shaper_freq.text.set(String::new()); // empty = analytic default
     let shaper_damping = setting("shaper-damping");
     let end_gain = setting("end-gain");

@@ -55,6 +55,8 @@ pub struct NumberSetting {
     pub min: f64,
     pub max: f64,
     pub integer: bool,
+    /// An empty text is valid and means "not set" (the caller's default).
+    pub optional: bool,
 }
 
 impl NumberSetting {
@@ -73,6 +75,7 @@ impl NumberSetting {
             min,
             max,
             integer,
+            optional: false,
         }
     }
 
@@ -82,6 +85,14 @@ impl NumberSetting {
         } else {
             format!("{} ({})", self.label, self.unit)
         }
+    }
+
+    /// The message to show beside the field, if its text is not valid.
+    pub fn error(&self) -> Option<String> {
+        if self.optional && self.text.with(|t| t.trim().is_empty()) {
+            return None;
+        }
+        self.value().err()
     }
 
     /// The value, or a message naming the setting, its unit and range.
@@ -128,7 +139,7 @@ pub fn SettingField(
         id.to_string()
     };
     let err_id = format!("{id}-error");
-    let error = move || setting.value().err();
+    let error = move || setting.error();
     let step = if setting.integer {
         "1".to_string()
     } else {

@@ -200,7 +200,7 @@ pub fn ValidationPanel() -> impl IntoView {
                             let e = selected.get()?.evaluation.clone()?;
                             let c = e.correlations.get(i)?;
                             Some(LinePlot {
-                                title: format!("{} {}", c.test.label(), if c.passed { "✓ within band" } else { "✗ outside band" }),
+                                title: format!("{} {}", c.test.label(), if !c.applicable { "n/a: u² ∝ u for a two-level input" } else if c.passed { "✓ within band" } else { "✗ outside band" }),
                                 x_label: "Lag".into(),
                                 y_label: "Normalised correlation".into(),
                                 lines: vec![Line { label: String::new(), points: c.lags.iter().zip(&c.values).map(|(l, v)| (*l as f64, *v)).collect(), color: PALETTE[0], stems: true }],
@@ -210,7 +210,7 @@ pub fn ValidationPanel() -> impl IntoView {
                             })
                         });
                         let label = ["φee correlation", "φue correlation", "φu²e correlation", "φu²e² correlation", "φe(eu) correlation"][i];
-                        view! { <div><Chart label=label plot=plot file=format!("correlation-{}", i + 1) height=260 zoom=false/></div> }
+                        view! { <div><Chart label=label plot=plot file=format!("correlation-{}", i + 1) width=460 height=320 zoom=false/></div> }
                     }).collect_view()}
                 </div>
             </div>
@@ -237,7 +237,7 @@ fn ModelTable() -> impl IntoView {
                 {move || state.models.get().into_iter().map(|m| {
                     let cells = m.evaluation.as_ref().map(|e| {
                         let verdicts = e.correlations.iter().map(|c| view! {
-                            <td class=if c.passed { "pass" } else { "fail" }>{format!("{} {:.0}%", if c.passed { "pass" } else { "fail" }, 100.0 * c.within_band)}</td>
+                            <td class=if !c.applicable { "" } else if c.passed { "pass" } else { "fail" }>{if c.applicable { format!("{} {:.0}%", if c.passed { "pass" } else { "fail" }, 100.0 * c.within_band) } else { "n/a".to_string() }}</td>
                         }).collect_view();
                         view! {
                             <td>{pct(e.train.osa.fit_percent)}</td><td>{pct(e.train.mpo.fit_percent)}</td>
