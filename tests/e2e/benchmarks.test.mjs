@@ -1,0 +1,59 @@
+// Timed jobs in the browser (issue targets). These print figures for the
+// README; they assert only that each job completed, never a time.
+import { test, after } from "node:test";
+import assert from "node:assert/strict";
+import { openPage, closeBrowser, simulate } from "./helpers.mjs";
+
+after(closeBrowser);
+
+async function watchLongTasks(page) {
+  await page.evaluate(() => {
+    window.__longTasks = [];
+    new PerformanceObserver((list) => {
+      for (const e of list.getEntries()) window.__longTasks.push(e.duration);
+    }).observe({ type: "longtask" });
+  });
+}
+const longTasks = (page) => page.evaluate(() => window.__longTasks.splice(0));
+
+test("page timings", async () => {
+  const { context, page } = await openPage();
+  const figures = {};
+  figures.simulate = await simulate(page);
+  await page.getByRole("button", { name: "Measure FD speed" }).click();
+  figures.fd_speed = await page.getByText(/point-updates\/s/).textContent();
+
+  await page.getByRole("tab", { name: "Results" }).click();
+  await page.getByRole("img", { name: "3D motion" }).waitFor();
+  figures.surface = await page.getByText(/^Drawn in/).textContent();
+  // Switching the signal: time from the change to the next painted frame.
+  figures.switch_ms = await page.evaluate(async () => {
+    const select = document.getElementById("results-signal");
+    const t0 = performance.now();
+    select.value = "hub_velocity";
+    select.dispatchEvent(new Event("change", { bubbles: true }));
+    await new Promise((r) => requestAnimationFrame(() => r()));
+    return (performance.now() - t0).toFixed(1);
+  });
+
+  await page.getByRole("tab", { name: "NN model" }).click();
+  await page.getByLabel(/^Data duration/).fill("15");
+  await page.getByRole("button", { name: "Generate data set" }).click();
+  figures.data = await page.getByText(/^Generated \d+ samples/).textContent();
+  await page.getByLabel(/^Epochs/).fill("100");
+  await watchLongTasks(page);
+  await page.getByRole("button", { name: "Train network" }).click();
+  figures.train = await page.getByText(/^Trained /).textContent({ timeout: 120000 });
+  figures.train_epochs = await page.getByRole("progressbar").getAttribute("aria-valuenow");
+  figures.train_long_tasks = await longTasks(page);
+
+  await page.getByRole("tab", { name: "GA model" }).click();
+  await watchLongTasks(page);
+  await page.getByRole("button", { name: "Run GA" }).click();
+  await page.getByText(/^Trained GA/).waitFor({ timeout: 120000 });
+  figures.ga = await page.getByText(/^Trained GA/).textContent();
+  figures.ga_long_tasks = await longTasks(page);
+  console.log("PAGE FIGURES " + JSON.stringify(figures, null, 1));
+  assert.ok(figures.train.startsWith("Trained"));
+  await context.close();
+});
