@@ -5,6 +5,9 @@
 //! - nn: MLP/RBF, Jacobian, LM, NARX recovery
 //! - ga: operators, convergence, ARX fitting against least squares
 //! - control: closed-loop PD, input shaping, saturation
+//! - identification: LS ARX and MLP free runs on the default FD data
+#[path = "integration/identification.rs"]
+mod identification;
 #[path = "integration/fd.rs"]
 mod fd;
 #[path = "integration/signal.rs"]

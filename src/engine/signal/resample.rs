@@ -2,16 +2,23 @@
 //! sample period (PHYSICS.md, "Data for identification").
 //!
 //! The sample period `T` is rounded to `k` whole FD steps (`T = kΔt`). For
-//! `k ≥ 2` every channel (the torque and each output) passes the same causal
-//! 6th-order Butterworth low-pass — three biquads designed for the FD rate
-//! `1/Δt` by the bilinear transform with pre-warping — with cutoff
-//! `f_c = 0.7 · (1/(2T))`, then every k-th sample is kept, starting with the
-//! first (t = 0). Filtering the input and the outputs identically keeps the
-//! input-output relation the arm's (linear time-invariant operators
-//! commute), while components above the new Nyquist frequency are
-//! attenuated by at least about 18 dB at `1/(2T)` and 50 dB at `1/T`.
-//! `k = 1` passes the data through unfiltered. The filter starts at rest,
-//! like the arm.
+//! `k ≥ 2` every channel passes the same causal 6th-order Butterworth
+//! low-pass — three biquads designed for the FD rate `1/Δt` by the bilinear
+//! transform with pre-warping — with cutoff `f_c = 0.7 · (1/(2T))`, then
+//! every k-th sample is kept, starting with the first (t = 0). Components
+//! above the new Nyquist frequency are attenuated by at least about 18 dB at
+//! `1/(2T)` and 50 dB at `1/T`. `k = 1` passes the data through unfiltered.
+//! The filter starts at rest, like the arm.
+//!
+//! For identification data filter the OUTPUTS only and hold the input over
+//! each sample period (as `engine::simulate` does): the samples of a
+//! filtered input do not say what it did between samples, and the sampled
+//! relation between a filtered input and the filtered outputs contains the
+//! inverse of this filter's ZOH equivalent, whose sampling zeros lie outside
+//! the unit circle near z = −1; least-squares ARX fits then carry real poles
+//! at z ≈ −1.4 … −25 and every free run diverges (measured on the default
+//! run; `tests/integration/identification.rs`). With a held input the
+//! sampled relation is exactly the ZOH discretisation of filter × arm.
 
 /// Order of the Butterworth low-pass (three biquads).
 pub const ORDER: usize = 6;
