@@ -177,14 +177,13 @@ pub fn start_job(state: AppState, slot: Slot, kind: JobKind, problem: Problem, m
                     if p.best.len() < history.len() {
                         p.best = history.clone();
                     }
-                    p.message = format!(
-                        "Trained {name} in {ms:.0} ms{}",
-                        if note.is_empty() {
-                            String::new()
-                        } else {
-                            format!(" ({note})")
-                        }
-                    );
+                    let steps = match slot {
+                        Slot::Nn if history.len() > 1 => format!(", {} epochs", history.len()),
+                        Slot::Ga => format!(", {} generations", history.len()),
+                        _ => String::new(),
+                    };
+                    let note = if note.is_empty() { String::new() } else { format!("; {note}") };
+                    p.message = format!("Trained {name} in {ms:.0} ms (in the worker, including its start{steps}{note})");
                 }),
                 Err(e) => progress.update(|p| {
                     p.running = false;
