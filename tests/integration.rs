@@ -6,17 +6,17 @@
 //! - ga: operators, convergence, ARX fitting against least squares
 //! - control: closed-loop PD, input shaping, saturation
 //! - identification: LS ARX and MLP free runs on the default FD data
+#[path = "integration/control.rs"]
+mod control;
 #[path = "integration/identification.rs"]
 mod identification;
 #[path = "integration/fd.rs"]
 mod fd;
+#[path = "integration/ga.rs"]
+mod ga;
+#[path = "integration/nn.rs"]
+mod nn;
 #[path = "integration/signal.rs"]
 mod signal;
 #[path = "integration/validation.rs"]
 mod validation;
-#[path = "integration/nn.rs"]
-mod nn;
-#[path = "integration/ga.rs"]
-mod ga;
-#[path = "integration/control.rs"]
-mod control;

@@ -21,6 +21,21 @@ use crate::ui::state::{AppState, Tab};
 /// The three model outputs of the seed's GUIs.
 pub const MODEL_OUTPUTS: [&str; 3] = ["hub_angle", "hub_velocity", "end_acceleration"];
 
+/// Hidden neurons of the default MLP: with tanh, 3 neurons free-run the arm's
+/// end acceleration at 95 % (5 neurons at only 64 %; see tests/integration/identification.rs).
+const RECOMMENDED_NEURONS: f64 = 3.0;
+
+/// ny = nu adequate to the modes in band of each simulated output at the
+/// default 5 ms sample period (least squares reaches 99 % free-run fit).
+pub fn recommended_lags(output: &str) -> Option<usize> {
+    match output {
+        "end_acceleration" | "end_deflection" | "end_displacement" => Some(10),
+        "hub_velocity" | "hub_acceleration" | "end_velocity" => Some(12),
+        "hub_angle" => Some(16),
+        _ => None,
+    }
+}
+
 /// Data-set choice shared by the NN and GA sections.
 #[derive(Clone, Copy)]
 pub struct DataChoice {
@@ -194,6 +209,16 @@ pub fn NnPanel() -> impl IntoView {
         50.0,
         true,
     );
+    // Lags adequate to the modes in band for each simulated output (two poles
+    // per in-band mode, two for the rigid body, some for the anti-alias
+    // filter; measured in tests/integration/identification.rs).
+    Effect::new(move |_| {
+        let output = choice.output.get();
+        if let Some(k) = recommended_lags(&output) {
+            ny.text.set(k.to_string());
+            nu.text.set(k.to_string());
+        }
+    });
     let delay = NumberSetting::new(
         "Input delay",
         "samples",
@@ -208,7 +233,7 @@ pub fn NnPanel() -> impl IntoView {
         NumberSetting::new(
             "Neurons in hidden layer 1",
             "",
-            defaults.hidden[0] as f64,
+            RECOMMENDED_NEURONS,
             1.0,
             256.0,
             true,
