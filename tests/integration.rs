@@ -8,12 +8,12 @@
 //! - identification: LS ARX and MLP free runs on the default FD data
 #[path = "integration/control.rs"]
 mod control;
-#[path = "integration/identification.rs"]
-mod identification;
 #[path = "integration/fd.rs"]
 mod fd;
 #[path = "integration/ga.rs"]
 mod ga;
+#[path = "integration/identification.rs"]
+mod identification;
 #[path = "integration/nn.rs"]
 mod nn;
 #[path = "integration/signal.rs"]

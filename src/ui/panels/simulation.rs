@@ -54,16 +54,33 @@ pub fn run_simulation(state: AppState, announce: bool) {
 /// Times the bare FD step at n = 200 for the form's arm (the page's figure
 /// beside the native criterion benchmark `arm/step/n=200`).
 fn measure_fd_speed(state: AppState) -> Result<String, String> {
-    let setup = state.setup.get_untracked().map_err(|_| "fix the highlighted fields first".to_string())?;
+    let setup = state
+        .setup
+        .get_untracked()
+        .map_err(|_| "fix the highlighted fields first".to_string())?;
     let n = 200;
-    let mut solver = FdSolver::new(&setup.arm, n, setup.sim.stability).map_err(|e| e.to_string())?;
+    let mut solver =
+        FdSolver::new(&setup.arm, n, setup.sim.stability).map_err(|e| e.to_string())?;
     // A short bang-bang doublet, then free vibration: the usual workload.
-    let torque: Vec<f64> = (0..20_000).map(|k| if k < 100 { 0.05 } else if k < 200 { -0.05 } else { 0.0 }).collect();
+    let torque: Vec<f64> = (0..20_000)
+        .map(|k| {
+            if k < 100 {
+                0.05
+            } else if k < 200 {
+                -0.05
+            } else {
+                0.0
+            }
+        })
+        .collect();
     let started = browser::now_ms();
     solver.step_n(&torque).map_err(|e| e.to_string())?;
     let ms = (browser::now_ms() - started).max(0.01);
     let rate = (n * torque.len()) as f64 / (ms / 1e3) / 1e6;
-    Ok(format!("FD step at n = {n}: {rate:.0} M point-updates/s ({} steps in {ms:.1} ms)", torque.len()))
+    Ok(format!(
+        "FD step at n = {n}: {rate:.0} M point-updates/s ({} steps in {ms:.1} ms)",
+        torque.len()
+    ))
 }
 
 #[component]
