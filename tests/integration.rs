@@ -4,6 +4,7 @@
 //! - validation: metrics, OSA/MPO, correlation tests, LS ARX recovery, the identify report
 //! - nn: MLP/RBF, Jacobian, LM, NARX recovery
 //! - ga: operators, convergence, ARX fitting against least squares
+//! - inputs: no panic from any user, URL or file text (property tests)
 //! - control: closed-loop PD, input shaping, saturation
 //! - identification: LS ARX and MLP free runs on the default FD data
 #[path = "integration/control.rs"]
@@ -14,6 +15,8 @@ mod fd;
 mod ga;
 #[path = "integration/identification.rs"]
 mod identification;
+#[path = "integration/inputs.rs"]
+mod inputs;
 #[path = "integration/nn.rs"]
 mod nn;
 #[path = "integration/signal.rs"]
