@@ -22,6 +22,13 @@ pub enum JobKind {
     Mlp(MlpConfig),
     Rbf(RbfConfig),
     Ga(ArxGaConfig),
+    /// "Best of attempted orders": a GA fit of every order `lowest..=cfg.order`
+    /// (each searching ±C(k, ⌊k/2⌋), which contains every stable model of
+    /// order k), keeping the one with the lowest estimation SSE.
+    GaOrders {
+        cfg: ArxGaConfig,
+        lowest: usize,
+    },
 }
 
 /// A whole job: what to fit, on which data.
@@ -67,6 +74,28 @@ enum Runner {
     Mlp(Box<MlpTrainer>),
     Rbf(RbfConfig),
     Ga(Box<ArxGa>),
+    GaOrders(Box<OrderScan>),
+}
+
+/// The state of a "best of attempted orders" scan.
+struct OrderScan {
+    ga: ArxGa,
+    cfg: ArxGaConfig,
+    order: usize,
+    lowest: usize,
+    /// Generations run by the orders already finished.
+    done_before: usize,
+    /// Best so far: (SSE, model, history, order).
+    best: Option<(f64, crate::engine::ident::arx::ArxModel, Vec<f64>, usize)>,
+}
+
+fn scan_config(cfg: &ArxGaConfig, order: usize) -> ArxGaConfig {
+    let bound = ArxGaConfig::stability_bound(order);
+    ArxGaConfig {
+        order,
+        bounds: (-bound, bound),
+        ..cfg.clone()
+    }
 }
 
 /// A job being run one step at a time.
@@ -106,6 +135,30 @@ impl Job {
                 let g =
                     ArxGa::new(&request.u, &request.y, range, cfg).map_err(|e| e.to_string())?;
                 (Runner::Ga(Box::new(g)), cfg.ga.generations)
+            }
+            JobKind::GaOrders { cfg, lowest } => {
+                if *lowest < 1 || *lowest > cfg.order {
+                    return Err(format!(
+                        "the lowest attempted order must be in 1..={}, got {lowest}",
+                        cfg.order
+                    ));
+                }
+                let first = scan_config(cfg, *lowest);
+                let ga =
+                    ArxGa::new(&request.u, &request.y, range, &first).map_err(|e| e.to_string())?;
+                let scan = OrderScan {
+                    ga,
+                    cfg: cfg.clone(),
+                    order: *lowest,
+                    lowest: *lowest,
+                    done_before: 0,
+                    best: None,
+                };
+                let orders = cfg.order - lowest + 1;
+                (
+                    Runner::GaOrders(Box::new(scan)),
+                    orders * cfg.ga.generations,
+                )
             }
         };
         Ok(Job {
@@ -171,6 +224,54 @@ impl Job {
                     })
                 }
             }
+            Runner::GaOrders(scan) => {
+                let s = scan.ga.step();
+                if !scan.ga.done() {
+                    Ok(JobEvent::Progress {
+                        done: scan.done_before + s.generation,
+                        total: self.total,
+                        best: scan
+                            .best
+                            .as_ref()
+                            .map_or(s.best_sse, |b| b.0.min(s.best_sse)),
+                        mean: Some(s.mean_sse),
+                    })
+                } else {
+                    let sse = scan.ga.best_sse();
+                    if scan.best.as_ref().is_none_or(|b| sse < b.0) {
+                        scan.best = Some((sse, scan.ga.model(), scan.ga.history(), scan.order));
+                    }
+                    scan.done_before += scan.cfg.ga.generations;
+                    if scan.order < scan.cfg.order {
+                        scan.order += 1;
+                        let next = scan_config(&scan.cfg, scan.order);
+                        match ArxGa::new(&self.request.u, &self.request.y, range.clone(), &next) {
+                            Ok(g) => {
+                                scan.ga = g;
+                                Ok(JobEvent::Progress {
+                                    done: scan.done_before,
+                                    total: self.total,
+                                    best: scan.best.as_ref().map_or(sse, |b| b.0),
+                                    mean: Some(s.mean_sse),
+                                })
+                            }
+                            Err(e) => Ok(JobEvent::Failed {
+                                message: e.to_string(),
+                            }),
+                        }
+                    } else {
+                        let (_, model, history, order) = scan.best.take().expect("set above");
+                        Err((
+                            AnyModel::Arx(model),
+                            history,
+                            format!(
+                                "best of orders {}..={}: order {order}",
+                                scan.lowest, scan.cfg.order
+                            ),
+                        ))
+                    }
+                }
+            }
         };
         let event = match outcome {
             Ok(event) => event,
@@ -225,4 +326,87 @@ fn osa_sse(model: &dyn Predictor, req: &JobRequest, range: Range<usize>) -> f64 
 fn lags_ls(req: &JobRequest, lags: crate::engine::model::Lags, range: Range<usize>) -> Option<f64> {
     let ls = fit_least_squares(&req.u, &req.y, lags, range.clone()).ok()?;
     Some(osa_sse(&ls, req, range))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::engine::ga::GaConfig;
+
+    /// y(t) = 1.2 y(t-1) - 0.5 y(t-2) + u(t-1): a second-order system.
+    fn second_order(n: usize) -> (Vec<f64>, Vec<f64>) {
+        let u: Vec<f64> = (0..n)
+            .map(|k| if (k * 7919 + 13) % 11 < 5 { 1.0 } else { -1.0 })
+            .collect();
+        let mut y = vec![0.0; n];
+        for t in 2..n {
+            y[t] = 1.2 * y[t - 1] - 0.5 * y[t - 2] + u[t - 1];
+        }
+        (u, y)
+    }
+
+    #[test]
+    fn order_scan_runs_every_order_and_keeps_the_best() {
+        let (u, y) = second_order(400);
+        let cfg = ArxGaConfig {
+            ga: GaConfig {
+                population: 60,
+                generations: 60,
+                ..GaConfig::default()
+            },
+            order: 3,
+            ..ArxGaConfig::default()
+        };
+        let request = JobRequest {
+            kind: JobKind::GaOrders { cfg, lowest: 1 },
+            u,
+            y,
+            estimation: (0, 200),
+            meta: ModelMeta::default(),
+        };
+        let mut job = Job::new(request).expect("starts");
+        assert_eq!(job.total(), 180);
+        let mut last_done = 0;
+        let finished = loop {
+            match job.step() {
+                JobEvent::Progress { done, .. } => {
+                    assert!(done >= last_done, "progress never goes back");
+                    last_done = done;
+                }
+                other => break other,
+            }
+        };
+        let JobEvent::Finished {
+            model_json,
+            note,
+            history,
+            ..
+        } = finished
+        else {
+            panic!("job failed: {finished:?}");
+        };
+        assert_eq!(history.len(), 60, "the kept order's own history");
+        let file = ModelFile::from_json(&model_json).expect("a valid model file");
+        let order = file.model.lags().ny;
+        // Order 1 cannot represent a second-order system; 2 or 3 can.
+        assert!(order >= 2, "kept order {order} ({note})");
+        assert!(note.contains("best of orders 1..=3"), "{note}");
+    }
+
+    #[test]
+    fn order_scan_refuses_a_lowest_order_above_the_highest() {
+        let (u, y) = second_order(100);
+        let request = JobRequest {
+            kind: JobKind::GaOrders {
+                cfg: ArxGaConfig::default(),
+                lowest: 9,
+            },
+            u,
+            y,
+            estimation: (0, 50),
+            meta: ModelMeta::default(),
+        };
+        let err = Job::new(request).err().expect("refused");
+        assert!(err.contains("lowest attempted order"), "{err}");
+    }
 }

@@ -71,6 +71,8 @@ pub fn GaPanel() -> impl IntoView {
     let seed = NumberSetting::new("GA seed", "", d.ga.seed as f64, 0.0, 4294967295.0, true);
     let fitness = RwSignal::new(Fitness::Osa);
     let gray = RwSignal::new(d.ga.gray);
+    let scan = RwSignal::new(false);
+    let lowest = NumberSetting::new("Lowest attempted order", "", 1.0, 1.0, 20.0, true);
     let problem_error = RwSignal::new(None::<String>);
 
     let config = move || -> Result<ArxGaConfig, String> {
@@ -103,7 +105,21 @@ pub fn GaPanel() -> impl IntoView {
     let run = move |_| match (choice.problem(state), config()) {
         (Ok(problem), Ok(cfg)) => {
             problem_error.set(None);
-            models::start_job(state, Slot::Ga, JobKind::Ga(cfg), problem, "ga");
+            let kind = if scan.get_untracked() {
+                match lowest.value() {
+                    Ok(k) => JobKind::GaOrders {
+                        cfg,
+                        lowest: k as usize,
+                    },
+                    Err(e) => {
+                        problem_error.set(Some(e));
+                        return;
+                    }
+                }
+            } else {
+                JobKind::Ga(cfg)
+            };
+            models::start_job(state, Slot::Ga, kind, problem, "ga");
         }
         (Err(e), _) | (_, Err(e)) => problem_error.set(Some(e)),
     };
@@ -141,6 +157,14 @@ pub fn GaPanel() -> impl IntoView {
                         <input type="checkbox" id="ga-gray" prop:checked=move || gray.get() on:change=move |ev| gray.set(event_target_checked(&ev))/>
                     </div>
                     <SettingField setting=seed id="ga-seed"/>
+                    <div class="field">
+                        <label for="ga-scan">"Best of attempted orders"</label>
+                        <input type="checkbox" id="ga-scan" prop:checked=move || scan.get() on:change=move |ev| scan.set(event_target_checked(&ev))/>
+                    </div>
+                    <Show when=move || scan.get()>
+                        <SettingField setting=lowest id="ga-lowest"/>
+                        <p class="muted">"Fits every order from the lowest to the Order of GA model, each within ±C(k, ⌊k/2⌋), and keeps the lowest estimation SSE."</p>
+                    </Show>
                     <p class="muted">"Coefficients are searched in normalised units (input and output scaled to unit RMS); ±C(k, k/2) contains every stable model of order k."</p>
                 </fieldset>
                 <div class="actions">

@@ -141,6 +141,9 @@ pub fn start_job(state: AppState, slot: Slot, kind: JobKind, problem: Problem, m
         JobKind::Mlp(c) => c.epochs,
         JobKind::Rbf(_) => 1,
         JobKind::Ga(c) => c.ga.generations,
+        JobKind::GaOrders { cfg, lowest } => {
+            (cfg.order + 1).saturating_sub(*lowest) * cfg.ga.generations
+        }
     };
     let started = browser::now_ms();
     progress.set(JobProgress {
