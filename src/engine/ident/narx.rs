@@ -132,8 +132,8 @@ impl Activation {
     #[inline]
     pub fn apply(self, z: f64) -> f64 {
         match self {
-            Activation::Tanh => z.tanh(),
-            Activation::Logistic => 1.0 / (1.0 + (-z).exp()),
+            Activation::Tanh => libm::tanh(z),
+            Activation::Logistic => 1.0 / (1.0 + libm::exp(-z)),
             Activation::Linear => z,
         }
     }

@@ -169,7 +169,7 @@ impl RbfModel {
         let mut s = self.bias;
         for (c, wj) in self.centres.chunks_exact(w).zip(&self.weights) {
             let d2: f64 = c.iter().zip(x).map(|(a, b)| (a - b) * (a - b)).sum();
-            s += wj * (k * d2).exp();
+            s += wj * libm::exp(k * d2);
         }
         s
     }
@@ -319,7 +319,7 @@ fn ols_select(reg: &Regressors, m: usize, width: f64) -> Vec<f64> {
     for (i, &ci) in cand.iter().enumerate() {
         let c = reg.row(ci);
         for t in 0..n {
-            cols[i * n + t] = (k * dist2(reg.row(t), c)).exp();
+            cols[i * n + t] = libm::exp(k * dist2(reg.row(t), c));
         }
     }
     // The bias is always in the model: orthogonalise against the constant first.
@@ -425,7 +425,7 @@ pub fn fit_rbf(
         if j == m {
             1.0
         } else {
-            (k * dist2(reg.row(t), &centres[j * w..(j + 1) * w])).exp()
+            libm::exp(k * dist2(reg.row(t), &centres[j * w..(j + 1) * w]))
         }
     });
     let target = DVector::from_column_slice(&reg.target);

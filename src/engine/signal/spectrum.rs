@@ -355,10 +355,11 @@ impl SpectrumAnalyzer {
         let fft = self.planner.plan_fft_forward(l);
         self.window.clear();
         match kind {
-            Window::Hann => self.window.extend(
-                (0..l)
-                    .map(|i| 0.5 - 0.5 * (2.0 * std::f64::consts::PI * i as f64 / l as f64).cos()),
-            ),
+            Window::Hann => {
+                self.window.extend((0..l).map(|i| {
+                    0.5 - 0.5 * libm::cos(2.0 * std::f64::consts::PI * i as f64 / l as f64)
+                }))
+            }
             Window::Boxcar => self.window.resize(l, 1.0),
         }
         self.window_power = self.window.iter().map(|w| w * w).sum();
