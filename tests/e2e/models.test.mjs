@@ -48,7 +48,8 @@ test("Cancel stops a long training job and the page stays usable", async () => {
   await simulate(page);
   await page.getByRole("tab", { name: "NN model" }).click();
   await page.getByLabel(/^Epochs/).fill("100000");
-  await page.getByLabel(/^Neurons in hidden layer 1/).fill("30");
+  await page.getByLabel(/^Max validation failures/).fill("0");
+  await page.getByLabel(/^Neurons in hidden layer 1/).fill("8");
   await page.getByRole("button", { name: "Train network" }).click();
   await page.waitForFunction(() => Number(document.querySelector('[role="progressbar"]').getAttribute("aria-valuenow")) >= 2, null, { timeout: 60000 });
   await page.getByRole("button", { name: "Cancel" }).click();

@@ -248,6 +248,14 @@ pub fn NnPanel() -> impl IntoView {
     ];
     let trainer = RwSignal::new(TrainerKind::LevenbergMarquardt);
     let epochs = NumberSetting::new("Epochs", "", defaults.epochs as f64, 1.0, 100000.0, true);
+    let max_fail = NumberSetting::new(
+        "Max validation failures (0 = off)",
+        "",
+        defaults.max_fail as f64,
+        0.0,
+        1000.0,
+        true,
+    );
     let seed = NumberSetting::new("Network seed", "", 1.0, 0.0, 4294967295.0, true);
     let rbf_defaults = RbfConfig::default();
     let centres = NumberSetting::new("Centres", "", rbf_defaults.centres as f64, 1.0, 500.0, true);
@@ -283,6 +291,7 @@ pub fn NnPanel() -> impl IntoView {
                     activations: acts,
                     trainer: trainer.get(),
                     epochs: epochs.value()? as usize,
+                    max_fail: max_fail.value()? as usize,
                     seed: seed.value()? as u64,
                     ..MlpConfig::default()
                 };
@@ -383,6 +392,7 @@ pub fn NnPanel() -> impl IntoView {
                             </select>
                         </div>
                         <SettingField setting=epochs id="epochs"/>
+                        <SettingField setting=max_fail id="max-fail"/>
                     </Show>
                     <Show when=move || kind.get() == NetKind::Rbf>
                         <SettingField setting=centres id="centres"/>
