@@ -40,6 +40,11 @@ test("page timings", async () => {
   await page.getByLabel(/^Data duration/).fill("15");
   await page.getByRole("button", { name: "Generate data set" }).click();
   figures.data = await page.getByText(/^Generated \d+ samples/).textContent();
+  // The benchmark: LM, 5 hidden neurons, ny = nu = 4, ~3000 samples, 100 epochs.
+  await page.getByLabel(/^Output lags ny/).fill("4");
+  await page.getByLabel(/^Input lags nu/).fill("4");
+  await page.getByLabel(/^Neurons in hidden layer 1/).fill("5");
+  await page.getByLabel(/^Max validation failures/).fill("0");
   await page.getByLabel(/^Epochs/).fill("100");
   await watchLongTasks(page);
   await page.getByRole("button", { name: "Train network" }).click();
