@@ -127,13 +127,12 @@ fn SessionTools() -> impl IntoView {
         }
     };
     let on_file = move |_| {
-        let Some(input) = file_input.get() else {
+        let Some(file) = file_input
+            .get()
+            .and_then(|input| browser::take_file(&input))
+        else {
             return;
         };
-        let Some(file) = input.files().and_then(|f| f.get(0)) else {
-            return;
-        };
-        input.set_value("");
         browser::read_file(
             file,
             crate::engine::session::MAX_BYTES as f64,

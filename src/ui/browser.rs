@@ -137,6 +137,14 @@ pub fn copy_to_clipboard(text: &str) {
     }
 }
 
+/// The file chosen in a file input, clearing the input so choosing the same
+/// file again fires another change.
+pub fn take_file(input: &web_sys::HtmlInputElement) -> Option<web_sys::File> {
+    let file = input.files().and_then(|f| f.get(0));
+    input.set_value("");
+    file
+}
+
 /// Reads a chosen file as text, refusing files above `max_bytes`.
 pub fn read_file(
     file: web_sys::File,

@@ -314,13 +314,12 @@ pub fn ModelFiles() -> impl IntoView {
     let file_input = NodeRef::<leptos::html::Input>::new();
     let message = RwSignal::new(None::<(bool, String)>);
     let on_file = move |_| {
-        let Some(input) = file_input.get() else {
+        let Some(file) = file_input
+            .get()
+            .and_then(|input| browser::take_file(&input))
+        else {
             return;
         };
-        let Some(file) = input.files().and_then(|f| f.get(0)) else {
-            return;
-        };
-        input.set_value("");
         let name = file.name();
         browser::read_file(file, 16e6, move |text| {
             let data = state.data.get_untracked();

@@ -207,13 +207,12 @@ pub fn ResultsPanel() -> impl IntoView {
         }
     };
     let on_file = move |_| {
-        let Some(input) = file_input.get() else {
+        let Some(file) = file_input
+            .get()
+            .and_then(|input| browser::take_file(&input))
+        else {
             return;
         };
-        let Some(file) = input.files().and_then(|f| f.get(0)) else {
-            return;
-        };
-        input.set_value("");
         let name = file.name();
         let period_text = import_period.get_untracked();
         let period = if period_text.trim().is_empty() {
