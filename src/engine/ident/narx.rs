@@ -254,6 +254,23 @@ impl Normalisation {
             *xi = self.input.forward(v);
         }
     }
+
+    /// One raw-unit prediction of a network working in normalised units:
+    /// normalises the regressor of `lags` (on the stack, no allocation),
+    /// applies `net` and maps its output back to the data's units.
+    #[inline]
+    pub fn predict_raw(
+        &self,
+        lags: Lags,
+        y_past: &[f64],
+        u_past: &[f64],
+        net: impl FnOnce(&[f64]) -> f64,
+    ) -> f64 {
+        let mut x = [0.0; crate::engine::ident::mlp::MAX_WIDTH];
+        let w = lags.ny + lags.nu;
+        self.regressor(&y_past[..lags.ny], &u_past[..lags.nu], &mut x[..w]);
+        self.output.inverse(net(&x[..w]))
+    }
 }
 
 /// The normalised regressor matrix of one range of a data set.

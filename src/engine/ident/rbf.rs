@@ -181,16 +181,8 @@ impl Predictor for RbfModel {
     }
 
     fn predict(&self, y_past: &[f64], u_past: &[f64]) -> f64 {
-        let mut x = [0.0; MAX_WIDTH];
-        let w = self.lags.ny + self.lags.nu;
-        self.normalisation.regressor(
-            &y_past[..self.lags.ny],
-            &u_past[..self.lags.nu],
-            &mut x[..w],
-        );
         self.normalisation
-            .output
-            .inverse(self.forward_normalised(&x[..w]))
+            .predict_raw(self.lags, y_past, u_past, |x| self.forward_normalised(x))
     }
 }
 
