@@ -445,6 +445,7 @@ fn round_trip(max_ulps: u64) {
                 input: "torque".into(),
                 source: "test".into(),
                 history: vec![1.0 / 7.0, 1e-300, 12345.678],
+                estimation_end: Some(1000),
             },
         );
         let text = file.to_json();

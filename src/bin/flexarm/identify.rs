@@ -235,6 +235,7 @@ impl<'a> Problem<'a> {
                 input: self.input.into(),
                 source: self.data.source.clone(),
                 history: history.to_vec(),
+                estimation_end: Some(self.split),
             },
         );
         serde_json::to_value(&file).unwrap_or(serde_json::Value::Null)

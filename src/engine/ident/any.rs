@@ -116,6 +116,9 @@ pub struct ModelMeta {
     pub source: String,
     /// SSE per epoch or generation.
     pub history: Vec<f64>,
+    /// Rows `0..estimation_end` of the data estimated the model (the rest is
+    /// the test part); `None` in files that do not say (then half).
+    pub estimation_end: Option<usize>,
 }
 
 /// A model file: format tag, version, the model, metadata.

@@ -58,7 +58,10 @@ pub fn restore_model(
     data: Option<&DataSet>,
 ) -> Result<TrainedModel, String> {
     let file = ModelFile::from_json(json)?;
-    let evaluation = data.and_then(|d| evaluate_on(&file, d, d.len() / 2));
+    let evaluation = data.and_then(|d| {
+        let split = file.meta.estimation_end.unwrap_or(d.len() / 2).min(d.len());
+        evaluate_on(&file, d, split)
+    });
     Ok(TrainedModel {
         id: state.take_model_id(),
         name: model_name(&file),
@@ -135,6 +138,7 @@ pub fn start_job(state: AppState, slot: Slot, kind: JobKind, problem: Problem, m
             input: problem.input.clone(),
             source: problem.data.source.clone(),
             history: Vec::new(),
+            estimation_end: Some(problem.split),
         },
     };
     let total = match &request.kind {
