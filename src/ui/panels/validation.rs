@@ -5,6 +5,7 @@
 
 use leptos::prelude::*;
 
+use crate::engine::signal::stats::stats;
 use crate::ui::chart::Chart;
 use crate::ui::panels::nn::MODEL_OUTPUTS;
 use crate::ui::panels::results::{psd, signal_label};
@@ -60,10 +61,8 @@ pub fn ValidationPanel() -> impl IntoView {
         let m = selected.get()?;
         let Shown { y, yhat, dt, split } = series(&m)?;
         // Normalised by the actual output's spread, as the seed's plots are.
-        let mean = y.iter().sum::<f64>() / y.len().max(1) as f64;
-        let sd = (y.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / y.len().max(1) as f64)
-            .sqrt()
-            .max(f64::MIN_POSITIVE);
+        let s = stats(&y);
+        let (mean, sd) = (s.mean, s.std.max(f64::MIN_POSITIVE));
         let norm = |v: &[f64]| {
             v.iter()
                 .enumerate()
