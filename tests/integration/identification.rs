@@ -23,7 +23,7 @@
 use flexarm::engine::data::DataSet;
 use flexarm::engine::ident::arx::{ArxModel, fit_least_squares};
 use flexarm::engine::ident::narx::Activation;
-use flexarm::engine::ident::train::{MlpConfig, MlpTrainer};
+use flexarm::engine::ident::train::{InitKind, MlpConfig, MlpTrainer, Selection};
 use flexarm::engine::model::Lags;
 use flexarm::engine::params::Setup;
 use flexarm::engine::signal::resample;
@@ -128,6 +128,28 @@ fn the_same_filter_on_torque_and_outputs_makes_free_runs_diverge() {
     assert!(!ev.mpo_diverged && fit(&ev) > 99.0);
 }
 
+/// Float rounding of a test-half MPO fit, in percentage points: the MLP's
+/// least-squares start and `ls` free-run the same linear map through
+/// different arithmetic (z-scored, through a tanh neuron pair), measured
+/// 1.4e-12 … 3.4e-12 apart on these data.
+const FIT_ROUNDING: f64 = 1e-10;
+
+/// The target of issue #6: on this noise-free data with lags adequate to the
+/// modes in band, the default MLP (tanh hidden layer, LM, least-squares
+/// start, one-step validation selection) free-runs the test half at least
+/// as well as `ls` with the same lags. Measured (end acceleration, 10/10):
+///
+/// | MLP                      | least-squares start | random start |
+/// |--------------------------|---------------------|--------------|
+/// | tanh [3]                 | = LS                | 95.40 %      |
+/// | tanh [5] (the default)   | = LS                | 63.98 %      |
+/// | tanh [8]                 | = LS                | 85.62 %      |
+/// | tanh [5, 5]              | = LS                | 91.44 %      |
+///
+/// "= LS": 99.6115 %, within 2e-12 points of LS. Every epoch of training
+/// raises the validation rows' SSE, so the trainer keeps its start (epoch
+/// 0), which is the least-squares ARX carried by a tanh neuron pair: the
+/// arm is linear, and a nonlinear net can at best match the linear model.
 #[test]
 fn mlp_free_runs_the_default_end_acceleration() {
     let d = default_data();
@@ -141,12 +163,12 @@ fn mlp_free_runs_the_default_end_acceleration() {
     let train = |cfg: &MlpConfig| {
         let mut t = MlpTrainer::new(u, y, cfg, 0..split).expect("training starts");
         t.run();
-        evaluate(&t.model(), u, y, split, 20)
+        (evaluate(&t.model(), u, y, split, 20), t.best_epoch())
     };
 
     // A linear hidden layer on every estimation row, trained by LM to the
     // least-squares optimum (plus an output bias): the MLP reaches LS.
-    let linear = train(&MlpConfig {
+    let (linear, _) = train(&MlpConfig {
         lags: l,
         hidden: vec![1],
         activations: vec![Activation::Linear],
@@ -161,15 +183,143 @@ fn mlp_free_runs_the_default_end_acceleration() {
     );
     assert!(fit(&linear) >= fit(&reference) - 0.01);
 
-    // tanh, 3 neurons, the other settings default: measured 95.4 % (5 neurons:
-    // 64 %). A tanh network only approximates the linear map, and the free
-    // run of the undamped arm amplifies the approximation error: below LS.
-    let tanh = train(&MlpConfig {
+    // The default, nonlinear MLP and other tanh shapes: at least LS.
+    for hidden in [vec![5], vec![3], vec![8], vec![5, 5]] {
+        let cfg = MlpConfig {
+            lags: l,
+            activations: vec![Activation::Tanh; hidden.len()],
+            hidden,
+            ..MlpConfig::default()
+        };
+        let (ev, kept) = train(&cfg);
+        eprintln!(
+            "tanh {:?} MLP {:.4} % (MLP - LS {:+.2e} points, kept epoch {kept})",
+            cfg.hidden,
+            fit(&ev),
+            fit(&ev) - fit(&reference)
+        );
+        assert!(!ev.mpo_diverged);
+        assert!(
+            fit(&ev) >= fit(&reference) - FIT_ROUNDING,
+            "tanh {:?}: {} % < LS {} %",
+            cfg.hidden,
+            fit(&ev),
+            fit(&reference)
+        );
+    }
+    assert_eq!(MlpConfig::default().hidden, vec![5]);
+    assert_eq!(MlpConfig::default().activations, vec![Activation::Tanh]);
+
+    // Random weights (the former default) stay well below LS: 95.40 % for 3
+    // neurons. A tanh network only approximates the linear map, and the free
+    // run of the undamped arm amplifies the approximation error.
+    let (random, _) = train(&MlpConfig {
         lags: l,
         hidden: vec![3],
+        init: InitKind::Random,
         ..MlpConfig::default()
     });
-    eprintln!("tanh [3] MLP {:.3} %", fit(&tanh));
-    assert!(!tanh.mpo_diverged);
-    assert!(fit(&tanh) >= 90.0, "{} %", fit(&tanh));
+    eprintln!("tanh [3] MLP, random start {:.3} %", fit(&random));
+    assert!(!random.mpo_diverged);
+    assert!(fit(&random) >= 90.0, "{} %", fit(&random));
+}
+
+/// Prints the table of the module docs (run with `--ignored --nocapture`).
+#[test]
+#[ignore]
+fn mlp_fit_table() {
+    let d = default_data();
+    let u = d.column("torque").unwrap();
+    let split = u.len() / 2;
+    for (name, n) in [
+        ("end_acceleration", 10),
+        ("hub_velocity", 12),
+        ("end_deflection", 10),
+    ] {
+        let y = d.column(name).unwrap();
+        let l = lags(n);
+        let (_, reference) = ls(u, y, l);
+        eprintln!("{name} {n}/{n}: LS {:.4} %", fit(&reference));
+        for (hidden, act) in [
+            (vec![3], Activation::Tanh),
+            (vec![5], Activation::Tanh),
+            (vec![8], Activation::Tanh),
+            (vec![5, 5], Activation::Tanh),
+            (vec![5], Activation::Logistic),
+        ] {
+            for init in [InitKind::LeastSquares, InitKind::Random] {
+                for selection in [Selection::FreeRun, Selection::OneStep] {
+                    let cfg = MlpConfig {
+                        lags: l,
+                        activations: vec![act; hidden.len()],
+                        hidden: hidden.clone(),
+                        init,
+                        selection,
+                        ..MlpConfig::default()
+                    };
+                    let mut t = MlpTrainer::new(u, y, &cfg, 0..split).expect("training starts");
+                    let reps = t.run();
+                    let ev = evaluate(&t.model(), u, y, split, 20);
+                    eprintln!(
+                        "  {hidden:?} {act} init {init} sel {selection}: {:.4} % (MLP - LS {:+.3e} %, epochs {}, kept {}, {:?})",
+                        fit(&ev),
+                        fit(&ev) - fit(&reference),
+                        reps.len(),
+                        t.best_epoch(),
+                        reps.last().unwrap().stop
+                    );
+                }
+            }
+        }
+    }
+}
+
+#[test]
+#[ignore]
+fn mlp_seed_sweep() {
+    let d = default_data();
+    let u = d.column("torque").unwrap();
+    let split = u.len() / 2;
+    for (name, n) in [
+        ("end_acceleration", 10),
+        ("hub_velocity", 12),
+        ("end_deflection", 10),
+    ] {
+        let y = d.column(name).unwrap();
+        let l = lags(n);
+        let (_, reference) = ls(u, y, l);
+        for selection in [Selection::FreeRun, Selection::OneStep] {
+            let mut worst = f64::INFINITY;
+            let mut moved = 0;
+            for seed in 1..=8 {
+                for hidden in [vec![3], vec![5], vec![8], vec![5, 5]] {
+                    let cfg = MlpConfig {
+                        lags: l,
+                        activations: vec![Activation::Tanh; hidden.len()],
+                        hidden,
+                        init: InitKind::LeastSquares,
+                        selection,
+                        seed,
+                        ..MlpConfig::default()
+                    };
+                    let mut t = MlpTrainer::new(u, y, &cfg, 0..split).unwrap();
+                    t.run();
+                    let ev = evaluate(&t.model(), u, y, split, 20);
+                    worst = worst.min(fit(&ev) - fit(&reference));
+                    if t.best_epoch() > 0 {
+                        moved += 1;
+                        eprintln!(
+                            "  {name} {selection} seed {seed} {:?}: kept {} diff {:+.3e}",
+                            cfg.hidden,
+                            t.best_epoch(),
+                            fit(&ev) - fit(&reference)
+                        );
+                    }
+                }
+            }
+            eprintln!(
+                "{name} {selection}: worst MLP - LS {worst:+.3e} %, {moved}/32 kept a trained epoch"
+            );
+        }
+    }
 }

@@ -5,8 +5,8 @@
 
 use flexarm::engine::ident::arx::ArxModel;
 use flexarm::engine::ident::{
-    Activation, AnyModel, CentreSelection, MlpConfig, MlpModel, MlpTrainer, ModelFile, ModelMeta,
-    Net, Normalisation, RbfConfig, StopReason, TrainerKind, fit_rbf,
+    Activation, AnyModel, CentreSelection, InitKind, MlpConfig, MlpModel, MlpTrainer, ModelFile,
+    ModelMeta, Net, Normalisation, RbfConfig, StopReason, TrainerKind, fit_rbf,
 };
 use flexarm::engine::model::{Lags, Predictor};
 use flexarm::engine::validation::metrics::metrics;
@@ -119,8 +119,14 @@ fn model_forward_equals_net_forward() {
 #[test]
 fn lm_accepted_steps_never_raise_the_sse() {
     let (u, y) = narx_system(1000, 0.01, 3);
-    for hidden in [vec![5], vec![6, 4]] {
+    for (hidden, init) in [
+        (vec![5], InitKind::Random),
+        (vec![6, 4], InitKind::Random),
+        (vec![5], InitKind::LeastSquares),
+        (vec![6, 4], InitKind::LeastSquares),
+    ] {
         let cfg = MlpConfig {
+            init,
             lags: Lags {
                 ny: 2,
                 nu: 2,
@@ -139,45 +145,55 @@ fn lm_accepted_steps_never_raise_the_sse() {
         for w in h.windows(2) {
             assert!(w[1] <= w[0], "sse rose: {} -> {}", w[0], w[1]);
         }
-        assert!(h.last().unwrap() < &(0.01 * h[0]));
+        // From random weights the SSE falls by orders of magnitude; the
+        // least-squares start already has the linear part's SSE.
+        if init == InitKind::Random {
+            assert!(h.last().unwrap() < &(0.01 * h[0]));
+        }
     }
 }
 
 #[test]
 fn mlp_recovers_the_narx_system() {
     let (u, y) = narx_system(2000, 0.01, 11);
-    let cfg = MlpConfig {
-        lags: LAGS_11,
-        hidden: vec![5],
-        activations: vec![Activation::Tanh],
-        ..MlpConfig::default()
-    };
-    let mut tr = MlpTrainer::new(&u, &y, &cfg, 0..1000).unwrap();
-    let reports = tr.run();
-    let fit = test_half_mpo_fit(&tr.model(), &u, &y);
-    eprintln!(
-        "mlp lm ny=nu=1: {} epochs, stop {:?}, test mpo fit {fit:.2} %",
-        reports.len(),
-        reports.last().unwrap().stop
-    );
-    assert!(fit >= 95.0, "mlp free-run fit {fit} %");
+    // Both initialisations: the default least-squares start (the linear
+    // part first, the other neurons learn -0.3 u²) and random weights.
+    for init in [InitKind::LeastSquares, InitKind::Random] {
+        let cfg = MlpConfig {
+            lags: LAGS_11,
+            hidden: vec![5],
+            activations: vec![Activation::Tanh],
+            init,
+            ..MlpConfig::default()
+        };
+        let mut tr = MlpTrainer::new(&u, &y, &cfg, 0..1000).unwrap();
+        let reports = tr.run();
+        let fit = test_half_mpo_fit(&tr.model(), &u, &y);
+        eprintln!(
+            "mlp lm ny=nu=1, init {init}: {} epochs, stop {:?}, test mpo fit {fit:.2} %",
+            reports.len(),
+            reports.last().unwrap().stop
+        );
+        assert!(fit >= 95.0, "mlp init {init} free-run fit {fit} %");
 
-    // Over-parameterised lags and two hidden layers still recover it.
-    let cfg = MlpConfig {
-        lags: Lags {
-            ny: 2,
-            nu: 2,
-            delay: 1,
-        },
-        hidden: vec![8, 8],
-        activations: vec![Activation::Tanh, Activation::Tanh],
-        ..MlpConfig::default()
-    };
-    let mut tr = MlpTrainer::new(&u, &y, &cfg, 0..1000).unwrap();
-    tr.run();
-    let fit = test_half_mpo_fit(&tr.model(), &u, &y);
-    eprintln!("mlp lm ny=nu=2, 8-8: test mpo fit {fit:.2} %");
-    assert!(fit >= 95.0, "mlp 8-8 free-run fit {fit} %");
+        // Over-parameterised lags and two hidden layers still recover it.
+        let cfg = MlpConfig {
+            lags: Lags {
+                ny: 2,
+                nu: 2,
+                delay: 1,
+            },
+            hidden: vec![8, 8],
+            activations: vec![Activation::Tanh, Activation::Tanh],
+            init,
+            ..MlpConfig::default()
+        };
+        let mut tr = MlpTrainer::new(&u, &y, &cfg, 0..1000).unwrap();
+        tr.run();
+        let fit = test_half_mpo_fit(&tr.model(), &u, &y);
+        eprintln!("mlp lm ny=nu=2, 8-8, init {init}: test mpo fit {fit:.2} %");
+        assert!(fit >= 95.0, "mlp 8-8 init {init} free-run fit {fit} %");
+    }
 }
 
 #[test]
@@ -318,14 +334,17 @@ fn stopping_rules_fire() {
     .unwrap();
     assert_eq!(tr.step().stop, Some(StopReason::MinGradient));
 
-    // A long LM run on noisy data ends by validation stop (or μ limit) well
-    // before the epoch budget, and the model keeps the best-validation weights.
+    // A long LM run on noisy data from random weights ends by validation
+    // stop (or μ limit) well before the epoch budget, and the model keeps the
+    // best-validation weights. (From the least-squares start this 10-neuron
+    // net still finds a better validation SSE every few epochs at 2000.)
     let mut tr = MlpTrainer::new(
         &u,
         &y,
         &MlpConfig {
             epochs: 2000,
             hidden: vec![10],
+            init: InitKind::Random,
             ..base
         },
         0..600,

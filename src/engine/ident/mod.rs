@@ -19,4 +19,4 @@ pub use any::{AnyModel, MODEL_FILE_FORMAT, MODEL_FILE_VERSION, ModelFile, ModelM
 pub use mlp::{DenseLayer, MlpModel, Net, NetBuffers};
 pub use narx::{Activation, NnError, Normalisation, Normaliser, Regressors, build_regressors};
 pub use rbf::{CentreSelection, RbfConfig, RbfModel, fit_rbf};
-pub use train::{EpochReport, MlpConfig, MlpTrainer, StopReason, TrainerKind};
+pub use train::{EpochReport, InitKind, MlpConfig, MlpTrainer, Selection, StopReason, TrainerKind};

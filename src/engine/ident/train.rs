@@ -20,8 +20,38 @@
 //!
 //! Rows: the estimation part's regressors, of which the last `val_fraction`
 //! (default 15 %) are held out for early stopping: the trainer keeps the
-//! weights of the best validation SSE, and stops after `max_fail`
-//! consecutive epochs without a new best.
+//! weights of the best validation score (the initial weights included, as
+//! epoch 0), and stops after `max_fail` consecutive epochs without a new
+//! best. The score ([`Selection`]) is the validation rows' one-step SSE
+//! (default) or their free-run SSE; without validation rows, the training
+//! rows'. Nothing outside the estimation part is ever used.
+//!
+//! Initial weights ([`InitKind`]): by default the *least-squares start*
+//! ([`initialise_least_squares`]): the network begins as the least-squares
+//! ARX of the same lags on every estimation row (exactly what `ls` fits),
+//! carried by a tanh or logistic neuron pair per hidden layer in the
+//! near-linear region, so it predicts what `ls` predicts to float rounding;
+//! the other neurons start random and learn what the linear model misses.
+//! Or seeded Nguyen–Widrow weights for every neuron (`Random`).
+//!
+//! Defaults, and why (measured in tests/integration/identification.rs on
+//! the default FD data, noise-free, first half estimates, second half
+//! tests; test-half free-run fit):
+//!
+//! | output, lags             | LS      | MLP default ([5] tanh, LM, ls start) | [3] / [8] / [5,5] tanh, [5] logistic | [3] / [5] tanh, random start |
+//! |--------------------------|---------|--------------------------------------|--------------------------------------|------------------------------|
+//! | end acceleration, 10/10  | 99.61 % | = LS                                 | = LS                                 | 95.4 % / 64.0 %              |
+//! | hub velocity, 12/12      | 99.66 % | = LS                                 | = LS                                 | < 0 / < 0                    |
+//! | end deflection, 10/10    | 99.74 % | = LS                                 | = LS                                 | 77.2 % / 74.2 %              |
+//!
+//! "= LS": within 4e-12 percentage points (tanh; logistic 2e-8). On these
+//! linear data every epoch of training raises the validation SSE, so the
+//! kept weights are the start: a nonlinear net matches the linear model, it
+//! cannot beat it. With free-run selection 3 of 32 seeded runs (hub
+//! velocity) kept a trained epoch that free-ran the test half worse (by up
+//! to 0.5 points), so one-step selection is the default. On the nonlinear
+//! NARX system of tests/integration/nn.rs the least-squares start recovers
+//! the system as well as random weights do (98.8 % against 98.9 %).
 //!
 //! Stopping rules: `epochs` reached, training SSE ≤ `goal`, `‖∇SSE‖ <
 //! min_grad`, `μ > mu_max` (LM only), `max_fail` validation failures.
@@ -86,6 +116,98 @@ impl std::str::FromStr for TrainerKind {
     }
 }
 
+/// How [`MlpTrainer`] sets the first weights.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+pub enum InitKind {
+    /// "Least-squares start" (the default): the network begins as the
+    /// least-squares ARX of the same lags, carried by hidden neuron 1 of each
+    /// layer in the near-linear region of its activation; the other neurons
+    /// start with seeded Nguyen–Widrow input weights and zero output weights,
+    /// free to learn what the linear model misses.
+    #[default]
+    #[serde(rename = "ls")]
+    LeastSquares,
+    /// Seeded Nguyen–Widrow weights for every neuron (MATLAB's `initnw`).
+    #[serde(rename = "random")]
+    Random,
+}
+
+impl InitKind {
+    /// Short name ("ls", "random").
+    pub fn name(self) -> &'static str {
+        match self {
+            InitKind::LeastSquares => "ls",
+            InitKind::Random => "random",
+        }
+    }
+}
+
+impl fmt::Display for InitKind {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl std::str::FromStr for InitKind {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s.trim().to_ascii_lowercase().as_str() {
+            "ls" | "least-squares" | "leastsquares" => Ok(InitKind::LeastSquares),
+            "random" | "nguyen-widrow" | "initnw" => Ok(InitKind::Random),
+            other => Err(format!(
+                "initial weights '{other}' are unknown: use ls or random"
+            )),
+        }
+    }
+}
+
+/// Which error [`MlpTrainer`] watches to keep the best weights and to stop
+/// early. Both are taken on the validation rows (on the training rows when
+/// there are none); the test part is never seen.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+pub enum Selection {
+    /// The one-step-ahead SSE (MATLAB's early stopping; the default).
+    #[default]
+    #[serde(rename = "one-step")]
+    OneStep,
+    /// The free-run (model predicted output) SSE: the network fed its own
+    /// past outputs from the first validation row on. On the default arm
+    /// data its ~70 validation rows are too short a free run to judge by:
+    /// it sometimes keeps a trained epoch that free-runs the test half worse
+    /// (see tests/integration/identification.rs).
+    #[serde(rename = "free-run")]
+    FreeRun,
+}
+
+impl Selection {
+    /// Short name ("free-run", "one-step").
+    pub fn name(self) -> &'static str {
+        match self {
+            Selection::FreeRun => "free-run",
+            Selection::OneStep => "one-step",
+        }
+    }
+}
+
+impl fmt::Display for Selection {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl std::str::FromStr for Selection {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s.trim().to_ascii_lowercase().as_str() {
+            "free-run" | "freerun" | "mpo" => Ok(Selection::FreeRun),
+            "one-step" | "onestep" | "osa" => Ok(Selection::OneStep),
+            other => Err(format!(
+                "selection '{other}' is unknown: use free-run or one-step"
+            )),
+        }
+    }
+}
+
 /// Why training stopped.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -98,7 +220,7 @@ pub enum StopReason {
     MinGradient,
     /// LM: μ exceeded `mu_max` without finding a descent step.
     MuMax,
-    /// `max_fail` consecutive epochs without a better validation SSE.
+    /// `max_fail` consecutive epochs without a better selection score.
     ValidationFailures,
 }
 
@@ -152,6 +274,11 @@ pub struct MlpConfig {
     pub learning_rate: f64,
     /// Seed of the weight initialisation (default 1).
     pub seed: u64,
+    /// Initial weights (default [`InitKind::LeastSquares`]).
+    pub init: InitKind,
+    /// The score that keeps the best weights and drives early stopping
+    /// (default [`Selection::OneStep`]).
+    pub selection: Selection,
 }
 
 impl Default for MlpConfig {
@@ -176,6 +303,8 @@ impl Default for MlpConfig {
             val_fraction: 0.15,
             learning_rate: 0.01,
             seed: 1,
+            init: InitKind::LeastSquares,
+            selection: Selection::OneStep,
         }
     }
 }
@@ -218,6 +347,11 @@ pub struct EpochReport {
     pub sse: f64,
     /// Validation-row SSE (normalised units) after the epoch (0 without validation rows).
     pub val_sse: f64,
+    /// Free-run SSE (normalised units) after the epoch, over the validation
+    /// rows (the training rows when there are none), started from the
+    /// measured outputs before the first of them.
+    #[serde(default)]
+    pub free_run_sse: f64,
     /// LM: μ after the epoch (0 for the other trainers).
     pub mu: f64,
     /// `‖∇SSE‖` at the start of the epoch (normalised units).
@@ -238,6 +372,13 @@ pub struct MlpTrainer {
     trial: Vec<f64>,
     best: Vec<f64>,
     best_score: f64,
+    /// Epoch of the kept weights (0: the initial ones).
+    best_epoch: usize,
+    free_run_sse: f64,
+    /// Free-run predictions of the selection rows (normalised), reused.
+    free_run: Vec<f64>,
+    /// One regressor row, reused by the free run.
+    x_row: Vec<f64>,
     fails: usize,
     row: Vec<f64>,
     /// Row-major upper triangle of JᵀJ (p × p).
@@ -266,6 +407,36 @@ fn sse_of(net: &Net, reg: &Regressors, rows: Range<usize>, p: &[f64], buf: &mut 
         s += e * e;
     }
     s
+}
+
+/// Free-run SSE of the consecutive `rows`: from the second row on, the
+/// past outputs in the regressor are the network's own predictions
+/// (`yhat`, one per row), the ones before the first row the measured values.
+/// A free run that overflows scores `+∞`.
+#[allow(clippy::too_many_arguments)]
+fn free_run_sse_of(
+    net: &Net,
+    reg: &Regressors,
+    ny: usize,
+    rows: Range<usize>,
+    p: &[f64],
+    buf: &mut NetBuffers,
+    x: &mut [f64],
+    yhat: &mut [f64],
+) -> f64 {
+    let mut s = 0.0;
+    for (k, r) in rows.enumerate() {
+        x.copy_from_slice(reg.row(r));
+        // x[j] = y(t-1-j): row k-1-j's prediction once the run has one.
+        for j in 0..ny.min(k) {
+            x[j] = yhat[k - 1 - j];
+        }
+        let v = net.forward(p, x, buf);
+        yhat[k] = v;
+        let e = v - reg.target[r];
+        s += e * e;
+    }
+    if s.is_finite() { s } else { f64::INFINITY }
 }
 
 /// Seeded Nguyen–Widrow initialisation of the hidden layers (each neuron's
@@ -305,6 +476,178 @@ fn initialise(net: &Net, seed: u64) -> Vec<f64> {
     p
 }
 
+/// Largest net input `δ = ε max|v|` of the linear path's first neuron in
+/// the least-squares start. Levenberg–Marquardt scales its steps to the
+/// curvature, so a tiny δ costs it nothing: with the neuron pair of
+/// [`initialise_least_squares`] the start is exact to float rounding
+/// (tanh: a relative `0.53 δ⁴ ≈ 5e-17`; logistic: the rounding of its 1/2
+/// offset times the output weight, `≈ 2⁻⁵³ · 7 max|v| / δ ≈ 1e-11`).
+/// iRprop− and Adam take steps of a fixed size per weight, which would wipe
+/// out input weights of size ε: for them δ = 0.5, a start that is linear to
+/// a few per cent.
+fn ls_start_delta(trainer: TrainerKind) -> f64 {
+    match trainer {
+        TrainerKind::LevenbergMarquardt => 1e-4,
+        TrainerKind::Rprop | TrainerKind::Adam => 0.5,
+    }
+}
+
+/// The least-squares ARX of the regressor rows `rows` in normalised units:
+/// `ŷ_n = θᵀx + c`, with `c` tied to `θ` so that the raw-unit model has no
+/// constant, exactly as [`crate::engine::ident::arx::fit_least_squares`]:
+///
+/// ```text
+/// y = Σ a_k y_k + Σ b_k u_k,   y = s_y y_n + m_y,  u = s_u u_n + m_u
+/// ⇒ y_n + o_y = Σ a_k (y_n,k + o_y) + Σ (b_k s_u/s_y)(u_n,k + o_u),
+///   o_y = m_y/s_y, o_u = m_u/s_u,  θ = [a, b s_u/s_y],  c = Σ θ_j o_j − o_y.
+/// ```
+///
+/// Solved by an SVD of the column-scaled matrix (never the normal
+/// equations), as a minimum-norm pseudo-inverse when the columns are
+/// dependent, so it always gives a finite answer.
+fn least_squares_map(reg: &Regressors, ny: usize, rows: Range<usize>) -> (Vec<f64>, f64) {
+    let w = reg.width;
+    let n = rows.len();
+    let (o_y, o_u) = (
+        reg.norm.output.mean / reg.norm.output.std,
+        reg.norm.input.mean / reg.norm.input.std,
+    );
+    let offset = |j: usize| if j < ny { o_y } else { o_u };
+    let mut phi = DMatrix::<f64>::zeros(n, w);
+    let mut target = DVector::<f64>::zeros(n);
+    for (i, r) in rows.enumerate() {
+        for (j, &v) in reg.row(r).iter().enumerate() {
+            phi[(i, j)] = v + offset(j);
+        }
+        target[i] = reg.target[r] + o_y;
+    }
+    let mut scale = vec![1.0; w];
+    for (j, s) in scale.iter_mut().enumerate() {
+        let rms = (phi.column(j).norm_squared() / n as f64).sqrt();
+        if rms > 0.0 {
+            *s = rms;
+            phi.column_mut(j).scale_mut(1.0 / rms);
+        }
+    }
+    let svd = phi.svd(true, true);
+    let tol = svd.singular_values.max() * n.max(w) as f64 * f64::EPSILON;
+    let theta: Vec<f64> = match svd.solve(&target, tol) {
+        Ok(t) => t.iter().zip(&scale).map(|(t, s)| t / s).collect(),
+        Err(_) => vec![0.0; w],
+    };
+    let theta: Vec<f64> = theta
+        .into_iter()
+        .map(|t| if t.is_finite() { t } else { 0.0 })
+        .collect();
+    let c = theta
+        .iter()
+        .enumerate()
+        .map(|(j, t)| t * offset(j))
+        .sum::<f64>()
+        - o_y;
+    (theta, c)
+}
+
+/// `(f(0), f'(0))` of an activation: the offset and slope of its linear region.
+fn linear_region(act: Activation) -> (f64, f64) {
+    match act {
+        Activation::Tanh => (0.0, 1.0),
+        Activation::Logistic => (0.5, 0.25),
+        Activation::Linear => (0.0, 1.0),
+    }
+}
+
+/// The least-squares start: the seeded [`initialise`] weights, then the
+/// first one or two hidden neurons of every layer (the "linear path")
+/// rewired to carry the least-squares map `v = θᵀx + c` of the `rows`
+/// ([`least_squares_map`]) in the near-linear region of their activation.
+///
+/// Both tanh and the logistic (`σ(z) − 1/2 = tanh(z/2)/2`) are odd about
+/// their centre, so with `g(z) = (f(z) − f(0)) / f'(0)`
+///
+/// ```text
+/// g(kεv) / (kε) = v (1 − κ k² ε² v² + O(ε⁴))            (κ = 1/3 tanh, 1/12 logistic)
+/// r = (4/3) g(εv)/ε − (1/3) g(2εv)/(2ε) = v + O(ε⁴ v⁵)   (the cubic terms cancel)
+/// ```
+///
+/// Layer 1: path neuron `j` (scale `k_j` = 1, 2) has `z = k_j ε (θᵀx + c)`.
+/// Layer l > 1: `z = k_j ε r_{l−1}`, where `r_{l−1}` is the readout above of
+/// the path neurons below. Output: `ŷ_n = r_{L−1}`. With one neuron in a
+/// layer the path is that neuron alone, `r = g(εv)/ε = v (1 + O(ε²))`.
+/// `ε = δ / max|v|` over the rows ([`ls_start_delta`]), or 1 when every
+/// hidden layer is linear (then the start is exact).
+///
+/// Every other neuron keeps its random input weights but gets zero weight
+/// into the next layer's path neurons and into the output, so the start
+/// predicts what the least-squares ARX predicts; training adds what the
+/// other neurons can, and Levenberg–Marquardt never raises the training SSE
+/// doing so.
+fn initialise_least_squares(
+    net: &Net,
+    reg: &Regressors,
+    ny: usize,
+    rows: Range<usize>,
+    trainer: TrainerKind,
+    seed: u64,
+) -> Vec<f64> {
+    let mut p = initialise(net, seed);
+    let (theta, c) = least_squares_map(reg, ny, rows.clone());
+    let acts = net.activations();
+    let eps = if acts.iter().all(|&a| a == Activation::Linear) {
+        1.0
+    } else {
+        let v_max = rows
+            .map(|r| {
+                let v: f64 = theta.iter().zip(reg.row(r)).map(|(t, x)| t * x).sum();
+                (v + c).abs()
+            })
+            .fold(0.0_f64, f64::max);
+        ls_start_delta(trainer) / v_max.max(1e-12)
+    };
+    let sizes = net.sizes();
+    let n_layers = sizes.len() - 1;
+    // Readout of the path below: r = Σ_j coef[j] a_j + offset (the output of
+    // layer 0 is the input itself, read through θ and c).
+    let mut coef: Vec<f64> = theta;
+    let mut offset = c;
+    let mut o = 0;
+    for l in 0..n_layers {
+        let (n_in, n_out) = (sizes[l], sizes[l + 1]);
+        let (w, rest) = p[o..].split_at_mut(n_in * n_out);
+        let b = &mut rest[..n_out];
+        let readout = |row: &mut [f64], gain: f64| {
+            row.fill(0.0);
+            for (wj, cj) in row.iter_mut().zip(&coef) {
+                *wj = gain * cj;
+            }
+            gain * offset
+        };
+        if l + 1 == n_layers {
+            b[0] = readout(&mut w[..n_in], 1.0);
+        } else {
+            let path: &[(f64, f64)] = if n_out >= 2 {
+                &[(1.0, 4.0 / 3.0), (2.0, -1.0 / 3.0)]
+            } else {
+                &[(1.0, 1.0)]
+            };
+            for (j, &(k, _)) in path.iter().enumerate() {
+                b[j] = readout(&mut w[j * n_in..(j + 1) * n_in], k * eps);
+            }
+            // The next layer reads r = Σ_j m_j g(k_j ε r)/(k_j ε).
+            let (f0, slope) = linear_region(acts[l]);
+            coef = vec![0.0; n_out];
+            offset = 0.0;
+            for (j, &(k, m)) in path.iter().enumerate() {
+                let cj = m / (slope * k * eps);
+                coef[j] = cj;
+                offset -= cj * f0;
+            }
+        }
+        o += n_in * n_out + n_out;
+    }
+    p
+}
+
 impl MlpTrainer {
     /// Validates the settings and data, builds the normalised regressors of
     /// `estimation` (normalisation fitted there), and initialises the network.
@@ -328,11 +671,16 @@ impl MlpTrainer {
                 got: rows,
             });
         }
-        let params = initialise(&net, cfg.seed);
+        let params = match cfg.init {
+            InitKind::Random => initialise(&net, cfg.seed),
+            // Every estimation row: the start is the `ls` model of the same data.
+            InitKind::LeastSquares => {
+                initialise_least_squares(&net, &reg, lags.ny, 0..rows, cfg.trainer, cfg.seed)
+            }
+        };
         let mut buf = net.buffers();
         let sse = sse_of(&net, &reg, 0..n_train, &params, &mut buf);
         let val_sse = sse_of(&net, &reg, n_train..rows, &params, &mut buf);
-        let best_score = if n_val > 0 { val_sse } else { sse };
         let (s1, s2) = match cfg.trainer {
             TrainerKind::LevenbergMarquardt => (Vec::new(), Vec::new()),
             TrainerKind::Rprop => (vec![7.0 * cfg.learning_rate; np], vec![0.0; np]),
@@ -347,7 +695,11 @@ impl MlpTrainer {
             trial: params.clone(),
             best: params.clone(),
             params,
-            best_score,
+            best_score: f64::INFINITY,
+            best_epoch: 0,
+            free_run_sse: 0.0,
+            free_run: vec![0.0; n_train.max(n_val)],
+            x_row: vec![0.0; lags.ny + lags.nu],
             fails: 0,
             row: vec![0.0; np],
             jtj: if lm { vec![0.0; np * np] } else { Vec::new() },
@@ -371,7 +723,46 @@ impl MlpTrainer {
             s1,
             s2,
             net,
-        })
+        }
+        .scored())
+    }
+
+    /// Scores the initial weights (epoch 0) as the first best.
+    fn scored(mut self) -> MlpTrainer {
+        self.best_score = self.score();
+        self
+    }
+
+    /// The selection rows: the validation rows, or the training rows without them.
+    fn selection_rows(&self) -> Range<usize> {
+        let rows = self.reg.rows();
+        if self.n_train < rows {
+            self.n_train..rows
+        } else {
+            0..self.n_train
+        }
+    }
+
+    /// Updates the free-run SSE of the current weights and returns the
+    /// selection score (lower is better; never NaN).
+    fn score(&mut self) -> f64 {
+        let rows = self.selection_rows();
+        self.free_run_sse = free_run_sse_of(
+            &self.net,
+            &self.reg,
+            self.cfg.lags.ny,
+            rows.clone(),
+            &self.params,
+            &mut self.buf,
+            &mut self.x_row,
+            &mut self.free_run,
+        );
+        let s = match self.cfg.selection {
+            Selection::FreeRun => self.free_run_sse,
+            Selection::OneStep if self.n_train < self.reg.rows() => self.val_sse,
+            Selection::OneStep => self.sse,
+        };
+        if s.is_nan() { f64::INFINITY } else { s }
     }
 
     /// One pass over the training rows: SSE, `Jᵀr` into `grad`, and (if
@@ -541,10 +932,11 @@ impl MlpTrainer {
             &self.params,
             &mut self.buf,
         );
-        let score = if has_val { self.val_sse } else { self.sse };
+        let score = self.score();
         if score < self.best_score {
             self.best_score = score;
             self.best.copy_from_slice(&self.params);
+            self.best_epoch = self.epoch;
             self.fails = 0;
         } else {
             self.fails += 1;
@@ -568,6 +960,7 @@ impl MlpTrainer {
             epoch: self.epoch,
             sse: self.sse,
             val_sse: self.val_sse,
+            free_run_sse: self.free_run_sse,
             mu: if self.cfg.trainer == TrainerKind::LevenbergMarquardt {
                 self.mu
             } else {
@@ -590,20 +983,28 @@ impl MlpTrainer {
         }
     }
 
-    /// The model with the best weights so far (best validation SSE, or best
-    /// training SSE without validation rows), in raw units.
+    /// The model with the best weights so far (the lowest selection score
+    /// of [`MlpConfig::selection`], the initial weights included), in raw units.
     pub fn model(&self) -> MlpModel {
         let hidden: Vec<String> = self.cfg.hidden.iter().map(|h| h.to_string()).collect();
         let acts: Vec<&str> = self.cfg.activations.iter().map(|a| a.name()).collect();
         let source = format!(
-            "mlp {} ({}), trainer {}, {} epochs, seed {}",
+            "mlp {} ({}), trainer {}, init {}, {} epochs, kept epoch {} ({} selection), seed {}",
             hidden.join(","),
             acts.join(","),
             self.cfg.trainer,
+            self.cfg.init,
             self.epoch,
+            self.best_epoch,
+            self.cfg.selection,
             self.cfg.seed
         );
         MlpModel::from_flat(&self.net, &self.best, self.cfg.lags, self.reg.norm, source)
+    }
+
+    /// The epoch whose weights [`MlpTrainer::model`] returns (0: the initial ones).
+    pub fn best_epoch(&self) -> usize {
+        self.best_epoch
     }
 
     /// Training SSE (normalised units) after each epoch so far.
@@ -659,23 +1060,102 @@ mod tests {
             TrainerKind::Rprop,
             TrainerKind::Adam,
         ] {
+            for init in [InitKind::Random, InitKind::LeastSquares] {
+                let cfg = MlpConfig {
+                    lags: Lags {
+                        ny: 1,
+                        nu: 1,
+                        delay: 1,
+                    },
+                    trainer: kind,
+                    epochs: 60,
+                    max_fail: 0,
+                    init,
+                    ..MlpConfig::default()
+                };
+                let mut tr = MlpTrainer::new(&u, &y, &cfg, 0..400).unwrap();
+                let first = tr.sse;
+                let reps = tr.run();
+                let last = reps.last().unwrap();
+                // The least-squares start already holds the linear part.
+                let factor = if init == InitKind::Random { 0.1 } else { 1.0 };
+                assert!(
+                    last.sse < factor * first,
+                    "{kind}, init {init}: {first} -> {}",
+                    last.sse
+                );
+            }
+        }
+    }
+
+    /// Before any training, the least-squares start predicts what the
+    /// least-squares ARX of the estimation rows predicts, for every shape.
+    #[test]
+    fn least_squares_start_reproduces_least_squares() {
+        use crate::engine::ident::arx::fit_least_squares;
+        use crate::engine::model::Predictor;
+        use crate::engine::validation::one_step_ahead;
+        let (u, y) = data(500, 4);
+        let lags = Lags {
+            ny: 2,
+            nu: 3,
+            delay: 1,
+        };
+        let ls = fit_least_squares(&u, &y, lags, 0..400).unwrap();
+        let want = one_step_ahead(&ls, &u, &y);
+        let scale = y.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+        // (hidden, activations, relative tolerance).
+        let tanh = Activation::Tanh;
+        let logistic = Activation::Logistic;
+        let cases: [(&[usize], &[Activation], f64); 6] = [
+            (&[5], &[tanh], 1e-12),
+            (&[4, 3], &[tanh, tanh], 1e-12),
+            (&[3, 3, 2], &[tanh, logistic, tanh], 1e-9),
+            (&[5], &[logistic], 1e-9),
+            // One neuron: no pair, so the cubic term stays: δ²/3 ≈ 3e-9.
+            (&[1], &[tanh], 1e-8),
+            (&[2], &[Activation::Linear], 1e-12),
+        ];
+        for (hidden, acts, tol) in cases {
             let cfg = MlpConfig {
-                lags: Lags {
-                    ny: 1,
-                    nu: 1,
-                    delay: 1,
-                },
-                trainer: kind,
-                epochs: 60,
-                max_fail: 0,
+                lags,
+                hidden: hidden.to_vec(),
+                activations: acts.to_vec(),
                 ..MlpConfig::default()
             };
-            let mut tr = MlpTrainer::new(&u, &y, &cfg, 0..400).unwrap();
-            let first = tr.sse;
-            let reps = tr.run();
-            let last = reps.last().unwrap();
-            assert!(last.sse < 0.1 * first, "{kind}: {first} -> {}", last.sse);
+            assert_eq!(cfg.init, InitKind::LeastSquares);
+            let tr = MlpTrainer::new(&u, &y, &cfg, 0..400).unwrap();
+            let m = tr.model();
+            let got = one_step_ahead(&m, &u, &y);
+            // Every row, the test part included (the map is the same).
+            let worst = (lags.start()..y.len())
+                .map(|t| (got[t] - want[t]).abs())
+                .fold(0.0, f64::max);
+            assert!(
+                worst <= tol * scale,
+                "{hidden:?} {acts:?}: |mlp - ls| {worst:e} > {:e}",
+                tol * scale
+            );
+            assert_eq!(m.lags(), lags);
         }
+    }
+
+    #[test]
+    fn init_and_selection_parse() {
+        for k in [InitKind::LeastSquares, InitKind::Random] {
+            assert_eq!(k.name().parse::<InitKind>().unwrap(), k);
+        }
+        for s in [Selection::OneStep, Selection::FreeRun] {
+            assert_eq!(s.name().parse::<Selection>().unwrap(), s);
+        }
+        assert_eq!(
+            "zero".parse::<InitKind>().unwrap_err(),
+            "initial weights 'zero' are unknown: use ls or random"
+        );
+        // Settings without the new fields (older JSON) get the defaults.
+        let cfg: MlpConfig = serde_json::from_str(r#"{"epochs": 5}"#).unwrap();
+        assert_eq!(cfg.init, InitKind::LeastSquares);
+        assert_eq!(cfg.selection, Selection::OneStep);
     }
 
     #[test]
