@@ -502,9 +502,12 @@ fn ls_start_delta(trainer: TrainerKind) -> f64 {
 ///   o_y = m_y/s_y, o_u = m_u/s_u,  θ = [a, b s_u/s_y],  c = Σ θ_j o_j − o_y.
 /// ```
 ///
-/// Solved by an SVD of the column-scaled matrix (never the normal
-/// equations), as a minimum-norm pseudo-inverse when the columns are
-/// dependent, so it always gives a finite answer.
+/// Solved by a Householder QR of the column-scaled matrix (never the
+/// normal equations, which square the condition number). QR needs only
+/// `+ − × ÷ √`, so the start is bit-identical in the browser (nalgebra's SVD
+/// calls the platform's `hypot`). Dependent columns (rank below the width,
+/// judged as `fit_least_squares` does) get a ridge of `1e-10` of the
+/// columns' mean square, so the answer is always finite.
 fn least_squares_map(reg: &Regressors, ny: usize, rows: Range<usize>) -> (Vec<f64>, f64) {
     let w = reg.width;
     let n = rows.len();
@@ -513,8 +516,9 @@ fn least_squares_map(reg: &Regressors, ny: usize, rows: Range<usize>) -> (Vec<f6
         reg.norm.input.mean / reg.norm.input.std,
     );
     let offset = |j: usize| if j < ny { o_y } else { o_u };
-    let mut phi = DMatrix::<f64>::zeros(n, w);
-    let mut target = DVector::<f64>::zeros(n);
+    // n rows, then w ridge rows (zero unless needed).
+    let mut phi = DMatrix::<f64>::zeros(n + w, w);
+    let mut target = DVector::<f64>::zeros(n + w);
     for (i, r) in rows.enumerate() {
         for (j, &v) in reg.row(r).iter().enumerate() {
             phi[(i, j)] = v + offset(j);
@@ -529,16 +533,19 @@ fn least_squares_map(reg: &Regressors, ny: usize, rows: Range<usize>) -> (Vec<f6
             phi.column_mut(j).scale_mut(1.0 / rms);
         }
     }
-    let svd = phi.svd(true, true);
-    let tol = svd.singular_values.max() * n.max(w) as f64 * f64::EPSILON;
-    let theta: Vec<f64> = match svd.solve(&target, tol) {
-        Ok(t) => t.iter().zip(&scale).map(|(t, s)| t / s).collect(),
-        Err(_) => vec![0.0; w],
-    };
-    let theta: Vec<f64> = theta
-        .into_iter()
-        .map(|t| if t.is_finite() { t } else { 0.0 })
-        .collect();
+    let theta = qr_solve(
+        &phi.rows(0, n).into_owned(),
+        &target.rows(0, n).into_owned(),
+    )
+    .or_else(|| {
+        let ridge = (1e-10 * n as f64).sqrt();
+        for j in 0..w {
+            phi[(n + j, j)] = ridge;
+        }
+        qr_solve(&phi, &target)
+    })
+    .unwrap_or_else(|| vec![0.0; w]);
+    let theta: Vec<f64> = theta.iter().zip(&scale).map(|(t, s)| t / s).collect();
     let c = theta
         .iter()
         .enumerate()
@@ -546,6 +553,34 @@ fn least_squares_map(reg: &Regressors, ny: usize, rows: Range<usize>) -> (Vec<f6
         .sum::<f64>()
         - o_y;
     (theta, c)
+}
+
+/// `min ‖A x − b‖` by Householder QR and back substitution, for `A` with at
+/// least as many rows as columns; `None` when `A` is rank deficient
+/// (`|R_ii| ≤ max|R_jj| · max(rows, cols) · ε`) or the answer is not finite.
+fn qr_solve(a: &DMatrix<f64>, b: &DVector<f64>) -> Option<Vec<f64>> {
+    let (m, w) = a.shape();
+    if m < w || w == 0 {
+        return None;
+    }
+    let qr = a.clone().qr();
+    let mut qtb = b.clone();
+    qr.q_tr_mul(&mut qtb);
+    let r = qr.r();
+    let r_max = (0..w).map(|i| r[(i, i)].abs()).fold(0.0, f64::max);
+    let tol = r_max * m.max(w) as f64 * f64::EPSILON;
+    if (0..w).any(|i| !(r[(i, i)].abs() > tol)) {
+        return None;
+    }
+    let mut x = vec![0.0; w];
+    for i in (0..w).rev() {
+        let mut v = qtb[i];
+        for (j, xj) in x.iter().enumerate().skip(i + 1) {
+            v -= r[(i, j)] * xj;
+        }
+        x[i] = v / r[(i, i)];
+    }
+    x.iter().all(|v| v.is_finite()).then_some(x)
 }
 
 /// `(f(0), f'(0))` of an activation: the offset and slope of its linear region.
