@@ -294,6 +294,10 @@ impl Job {
         let ls_sse = lags_ls(&self.request, model.lags(), range);
         let mut meta = self.request.meta.clone();
         meta.history = history.clone();
+        if let JobKind::Mlp(cfg) = &self.request.kind {
+            meta.init = Some(cfg.init);
+            meta.selection = Some(cfg.selection);
+        }
         JobEvent::Finished {
             model_json: ModelFile::new(model, meta).to_json(),
             history,

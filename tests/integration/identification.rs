@@ -131,7 +131,8 @@ fn the_same_filter_on_torque_and_outputs_makes_free_runs_diverge() {
 /// Float rounding of a test-half MPO fit, in percentage points: the MLP's
 /// least-squares start and `ls` free-run the same linear map through
 /// different arithmetic (z-scored, through a tanh neuron pair), measured
-/// 1.4e-12 … 3.4e-12 apart on these data.
+/// 2.4e-12 … 7.5e-12 apart on these data (end acceleration, hub velocity,
+/// end deflection; tanh nets of 3 to 8 neurons, one or two layers).
 const FIT_ROUNDING: f64 = 1e-10;
 
 /// The target of issue #6: on this noise-free data with lags adequate to the
@@ -146,7 +147,7 @@ const FIT_ROUNDING: f64 = 1e-10;
 /// | tanh [8]                 | = LS                | 85.62 %      |
 /// | tanh [5, 5]              | = LS                | 91.44 %      |
 ///
-/// "= LS": 99.6115 %, within 2e-12 points of LS. Every epoch of training
+/// "= LS": 99.6115 %, within 3e-12 points of LS. Every epoch of training
 /// raises the validation rows' SSE, so the trainer keeps its start (epoch
 /// 0), which is the least-squares ARX carried by a tanh neuron pair: the
 /// arm is linear, and a nonlinear net can at best match the linear model.

@@ -6,7 +6,7 @@
 use flexarm::engine::ident::arx::ArxModel;
 use flexarm::engine::ident::{
     Activation, AnyModel, CentreSelection, InitKind, MlpConfig, MlpModel, MlpTrainer, ModelFile,
-    ModelMeta, Net, Normalisation, RbfConfig, StopReason, TrainerKind, fit_rbf,
+    ModelMeta, Net, Normalisation, RbfConfig, Selection, StopReason, TrainerKind, fit_rbf,
 };
 use flexarm::engine::model::{Lags, Predictor};
 use flexarm::engine::validation::metrics::metrics;
@@ -465,6 +465,8 @@ fn round_trip(max_ulps: u64) {
                 source: "test".into(),
                 history: vec![1.0 / 7.0, 1e-300, 12345.678],
                 estimation_end: Some(1000),
+                init: Some(InitKind::LeastSquares),
+                selection: Some(Selection::OneStep),
             },
         );
         let text = file.to_json();
@@ -491,6 +493,32 @@ fn round_trip(max_ulps: u64) {
             );
         }
     }
+}
+
+/// Files written before the MLP's meta recorded `init` and `selection`
+/// still import (the fields are then absent), and new files name them.
+#[test]
+fn model_files_without_init_still_import() {
+    let file = ModelFile::new(
+        sample_models().remove(0),
+        ModelMeta {
+            method: "mlp".into(),
+            init: Some(InitKind::Random),
+            selection: Some(Selection::FreeRun),
+            ..ModelMeta::default()
+        },
+    );
+    let text = file.to_json();
+    assert!(text.contains("\"init\": \"random\""), "{text}");
+    assert!(text.contains("\"selection\": \"free-run\""), "{text}");
+    let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let meta = v["meta"].as_object_mut().unwrap();
+    meta.remove("init");
+    meta.remove("selection");
+    let old = ModelFile::from_json(&v.to_string()).unwrap();
+    assert_eq!(old.meta.init, None);
+    assert_eq!(old.meta.selection, None);
+    assert_eq!(old.model, file.model);
 }
 
 #[test]

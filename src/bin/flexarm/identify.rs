@@ -118,7 +118,8 @@ pub struct ModelArgs {
 
 // ---- mlp / rbf options (owned by the NN engineer) --------------------------
 /// Options of the mlp and rbf methods (--hidden, --activation, --trainer,
-/// --epochs, --max-fail, --learning-rate, --centres, --centre-selection, --width).
+/// --init, --selection, --epochs, --max-fail, --learning-rate, --centres,
+/// --centre-selection, --width).
 pub use super::identify_nn::NnArgs;
 // ---- end of mlp / rbf options ----------------------------------------------
 
@@ -225,20 +226,27 @@ impl<'a> Problem<'a> {
         })
     }
 
+    /// The model-file metadata of `method` for this problem.
+    pub fn meta(&self, method: &str, history: &[f64]) -> ModelMeta {
+        ModelMeta {
+            method: method.into(),
+            output: self.output.into(),
+            input: self.input.into(),
+            source: self.data.source.clone(),
+            history: history.to_vec(),
+            estimation_end: Some(self.split),
+            ..ModelMeta::default()
+        }
+    }
+
+    /// The model file of `model` with `meta`, as JSON.
+    pub fn file_json(&self, model: AnyModel, meta: ModelMeta) -> serde_json::Value {
+        serde_json::to_value(ModelFile::new(model, meta)).unwrap_or(serde_json::Value::Null)
+    }
+
     /// The model file of `model` for this problem, as JSON.
     pub fn model_json(&self, method: &str, model: AnyModel, history: &[f64]) -> serde_json::Value {
-        let file = ModelFile::new(
-            model,
-            ModelMeta {
-                method: method.into(),
-                output: self.output.into(),
-                input: self.input.into(),
-                source: self.data.source.clone(),
-                history: history.to_vec(),
-                estimation_end: Some(self.split),
-            },
-        );
-        serde_json::to_value(&file).unwrap_or(serde_json::Value::Null)
+        self.file_json(model, self.meta(method, history))
     }
 }
 

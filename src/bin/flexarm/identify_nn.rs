@@ -7,10 +7,18 @@
 //! the estimation part (its last 15 % held out for early stopping); the
 //! report's history is the training SSE per epoch in normalised units
 //! (z-scored output), empty for rbf (no epochs: one least-squares solve).
+//!
+//! MLP defaults (`MlpConfig::default`): 5 tanh neurons, Levenberg–Marquardt,
+//! 100 epochs, 6 validation failures, `--init ls` (the least-squares start)
+//! and `--selection one-step`. With lags adequate to the arm's modes (e.g.
+//! `--ny 10 --nu 10` for end acceleration) they free-run the default FD
+//! data's test half as well as `--method ls` (tests/integration/identification.rs).
+//! The model file's meta records `init` and `selection`, the model's
+//! `source` (also in the report) the epoch whose weights were kept.
 
 use flexarm::engine::ident::{
-    Activation, AnyModel, CentreSelection, MlpConfig, MlpTrainer, NnError, RbfConfig, TrainerKind,
-    fit_rbf,
+    Activation, AnyModel, CentreSelection, InitKind, MlpConfig, MlpTrainer, NnError, RbfConfig,
+    Selection, TrainerKind, fit_rbf,
 };
 
 use super::identify::{Fitted, Problem};
@@ -29,6 +37,16 @@ pub struct NnArgs {
     /// MLP: trainer, lm (Levenberg–Marquardt), rprop (iRprop−) or adam.
     #[arg(long, value_name = "lm|rprop|adam", default_value = "lm")]
     pub trainer: String,
+    /// MLP: initial weights, ls (least-squares start: the network begins as
+    /// the least-squares ARX of the same lags, the other neurons random) or
+    /// random (Nguyen–Widrow).
+    #[arg(long, value_name = "ls|random", default_value = "ls")]
+    pub init: String,
+    /// MLP: the validation-row error that keeps the best weights and stops
+    /// early, one-step (one-step-ahead SSE) or free-run (model predicted
+    /// output SSE).
+    #[arg(long, value_name = "one-step|free-run", default_value = "one-step")]
+    pub selection: String,
     /// MLP: maximum number of epochs (1..=1000000).
     #[arg(
         long,
@@ -147,11 +165,21 @@ pub fn mlp_config(a: &NnArgs, p: &Problem<'_>) -> Result<MlpConfig, String> {
         .trainer
         .parse()
         .map_err(|e| format!("option '--trainer': {e}"))?;
+    let init: InitKind = a
+        .init
+        .parse()
+        .map_err(|e| format!("option '--init': {e}"))?;
+    let selection: Selection = a
+        .selection
+        .parse()
+        .map_err(|e| format!("option '--selection': {e}"))?;
     let cfg = MlpConfig {
         lags: p.lags,
         hidden,
         activations,
         trainer,
+        init,
+        selection,
         epochs: a.epochs,
         max_fail: a.max_fail,
         learning_rate: a.learning_rate,
@@ -189,13 +217,21 @@ pub fn fit_nn(p: &Problem<'_>, a: &NnArgs, method: &str) -> Result<Fitted, Strin
                 && let Some(stop) = last.stop
             {
                 eprintln!(
-                    "flexarm: mlp trained {} epochs ({stop}); training sse {:.6e}, validation sse {:.6e} (normalised units)",
-                    last.epoch, last.sse, last.val_sse
+                    "flexarm: mlp (init {}, {} selection) trained {} epochs ({stop}), kept epoch {}; training sse {:.6e}, validation sse {:.6e} (normalised units)",
+                    cfg.init,
+                    cfg.selection,
+                    last.epoch,
+                    trainer.best_epoch(),
+                    last.sse,
+                    last.val_sse
                 );
             }
             let model = trainer.model();
             let history = trainer.history().to_vec();
-            let json = p.model_json("mlp", AnyModel::Mlp(model.clone()), &history);
+            let mut meta = p.meta("mlp", &history);
+            meta.init = Some(cfg.init);
+            meta.selection = Some(cfg.selection);
+            let json = p.file_json(AnyModel::Mlp(model.clone()), meta);
             Ok((Box::new(model), history, json))
         }
         "rbf" => {

@@ -44,7 +44,7 @@
 //! | hub velocity, 12/12      | 99.66 % | = LS                                 | = LS                                 | < 0 / < 0                    |
 //! | end deflection, 10/10    | 99.74 % | = LS                                 | = LS                                 | 77.2 % / 74.2 %              |
 //!
-//! "= LS": within 4e-12 percentage points (tanh; logistic 2e-8). On these
+//! "= LS": within 8e-12 percentage points (tanh; logistic 6e-8). On these
 //! linear data every epoch of training raises the validation SSE, so the
 //! kept weights are the start: a nonlinear net matches the linear model, it
 //! cannot beat it. With free-run selection 3 of 32 seeded runs (hub
@@ -569,7 +569,7 @@ fn qr_solve(a: &DMatrix<f64>, b: &DVector<f64>) -> Option<Vec<f64>> {
     let r = qr.r();
     let r_max = (0..w).map(|i| r[(i, i)].abs()).fold(0.0, f64::max);
     let tol = r_max * m.max(w) as f64 * f64::EPSILON;
-    if (0..w).any(|i| !(r[(i, i)].abs() > tol)) {
+    if !r_max.is_finite() || (0..w).any(|i| r[(i, i)].abs() <= tol) {
         return None;
     }
     let mut x = vec![0.0; w];

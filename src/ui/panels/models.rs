@@ -139,6 +139,7 @@ pub fn start_job(state: AppState, slot: Slot, kind: JobKind, problem: Problem, m
             source: problem.data.source.clone(),
             history: Vec::new(),
             estimation_end: Some(problem.split),
+            ..ModelMeta::default()
         },
     };
     let total = match &request.kind {

@@ -7,7 +7,9 @@ use std::sync::Arc;
 
 use leptos::prelude::*;
 
-use crate::engine::ident::{Activation, CentreSelection, MlpConfig, RbfConfig, TrainerKind};
+use crate::engine::ident::{
+    Activation, CentreSelection, InitKind, MlpConfig, RbfConfig, Selection, TrainerKind,
+};
 use crate::engine::jobs::JobKind;
 use crate::engine::model::Lags;
 use crate::engine::signal::ExcitationKind;
@@ -20,10 +22,6 @@ use crate::ui::state::{AppState, Tab};
 
 /// The three model outputs of the seed's GUIs.
 pub const MODEL_OUTPUTS: [&str; 3] = ["hub_angle", "hub_velocity", "end_acceleration"];
-
-/// Hidden neurons of the default MLP: with tanh, 3 neurons free-run the arm's
-/// end acceleration at 95 % (5 neurons at only 64 %; see tests/integration/identification.rs).
-const RECOMMENDED_NEURONS: f64 = 3.0;
 
 /// ny = nu adequate to the modes in band of each simulated output at the
 /// default 5 ms sample period (least squares reaches 99 % free-run fit).
@@ -227,13 +225,17 @@ pub fn NnPanel() -> impl IntoView {
         50.0,
         true,
     );
+    // The MLP defaults are `MlpConfig::default()`: 5 tanh neurons, LM, the
+    // least-squares start and one-step selection. With the recommended lags
+    // they free-run the default arm data as well as least squares does
+    // (tests/integration/identification.rs).
     let kind = RwSignal::new(NetKind::Mlp);
     let layers = RwSignal::new(3usize);
     let neurons = [
         NumberSetting::new(
             "Neurons in hidden layer 1",
             "",
-            RECOMMENDED_NEURONS,
+            defaults.hidden[0] as f64,
             1.0,
             256.0,
             true,
@@ -246,7 +248,9 @@ pub fn NnPanel() -> impl IntoView {
         RwSignal::new(Activation::Tanh),
         RwSignal::new(Activation::Tanh),
     ];
-    let trainer = RwSignal::new(TrainerKind::LevenbergMarquardt);
+    let trainer = RwSignal::new(defaults.trainer);
+    let init = RwSignal::new(defaults.init);
+    let selection_score = RwSignal::new(defaults.selection);
     let epochs = NumberSetting::new("Epochs", "", defaults.epochs as f64, 1.0, 100000.0, true);
     let max_fail = NumberSetting::new(
         "Max validation failures (0 = off)",
@@ -290,6 +294,8 @@ pub fn NnPanel() -> impl IntoView {
                     hidden,
                     activations: acts,
                     trainer: trainer.get(),
+                    init: init.get(),
+                    selection: selection_score.get(),
                     epochs: epochs.value()? as usize,
                     max_fail: max_fail.value()? as usize,
                     seed: seed.value()? as u64,
@@ -391,8 +397,22 @@ pub fn NnPanel() -> impl IntoView {
                                 }).collect_view()}
                             </select>
                         </div>
+                        <div class="field">
+                            <label for="init">"Initial weights"</label>
+                            <select id="init" on:change=move |ev| { if let Ok(k) = event_target_value(&ev).parse::<InitKind>() { init.set(k) } }>
+                                <option value=InitKind::LeastSquares.name() selected=move || init.get() == InitKind::LeastSquares>"Least-squares start"</option>
+                                <option value=InitKind::Random.name() selected=move || init.get() == InitKind::Random>"Random (Nguyen–Widrow)"</option>
+                            </select>
+                        </div>
                         <SettingField setting=epochs id="epochs"/>
                         <SettingField setting=max_fail id="max-fail"/>
+                        <div class="field">
+                            <label for="selection">"Keep the weights of the best"</label>
+                            <select id="selection" on:change=move |ev| { if let Ok(k) = event_target_value(&ev).parse::<Selection>() { selection_score.set(k) } }>
+                                <option value=Selection::OneStep.name() selected=move || selection_score.get() == Selection::OneStep>"One-step validation error"</option>
+                                <option value=Selection::FreeRun.name() selected=move || selection_score.get() == Selection::FreeRun>"Free-run validation error"</option>
+                            </select>
+                        </div>
                     </Show>
                     <Show when=move || kind.get() == NetKind::Rbf>
                         <SettingField setting=centres id="centres"/>
