@@ -1,9 +1,16 @@
-//! Web entry point: install the panic hook and mount the Leptos app.
+//! Web entry point. The same module runs in two places: on the page, where it
+//! mounts the Leptos app, and in the job worker (`www/job_worker.js`), which
+//! has no `window`, where it serves long jobs. One module instead of a second
+//! worker build keeps the download small: the engine is shipped once.
 
 #[cfg(target_arch = "wasm32")]
 fn main() {
     console_error_panic_hook::set_once();
-    flexarm::ui::mount();
+    if web_sys::window().is_some() {
+        flexarm::ui::mount();
+    } else {
+        flexarm::ui::worker::start();
+    }
 }
 
 #[cfg(not(target_arch = "wasm32"))]

@@ -4,7 +4,7 @@
 //! page computes exactly what the CLI computes (no SmallRng, no
 //! platform-dependent maths in the seeded paths).
 
-use flexarm::engine::arm::{ArmParams, natural_frequencies};
+use flexarm::engine::arm::{ArmParams, FdSolver, natural_frequencies};
 use flexarm::engine::data::{DataSet, ImportOptions};
 use flexarm::engine::ga::{ArxGa, ArxGaConfig, GaConfig};
 use flexarm::engine::ident::{MlpConfig, MlpTrainer};
@@ -53,6 +53,21 @@ fn fingerprints() -> Vec<(&'static str, u64)> {
             ..Excitation::default()
         };
         out.push((name, fingerprint(e.generate(2.4e-4, 20_000))));
+    }
+    // The bare FD step at an odd and an even number of interior rows: the
+    // wasm build's explicit SIMD loop handles the last row on its own.
+    for (name, n) in [("fd-n23", 23), ("fd-n24", 24)] {
+        let mut solver = FdSolver::new(&ArmParams::sheffield(), n, 0.25).expect("stable");
+        let torques = Excitation::default().generate(solver.dt(), 5_000);
+        let mut profile = vec![0.0; n + 1];
+        let mut values = Vec::new();
+        for chunk in torques.chunks(500) {
+            solver.step_n(chunk).expect("no divergence");
+            solver.profile(&mut profile);
+            values.extend_from_slice(&profile);
+            values.push(solver.outputs().end_acceleration);
+        }
+        out.push((name, fingerprint(values)));
     }
     let sim = simulate(&Setup::default()).expect("the preset simulates");
     out.push((

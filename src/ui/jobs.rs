@@ -37,8 +37,9 @@ pub fn start(request: &JobRequest, on_event: impl Fn(JobEvent) + 'static) -> Res
     let message = serde_wasm_bindgen::to_value(request)
         .map_err(|e| format!("the job could not be sent: {e}"))?;
     let options = WorkerOptions::new();
-    options.set_type(WorkerType::Classic);
-    let worker = Worker::new_with_options("./worker_loader.js", &options)
+    // A module worker that runs the page's own wasm (see `src/main.rs`).
+    options.set_type(WorkerType::Module);
+    let worker = Worker::new_with_options("./job_worker.js", &options)
         .map_err(|_| "the background worker could not start".to_string())?;
     let on_event = std::rc::Rc::new(on_event);
     let sender = worker.clone();

@@ -23,6 +23,7 @@
 //! describe the level one step behind the newest one.
 
 use super::ArmParams;
+use super::stencil::Stencil;
 use std::fmt;
 
 /// Largest number of segments the solver accepts (memory and cost guard;
@@ -451,20 +452,8 @@ impl FdSolver {
             let p = &self.y1[..len];
             let c = &self.y2[..len];
 
-            // Interior rows i = 1..n-1 (buffer index k = i+1): x[k] from
-            // c[k-2..=k+2] and p[k-1..=k+1]. Fixed-size windows let the
-            // compiler drop bounds checks and vectorise.
-            for ((xk, cw), pw) in x[2..=n]
-                .iter_mut()
-                .zip(c[..=n + 2].array_windows::<5>())
-                .zip(p[1..=n + 1].array_windows::<3>())
-            {
-                *xk = k2 * (cw[4] + cw[0])
-                    + k1 * (cw[3] + cw[1])
-                    + k0 * cw[2]
-                    + p1 * (pw[2] + pw[0])
-                    + p0 * pw[1];
-            }
+            // Interior rows i = 1..n-1 (buffer index k = i+1).
+            Stencil { k2, k1, k0, p1, p0 }.interior_rows(x, c, p, n);
 
             // Tip row i = n: y_{n+2} = P + K y_n^{j+1}; moving -c K y_n^{j+1}
             // to the left gives the factor (1 + cK) = (1 + κ).

@@ -15,6 +15,7 @@
 
 mod fd;
 mod modes;
+mod stencil;
 
 pub use fd::{
     FdError, FdSolver, HUB_LIMIT_MARGIN, MAX_SEGMENTS, Outputs, hub_inertia_limit, stability_limit,

@@ -52,8 +52,12 @@ pub fn run_simulation(state: AppState, announce: bool) {
 }
 
 /// Times the bare FD step at n = 200 for the form's arm (the page's figure
-/// beside the native criterion benchmark `arm/step/n=200`).
+/// beside the native criterion benchmark `arm/step/n=200`). As criterion does,
+/// it warms up first (the browser recompiles hot wasm, optimised, after the
+/// first calls), then reports the median of several timed blocks.
 fn measure_fd_speed(state: AppState) -> Result<String, String> {
+    const BLOCKS: usize = 7;
+    const WARM_UP_MS: f64 = 150.0;
     let setup = state
         .setup
         .get_untracked()
@@ -62,7 +66,7 @@ fn measure_fd_speed(state: AppState) -> Result<String, String> {
     let mut solver =
         FdSolver::new(&setup.arm, n, setup.sim.stability).map_err(|e| e.to_string())?;
     // A short bang-bang doublet, then free vibration: the usual workload.
-    let torque: Vec<f64> = (0..20_000)
+    let torque: Vec<f64> = (0..50_000)
         .map(|k| {
             if k < 100 {
                 0.05
@@ -73,12 +77,23 @@ fn measure_fd_speed(state: AppState) -> Result<String, String> {
             }
         })
         .collect();
-    let started = browser::now_ms();
-    solver.step_n(&torque).map_err(|e| e.to_string())?;
-    let ms = (browser::now_ms() - started).max(0.01);
+    let block_ms = |solver: &mut FdSolver| -> Result<f64, String> {
+        let started = browser::now_ms();
+        solver.step_n(&torque).map_err(|e| e.to_string())?;
+        Ok((browser::now_ms() - started).max(0.01))
+    };
+    let warm_up = browser::now_ms();
+    while browser::now_ms() - warm_up < WARM_UP_MS {
+        block_ms(&mut solver)?;
+    }
+    let mut times = (0..BLOCKS)
+        .map(|_| block_ms(&mut solver))
+        .collect::<Result<Vec<f64>, String>>()?;
+    times.sort_by(f64::total_cmp);
+    let ms = times[BLOCKS / 2];
     let rate = (n * torque.len()) as f64 / (ms / 1e3) / 1e6;
     Ok(format!(
-        "FD step at n = {n}: {rate:.0} M point-updates/s ({} steps in {ms:.1} ms)",
+        "FD step at n = {n}: {rate:.0} M point-updates/s (median of {BLOCKS} blocks of {} steps, {ms:.1} ms each)",
         torque.len()
     ))
 }
