@@ -36,8 +36,9 @@
 use std::fmt;
 use std::sync::Arc;
 
+use rustfft::algorithm::{BluesteinsAlgorithm, Radix4};
 use rustfft::num_complex::Complex;
-use rustfft::{Fft, FftPlanner};
+use rustfft::{Fft, FftDirection};
 use serde::{Deserialize, Serialize};
 
 /// How a spectrum is shown: linear density or decibels (`10 log10 P`).
@@ -284,9 +285,23 @@ enum Window {
     Boxcar,
 }
 
+/// A forward FFT of any length `l ≥ 1` from two of rustfft's algorithms:
+/// radix-4 for powers of two (every Welch segment, see
+/// [`WelchConfig::auto_segment_len`]), Bluestein's (over a radix-4 FFT of
+/// at least `2l - 1` points) for the rest. Not rustfft's general planner:
+/// its many prime-size kernels would add about a tenth to the page's wasm, for
+/// a speed-up that the few periodograms of odd lengths do not need.
+fn plan_forward(l: usize) -> Arc<dyn Fft<f64>> {
+    if l.is_power_of_two() {
+        Arc::new(Radix4::new(l, FftDirection::Forward))
+    } else {
+        let inner = Radix4::new((2 * l - 1).next_power_of_two(), FftDirection::Forward);
+        Arc::new(BluesteinsAlgorithm::new(l, Arc::new(inner)))
+    }
+}
+
 /// Reusable spectrum estimator: caches the FFT plan, window and buffers.
 pub struct SpectrumAnalyzer {
-    planner: FftPlanner<f64>,
     fft: Option<Arc<dyn Fft<f64>>>,
     window_kind: Window,
     window: Vec<f64>,
@@ -315,7 +330,6 @@ impl SpectrumAnalyzer {
     /// An analyser with nothing planned yet.
     pub fn new() -> Self {
         SpectrumAnalyzer {
-            planner: FftPlanner::new(),
             fft: None,
             window_kind: Window::Hann,
             window: Vec::new(),
@@ -352,7 +366,7 @@ impl SpectrumAnalyzer {
         if self.window.len() == l && self.window_kind == kind && self.fft.is_some() {
             return;
         }
-        let fft = self.planner.plan_fft_forward(l);
+        let fft = plan_forward(l);
         self.window.clear();
         match kind {
             Window::Hann => {
