@@ -295,6 +295,7 @@ impl Job {
         let mut meta = self.request.meta.clone();
         meta.history = history.clone();
         if let JobKind::Mlp(cfg) = &self.request.kind {
+            meta.trainer = Some(cfg.trainer);
             meta.init = Some(cfg.init);
             meta.selection = Some(cfg.selection);
         }

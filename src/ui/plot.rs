@@ -95,6 +95,17 @@ fn padded((lo, hi): (f64, f64), frac: f64) -> (f64, f64) {
     }
 }
 
+/// A label of a log-scaled axis at `log10(y) = v`: `1e-3` at whole decades,
+/// otherwise the value with three significant digits (`2.51e-3`), so an axis
+/// that spans a fraction of a decade still has distinct labels.
+pub fn log_tick(v: f64) -> String {
+    if (v - v.round()).abs() < 1e-9 {
+        format!("1e{}", v.round() as i64)
+    } else {
+        format!("{:.2e}", 10f64.powf(v))
+    }
+}
+
 /// Short axis numbers: 3 significant figures, engineering-friendly.
 pub fn tick(v: f64) -> String {
     // Ticks computed as sums of steps land at ±1e-17 instead of 0.
@@ -173,7 +184,7 @@ impl LinePlot {
             .x_desc(&self.x_label)
             .y_desc(&self.y_label)
             .x_label_formatter(&|v| tick(*v))
-            .y_label_formatter(&|v| if log { format!("1e{v:.1}") } else { tick(*v) })
+            .y_label_formatter(&|v| if log { log_tick(*v) } else { tick(*v) })
             .label_style((FONT, 12))
             .axis_desc_style((FONT, 13))
             .light_line_style(RGBColor(236, 240, 243))

@@ -3,6 +3,7 @@
 // their bands in Validation.
 import { test, after } from "node:test";
 import assert from "node:assert/strict";
+import fs from "node:fs/promises";
 import { openPage, closeBrowser, simulate, inkFraction } from "./helpers.mjs";
 
 after(closeBrowser);
@@ -39,6 +40,30 @@ test("train a network on the preset, then validate it", async () => {
   assert.ok((await inkFraction(page, "Actual and predicted")) > 0.01);
   const table = await page.getByRole("table", { name: "Model comparison" }).textContent();
   assert.match(table, /MLP/);
+  assert.deepEqual(watch.errors, []);
+  await context.close();
+});
+
+test("the NN choices reach the trained model: trainer, initial weights, selection", async () => {
+  const { context, page, watch } = await openPage();
+  await simulate(page);
+  await page.getByRole("tab", { name: "NN model" }).click();
+  await page.getByLabel("Training algorithm").selectOption({ label: "Adam" });
+  await page.getByLabel("Initial weights").selectOption({ label: "Random (Nguyen–Widrow)" });
+  await page.getByLabel(/^Keep the weights of the best/).selectOption({ label: "Free-run validation error" });
+  await page.getByLabel(/^Epochs/).fill("20");
+  await page.getByRole("button", { name: "Train network" }).click();
+  await progressDone(page, "Training progress");
+  await page.getByText(/^Trained /).waitFor();
+  const [download] = await Promise.all([
+    page.waitForEvent("download"),
+    page.getByRole("button", { name: "Export model" }).first().click(),
+  ]);
+  const file = JSON.parse(await fs.readFile(await download.path(), "utf8"));
+  assert.equal(file.meta.method, "mlp");
+  assert.equal(file.meta.init, "random");
+  assert.equal(file.meta.selection, "free-run");
+  assert.equal(file.meta.trainer, "adam");
   assert.deepEqual(watch.errors, []);
   await context.close();
 });

@@ -229,6 +229,7 @@ pub fn fit_nn(p: &Problem<'_>, a: &NnArgs, method: &str) -> Result<Fitted, Strin
             let model = trainer.model();
             let history = trainer.history().to_vec();
             let mut meta = p.meta("mlp", &history);
+            meta.trainer = Some(cfg.trainer);
             meta.init = Some(cfg.init);
             meta.selection = Some(cfg.selection);
             let json = p.file_json(AnyModel::Mlp(model.clone()), meta);

@@ -19,7 +19,7 @@ use crate::engine::ident::arx::ArxModel;
 use crate::engine::ident::mlp::{MAX_WIDTH, MlpModel};
 use crate::engine::ident::narx::NnError;
 use crate::engine::ident::rbf::RbfModel;
-use crate::engine::ident::train::{InitKind, Selection};
+use crate::engine::ident::train::{InitKind, Selection, TrainerKind};
 use crate::engine::model::{Lags, Predictor};
 
 /// The `format` string of a model file.
@@ -120,6 +120,10 @@ pub struct ModelMeta {
     /// Rows `0..estimation_end` of the data estimated the model (the rest is
     /// the test part); `None` in files that do not say (then half).
     pub estimation_end: Option<usize>,
+    /// MLP: the optimiser that trained it (`"lm"`, `"rprop"` or `"adam"`);
+    /// absent for other methods and in older files.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub trainer: Option<TrainerKind>,
     /// MLP: the initial weights it was trained from (`"ls"` or `"random"`);
     /// absent for other methods and in older files.
     #[serde(skip_serializing_if = "Option::is_none")]

@@ -92,6 +92,15 @@ impl TrainerKind {
             TrainerKind::Adam => "adam",
         }
     }
+
+    /// The name shown to people ("Levenberg–Marquardt", "iRprop−", "Adam").
+    pub fn label(self) -> &'static str {
+        match self {
+            TrainerKind::LevenbergMarquardt => "Levenberg–Marquardt",
+            TrainerKind::Rprop => "iRprop−",
+            TrainerKind::Adam => "Adam",
+        }
+    }
 }
 
 impl fmt::Display for TrainerKind {

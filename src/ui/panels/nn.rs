@@ -151,7 +151,8 @@ pub fn DataChooser(choice: DataChoice) -> impl IntoView {
             <legend>"Data set"</legend>
             <p class="muted">{move || state.data.with(|d| d.as_ref().map_or_else(
                 || "No data yet.".to_string(),
-                |d| format!("{} · {} samples at {} s", d.source, d.len(), d.sample_period)))}</p>
+                // Nanosecond resolution: 0.0051158 s, not 17 digits.
+                |d| format!("{} · {} samples at {} s", d.source, d.len(), (d.sample_period * 1e9).round() / 1e9)))}</p>
             <SettingField setting=choice.duration id="data-duration"/>
             <div class="actions">
                 <button on:click=generate disabled=move || state.setup.with(|s| s.is_err())>"Generate data set"</button>
@@ -370,8 +371,8 @@ pub fn NnPanel() -> impl IntoView {
                     <div class="field">
                         <label for="net-kind">"Network type"</label>
                         <select id="net-kind" on:change=move |ev| kind.set(if event_target_value(&ev) == "rbf" { NetKind::Rbf } else { NetKind::Mlp })>
-                            <option value="mlp" selected=move || kind.get() == NetKind::Mlp>"Multilayer perceptron (MLP)"</option>
-                            <option value="rbf" selected=move || kind.get() == NetKind::Rbf>"Radial basis functions (RBF)"</option>
+                            <option value="mlp" selected=move || kind.get() == NetKind::Mlp>"Multilayer perceptron"</option>
+                            <option value="rbf" selected=move || kind.get() == NetKind::Rbf>"Radial basis functions"</option>
                         </select>
                     </div>
                     <Show when=move || kind.get() == NetKind::Mlp>
@@ -379,7 +380,7 @@ pub fn NnPanel() -> impl IntoView {
                             <label for="layers">"Layers"</label>
                             <select id="layers" on:change=move |ev| { if let Ok(v) = event_target_value(&ev).parse::<usize>() { layers.set(v) } }>
                                 {[3usize, 4, 5].into_iter().map(|n| view! {
-                                    <option value=n.to_string() selected=move || layers.get() == n>{format!("{n} (input, {} hidden, output)", n - 2)}</option>
+                                    <option value=n.to_string() selected=move || layers.get() == n>{format!("{n} ({} hidden)", n - 2)}</option>
                                 }).collect_view()}
                             </select>
                         </div>
@@ -393,7 +394,7 @@ pub fn NnPanel() -> impl IntoView {
                             <label for="trainer">"Training algorithm"</label>
                             <select id="trainer" on:change=move |ev| { if let Ok(t) = event_target_value(&ev).parse::<TrainerKind>() { trainer.set(t) } }>
                                 {[TrainerKind::LevenbergMarquardt, TrainerKind::Rprop, TrainerKind::Adam].into_iter().map(|t| view! {
-                                    <option value=t.name() selected=move || trainer.get() == t>{t.to_string()}</option>
+                                    <option value=t.name() selected=move || trainer.get() == t>{t.label()}</option>
                                 }).collect_view()}
                             </select>
                         </div>
