@@ -465,6 +465,7 @@ fn round_trip(max_ulps: u64) {
                 source: "test".into(),
                 history: vec![1.0 / 7.0, 1e-300, 12345.678],
                 estimation_end: Some(1000),
+                trainer: Some(TrainerKind::Adam),
                 init: Some(InitKind::LeastSquares),
                 selection: Some(Selection::OneStep),
             },
@@ -503,6 +504,7 @@ fn model_files_without_init_still_import() {
         sample_models().remove(0),
         ModelMeta {
             method: "mlp".into(),
+            trainer: Some(TrainerKind::Rprop),
             init: Some(InitKind::Random),
             selection: Some(Selection::FreeRun),
             ..ModelMeta::default()
@@ -511,11 +513,14 @@ fn model_files_without_init_still_import() {
     let text = file.to_json();
     assert!(text.contains("\"init\": \"random\""), "{text}");
     assert!(text.contains("\"selection\": \"free-run\""), "{text}");
+    assert!(text.contains("\"trainer\": \"rprop\""), "{text}");
     let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
     let meta = v["meta"].as_object_mut().unwrap();
+    meta.remove("trainer");
     meta.remove("init");
     meta.remove("selection");
     let old = ModelFile::from_json(&v.to_string()).unwrap();
+    assert_eq!(old.meta.trainer, None);
     assert_eq!(old.meta.init, None);
     assert_eq!(old.meta.selection, None);
     assert_eq!(old.model, file.model);
