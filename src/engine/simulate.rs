@@ -116,80 +116,160 @@ impl From<FdError> for SimError {
 /// Runs the FD simulation of `setup` (validate it with
 /// [`Setup::from_text`] first; the solver re-checks its own limits).
 pub fn simulate(setup: &Setup) -> Result<Simulation, SimError> {
-    let mut solver = FdSolver::new(&setup.arm, setup.sim.segments, setup.sim.stability)?;
-    let dt = solver.dt();
-    let n = solver.segments();
-    let factor = decimation_factor(dt, setup.sim.sample_period);
-    let period = factor as f64 * dt;
-    // Rows at t = 0, T, …, ≤ duration (at least two).
-    let rows = ((setup.sim.duration / period + 1e-9).floor() as usize + 1).max(2);
-    // Output level r·k needs step r·k + 1 (central differences).
-    let steps = (rows - 1) * factor + 1;
-    let torque = held_torque(&setup.excitation, dt, factor, rows, steps);
+    let mut run = Simulator::new(setup)?;
+    while !run.advance(usize::MAX)? {}
+    Ok(run.finish())
+}
 
-    let surface_every = rows.div_ceil(MAX_SURFACE_ROWS);
-    let surface_rows = rows.div_ceil(surface_every);
-    let x: Vec<f64> = (0..=n)
-        .map(|i| i as f64 * setup.arm.length / n as f64)
-        .collect();
-    let mut surface = Surface {
-        x,
-        times: Vec::with_capacity(surface_rows),
-        total: Vec::with_capacity(surface_rows * (n + 1)),
-        elastic: Vec::with_capacity(surface_rows * (n + 1)),
-    };
-    let mut profile = vec![0.0; n + 1];
+/// [`simulate`] in installments, so a caller can run a long simulation a
+/// few milliseconds at a time (the page does, between frames) and show its
+/// progress. The result is the same, bit for bit, however it is divided.
+#[derive(Debug)]
+pub struct Simulator {
+    setup: Setup,
+    solver: FdSolver,
+    /// FD steps per output row.
+    factor: usize,
+    /// The torque samples, each held over `factor` FD steps (kept at the
+    /// sample period, not per FD step: a long run would need gigabytes).
+    torque: Vec<f64>,
+    /// FD steps in all.
+    steps: usize,
+    /// The next FD step to take (index into `torque`).
+    next: usize,
+    /// Record the surface every this many output rows.
+    surface_every: usize,
+    surface: Surface,
+    profile: Vec<f64>,
+    filter: AntiAlias,
+    columns: Vec<Vec<f64>>,
+}
 
-    // The outputs only: the torque column is the held torque itself.
-    let mut filter = AntiAlias::new(dt, factor, SIGNALS.len() - 1);
-    let mut columns: Vec<Vec<f64>> = (0..SIGNALS.len())
-        .map(|_| Vec::with_capacity(rows))
-        .collect();
-    let mut filtered = [0.0; SIGNALS.len() - 1];
-    for (j, &tau) in torque.iter().enumerate() {
-        solver.step(tau)?;
-        if filter.push(&solver.outputs().to_array(), &mut filtered) {
-            columns[0].push(tau);
-            for (col, &v) in columns[1..].iter_mut().zip(&filtered) {
-                col.push(v);
-            }
-        }
-        if j % (factor * surface_every) == 0 {
-            solver.profile(&mut profile);
-            let theta = solver.hub_angle();
-            surface.times.push(solver.time());
-            surface.total.extend_from_slice(&profile);
-            surface
-                .elastic
-                .extend(profile.iter().zip(&surface.x).map(|(y, x)| y - x * theta));
-        }
+impl Simulator {
+    /// Prepares the run (the solver, the torque, the buffers); takes no step.
+    pub fn new(setup: &Setup) -> Result<Simulator, SimError> {
+        let solver = FdSolver::new(&setup.arm, setup.sim.segments, setup.sim.stability)?;
+        let dt = solver.dt();
+        let n = solver.segments();
+        let factor = decimation_factor(dt, setup.sim.sample_period);
+        let period = factor as f64 * dt;
+        // Rows at t = 0, T, …, ≤ duration (at least two).
+        let rows = ((setup.sim.duration / period + 1e-9).floor() as usize + 1).max(2);
+        // Output level r·k needs step r·k + 1 (central differences).
+        let steps = (rows - 1) * factor + 1;
+        let torque = held_torque(&setup.excitation, dt, factor, rows, steps);
+        debug_assert!(torque.len() * factor >= steps);
+
+        let surface_every = rows.div_ceil(MAX_SURFACE_ROWS);
+        let surface_rows = rows.div_ceil(surface_every);
+        let x: Vec<f64> = (0..=n)
+            .map(|i| i as f64 * setup.arm.length / n as f64)
+            .collect();
+        let surface = Surface {
+            x,
+            times: Vec::with_capacity(surface_rows),
+            total: Vec::with_capacity(surface_rows * (n + 1)),
+            elastic: Vec::with_capacity(surface_rows * (n + 1)),
+        };
+        Ok(Simulator {
+            setup: *setup,
+            solver,
+            factor,
+            torque,
+            steps,
+            next: 0,
+            surface_every,
+            surface,
+            profile: vec![0.0; n + 1],
+            // The outputs only: the torque column is the held torque itself.
+            filter: AntiAlias::new(dt, factor, SIGNALS.len() - 1),
+            columns: (0..SIGNALS.len())
+                .map(|_| Vec::with_capacity(rows))
+                .collect(),
+        })
     }
 
-    let e = &setup.excitation;
-    let source = format!(
-        "FD simulation: {} s, n = {n}, λ = {}, Δt = {dt:.4e} s, sample period {period:.4e} s; {} torque held over the sample period, amplitude {} N·m, pulse width {} s ({:.4e} s used), seed {}",
-        setup.sim.duration,
-        setup.sim.stability,
-        e.kind.label(),
-        e.amplitude,
-        e.pulse_width,
-        held_pulse_width(e.pulse_width, dt, factor),
-        e.seed
-    );
-    Ok(Simulation {
-        data: DataSet {
-            names: SIGNALS.iter().map(|s| s.to_string()).collect(),
-            columns,
-            sample_period: period,
-            source,
-        },
-        surface,
-        fd_dt: dt,
-        fd_steps: steps,
-        decimation: factor,
-        cutoff_hz: filter.cutoff_hz(),
-        modes_hz: natural_frequencies(&setup.arm, MODES_REPORTED),
-    })
+    /// FD steps taken and in all.
+    pub fn progress(&self) -> (usize, usize) {
+        (self.next, self.steps)
+    }
+
+    /// Point updates (segments × steps) of the whole run: its cost.
+    pub fn point_updates(&self) -> f64 {
+        self.steps as f64 * self.solver.segments() as f64
+    }
+
+    /// Takes up to `max_steps` more FD steps; `Ok(true)` once all are taken.
+    /// A divergence stops the run with its error.
+    pub fn advance(&mut self, max_steps: usize) -> Result<bool, SimError> {
+        let end = self.next.saturating_add(max_steps).min(self.steps);
+        let mut filtered = [0.0; SIGNALS.len() - 1];
+        let record_every = self.factor * self.surface_every;
+        for j in self.next..end {
+            let tau = self.torque[j / self.factor];
+            self.solver.step(tau)?;
+            if self
+                .filter
+                .push(&self.solver.outputs().to_array(), &mut filtered)
+            {
+                self.columns[0].push(tau);
+                for (col, &v) in self.columns[1..].iter_mut().zip(&filtered) {
+                    col.push(v);
+                }
+            }
+            if j % record_every == 0 {
+                self.record_surface();
+            }
+        }
+        self.next = end;
+        Ok(self.next == self.steps)
+    }
+
+    fn record_surface(&mut self) {
+        let surface = &mut self.surface;
+        self.solver.profile(&mut self.profile);
+        let theta = self.solver.hub_angle();
+        surface.times.push(self.solver.time());
+        surface.total.extend_from_slice(&self.profile);
+        surface.elastic.extend(
+            self.profile
+                .iter()
+                .zip(&surface.x)
+                .map(|(y, x)| y - x * theta),
+        );
+    }
+
+    /// The result. Call it once [`Simulator::advance`] returned `Ok(true)`;
+    /// earlier, the data hold the rows simulated so far.
+    pub fn finish(self) -> Simulation {
+        let (setup, dt, n) = (&self.setup, self.solver.dt(), self.solver.segments());
+        let period = self.factor as f64 * dt;
+        let e = &setup.excitation;
+        let source = format!(
+            "FD simulation: {} s, n = {n}, λ = {}, Δt = {dt:.4e} s, sample period {period:.4e} s; {} torque held over the sample period, amplitude {} N·m, pulse width {} s ({:.4e} s used), seed {}",
+            setup.sim.duration,
+            setup.sim.stability,
+            e.kind.label(),
+            e.amplitude,
+            e.pulse_width,
+            held_pulse_width(e.pulse_width, dt, self.factor),
+            e.seed
+        );
+        Simulation {
+            data: DataSet {
+                names: SIGNALS.iter().map(|s| s.to_string()).collect(),
+                columns: self.columns,
+                sample_period: period,
+                source,
+            },
+            surface: self.surface,
+            fd_dt: dt,
+            fd_steps: self.steps,
+            decimation: self.factor,
+            cutoff_hz: self.filter.cutoff_hz(),
+            modes_hz: natural_frequencies(&setup.arm, MODES_REPORTED),
+        }
+    }
 }
 
 /// The pulse width actually used: rounded to whole sample periods `kΔt`
@@ -208,9 +288,10 @@ pub fn held_pulse_width(pulse_width: f64, fd_dt: f64, factor: usize) -> f64 {
     periods * period
 }
 
-/// The torque at every FD step: for `factor ≥ 2` the excitation generated at
-/// the sample period (pulse width from [`held_pulse_width`]) and held over
-/// `factor` steps; for `factor = 1` the excitation at the FD step.
+/// The torque samples, `samples[j / factor]` being the torque at FD step
+/// `j`: for `factor ≥ 2` the excitation generated at the sample period
+/// (pulse width from [`held_pulse_width`]), one sample per row; for
+/// `factor = 1` the excitation at the FD step, one per step.
 fn held_torque(e: &Excitation, fd_dt: f64, factor: usize, rows: usize, steps: usize) -> Vec<f64> {
     if factor < 2 {
         return e.generate(fd_dt, steps);
@@ -219,8 +300,7 @@ fn held_torque(e: &Excitation, fd_dt: f64, factor: usize, rows: usize, steps: us
         pulse_width: held_pulse_width(e.pulse_width, fd_dt, factor),
         ..*e
     };
-    let samples = held.generate(factor as f64 * fd_dt, rows);
-    (0..steps).map(|j| samples[j / factor]).collect()
+    held.generate(factor as f64 * fd_dt, rows)
 }
 
 #[cfg(test)]
@@ -240,6 +320,22 @@ mod tests {
         assert!(sim.data.columns.iter().flatten().all(|v| v.is_finite()));
         // Elastic deflection at the hub is zero, at the tip it is the output's.
         assert!(sim.surface.elastic_row(3)[0].abs() < 1e-15);
+    }
+
+    #[test]
+    fn installments_give_the_same_run() {
+        let mut setup = Setup::default();
+        setup.sim.duration = 1.0;
+        let whole = simulate(&setup).unwrap();
+        let mut run = Simulator::new(&setup).unwrap();
+        let mut calls = 0;
+        while !run.advance(777).unwrap() {
+            calls += 1;
+            let (done, total) = run.progress();
+            assert!(done < total && done == 777 * calls);
+        }
+        assert!(calls > 3);
+        assert_eq!(run.finish(), whole);
     }
 
     #[test]

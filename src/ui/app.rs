@@ -191,11 +191,9 @@ pub fn apply_session(state: AppState, session: Session) {
         .collect::<Vec<_>>();
     state.models.set(models);
     if !session.data_imported {
-        // Re-run the simulation the data came from so every plot is back.
-        panels::simulation::run_simulation(state, false);
-        if let Some(d) = data {
-            state.data.set(Some(d));
-        }
+        // Re-run the simulation the data came from so every plot is back
+        // (the data set itself is the session's).
+        panels::simulation::run_simulation(state, false, data.is_none());
     }
 }
 

@@ -5,6 +5,17 @@
 use wasm_bindgen::JsCast;
 
 /// Milliseconds from `performance.now()` (0 when unavailable).
+/// Resolves in a later task (a zero-delay timeout), after the browser has
+/// had the chance to handle input and paint.
+pub async fn next_task() {
+    let promise = js_sys::Promise::new(&mut |resolve, _| {
+        if let Some(w) = web_sys::window() {
+            let _ = w.set_timeout_with_callback(&resolve);
+        }
+    });
+    let _ = wasm_bindgen_futures::JsFuture::from(promise).await;
+}
+
 pub fn now_ms() -> f64 {
     web_sys::window()
         .and_then(|w| w.performance())

@@ -129,6 +129,11 @@ pub struct AppState {
     pub selected_model: RwSignal<Option<u32>>,
     pub tab: RwSignal<Tab>,
     pub sim_status: RwSignal<String>,
+    /// FD steps done and in all while a simulation runs in slices.
+    pub sim_progress: RwSignal<Option<(usize, usize)>>,
+    /// Bumped by every new run and by Cancel: a sliced run that sees another
+    /// number stops.
+    pub sim_generation: StoredValue<u64>,
     pub notice: RwSignal<Option<Notice>>,
     pub next_model_id: StoredValue<u32>,
     pub embed: RwSignal<bool>,
@@ -156,6 +161,8 @@ impl AppState {
             selected_model: RwSignal::new(None),
             tab: RwSignal::new(Tab::Simulation),
             sim_status: RwSignal::new(String::new()),
+            sim_progress: RwSignal::new(None),
+            sim_generation: StoredValue::new(0),
             notice: RwSignal::new(None),
             next_model_id: StoredValue::new(1),
             embed: RwSignal::new(false),

@@ -21,6 +21,35 @@ test("the preset loads, simulates and reports its wall time", async () => {
   await context.close();
 });
 
+test("a long run goes in slices: its progress shows, Cancel stops it, a rerun completes", async () => {
+  const { context, page, watch } = await openPage();
+  await page.getByLabel(/^Segments/).fill("200");
+  await page.getByLabel(/^Duration/).fill("30");
+  await page.getByRole("button", { name: "Simulate" }).click();
+  const bar = page.getByRole("progressbar", { name: "Simulation progress" });
+  await bar.waitFor();
+  // Δt = 2.436 µs at n = 200: some 12.3 million FD steps.
+  assert.ok(Number(await bar.getAttribute("aria-valuemax")) > 12e6);
+  await page.waitForFunction(() => {
+    const b = document.querySelector('[aria-label="Simulation progress"]');
+    return b && Number(b.getAttribute("aria-valuenow")) > 0;
+  });
+  await page.getByRole("button", { name: "Cancel simulation" }).click();
+  const cancelled = page.getByRole("status").filter({ hasText: "Simulation cancelled after" });
+  await cancelled.waitFor();
+  await bar.waitFor({ state: "detached" });
+  const frozen = await cancelled.textContent();
+  await page.waitForTimeout(300);
+  assert.equal(await page.getByRole("status").filter({ hasText: "Simulation" }).first().textContent(), frozen, "nothing runs after Cancel");
+
+  await page.getByLabel(/^Duration/).fill("2");
+  const status = await simulate(page);
+  assert.match(status, /^Simulated 2 s \(200 segments, \d+ FD steps/);
+  assert.ok((await inkFraction(page, "Time response")) > 0.01, "time plot drawn");
+  assert.deepEqual(watch.errors, []);
+  await context.close();
+});
+
 test("a bad field is explained beside it and blocks Simulate until fixed", async () => {
   const { context, page, watch } = await openPage();
   const length = page.getByLabel(/^Length/);

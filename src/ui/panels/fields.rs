@@ -4,6 +4,7 @@
 use leptos::prelude::*;
 
 use crate::engine::params;
+use crate::engine::signal::ExcitationKind;
 use crate::ui::state::AppState;
 
 /// The visible label of a parameter, with its unit (e.g. "Length (m)").
@@ -25,6 +26,16 @@ pub fn label_with_unit(key: &str) -> String {
     }
 }
 
+/// The pulse-width field's label for an excitation: what the value means
+/// for it (see the field's help).
+fn pulse_label(kind: ExcitationKind) -> &'static str {
+    match kind {
+        ExcitationKind::Prbs => "PRBS clock period (s)",
+        ExcitationKind::Random => "Random hold time (s)",
+        ExcitationKind::BangBang => "Bang-bang pulse (s)",
+    }
+}
+
 /// A text field for one parameter of [`params::FIELDS`].
 #[component]
 pub fn ParamField(key: &'static str) -> impl IntoView {
@@ -35,7 +46,11 @@ pub fn ParamField(key: &'static str) -> impl IntoView {
     let error = move || state.field_error(key);
     view! {
         <div class="field" class:invalid=move || error().is_some()>
-            <label for=id.clone() title=help>{label_with_unit(key)}</label>
+            <label for=id.clone() title=help>{move || if key == "pulse-width" {
+                pulse_label(state.excitation.get()).to_string()
+            } else {
+                label_with_unit(key)
+            }}</label>
             <input type="text" id=id inputmode="decimal" autocomplete="off" spellcheck="false"
                 prop:value=move || state.text(key)
                 on:input=move |ev| state.set_text(key, event_target_value(&ev))

@@ -9,44 +9,115 @@ use leptos::prelude::*;
 use crate::engine::arm::{FdSolver, natural_frequencies};
 use crate::engine::data::{SIGNAL_LABELS, SIGNALS};
 use crate::engine::signal::ExcitationKind;
-use crate::engine::simulate::simulate;
+use crate::engine::simulate::{SimError, Simulator};
 use crate::ui::browser;
 use crate::ui::chart::Chart;
 use crate::ui::panels::fields::ParamField;
 use crate::ui::panels::results::time_plot;
 use crate::ui::state::AppState;
 
-/// Runs the FD simulation of the form's setup on this thread (the default run
-/// takes milliseconds) and makes it the current data set.
-pub fn run_simulation(state: AppState, announce: bool) {
+/// Longest stretch of simulation per browser task, ms: under the 50 ms at
+/// which a task counts as long and the page starts to feel stuck.
+const SLICE_MS: f64 = 25.0;
+
+/// Runs the FD simulation of the form's setup and makes it the current run
+/// (and, with `replace_data`, the current data set). A run that takes longer
+/// than one slice of [`SLICE_MS`] continues in later tasks, so the page keeps
+/// painting; it shows its progress, and Cancel (or a newer run) stops it.
+pub fn run_simulation(state: AppState, announce: bool, replace_data: bool) {
     let Ok(setup) = state.setup.get_untracked() else {
         state
             .sim_status
             .set("Fix the highlighted fields first.".into());
         return;
     };
-    let started = browser::now_ms();
-    match simulate(&setup) {
-        Ok(sim) => {
-            let ms = browser::now_ms() - started;
-            let status = format!(
-                "Simulated {} s ({} segments, {} FD steps of {:.2} µs, {} samples) in {:.0} ms",
-                setup.sim.duration,
-                setup.sim.segments,
-                sim.fd_steps,
-                sim.fd_dt * 1e6,
-                sim.data.len(),
-                ms.max(1.0)
-            );
-            state.data.set(Some(Arc::new(sim.data.clone())));
-            state.data_imported.set(false);
-            state.simulation.set(Some(Arc::new(sim)));
-            if announce {
-                state.sim_status.set(status);
-            }
-        }
+    let mut run = match Simulator::new(&setup) {
+        Ok(run) => run,
         Err(e) => {
             state.sim_status.set(format!("Simulation stopped: {e}"));
+            return;
+        }
+    };
+    let generation = state.sim_generation.get_value() + 1;
+    state.sim_generation.set_value(generation);
+    let current = move || state.sim_generation.get_value() == generation;
+    let started = browser::now_ms();
+    let finish = move |run: Simulator| {
+        state.sim_progress.set(None);
+        let ms = browser::now_ms() - started;
+        let sim = run.finish();
+        let status = format!(
+            "Simulated {} s ({} segments, {} FD steps of {:.2} µs, {} samples) in {:.0} ms",
+            setup.sim.duration,
+            setup.sim.segments,
+            sim.fd_steps,
+            sim.fd_dt * 1e6,
+            sim.data.len(),
+            ms.max(1.0)
+        );
+        if replace_data {
+            state.data.set(Some(Arc::new(sim.data.clone())));
+            state.data_imported.set(false);
+        }
+        state.simulation.set(Some(Arc::new(sim)));
+        if announce {
+            state.sim_status.set(status);
+        }
+    };
+    let stop = move |e: SimError| {
+        state.sim_progress.set(None);
+        state.sim_status.set(format!("Simulation stopped: {e}"));
+    };
+    match slice(&mut run) {
+        Ok(true) => return finish(run),
+        Ok(false) => {}
+        Err(e) => return stop(e),
+    }
+    state.sim_progress.set(Some(run.progress()));
+    state.sim_status.set("Simulating…".into());
+    wasm_bindgen_futures::spawn_local(async move {
+        loop {
+            browser::next_task().await;
+            if !current() {
+                return;
+            }
+            match slice(&mut run) {
+                Ok(true) => return finish(run),
+                Ok(false) => state.sim_progress.set(Some(run.progress())),
+                Err(e) => return stop(e),
+            }
+        }
+    });
+}
+
+/// Stops the running simulation, if any; the previous run stays.
+fn cancel_simulation(state: AppState) {
+    let Some((done, total)) = state.sim_progress.get_untracked() else {
+        return;
+    };
+    state
+        .sim_generation
+        .set_value(state.sim_generation.get_value() + 1);
+    state.sim_progress.set(None);
+    state.sim_status.set(format!(
+        "Simulation cancelled after {done} of {total} FD steps ({:.0} %).",
+        100.0 * done as f64 / total.max(1) as f64
+    ));
+}
+
+/// Advances `run` for about [`SLICE_MS`]; `Ok(true)` when it is complete.
+fn slice(run: &mut Simulator) -> Result<bool, SimError> {
+    // Chunks of about a million point updates, a millisecond or two.
+    let (_, total) = run.progress();
+    let per_step = run.point_updates() / total.max(1) as f64;
+    let chunk = ((1e6 / per_step.max(1.0)) as usize).max(64);
+    let started = browser::now_ms();
+    loop {
+        if run.advance(chunk)? {
+            return Ok(true);
+        }
+        if browser::now_ms() - started > SLICE_MS {
+            return Ok(false);
         }
     }
 }
@@ -118,7 +189,7 @@ pub fn SimulationPanel() -> impl IntoView {
         <section class="panel" aria-label="Simulation">
             <div class="card">
                 <h2>"Flexible manipulator"</h2>
-                <form on:submit=move |ev| { ev.prevent_default(); run_simulation(state, true); }>
+                <form on:submit=move |ev| { ev.prevent_default(); run_simulation(state, true, true); }>
                     <fieldset>
                         <legend>"Manipulator"</legend>
                         <ParamField key="length"/>
@@ -158,8 +229,23 @@ pub fn SimulationPanel() -> impl IntoView {
                     </fieldset>
                     <div class="actions">
                         <button type="submit" class="primary" disabled=invalid>"Simulate"</button>
+                        <button type="button" on:click=move |_| cancel_simulation(state)
+                            disabled=move || state.sim_progress.with(|p| p.is_none())>"Cancel simulation"</button>
                         <button type="button" on:click=move |_| state.reset_to_preset()>"Reset to preset"</button>
                     </div>
+                    <Show when=move || state.sim_progress.with(|p| p.is_some())>
+                        <div class="progress-row">
+                            <div role="progressbar" aria-label="Simulation progress" aria-valuemin="0"
+                                aria-valuenow=move || state.sim_progress.get().map_or(0, |p| p.0).to_string()
+                                aria-valuemax=move || state.sim_progress.get().map_or(1, |p| p.1.max(1)).to_string()
+                                class="grow">
+                                <progress aria-hidden="true"
+                                    max=move || state.sim_progress.get().map_or(1, |p| p.1.max(1))
+                                    value=move || state.sim_progress.get().map_or(0, |p| p.0)></progress>
+                            </div>
+                            <span class="muted">{move || state.sim_progress.get().map_or(String::new(), |(d, t)| format!("{:.0} %", 100.0 * d as f64 / t.max(1) as f64))}</span>
+                        </div>
+                    </Show>
                     <p role="status" aria-live="polite" class:error=move || state.sim_status.get().starts_with("Simulation stopped")>
                         {move || state.sim_status.get()}
                     </p>
