@@ -13,11 +13,11 @@ use crate::engine::ident::{
 use crate::engine::jobs::JobKind;
 use crate::engine::model::Lags;
 use crate::engine::signal::ExcitationKind;
-use crate::engine::simulate::simulate;
-use crate::ui::browser;
+use crate::engine::simulate::Simulation;
 use crate::ui::panels::fields::{NumberSetting, SettingField};
 use crate::ui::panels::models::{self, JobView, Problem, Slot};
 use crate::ui::panels::results::signal_label;
+use crate::ui::panels::simulation::run_sliced;
 use crate::ui::state::{AppState, Tab};
 
 /// The three model outputs of the seed's GUIs.
@@ -88,8 +88,14 @@ impl Default for DataChoice {
 }
 
 /// "Generate data set": an open-loop FD run of the form's arm with composite
-/// PRBS torque over `duration` seconds, at the form's sample period.
-pub fn generate_data_set(state: AppState, duration: f64) -> Result<String, String> {
+/// PRBS torque over `duration` seconds, at the form's sample period, run in
+/// slices like "Simulate" ([`run_sliced`]); `report` gets the outcome
+/// (`true` for a failure).
+pub fn generate_data_set(
+    state: AppState,
+    duration: f64,
+    report: impl Fn(bool, String) + Copy + 'static,
+) -> Result<(), String> {
     let mut setup = state
         .setup
         .get_untracked()
@@ -99,19 +105,26 @@ pub fn generate_data_set(state: AppState, duration: f64) -> Result<String, Strin
     if setup.sim.sample_period == 0.0 {
         return Err("set a sample period (s) in the Simulation section: identification needs resampled data".into());
     }
-    let started = browser::now_ms();
-    let sim = simulate(&setup).map_err(|e| e.to_string())?;
-    let msg = format!(
-        "Generated {} samples ({} s of composite PRBS at {} s) in {:.0} ms.",
-        sim.data.len(),
-        duration,
-        setup.sim.sample_period,
-        browser::now_ms() - started
-    );
-    state.data.set(Some(Arc::new(sim.data.clone())));
-    state.data_imported.set(false);
-    state.simulation.set(Some(Arc::new(sim)));
-    Ok(msg)
+    let done = move |sim: Simulation, ms: f64| {
+        let msg = format!(
+            "Generated {} samples ({} s of composite PRBS at {} s) in {:.0} ms.",
+            sim.data.len(),
+            duration,
+            setup.sim.sample_period,
+            ms
+        );
+        state.data.set(Some(Arc::new(sim.data.clone())));
+        state.data_imported.set(false);
+        state.simulation.set(Some(Arc::new(sim)));
+        report(false, msg);
+    };
+    if run_sliced(state, &setup, done, move |e| report(true, e)) {
+        report(
+            false,
+            "Generating… (Cancel simulation in the Simulation section stops it)".into(),
+        );
+    }
+    Ok(())
 }
 
 /// Data source, input/output columns and the estimation split.
@@ -138,13 +151,15 @@ pub fn DataChooser(choice: DataChoice) -> impl IntoView {
                 .collect()
         }
     };
-    let generate = move |_| match choice
-        .duration
-        .value()
-        .and_then(|d| generate_data_set(state, d))
-    {
-        Ok(m) => message.set(Some((false, m))),
-        Err(e) => message.set(Some((true, e))),
+    let report = move |failed: bool, text: String| message.set(Some((failed, text)));
+    let generate = move |_| {
+        if let Err(e) = choice
+            .duration
+            .value()
+            .and_then(|d| generate_data_set(state, d, report))
+        {
+            report(true, e);
+        }
     };
     view! {
         <fieldset>

@@ -8,8 +8,9 @@ use leptos::prelude::*;
 
 use crate::engine::arm::{FdSolver, natural_frequencies};
 use crate::engine::data::{SIGNAL_LABELS, SIGNALS};
+use crate::engine::params::Setup;
 use crate::engine::signal::ExcitationKind;
-use crate::engine::simulate::{SimError, Simulator};
+use crate::engine::simulate::{SimError, Simulation, Simulator};
 use crate::ui::browser;
 use crate::ui::chart::Chart;
 use crate::ui::panels::fields::ParamField;
@@ -21,9 +22,7 @@ use crate::ui::state::AppState;
 const SLICE_MS: f64 = 25.0;
 
 /// Runs the FD simulation of the form's setup and makes it the current run
-/// (and, with `replace_data`, the current data set). A run that takes longer
-/// than one slice of [`SLICE_MS`] continues in later tasks, so the page keeps
-/// painting; it shows its progress, and Cancel (or a newer run) stops it.
+/// (and, with `replace_data`, the current data set); see [`run_sliced`].
 pub fn run_simulation(state: AppState, announce: bool, replace_data: bool) {
     let Ok(setup) = state.setup.get_untracked() else {
         state
@@ -31,21 +30,7 @@ pub fn run_simulation(state: AppState, announce: bool, replace_data: bool) {
             .set("Fix the highlighted fields first.".into());
         return;
     };
-    let mut run = match Simulator::new(&setup) {
-        Ok(run) => run,
-        Err(e) => {
-            state.sim_status.set(format!("Simulation stopped: {e}"));
-            return;
-        }
-    };
-    let generation = state.sim_generation.get_value() + 1;
-    state.sim_generation.set_value(generation);
-    let current = move || state.sim_generation.get_value() == generation;
-    let started = browser::now_ms();
-    let finish = move |run: Simulator| {
-        state.sim_progress.set(None);
-        let ms = browser::now_ms() - started;
-        let sim = run.finish();
+    let done = move |sim: Simulation, ms: f64| {
         let status = format!(
             "Simulated {} s ({} segments, {} FD steps of {:.2} µs, {} samples) in {:.0} ms",
             setup.sim.duration,
@@ -64,17 +49,54 @@ pub fn run_simulation(state: AppState, announce: bool, replace_data: bool) {
             state.sim_status.set(status);
         }
     };
+    let failed = move |e: String| state.sim_status.set(format!("Simulation stopped: {e}"));
+    if run_sliced(state, &setup, done, failed) {
+        state.sim_status.set("Simulating…".into());
+    }
+}
+
+/// Runs the simulation of `setup`: `done` gets the result and the wall time
+/// (ms), `failed` the reason. A run that takes longer than one slice of
+/// [`SLICE_MS`] continues in later tasks, so the page keeps painting; it
+/// shows its progress in `state.sim_progress`, and Cancel (or a newer run)
+/// stops it. Returns whether the run continues in the background.
+pub fn run_sliced(
+    state: AppState,
+    setup: &Setup,
+    done: impl FnOnce(Simulation, f64) + 'static,
+    failed: impl FnOnce(String) + 'static,
+) -> bool {
+    let mut run = match Simulator::new(setup) {
+        Ok(run) => run,
+        Err(e) => {
+            failed(e.to_string());
+            return false;
+        }
+    };
+    let generation = state.sim_generation.get_value() + 1;
+    state.sim_generation.set_value(generation);
+    let current = move || state.sim_generation.get_value() == generation;
+    let started = browser::now_ms();
+    let finish = move |run: Simulator| {
+        state.sim_progress.set(None);
+        done(run.finish(), browser::now_ms() - started);
+    };
     let stop = move |e: SimError| {
         state.sim_progress.set(None);
-        state.sim_status.set(format!("Simulation stopped: {e}"));
+        failed(e.to_string());
     };
     match slice(&mut run) {
-        Ok(true) => return finish(run),
+        Ok(true) => {
+            finish(run);
+            return false;
+        }
         Ok(false) => {}
-        Err(e) => return stop(e),
+        Err(e) => {
+            stop(e);
+            return false;
+        }
     }
     state.sim_progress.set(Some(run.progress()));
-    state.sim_status.set("Simulating…".into());
     wasm_bindgen_futures::spawn_local(async move {
         loop {
             browser::next_task().await;
@@ -88,6 +110,7 @@ pub fn run_simulation(state: AppState, announce: bool, replace_data: bool) {
             }
         }
     });
+    true
 }
 
 /// Stops the running simulation, if any; the previous run stays.
