@@ -1,6 +1,6 @@
 //! Session files: everything a user would lose on closing the tab — the form's
-//! raw text, the excitation, the current data set and the trained models — as
-//! one versioned JSON document. The page also keeps its state in browser
+//! raw text, the excitation, the other sections' settings, the current data
+//! set and the trained models — as one versioned JSON document. The page also keeps its state in browser
 //! storage in this same format.
 //!
 //! ```json
@@ -26,8 +26,10 @@ pub const VERSION: u32 = 1;
 pub const MAX_BYTES: usize = 64 * 1024 * 1024;
 /// Largest number of rows of the embedded data set.
 pub const MAX_ROWS: usize = 2_000_000;
-/// Longest raw text accepted for one form field.
+/// Longest raw text accepted for one form field or setting.
 pub const MAX_FIELD_CHARS: usize = 64;
+/// Most section settings a session may hold.
+pub const MAX_SETTINGS: usize = 512;
 
 /// A whole session.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -46,6 +48,11 @@ pub struct Session {
     /// Trained models as model files (see `ident::ModelFile`).
     #[serde(default)]
     pub models: Vec<serde_json::Value>,
+    /// The settings of the other sections (NN, GA, Control…) as raw text,
+    /// by `section.name` (`"nn.epochs"` → `"100"`). Unknown keys are kept
+    /// and ignored, so a newer build's settings survive an older one.
+    #[serde(default)]
+    pub settings: BTreeMap<String, String>,
 }
 
 /// Why a session file was refused.
@@ -113,6 +120,7 @@ impl Session {
         data: Option<DataSet>,
         data_imported: bool,
         models: Vec<serde_json::Value>,
+        settings: BTreeMap<String, String>,
     ) -> Session {
         Session {
             format: FORMAT.into(),
@@ -122,6 +130,7 @@ impl Session {
             data,
             data_imported,
             models,
+            settings,
         }
     }
 
@@ -202,6 +211,20 @@ impl Session {
                 ));
             }
         }
+        if self.settings.len() > MAX_SETTINGS {
+            return invalid(format!(
+                "{} settings, more than the {MAX_SETTINGS} a session may hold",
+                self.settings.len()
+            ));
+        }
+        for (key, value) in &self.settings {
+            if key.chars().count() > MAX_FIELD_CHARS || value.chars().count() > MAX_FIELD_CHARS {
+                return invalid(format!(
+                    "setting '{}' or its value is longer than {MAX_FIELD_CHARS} characters",
+                    key.chars().take(MAX_FIELD_CHARS).collect::<String>()
+                ));
+            }
+        }
         if !matches!(self.excitation.as_str(), "prbs" | "random" | "bang-bang") {
             return invalid(format!(
                 "excitation '{}' is not one of prbs, random, bang-bang",
@@ -276,7 +299,16 @@ mod tests {
             sample_period: 0.005,
             source: "test".into(),
         };
-        Session::new(fields, "random", Some(data), true, vec![])
+        let settings = BTreeMap::from([("nn.epochs".to_string(), "30".to_string())]);
+        Session::new(fields, "random", Some(data), true, vec![], settings)
+    }
+
+    #[test]
+    fn files_without_settings_still_load() {
+        let mut v: serde_json::Value = serde_json::from_str(&sample().to_json()).unwrap();
+        v.as_object_mut().unwrap().remove("settings");
+        let s = Session::from_json(&v.to_string(), known).unwrap();
+        assert!(s.settings.is_empty());
     }
 
     #[test]
@@ -316,6 +348,19 @@ mod tests {
         let mut s = sample();
         s.excitation = "sine".into();
         assert!(Session::from_json(&s.to_json(), known).is_err());
+
+        let mut s = sample();
+        s.settings
+            .insert("nn.seed".into(), "9".repeat(MAX_FIELD_CHARS + 1));
+        let e = Session::from_json(&s.to_json(), known).unwrap_err();
+        assert!(e.to_string().contains("setting 'nn.seed'"), "{e}");
+
+        let mut s = sample();
+        s.settings = (0..=MAX_SETTINGS)
+            .map(|i| (format!("k{i}"), "1".into()))
+            .collect();
+        let e = Session::from_json(&s.to_json(), known).unwrap_err();
+        assert!(e.to_string().contains("settings, more than"), "{e}");
 
         let text = sample().to_json().replace("0.005", "-1");
         let e = Session::from_json(&text, known).unwrap_err();

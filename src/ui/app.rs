@@ -36,6 +36,7 @@ pub fn App() -> impl IntoView {
         state.excitation.track();
         state.data.track();
         state.models.track();
+        state.settings.track();
         state.persist();
     });
     let update_ready = RwSignal::new(false);
@@ -181,6 +182,7 @@ pub fn apply_session(state: AppState, session: Session) {
             .unwrap_or_default(),
     );
     state.data_imported.set(session.data_imported);
+    state.settings.set(session.settings);
     let data = session.data.map(Arc::new);
     state.data.set(data.clone());
     let models = session

@@ -129,6 +129,10 @@ pub struct AppState {
     pub selected_model: RwSignal<Option<u32>>,
     pub tab: RwSignal<Tab>,
     pub sim_status: RwSignal<String>,
+    /// The other sections' settings by `section.name`, raw text: they outlive
+    /// the section's view (tab switches), reloads and session files
+    /// (see `panels::fields::keep_text`).
+    pub settings: RwSignal<BTreeMap<String, String>>,
     /// FD steps done and in all while a simulation runs in slices.
     pub sim_progress: RwSignal<Option<(usize, usize)>>,
     /// Bumped by every new run and by Cancel: a sliced run that sees another
@@ -161,6 +165,7 @@ impl AppState {
             selected_model: RwSignal::new(None),
             tab: RwSignal::new(Tab::Simulation),
             sim_status: RwSignal::new(String::new()),
+            settings: RwSignal::new(BTreeMap::new()),
             sim_progress: RwSignal::new(None),
             sim_generation: StoredValue::new(0),
             notice: RwSignal::new(None),
@@ -280,6 +285,7 @@ impl AppState {
             self.data.get().map(|d| (*d).clone()),
             self.data_imported.get(),
             models,
+            self.settings.get(),
         )
     }
 

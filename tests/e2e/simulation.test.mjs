@@ -3,6 +3,7 @@
 // takes settings from the URL and works offline.
 import { test, after } from "node:test";
 import assert from "node:assert/strict";
+import fs from "node:fs/promises";
 import { openPage, closeBrowser, simulate, inkFraction, BASE } from "./helpers.mjs";
 
 after(closeBrowser);
@@ -75,6 +76,37 @@ test("the form survives a reload", async () => {
   assert.equal(await page.getByLabel("Excitation").inputValue(), "random");
   await page.getByRole("button", { name: "Reset to preset" }).first().click();
   assert.equal(await page.getByLabel(/^Payload/).inputValue(), "0");
+  await context.close();
+});
+
+test("the NN, GA and Control settings outlive tab switches, reloads and session files", async () => {
+  const { context, page, watch } = await openPage();
+  await page.getByRole("tab", { name: "NN model" }).click();
+  await page.getByLabel(/^Epochs/).fill("37");
+  await page.getByLabel("Training algorithm").selectOption({ label: "Adam" });
+  await page.getByRole("tab", { name: "GA model" }).click();
+  await page.getByLabel(/^Maximum number of generations/).fill("55");
+  await page.getByRole("tab", { name: "Control" }).click();
+  await page.getByLabel(/^Kp/).fill("1.25");
+  await page.getByRole("tab", { name: "NN model" }).click();
+  assert.equal(await page.getByLabel(/^Epochs/).inputValue(), "37", "kept over a tab switch");
+  await page.reload();
+  await page.getByRole("button", { name: "Simulate" }).waitFor();
+  await page.getByRole("tab", { name: "NN model" }).click();
+  assert.equal(await page.getByLabel(/^Epochs/).inputValue(), "37", "kept over a reload");
+  assert.equal(await page.getByLabel("Training algorithm").inputValue(), "adam");
+  await page.getByRole("tab", { name: "GA model" }).click();
+  assert.equal(await page.getByLabel(/^Maximum number of generations/).inputValue(), "55");
+  await page.getByRole("tab", { name: "Control" }).click();
+  assert.equal(await page.getByLabel(/^Kp/).inputValue(), "1.25");
+  const [download] = await Promise.all([
+    page.waitForEvent("download"),
+    page.getByRole("button", { name: "Export session" }).click(),
+  ]);
+  const session = JSON.parse(await fs.readFile(await download.path(), "utf8"));
+  assert.equal(session.settings["nn.epochs"], "37");
+  assert.equal(session.settings["control.kp"], "1.25");
+  assert.deepEqual(watch.errors, []);
   await context.close();
 });
 

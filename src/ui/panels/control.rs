@@ -17,13 +17,18 @@ use crate::engine::control::{
 use crate::engine::data::DataSet;
 use crate::ui::browser;
 use crate::ui::chart::Chart;
-use crate::ui::panels::fields::{NumberSetting, SettingField};
+use crate::ui::panels::fields::{NumberSetting, SettingField, keep_choice};
 use crate::ui::panels::results::decimated;
 use crate::ui::plot::{Line, LinePlot, PALETTE};
 use crate::ui::state::AppState;
 
-/// A setting of [`crate::engine::control::CONTROL_FIELDS`] with its default.
-fn setting(key: &str) -> NumberSetting {
+/// A setting of [`crate::engine::control::CONTROL_FIELDS`] with its default,
+/// kept as `control.<key>`.
+fn setting(state: AppState, key: &str) -> NumberSetting {
+    unkept_setting(key).kept(state, format!("control.{key}"))
+}
+
+fn unkept_setting(key: &str) -> NumberSetting {
     let f = control_field(key).expect("known key");
     NumberSetting::new(f.label, f.unit, f.default, f.min, f.max, false)
 }
@@ -135,21 +140,25 @@ fn figure_rows() -> Vec<(&'static str, FigureCell)> {
 #[component]
 pub fn ControlPanel() -> impl IntoView {
     let state = expect_context::<AppState>();
-    let kp = setting("kp");
-    let kd = setting("kd");
-    let target = setting("target");
-    let move_time = setting("move-time");
-    let period = setting("control-period");
-    let limit = setting("torque-limit");
-    let mut shaper_freq = setting("shaper-frequency");
+    let kp = setting(state, "kp");
+    let kd = setting(state, "kd");
+    let target = setting(state, "target");
+    let move_time = setting(state, "move-time");
+    let period = setting(state, "control-period");
+    let limit = setting(state, "torque-limit");
+    let mut shaper_freq = unkept_setting("shaper-frequency");
     shaper_freq.optional = true;
     shaper_freq.text.set(String::new()); // empty = analytic default
-    let shaper_damping = setting("shaper-damping");
-    let end_gain = setting("end-gain");
-    let settle = setting("settle-window");
+    let shaper_freq = shaper_freq.kept(state, "control.shaper-frequency");
+    let shaper_damping = setting(state, "shaper-damping");
+    let end_gain = setting(state, "end-gain");
+    let settle = setting(state, "settle-window");
     let reference = RwSignal::new(ReferenceKind::Smooth);
+    keep_choice(state, "control.reference", reference);
     let shaper = RwSignal::new(ShaperKind::None);
+    keep_choice(state, "control.shaper", shaper);
     let end_feedback = RwSignal::new(EndFeedback::None);
+    keep_choice(state, "control.end-feedback", end_feedback);
 
     let current = RwSignal::new(None::<Arc<Design>>);
     let kept = RwSignal::new(None::<Arc<Design>>);

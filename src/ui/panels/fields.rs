@@ -3,6 +3,9 @@
 
 use leptos::prelude::*;
 
+use serde::Serialize;
+use serde::de::DeserializeOwned;
+
 use crate::engine::params;
 use crate::engine::signal::ExcitationKind;
 use crate::ui::state::AppState;
@@ -74,7 +77,67 @@ pub struct NumberSetting {
     pub optional: bool,
 }
 
+/// Binds `text` to the app's section settings under `key`: it takes the kept
+/// value now (when the section is shown again, after a reload or a session
+/// import) and keeps each edit. Two effects keep the pair equal; each writes
+/// only a changed value, so they do not chase each other.
+pub fn keep_text(state: AppState, key: impl Into<String>, text: RwSignal<String>) {
+    let key: String = key.into();
+    if let Some(v) = state.settings.with_untracked(|m| m.get(&key).cloned()) {
+        text.set(v);
+    }
+    let k = key.clone();
+    Effect::new(move |_| {
+        let v = text.get();
+        if state.settings.with_untracked(|m| m.get(&k) != Some(&v)) {
+            state.settings.update(|m| {
+                m.insert(k.clone(), v);
+            });
+        }
+    });
+    Effect::new(move |_| {
+        if let Some(v) = state.settings.with(|m| m.get(&key).cloned())
+            && text.with_untracked(|t| *t != v)
+        {
+            text.set(v);
+        }
+    });
+}
+
+/// [`keep_text`] for a choice, kept as its JSON text (`"lm"`, `true`, `3`);
+/// a kept value this build cannot read leaves the choice as it is.
+pub fn keep_choice<T>(state: AppState, key: impl Into<String>, choice: RwSignal<T>)
+where
+    T: Serialize + DeserializeOwned + PartialEq + Send + Sync + 'static,
+{
+    let text =
+        RwSignal::new(choice.with_untracked(|c| serde_json::to_string(c).unwrap_or_default()));
+    keep_text(state, key, text);
+    if let Ok(v) = serde_json::from_str::<T>(&text.get_untracked()) {
+        choice.set(v);
+    }
+    Effect::new(move |_| {
+        let t = choice.with(|c| serde_json::to_string(c).unwrap_or_default());
+        if text.with_untracked(|old| *old != t) {
+            text.set(t);
+        }
+    });
+    Effect::new(move |_| {
+        if let Ok(v) = text.with(|t| serde_json::from_str::<T>(t))
+            && choice.with_untracked(|c| *c != v)
+        {
+            choice.set(v);
+        }
+    });
+}
+
 impl NumberSetting {
+    /// This setting, kept under `key` (see [`keep_text`]).
+    pub fn kept(self, state: AppState, key: impl Into<String>) -> Self {
+        keep_text(state, key, self.text);
+        self
+    }
+
     pub fn new(
         label: &'static str,
         unit: &'static str,

@@ -7,7 +7,7 @@ use leptos::prelude::*;
 
 use crate::engine::ga::{ArxGaConfig, Fitness, GaConfig};
 use crate::engine::jobs::JobKind;
-use crate::ui::panels::fields::{NumberSetting, SettingField};
+use crate::ui::panels::fields::{NumberSetting, SettingField, keep_choice};
 use crate::ui::panels::models::{self, JobView, Slot};
 use crate::ui::panels::nn::{DataChoice, DataChooser};
 use crate::ui::state::{AppState, Tab};
@@ -15,7 +15,7 @@ use crate::ui::state::{AppState, Tab};
 #[component]
 pub fn GaPanel() -> impl IntoView {
     let state = expect_context::<AppState>();
-    let choice = DataChoice::new();
+    let choice = DataChoice::new().kept(state, "ga");
     let d = ArxGaConfig::default();
     let population = NumberSetting::new(
         "Number of individuals",
@@ -24,7 +24,8 @@ pub fn GaPanel() -> impl IntoView {
         4.0,
         1000.0,
         true,
-    );
+    )
+    .kept(state, "ga.population");
     let generations = NumberSetting::new(
         "Maximum number of generations",
         "",
@@ -32,8 +33,10 @@ pub fn GaPanel() -> impl IntoView {
         1.0,
         5000.0,
         true,
-    );
-    let gap = NumberSetting::new("Generation gap", "", d.ga.generation_gap, 0.05, 1.0, false);
+    )
+    .kept(state, "ga.generations");
+    let gap = NumberSetting::new("Generation gap", "", d.ga.generation_gap, 0.05, 1.0, false)
+        .kept(state, "ga.gap");
     let precision = NumberSetting::new(
         "Binary precision",
         "bits",
@@ -41,8 +44,10 @@ pub fn GaPanel() -> impl IntoView {
         4.0,
         52.0,
         true,
-    );
-    let order = NumberSetting::new("Order of GA model", "", d.order as f64, 1.0, 20.0, true);
+    )
+    .kept(state, "ga.precision");
+    let order = NumberSetting::new("Order of GA model", "", d.order as f64, 1.0, 20.0, true)
+        .kept(state, "ga.order");
     let lo = NumberSetting::new(
         "Lower bound",
         "normalised",
@@ -50,7 +55,8 @@ pub fn GaPanel() -> impl IntoView {
         -1000.0,
         1000.0,
         false,
-    );
+    )
+    .kept(state, "ga.lo");
     let hi = NumberSetting::new(
         "Upper bound",
         "normalised",
@@ -58,21 +64,32 @@ pub fn GaPanel() -> impl IntoView {
         -1000.0,
         1000.0,
         false,
-    );
+    )
+    .kept(state, "ga.hi");
     // The default search interval follows the order: ±C(k, ⌊k/2⌋) contains
     // every stable model of order k (edit the bounds after choosing the order).
-    Effect::new(move |_| {
-        if let Ok(k) = order.value() {
+    // (Only when the order changes: kept bounds stay as they were.)
+    Effect::new(move |previous: Option<String>| {
+        let text = order.text.get();
+        if previous.is_some_and(|p| p != text)
+            && let Ok(k) = order.value()
+        {
             let bound = ArxGaConfig::stability_bound(k as usize);
             lo.text.set(format!("{}", -bound));
             hi.text.set(format!("{bound}"));
         }
+        text
     });
-    let seed = NumberSetting::new("GA seed", "", d.ga.seed as f64, 0.0, 4294967295.0, true);
+    let seed = NumberSetting::new("GA seed", "", d.ga.seed as f64, 0.0, 4294967295.0, true)
+        .kept(state, "ga.seed");
     let fitness = RwSignal::new(Fitness::Osa);
+    keep_choice(state, "ga.fitness", fitness);
     let gray = RwSignal::new(d.ga.gray);
+    keep_choice(state, "ga.gray", gray);
     let scan = RwSignal::new(false);
-    let lowest = NumberSetting::new("Lowest attempted order", "", 1.0, 1.0, 20.0, true);
+    keep_choice(state, "ga.scan", scan);
+    let lowest = NumberSetting::new("Lowest attempted order", "", 1.0, 1.0, 20.0, true)
+        .kept(state, "ga.lowest");
     let problem_error = RwSignal::new(None::<String>);
 
     let config = move || -> Result<ArxGaConfig, String> {

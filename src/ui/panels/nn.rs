@@ -14,7 +14,7 @@ use crate::engine::jobs::JobKind;
 use crate::engine::model::Lags;
 use crate::engine::signal::ExcitationKind;
 use crate::engine::simulate::Simulation;
-use crate::ui::panels::fields::{NumberSetting, SettingField};
+use crate::ui::panels::fields::{NumberSetting, SettingField, keep_choice, keep_text};
 use crate::ui::panels::models::{self, JobView, Problem, Slot};
 use crate::ui::panels::results::signal_label;
 use crate::ui::panels::simulation::run_sliced;
@@ -51,6 +51,23 @@ impl DataChoice {
             fraction: NumberSetting::new("Estimation fraction", "", 0.5, 0.1, 0.9, false),
             duration: NumberSetting::new("Data duration", "s", 15.0, 0.5, 120.0, false),
         }
+    }
+
+    /// This choice, kept under `section.data.*` (see [`keep_text`]).
+    pub fn kept(self, state: AppState, section: &str) -> Self {
+        keep_choice(state, format!("{section}.data.input"), self.input);
+        keep_choice(state, format!("{section}.data.output"), self.output);
+        keep_text(
+            state,
+            format!("{section}.data.fraction"),
+            self.fraction.text,
+        );
+        keep_text(
+            state,
+            format!("{section}.data.duration"),
+            self.duration.text,
+        );
+        self
     }
 
     /// The problem to identify, or why there is none.
@@ -196,7 +213,8 @@ pub fn DataChooser(choice: DataChoice) -> impl IntoView {
     }
 }
 
-#[derive(Clone, Copy, PartialEq, Eq)]
+#[derive(Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
 enum NetKind {
     Mlp,
     Rbf,
@@ -205,33 +223,40 @@ enum NetKind {
 #[component]
 pub fn NnPanel() -> impl IntoView {
     let state = expect_context::<AppState>();
-    let choice = DataChoice::new();
+    let choice = DataChoice::new().kept(state, "nn");
     let defaults = MlpConfig::default();
+    // Lags adequate to the modes in band for each simulated output (two poles
+    // per in-band mode, two for the rigid body, some for the anti-alias
+    // filter; measured in tests/integration/identification.rs): the first
+    // values, and the new ones whenever the output changes.
+    let start = choice.output.with_untracked(|o| recommended_lags(o));
     let ny = NumberSetting::new(
         "Output lags ny",
         "",
-        defaults.lags.ny as f64,
+        start.unwrap_or(defaults.lags.ny) as f64,
         0.0,
         50.0,
         true,
-    );
+    )
+    .kept(state, "nn.ny");
     let nu = NumberSetting::new(
         "Input lags nu",
         "",
-        defaults.lags.nu as f64,
+        start.unwrap_or(defaults.lags.nu) as f64,
         1.0,
         50.0,
         true,
-    );
-    // Lags adequate to the modes in band for each simulated output (two poles
-    // per in-band mode, two for the rigid body, some for the anti-alias
-    // filter; measured in tests/integration/identification.rs).
-    Effect::new(move |_| {
+    )
+    .kept(state, "nn.nu");
+    Effect::new(move |previous: Option<String>| {
         let output = choice.output.get();
-        if let Some(k) = recommended_lags(&output) {
+        if previous.is_some_and(|p| p != output)
+            && let Some(k) = recommended_lags(&output)
+        {
             ny.text.set(k.to_string());
             nu.text.set(k.to_string());
         }
+        output
     });
     let delay = NumberSetting::new(
         "Input delay",
@@ -240,13 +265,16 @@ pub fn NnPanel() -> impl IntoView {
         0.0,
         50.0,
         true,
-    );
+    )
+    .kept(state, "nn.delay");
     // The MLP defaults are `MlpConfig::default()`: 5 tanh neurons, LM, the
     // least-squares start and one-step selection. With the recommended lags
     // they free-run the default arm data as well as least squares does
     // (tests/integration/identification.rs).
     let kind = RwSignal::new(NetKind::Mlp);
+    keep_choice(state, "nn.kind", kind);
     let layers = RwSignal::new(3usize);
+    keep_choice(state, "nn.layers", layers);
     let neurons = [
         NumberSetting::new(
             "Neurons in hidden layer 1",
@@ -255,19 +283,29 @@ pub fn NnPanel() -> impl IntoView {
             1.0,
             256.0,
             true,
-        ),
-        NumberSetting::new("Neurons in hidden layer 2", "", 5.0, 1.0, 256.0, true),
-        NumberSetting::new("Neurons in hidden layer 3", "", 5.0, 1.0, 256.0, true),
+        )
+        .kept(state, "nn.neurons1"),
+        NumberSetting::new("Neurons in hidden layer 2", "", 5.0, 1.0, 256.0, true)
+            .kept(state, "nn.neurons2"),
+        NumberSetting::new("Neurons in hidden layer 3", "", 5.0, 1.0, 256.0, true)
+            .kept(state, "nn.neurons3"),
     ];
     let activations = [
         RwSignal::new(Activation::Tanh),
         RwSignal::new(Activation::Tanh),
         RwSignal::new(Activation::Tanh),
     ];
+    for (i, a) in activations.into_iter().enumerate() {
+        keep_choice(state, format!("nn.activation{}", i + 1), a);
+    }
     let trainer = RwSignal::new(defaults.trainer);
+    keep_choice(state, "nn.trainer", trainer);
     let init = RwSignal::new(defaults.init);
+    keep_choice(state, "nn.init", init);
     let selection_score = RwSignal::new(defaults.selection);
-    let epochs = NumberSetting::new("Epochs", "", defaults.epochs as f64, 1.0, 100000.0, true);
+    keep_choice(state, "nn.selection", selection_score);
+    let epochs = NumberSetting::new("Epochs", "", defaults.epochs as f64, 1.0, 100000.0, true)
+        .kept(state, "nn.epochs");
     let max_fail = NumberSetting::new(
         "Max validation failures (0 = off)",
         "",
@@ -275,11 +313,15 @@ pub fn NnPanel() -> impl IntoView {
         0.0,
         1000.0,
         true,
-    );
-    let seed = NumberSetting::new("Network seed", "", 1.0, 0.0, 4294967295.0, true);
+    )
+    .kept(state, "nn.max_fail");
+    let seed =
+        NumberSetting::new("Network seed", "", 1.0, 0.0, 4294967295.0, true).kept(state, "nn.seed");
     let rbf_defaults = RbfConfig::default();
-    let centres = NumberSetting::new("Centres", "", rbf_defaults.centres as f64, 1.0, 500.0, true);
+    let centres = NumberSetting::new("Centres", "", rbf_defaults.centres as f64, 1.0, 500.0, true)
+        .kept(state, "nn.centres");
     let selection = RwSignal::new(CentreSelection::KMeans);
+    keep_choice(state, "nn.centre_selection", selection);
     let width = NumberSetting::new(
         "Width (0 = auto)",
         "normalised units",
@@ -287,7 +329,8 @@ pub fn NnPanel() -> impl IntoView {
         0.0,
         100.0,
         false,
-    );
+    )
+    .kept(state, "nn.width");
     let problem_error = RwSignal::new(None::<String>);
 
     let config = move || -> Result<JobKind, String> {
