@@ -7,6 +7,7 @@ use std::sync::Arc;
 
 use leptos::prelude::*;
 
+use crate::engine::control::control_field;
 use crate::engine::data::DataSet;
 use crate::engine::params::{self, FieldError, Setup};
 use crate::engine::session::Session;
@@ -224,8 +225,10 @@ impl AppState {
         self.excitation.set(ExcitationKind::default());
     }
 
-    /// Sets fields from `?key=value` pairs (CLI option names); returns the
-    /// keys that are not parameters, for the caller to report.
+    /// Sets fields from `?key=value` pairs (CLI option names: those of
+    /// `flexarm simulate`, and of `flexarm control` for the Control
+    /// section); returns the keys that are not parameters, for the caller to
+    /// report.
     pub fn apply_query(&self, pairs: &[(String, String)]) -> Vec<String> {
         let mut unknown = Vec::new();
         for (k, v) in pairs {
@@ -249,6 +252,14 @@ impl AppState {
                     .take(crate::engine::session::MAX_FIELD_CHARS)
                     .collect();
                 self.set_text(k, v);
+            } else if control_field(k).is_some() {
+                let v: String = v
+                    .chars()
+                    .take(crate::engine::session::MAX_FIELD_CHARS)
+                    .collect();
+                self.settings.update(|m| {
+                    m.insert(format!("control.{k}"), v);
+                });
             } else {
                 unknown.push(format!("'{k}' is not a parameter"));
             }
@@ -269,6 +280,18 @@ impl AppState {
         if kind != ExcitationKind::default() {
             out.push(("excitation".into(), kind.key().into()));
         }
+        // The Control section's settings that differ from their defaults
+        // (an empty optional one means its default too).
+        self.settings.with(|m| {
+            for (key, value) in m {
+                if let Some(f) = key.strip_prefix("control.").and_then(control_field)
+                    && !value.is_empty()
+                    && value.parse::<f64>().ok() != Some(f.default)
+                {
+                    out.push((f.key.to_string(), value.clone()));
+                }
+            }
+        });
         out
     }
 

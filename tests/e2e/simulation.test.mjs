@@ -119,6 +119,18 @@ test("the URL query sets fields by their CLI names", async () => {
   assert.match(status, /^Simulated 5 s/);
   assert.deepEqual(watch.errors, []);
   await context.close();
+
+  // The Control section's settings go by `flexarm control`'s option names.
+  const other = await openPage("?kp=1.5&move-time=0.8");
+  await other.page.getByRole("tab", { name: "Control" }).click();
+  assert.equal(await other.page.getByLabel(/^Kp/).inputValue(), "1.5");
+  assert.equal(await other.page.getByLabel(/^Move time/).inputValue(), "0.8");
+  await other.page.getByRole("button", { name: "Copy link" }).click();
+  const link = await other.page.getByText(/^Link copied: /).textContent();
+  assert.match(link, /[?&]kp=1\.5(&|$)/);
+  assert.match(link, /[?&]move-time=0\.8(&|$)/);
+  assert.deepEqual(other.watch.errors, []);
+  await other.context.close();
 });
 
 test("embed mode hides everything but the working area", async () => {
