@@ -16,7 +16,7 @@ use crate::engine::signal::ExcitationKind;
 use crate::engine::simulate::Simulation;
 use crate::ui::panels::fields::{NumberSetting, SettingField, keep_choice, keep_text};
 use crate::ui::panels::models::{self, JobView, Problem, Slot};
-use crate::ui::panels::results::signal_label;
+use crate::ui::panels::results::{period_text, signal_label};
 use crate::ui::panels::simulation::run_sliced;
 use crate::ui::state::{AppState, Tab};
 
@@ -183,8 +183,7 @@ pub fn DataChooser(choice: DataChoice) -> impl IntoView {
             <legend>"Data set"</legend>
             <p class="muted">{move || state.data.with(|d| d.as_ref().map_or_else(
                 || "No data yet.".to_string(),
-                // Nanosecond resolution: 0.0051158 s, not 17 digits.
-                |d| format!("{} · {} samples at {} s", d.source, d.len(), (d.sample_period * 1e9).round() / 1e9)))}</p>
+                |d| format!("{} · {} samples at {} s", d.source, d.len(), period_text(d.sample_period))))}</p>
             <SettingField setting=choice.duration id="data-duration"/>
             <div class="actions">
                 <button on:click=generate disabled=move || state.setup.with(|s| s.is_err())>"Generate data set"</button>

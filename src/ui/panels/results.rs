@@ -67,6 +67,11 @@ pub fn time_plot(
     }
 }
 
+/// A sample period for people: to the nanosecond (0.0051158 s), not 17 digits.
+pub fn period_text(seconds: f64) -> String {
+    format!("{}", (seconds * 1e9).round() / 1e9)
+}
+
 /// Welch PSD of a column and its peaks.
 pub fn psd(column: &[f64], sample_period: f64) -> (Vec<(f64, f64)>, Vec<Peak>) {
     let mut analyzer = SpectrumAnalyzer::new();
@@ -281,13 +286,13 @@ pub fn ResultsPanel() -> impl IntoView {
                     <button on:click=move |_| { if let Some(i) = file_input.get() { i.click(); } }>"Import data"</button>
                     <input type="file" class="hidden-file" accept=".csv,text/csv,text/plain" node_ref=file_input aria-label="Data file" tabindex="-1" on:change=on_file/>
                     <label for="import-period">"Import sample period (s)"</label>
-                    <input id="import-period" type="text" class="w6" placeholder="from t" prop:value=move || import_period.get()
+                    <input id="import-period" type="text" class="w10" placeholder="from the t column" prop:value=move || import_period.get()
                         on:input=move |ev| import_period.set(event_target_value(&ev))/>
                 </div>
                 {move || import_message.get().map(|(err, m)| view! { <p role="alert" class:error-text=err>{m}</p> })}
                 <p class="muted">{move || state.data.with(|d| d.as_ref().map_or_else(
                     || "No data yet: run a simulation (Simulation tab) or import a measured CSV.".to_string(),
-                    |d| format!("Data: {} · {} samples at {} s", d.source, d.len(), d.sample_period)))}
+                    |d| format!("Data: {} · {} samples at {} s", d.source, d.len(), period_text(d.sample_period))))}
                     {move || state.reference.with(|r| r.as_ref().map(|r| format!(" · reference: {}", r.data.source)))}
                 </p>
             </div>
