@@ -229,18 +229,8 @@ fn mlp_free_runs_the_default_end_acceleration() {
 #[test]
 #[ignore]
 fn mlp_fit_table() {
-    let d = default_data();
-    let u = d.column("torque").unwrap();
-    let split = u.len() / 2;
-    for (name, n) in [
-        ("end_acceleration", 10),
-        ("hub_velocity", 12),
-        ("end_deflection", 10),
-    ] {
-        let y = d.column(name).unwrap();
-        let l = lags(n);
-        let (_, reference) = ls(u, y, l);
-        eprintln!("{name} {n}/{n}: LS {:.4} %", fit(&reference));
+    each_output(|name, n, u, y, split, l, reference| {
+        eprintln!("{name} {n}/{n}: LS {:.4} %", fit(reference));
         for (hidden, act) in [
             (vec![3], Activation::Tanh),
             (vec![5], Activation::Tanh),
@@ -264,7 +254,7 @@ fn mlp_fit_table() {
                     eprintln!(
                         "  {hidden:?} {act} init {init} sel {selection}: {:.4} % (MLP - LS {:+.3e} %, epochs {}, kept {}, {:?})",
                         fit(&ev),
-                        fit(&ev) - fit(&reference),
+                        fit(&ev) - fit(reference),
                         reps.len(),
                         t.best_epoch(),
                         reps.last().unwrap().stop
@@ -272,12 +262,13 @@ fn mlp_fit_table() {
                 }
             }
         }
-    }
+    });
 }
 
-#[test]
-#[ignore]
-fn mlp_seed_sweep() {
+/// Runs `f` on each simulated output of the default data with its
+/// recommended lags: name, lag count, torque, output, split, lags and the
+/// LS ARX evaluation of those lags.
+fn each_output(mut f: impl FnMut(&str, usize, &[f64], &[f64], usize, Lags, &Evaluation)) {
     let d = default_data();
     let u = d.column("torque").unwrap();
     let split = u.len() / 2;
@@ -289,6 +280,14 @@ fn mlp_seed_sweep() {
         let y = d.column(name).unwrap();
         let l = lags(n);
         let (_, reference) = ls(u, y, l);
+        f(name, n, u, y, split, l, &reference);
+    }
+}
+
+#[test]
+#[ignore]
+fn mlp_seed_sweep() {
+    each_output(|name, _, u, y, split, l, reference| {
         for selection in [Selection::FreeRun, Selection::OneStep] {
             let mut worst = f64::INFINITY;
             let mut moved = 0;
@@ -306,14 +305,14 @@ fn mlp_seed_sweep() {
                     let mut t = MlpTrainer::new(u, y, &cfg, 0..split).unwrap();
                     t.run();
                     let ev = evaluate(&t.model(), u, y, split, 20);
-                    worst = worst.min(fit(&ev) - fit(&reference));
+                    worst = worst.min(fit(&ev) - fit(reference));
                     if t.best_epoch() > 0 {
                         moved += 1;
                         eprintln!(
                             "  {name} {selection} seed {seed} {:?}: kept {} diff {:+.3e}",
                             cfg.hidden,
                             t.best_epoch(),
-                            fit(&ev) - fit(&reference)
+                            fit(&ev) - fit(reference)
                         );
                     }
                 }
@@ -322,5 +321,5 @@ fn mlp_seed_sweep() {
                 "{name} {selection}: worst MLP - LS {worst:+.3e} %, {moved}/32 kept a trained epoch"
             );
         }
-    }
+    });
 }
