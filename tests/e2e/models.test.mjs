@@ -4,7 +4,7 @@
 import { test, after } from "node:test";
 import assert from "node:assert/strict";
 import fs from "node:fs/promises";
-import { openPage, closeBrowser, simulate, inkFraction } from "./helpers.mjs";
+import { openPage, closeBrowser, simulate, inkFraction, chooseFile } from "./helpers.mjs";
 
 after(closeBrowser);
 
@@ -120,6 +120,17 @@ test("the Control section runs a PD move, draws it and overlays a shaped design"
   await page.getByText(/^Ran .* in \d+ ms/).waitFor();
   const figures = await page.locator("table").last().textContent();
   assert.match(figures, /Settling time/);
+  const [download] = await Promise.all([
+    page.waitForEvent("download"),
+    page.getByRole("button", { name: "Export CSV" }).click(),
+  ]);
+  const csv = await fs.readFile(await download.path(), "utf8");
+  const header = csv.split("\n").find((l) => !l.startsWith("#"));
+  assert.match(header, /^t,torque,hub_angle,.*,reference$/);
+  // ... and it imports again as data.
+  await page.getByRole("tab", { name: "Results" }).click();
+  await chooseFile(page, "Import data", "flexarm-control.csv", csv);
+  await page.getByText(/^Imported \d+ rows/).waitFor();
   assert.deepEqual(watch.errors, []);
   await context.close();
 });

@@ -303,6 +303,19 @@ pub fn ControlPanel() -> impl IntoView {
         })
     };
 
+    // The run's record, as `flexarm control` writes it (the simulation columns
+    // plus the shaped reference); Results' "Import data" reads it back.
+    let export_csv = move |_| {
+        let Some(design) = current.get() else {
+            return;
+        };
+        if let Err(e) =
+            browser::download("flexarm-control.csv", "text/csv", &design.run.data.to_csv())
+        {
+            failed.set(true);
+            status.set(e);
+        }
+    };
     view! {
         <section class="panel wide" aria-label="Control">
             <div class="card">
@@ -367,6 +380,7 @@ pub fn ControlPanel() -> impl IntoView {
                         <button type="button" on:click=keep disabled=move || current.with(|c| c.is_none())>"Keep as reference design"</button>
                         <button type="button" on:click=move |_| kept.set(None) disabled=move || kept.with(|k| k.is_none())>"Clear reference design"</button>
                         <button type="button" on:click=tune disabled=move || !can_tune()>"Tune shaper to residual"</button>
+                        <button type="button" on:click=export_csv disabled=move || current.with(|c| c.is_none())>"Export CSV"</button>
                     </div>
                 </form>
                 {move || (!setup_ok()).then(|| view! { <p class="error-text" role="alert">"Fix the highlighted Simulation fields first."</p> })}
