@@ -68,6 +68,20 @@ test("the NN choices reach the trained model: trainer, initial weights, selectio
   await context.close();
 });
 
+test("a long controller run goes in slices and Cancel run stops it", async () => {
+  const { context, page, watch } = await openPage("?segments=200&duration=30");
+  await page.getByRole("tab", { name: "Control" }).click();
+  await page.getByRole("button", { name: "Run controller" }).click();
+  await page.getByText(/^Running the controller… \d+ %/).waitFor();
+  await page.getByRole("button", { name: "Cancel run" }).click();
+  await page.getByText("Controller run cancelled.").waitFor();
+  await page.waitForTimeout(300);
+  assert.equal(await page.getByText(/^Running the controller/).count(), 0, "nothing runs after Cancel");
+  assert.equal(await page.getByRole("button", { name: "Cancel run" }).isDisabled(), true);
+  assert.deepEqual(watch.errors, []);
+  await context.close();
+});
+
 test("Cancel stops a long training job and the page stays usable", async () => {
   const { context, page, watch } = await openPage();
   await simulate(page);

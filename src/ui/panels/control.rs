@@ -1,7 +1,7 @@
 //! The Control section: the closed-loop hub-angle controller test-bed
 //! (engine::control). Controller settings validated beside each field,
-//! "Run controller" on the main thread (the default 5 s run at n = 20 is
-//! about 20 000 FD steps), plots of hub angle against reference, end
+//! "Run controller" (in 25 ms slices between browser tasks, so a long or
+//! fine run leaves the page responsive; "Cancel run" stops it), plots of hub angle against reference, end
 //! deflection and torque, the figures table, and a kept "reference design"
 //! drawn as a second line (e.g. PD alone against PD + ZV). The arm and the
 //! simulation settings (duration, segments, λ) come from the Simulation form.
@@ -11,8 +11,8 @@ use std::sync::Arc;
 use leptos::prelude::*;
 
 use crate::engine::control::{
-    ControlConfig, ControlRun, EndFeedback, Figures, ReferenceKind, ShaperKind, control_field,
-    run_closed_loop,
+    ClosedLoop, ControlConfig, ControlError, ControlRun, EndFeedback, Figures, ReferenceKind,
+    ShaperKind, control_field,
 };
 use crate::engine::data::DataSet;
 use crate::ui::browser;
@@ -24,6 +24,20 @@ use crate::ui::state::AppState;
 
 /// A setting of [`crate::engine::control::CONTROL_FIELDS`] with its default,
 /// kept as `control.<key>`.
+/// Advances `run` for about 25 ms (as the Simulation section's slices);
+/// `Ok(true)` when it is complete.
+fn control_slice(run: &mut ClosedLoop) -> Result<bool, ControlError> {
+    let started = browser::now_ms();
+    loop {
+        if run.step_n(4096)? {
+            return Ok(true);
+        }
+        if browser::now_ms() - started > 25.0 {
+            return Ok(false);
+        }
+    }
+}
+
 fn setting(state: AppState, key: &str) -> NumberSetting {
     unkept_setting(key).kept(state, format!("control.{key}"))
 }
@@ -164,6 +178,9 @@ pub fn ControlPanel() -> impl IntoView {
     let kept = RwSignal::new(None::<Arc<Design>>);
     let status = RwSignal::new(String::new());
     let failed = RwSignal::new(false);
+    // A run in slices, and the number a newer run or Cancel bumps to stop it.
+    let running = RwSignal::new(false);
+    let run_generation = StoredValue::new(0u64);
 
     let config = move || -> Result<ControlConfig, String> {
         let freq_text = shaper_freq.text.get();
@@ -208,31 +225,73 @@ pub fn ControlPanel() -> impl IntoView {
                 return;
             }
         };
-        let started = browser::now_ms();
-        match run_closed_loop(&setup, &cfg) {
-            Ok(r) => {
-                let ms = browser::now_ms() - started;
-                failed.set(false);
-                status.set(format!(
-                    "Ran {} s of closed loop ({} FD steps, control every {:.3} ms{}) in {:.0} ms",
-                    setup.sim.duration,
-                    r.fd_steps,
-                    r.control_period * 1e3,
-                    r.shaper_frequency_hz
-                        .map(|f| format!(", shaper at {f:.3} Hz"))
-                        .unwrap_or_default(),
-                    ms.max(1.0)
-                ));
-                current.set(Some(Arc::new(Design {
-                    label: design_label(&cfg),
-                    run: r,
-                })));
-            }
+        let mut run = match ClosedLoop::new(&setup, &cfg) {
+            Ok(run) => run,
             Err(e) => {
                 failed.set(true);
                 status.set(format!("Controller run stopped: {e}"));
+                return;
             }
+        };
+        let generation = run_generation.get_value() + 1;
+        run_generation.set_value(generation);
+        running.set(true);
+        let started = browser::now_ms();
+        let done = move |r: ControlRun| {
+            running.set(false);
+            let ms = browser::now_ms() - started;
+            failed.set(false);
+            status.set(format!(
+                "Ran {} s of closed loop ({} FD steps, control every {:.3} ms{}) in {:.0} ms",
+                setup.sim.duration,
+                r.fd_steps,
+                r.control_period * 1e3,
+                r.shaper_frequency_hz
+                    .map(|f| format!(", shaper at {f:.3} Hz"))
+                    .unwrap_or_default(),
+                ms.max(1.0)
+            ));
+            current.set(Some(Arc::new(Design {
+                label: design_label(&cfg),
+                run: r,
+            })));
+        };
+        let stopped = move |e: ControlError| {
+            running.set(false);
+            failed.set(true);
+            status.set(format!("Controller run stopped: {e}"));
+        };
+        // As "Simulate": slices of about 25 ms, the rest in later tasks.
+        match control_slice(&mut run) {
+            Ok(true) => return done(run.finish()),
+            Ok(false) => {}
+            Err(e) => return stopped(e),
         }
+        wasm_bindgen_futures::spawn_local(async move {
+            loop {
+                let (steps, total) = run.progress();
+                failed.set(false);
+                status.set(format!(
+                    "Running the controller… {:.0} %",
+                    100.0 * steps as f64 / total.max(1) as f64
+                ));
+                browser::next_task().await;
+                if run_generation.get_value() != generation {
+                    return;
+                }
+                match control_slice(&mut run) {
+                    Ok(true) => return done(run.finish()),
+                    Ok(false) => {}
+                    Err(e) => return stopped(e),
+                }
+            }
+        });
+    };
+    let cancel = move |_| {
+        run_generation.set_value(run_generation.get_value() + 1);
+        running.set(false);
+        failed.set(false);
+        status.set("Controller run cancelled.".into());
     };
     let keep = move |_| kept.set(current.get_untracked());
     let tune = move |_| {
@@ -377,6 +436,7 @@ pub fn ControlPanel() -> impl IntoView {
                     </fieldset>
                     <div class="actions">
                         <button type="button" class="primary" on:click=run disabled=move || !ready()>"Run controller"</button>
+                        <button type="button" on:click=cancel disabled=move || !running.get()>"Cancel run"</button>
                         <button type="button" on:click=keep disabled=move || current.with(|c| c.is_none())>"Keep as reference design"</button>
                         <button type="button" on:click=move |_| kept.set(None) disabled=move || kept.with(|k| k.is_none())>"Clear reference design"</button>
                         <button type="button" on:click=tune disabled=move || !can_tune()>"Tune shaper to residual"</button>
