@@ -68,6 +68,24 @@ test("the NN choices reach the trained model: trainer, initial weights, selectio
   await context.close();
 });
 
+test("picking a model output sets its recommended lags; kept lags survive a reload", async () => {
+  const { context, page, watch } = await openPage();
+  await simulate(page);
+  await page.getByRole("tab", { name: "NN model" }).click();
+  assert.equal(await page.getByLabel(/^Output lags ny/).inputValue(), "10", "end acceleration");
+  await page.getByLabel("Model output").selectOption("hub_velocity");
+  assert.equal(await page.getByLabel(/^Output lags ny/).inputValue(), "12");
+  assert.equal(await page.getByLabel(/^Input lags nu/).inputValue(), "12");
+  await page.getByLabel(/^Output lags ny/).fill("7");
+  await page.reload();
+  await page.getByRole("button", { name: "Simulate" }).waitFor();
+  await page.getByRole("tab", { name: "NN model" }).click();
+  assert.equal(await page.getByLabel("Model output").inputValue(), "hub_velocity");
+  assert.equal(await page.getByLabel(/^Output lags ny/).inputValue(), "7", "the kept value, not the recommended one");
+  assert.deepEqual(watch.errors, []);
+  await context.close();
+});
+
 test("a long controller run goes in slices and Cancel run stops it", async () => {
   const { context, page, watch } = await openPage("?segments=200&duration=30");
   await page.getByRole("tab", { name: "Control" }).click();

@@ -39,6 +39,8 @@ pub fn recommended_lags(output: &str) -> Option<usize> {
 pub struct DataChoice {
     pub input: RwSignal<String>,
     pub output: RwSignal<String>,
+    /// Counts the user's picks of the output (not restores of a kept one).
+    pub output_picked: RwSignal<u32>,
     pub fraction: NumberSetting,
     pub duration: NumberSetting,
 }
@@ -48,6 +50,7 @@ impl DataChoice {
         DataChoice {
             input: RwSignal::new("torque".into()),
             output: RwSignal::new("end_acceleration".into()),
+            output_picked: RwSignal::new(0),
             fraction: NumberSetting::new("Estimation fraction", "", 0.5, 0.1, 0.9, false),
             duration: NumberSetting::new("Data duration", "s", 15.0, 0.5, 120.0, false),
         }
@@ -200,7 +203,10 @@ pub fn DataChooser(choice: DataChoice) -> impl IntoView {
             </div>
             <div class="field">
                 <label for="model-output">"Model output"</label>
-                <select id="model-output" on:change=move |ev| choice.output.set(event_target_value(&ev))>
+                <select id="model-output" on:change=move |ev| {
+                    choice.output.set(event_target_value(&ev));
+                    choice.output_picked.update(|n| *n += 1);
+                }>
                     {move || outputs().into_iter().map(|c| {
                         let sel = c == choice.output.get();
                         view! { <option value=c.clone() selected=sel>{signal_label(&c)}</option> }
@@ -227,7 +233,8 @@ pub fn NnPanel() -> impl IntoView {
     // Lags adequate to the modes in band for each simulated output (two poles
     // per in-band mode, two for the rigid body, some for the anti-alias
     // filter; measured in tests/integration/identification.rs): the first
-    // values, and the new ones whenever the output changes.
+    // values, and the new ones whenever the user picks another output (not
+    // when a kept or imported choice is restored, which brings its own lags).
     let start = choice.output.with_untracked(|o| recommended_lags(o));
     let ny = NumberSetting::new(
         "Output lags ny",
@@ -247,15 +254,15 @@ pub fn NnPanel() -> impl IntoView {
         true,
     )
     .kept(state, "nn.nu");
-    Effect::new(move |previous: Option<String>| {
-        let output = choice.output.get();
-        if previous.is_some_and(|p| p != output)
-            && let Some(k) = recommended_lags(&output)
+    Effect::new(move |previous: Option<u32>| {
+        let picks = choice.output_picked.get();
+        if previous.is_some_and(|p| p != picks)
+            && let Some(k) = choice.output.with_untracked(|o| recommended_lags(o))
         {
             ny.text.set(k.to_string());
             nu.text.set(k.to_string());
         }
-        output
+        picks
     });
     let delay = NumberSetting::new(
         "Input delay",
