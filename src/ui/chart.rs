@@ -38,7 +38,21 @@ pub fn Chart(
     let drag_start = StoredValue::new(None::<f64>);
     let last_extent = StoredValue::new(None::<(f64, f64)>);
 
+    // The first draw waits one task after mounting: a section with many
+    // charts (Validation has nine) then paints its layout at once and draws
+    // each chart in a task of its own, none of them long. Later changes draw
+    // at once. `data-drawn` counts the draws (tests wait for the first).
+    let ready = RwSignal::new(false);
+    let drawn = RwSignal::new(0u32);
+    wasm_bindgen_futures::spawn_local(async move {
+        browser::next_task().await;
+        // The chart may be gone by then (its section closed).
+        let _ = ready.try_set(true);
+    });
     Effect::new(move |_| {
+        if !ready.get() {
+            return;
+        }
         let Some(el) = canvas.get() else { return };
         let mut p = plot.get().unwrap_or_default();
         let extent = data_extent(&p);
@@ -49,6 +63,7 @@ pub fn Chart(
         if let Err(e) = p.draw(&el) {
             web_sys::console::warn_1(&e.into());
         }
+        drawn.update(|n| *n += 1);
     });
     // New data (another signal, another run) resets the zoom.
     Effect::new(move |prev: Option<Option<(f64, f64)>>| {
@@ -113,6 +128,7 @@ pub fn Chart(
     view! {
         <div class="plot-box">
             <canvas class="plot" role="img" aria-label=label node_ref=canvas width=width height=height
+                data-drawn=move || drawn.get().to_string()
                 on:pointerdown=on_down on:pointerup=on_up></canvas>
             <div class="plot-tools">
                 {zoom.then(|| view! {

@@ -46,9 +46,21 @@ export async function openPage(query = "", options = {}) {
 }
 
 /** Fraction of non-white pixels of a canvas found by accessible name. */
-export async function inkFraction(page, name) {
+/** The canvas named `name`, once drawn: charts draw first one task after
+ * they mount (src/ui/chart.rs counts draws in `data-drawn`); other canvases
+ * have no count and are taken as they are. */
+async function drawnCanvas(page, name) {
   const canvas = page.getByRole("img", { name, exact: true });
   await canvas.waitFor();
+  await page.waitForFunction((n) => {
+    const c = [...document.querySelectorAll('canvas[role="img"]')].find((e) => e.getAttribute("aria-label") === n);
+    return c && c.getAttribute("data-drawn") !== "0";
+  }, name);
+  return canvas;
+}
+
+export async function inkFraction(page, name) {
+  const canvas = await drawnCanvas(page, name);
   return canvas.evaluate((c) => {
     const ctx = c.getContext("2d");
     const { data } = ctx.getImageData(0, 0, c.width, c.height);
@@ -62,7 +74,7 @@ export async function inkFraction(page, name) {
 
 /** Distinct colours used in a canvas (a drawn line adds colours beyond the frame's). */
 export async function colourCount(page, name) {
-  return page.getByRole("img", { name, exact: true }).evaluate((c) => {
+  return (await drawnCanvas(page, name)).evaluate((c) => {
     const { data } = c.getContext("2d").getImageData(0, 0, c.width, c.height);
     const seen = new Set();
     for (let i = 0; i < data.length; i += 16) seen.add((data[i] << 16) | (data[i + 1] << 8) | data[i + 2]);
