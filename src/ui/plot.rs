@@ -264,7 +264,7 @@ impl LinePlot {
 }
 
 /// Colour maps for the 3D surface.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
 pub enum ColourMap {
     #[default]
     Viridis,

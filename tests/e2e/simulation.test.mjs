@@ -79,8 +79,9 @@ test("the form survives a reload", async () => {
   await context.close();
 });
 
-test("the NN, GA and Control settings outlive tab switches, reloads and session files", async () => {
+test("the sections' settings outlive tab switches, reloads and session files", async () => {
   const { context, page, watch } = await openPage();
+  await simulate(page);
   await page.getByRole("tab", { name: "NN model" }).click();
   await page.getByLabel(/^Epochs/).fill("37");
   await page.getByLabel("Training algorithm").selectOption({ label: "Adam" });
@@ -88,6 +89,9 @@ test("the NN, GA and Control settings outlive tab switches, reloads and session 
   await page.getByLabel(/^Maximum number of generations/).fill("55");
   await page.getByRole("tab", { name: "Control" }).click();
   await page.getByLabel(/^Kp/).fill("1.25");
+  await page.getByRole("tab", { name: "Results" }).click();
+  await page.getByLabel("Spectrum scale").selectOption("linear");
+  await page.getByLabel("Signal", { exact: true }).selectOption("hub_velocity");
   await page.getByRole("tab", { name: "NN model" }).click();
   assert.equal(await page.getByLabel(/^Epochs/).inputValue(), "37", "kept over a tab switch");
   await page.reload();
@@ -99,6 +103,9 @@ test("the NN, GA and Control settings outlive tab switches, reloads and session 
   assert.equal(await page.getByLabel(/^Maximum number of generations/).inputValue(), "55");
   await page.getByRole("tab", { name: "Control" }).click();
   assert.equal(await page.getByLabel(/^Kp/).inputValue(), "1.25");
+  await page.getByRole("tab", { name: "Results" }).click();
+  assert.equal(await page.getByLabel("Spectrum scale").inputValue(), "linear");
+  assert.equal(await page.getByLabel("Signal", { exact: true }).inputValue(), "hub_velocity");
   const [download] = await Promise.all([
     page.waitForEvent("download"),
     page.getByRole("button", { name: "Export session" }).click(),

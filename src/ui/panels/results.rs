@@ -12,6 +12,7 @@ use crate::engine::signal::stats::{minmax_decimate, stats};
 use crate::engine::simulate::Simulation;
 use crate::ui::browser;
 use crate::ui::chart::Chart;
+use crate::ui::panels::fields::{keep_choice, keep_text};
 use crate::ui::plot::{self, ColourMap, Line, LinePlot, PALETTE, SurfacePlot};
 use crate::ui::state::AppState;
 
@@ -152,7 +153,9 @@ pub fn spectrum_plot(
 pub fn ResultsPanel() -> impl IntoView {
     let state = expect_context::<AppState>();
     let signal_name = RwSignal::new("end_deflection".to_string());
+    keep_choice(state, "results.signal", signal_name);
     let scale = RwSignal::new(Scale::Decibel);
+    keep_choice(state, "results.scale", scale);
     let import_period = RwSignal::new(String::new());
     let import_message = RwSignal::new(None::<(bool, String)>);
     let file_input = NodeRef::<leptos::html::Input>::new();
@@ -358,11 +361,17 @@ fn Motion3d() -> impl IntoView {
     let state = expect_context::<AppState>();
     let canvas = NodeRef::<leptos::html::Canvas>::new();
     let azimuth = RwSignal::new(35.0_f64);
+    keep_choice(state, "results.3d.azimuth", azimuth);
     let elevation = RwSignal::new(25.0_f64);
+    keep_choice(state, "results.3d.elevation", elevation);
     let colours = RwSignal::new(ColourMap::Viridis);
+    keep_choice(state, "results.3d.colours", colours);
     let elastic = RwSignal::new(false);
+    keep_choice(state, "results.3d.elastic", elastic);
     let t_from = RwSignal::new("0".to_string());
+    keep_text(state, "results.3d.from", t_from);
     let t_to = RwSignal::new(String::new());
+    keep_text(state, "results.3d.to", t_to);
     let draw_ms = RwSignal::new(None::<f64>);
     let sim = move || {
         if state.data_imported.get() {
@@ -470,7 +479,9 @@ fn ArmAnimation() -> impl IntoView {
     let frame = RwSignal::new(0usize);
     let playing = RwSignal::new(false);
     let speed = RwSignal::new(0.25_f64);
+    keep_choice(state, "results.animation.speed", speed);
     let magnify = RwSignal::new(10.0_f64);
+    keep_choice(state, "results.animation.magnify", magnify);
     let sim = move || {
         if state.data_imported.get() {
             None

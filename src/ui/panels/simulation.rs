@@ -13,7 +13,7 @@ use crate::engine::signal::ExcitationKind;
 use crate::engine::simulate::{SimError, Simulation, Simulator};
 use crate::ui::browser;
 use crate::ui::chart::Chart;
-use crate::ui::panels::fields::ParamField;
+use crate::ui::panels::fields::{ParamField, keep_choice};
 use crate::ui::panels::results::time_plot;
 use crate::ui::state::AppState;
 
@@ -196,6 +196,7 @@ fn measure_fd_speed(state: AppState) -> Result<String, String> {
 pub fn SimulationPanel() -> impl IntoView {
     let state = expect_context::<AppState>();
     let output = RwSignal::new(5usize); // end deflection
+    keep_choice(state, "simulation.output", output);
     let invalid = move || state.setup.with(|s| s.is_err());
     let speed = RwSignal::new(String::new());
     let modes = Memo::new(move |_| {

@@ -7,6 +7,7 @@ use leptos::prelude::*;
 
 use crate::engine::signal::stats::stats;
 use crate::ui::chart::Chart;
+use crate::ui::panels::fields::keep_choice;
 use crate::ui::panels::nn::MODEL_OUTPUTS;
 use crate::ui::panels::results::{psd, signal_label};
 use crate::ui::plot::{Line, LinePlot, PALETTE};
@@ -21,7 +22,7 @@ struct Shown {
     split: usize,
 }
 
-#[derive(Clone, Copy, PartialEq, Eq)]
+#[derive(Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 enum Prediction {
     Osa,
     Mpo,
@@ -31,6 +32,7 @@ enum Prediction {
 pub fn ValidationPanel() -> impl IntoView {
     let state = expect_context::<AppState>();
     let prediction = RwSignal::new(Prediction::Mpo);
+    keep_choice(state, "validation.prediction", prediction);
     let selected = Memo::new(move |_| {
         let id = state.selected_model.get();
         state.models.with(|ms| {
