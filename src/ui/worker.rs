@@ -21,7 +21,7 @@ fn post(scope: &DedicatedWorkerGlobalScope, event: &JobEvent) {
     }
 }
 
-/// Entry point of the worker binary.
+/// Entry point in the job worker (`www/job_worker.js`), called by `main` when there is no `window`.
 pub fn start() {
     let scope: DedicatedWorkerGlobalScope = js_sys::global().unchecked_into();
     let reply = scope.clone();
