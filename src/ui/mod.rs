@@ -1,7 +1,8 @@
 //! The Leptos page over the engine (wasm32 only). `state` owns the engine
 //! objects the page shows; `panels` are the sections; `plot` and `chart` draw;
-//! `jobs` and `worker` are the two ends of the background worker; `browser`
-//! wraps storage, downloads, the URL and the clock.
+//! `jobs` and `worker` are the two ends of the background worker; `slices`
+//! runs long main-thread work a task at a time; `browser` wraps storage,
+//! downloads, the URL and the clock.
 
 mod app;
 mod browser;
@@ -9,6 +10,7 @@ mod chart;
 mod jobs;
 mod panels;
 mod plot;
+mod slices;
 mod state;
 pub mod worker;
 

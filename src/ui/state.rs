@@ -247,16 +247,9 @@ impl AppState {
                 }
             } else if params::field(k).is_some() {
                 // Raw text as given: the form shows any error beside the field.
-                let v: String = v
-                    .chars()
-                    .take(crate::engine::session::MAX_FIELD_CHARS)
-                    .collect();
-                self.set_text(k, v);
+                self.set_text(k, field_text(v));
             } else if control_field(k).is_some() {
-                let v: String = v
-                    .chars()
-                    .take(crate::engine::session::MAX_FIELD_CHARS)
-                    .collect();
+                let v = field_text(v);
                 self.settings.update(|m| {
                     m.insert(format!("control.{k}"), v);
                 });
@@ -325,6 +318,13 @@ impl Default for AppState {
     fn default() -> Self {
         Self::new()
     }
+}
+
+/// A field's raw text from outside (the URL), cut to the length a session keeps.
+fn field_text(v: &str) -> String {
+    v.chars()
+        .take(crate::engine::session::MAX_FIELD_CHARS)
+        .collect()
 }
 
 /// The preset's raw text for every field.

@@ -20,24 +20,11 @@ use crate::ui::chart::Chart;
 use crate::ui::panels::fields::{NumberSetting, SettingField, keep_choice};
 use crate::ui::panels::results::decimated;
 use crate::ui::plot::{Line, LinePlot, PALETTE};
+use crate::ui::slices::run_in_slices;
 use crate::ui::state::AppState;
 
 /// A setting of [`crate::engine::control::CONTROL_FIELDS`] with its default,
 /// kept as `control.<key>`.
-/// Advances `run` for about 25 ms (as the Simulation section's slices);
-/// `Ok(true)` when it is complete.
-fn control_slice(run: &mut ClosedLoop) -> Result<bool, ControlError> {
-    let started = browser::now_ms();
-    loop {
-        if run.step_n(4096)? {
-            return Ok(true);
-        }
-        if browser::now_ms() - started > 25.0 {
-            return Ok(false);
-        }
-    }
-}
-
 fn setting(state: AppState, key: &str) -> NumberSetting {
     unkept_setting(key).kept(state, format!("control.{key}"))
 }
@@ -225,7 +212,7 @@ pub fn ControlPanel() -> impl IntoView {
                 return;
             }
         };
-        let mut run = match ClosedLoop::new(&setup, &cfg) {
+        let run = match ClosedLoop::new(&setup, &cfg) {
             Ok(run) => run,
             Err(e) => {
                 failed.set(true);
@@ -261,31 +248,23 @@ pub fn ControlPanel() -> impl IntoView {
             failed.set(true);
             status.set(format!("Controller run stopped: {e}"));
         };
+        let progress = move |run: &ClosedLoop| {
+            let (steps, total) = run.progress();
+            failed.set(false);
+            status.set(format!(
+                "Running the controller… {:.0} %",
+                100.0 * steps as f64 / total.max(1) as f64
+            ));
+        };
         // As "Simulate": slices of about 25 ms, the rest in later tasks.
-        match control_slice(&mut run) {
-            Ok(true) => return done(run.finish()),
-            Ok(false) => {}
-            Err(e) => return stopped(e),
-        }
-        wasm_bindgen_futures::spawn_local(async move {
-            loop {
-                let (steps, total) = run.progress();
-                failed.set(false);
-                status.set(format!(
-                    "Running the controller… {:.0} %",
-                    100.0 * steps as f64 / total.max(1) as f64
-                ));
-                browser::next_task().await;
-                if run_generation.get_value() != generation {
-                    return;
-                }
-                match control_slice(&mut run) {
-                    Ok(true) => return done(run.finish()),
-                    Ok(false) => {}
-                    Err(e) => return stopped(e),
-                }
-            }
-        });
+        run_in_slices(
+            run,
+            |run| run.step_n(4096),
+            move || run_generation.get_value() == generation,
+            progress,
+            move |run| done(run.finish()),
+            stopped,
+        );
     };
     let cancel = move |_| {
         run_generation.set_value(run_generation.get_value() + 1);

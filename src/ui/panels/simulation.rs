@@ -15,11 +15,8 @@ use crate::ui::browser;
 use crate::ui::chart::Chart;
 use crate::ui::panels::fields::{ParamField, keep_choice};
 use crate::ui::panels::results::time_plot;
+use crate::ui::slices::run_in_slices;
 use crate::ui::state::AppState;
-
-/// Longest stretch of simulation per browser task, ms: under the 50 ms at
-/// which a task counts as long and the page starts to feel stuck.
-const SLICE_MS: f64 = 25.0;
 
 /// Runs the FD simulation of the form's setup and makes it the current run
 /// (and, with `replace_data`, the current data set); see [`run_sliced`].
@@ -56,8 +53,8 @@ pub fn run_simulation(state: AppState, announce: bool, replace_data: bool) {
 }
 
 /// Runs the simulation of `setup`: `done` gets the result and the wall time
-/// (ms), `failed` the reason. A run that takes longer than one slice of
-/// [`SLICE_MS`] continues in later tasks, so the page keeps painting; it
+/// (ms), `failed` the reason. A run that takes longer than one slice
+/// ([`run_in_slices`]) continues in later tasks, so the page keeps painting; it
 /// shows its progress in `state.sim_progress`, and Cancel (or a newer run)
 /// stops it. Returns whether the run continues in the background.
 pub fn run_sliced(
@@ -66,7 +63,7 @@ pub fn run_sliced(
     done: impl FnOnce(Simulation, f64) + 'static,
     failed: impl FnOnce(String) + 'static,
 ) -> bool {
-    let mut run = match Simulator::new(setup) {
+    let run = match Simulator::new(setup) {
         Ok(run) => run,
         Err(e) => {
             failed(e.to_string());
@@ -75,42 +72,21 @@ pub fn run_sliced(
     };
     let generation = state.sim_generation.get_value() + 1;
     state.sim_generation.set_value(generation);
-    let current = move || state.sim_generation.get_value() == generation;
     let started = browser::now_ms();
-    let finish = move |run: Simulator| {
-        state.sim_progress.set(None);
-        done(run.finish(), browser::now_ms() - started);
-    };
-    let stop = move |e: SimError| {
-        state.sim_progress.set(None);
-        failed(e.to_string());
-    };
-    match slice(&mut run) {
-        Ok(true) => {
-            finish(run);
-            return false;
-        }
-        Ok(false) => {}
-        Err(e) => {
-            stop(e);
-            return false;
-        }
-    }
-    state.sim_progress.set(Some(run.progress()));
-    wasm_bindgen_futures::spawn_local(async move {
-        loop {
-            browser::next_task().await;
-            if !current() {
-                return;
-            }
-            match slice(&mut run) {
-                Ok(true) => return finish(run),
-                Ok(false) => state.sim_progress.set(Some(run.progress())),
-                Err(e) => return stop(e),
-            }
-        }
-    });
-    true
+    run_in_slices(
+        run,
+        advance_chunk,
+        move || state.sim_generation.get_value() == generation,
+        move |run| state.sim_progress.set(Some(run.progress())),
+        move |run| {
+            state.sim_progress.set(None);
+            done(run.finish(), browser::now_ms() - started);
+        },
+        move |e| {
+            state.sim_progress.set(None);
+            failed(e.to_string());
+        },
+    )
 }
 
 /// Stops the running simulation, if any; the previous run stays.
@@ -128,21 +104,11 @@ fn cancel_simulation(state: AppState) {
     ));
 }
 
-/// Advances `run` for about [`SLICE_MS`]; `Ok(true)` when it is complete.
-fn slice(run: &mut Simulator) -> Result<bool, SimError> {
-    // Chunks of about a million point updates, a millisecond or two.
+/// One chunk of `run`: about a million point updates, a millisecond or two.
+fn advance_chunk(run: &mut Simulator) -> Result<bool, SimError> {
     let (_, total) = run.progress();
     let per_step = run.point_updates() / total.max(1) as f64;
-    let chunk = ((1e6 / per_step.max(1.0)) as usize).max(64);
-    let started = browser::now_ms();
-    loop {
-        if run.advance(chunk)? {
-            return Ok(true);
-        }
-        if browser::now_ms() - started > SLICE_MS {
-            return Ok(false);
-        }
-    }
+    run.advance(((1e6 / per_step.max(1.0)) as usize).max(64))
 }
 
 /// Times the bare FD step at n = 200 for the form's arm (the page's figure
