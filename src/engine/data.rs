@@ -1,7 +1,7 @@
 //! Input-output data sets: named columns sampled at a fixed period, as
 //! simulated by the FD arm or imported from a measured CSV.
 //!
-//! The CSV contract (INTERFACES.md): header
+//! The CSV contract (docs/interfaces.md): header
 //! `t,torque,hub_angle,hub_velocity,hub_acceleration,end_displacement,end_deflection,end_velocity,end_acceleration`,
 //! SI units, first row at t = 0.
 //!

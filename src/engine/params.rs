@@ -4,7 +4,7 @@
 //!
 //! [`FIELDS`] lists every parameter with its CLI option name (also the URL
 //! query key), label, SI unit, valid range, default (the Sheffield preset of
-//! PHYSICS.md) and help. Per-field checks reject text that is not a number,
+//! docs/physics.md) and help. Per-field checks reject text that is not a number,
 //! NaN, infinities, values out of range and non-integers for integer fields.
 //! Cross-field checks then apply the FD limits, reported on the field a user
 //! would change:

@@ -14,7 +14,7 @@ const PLOT_RIGHT: f64 = 16.0;
 
 #[component]
 pub fn Chart(
-    /// Accessible name of the plot (INTERFACES.md), e.g. "Time response".
+    /// Accessible name of the plot (docs/interfaces.md), e.g. "Time response".
     label: &'static str,
     /// What to draw; `None` draws an empty frame.
     #[prop(into)]

@@ -41,7 +41,7 @@ impl Tab {
         Tab::Control,
     ];
 
-    /// The tab's accessible name (INTERFACES.md).
+    /// The tab's accessible name (docs/interfaces.md).
     pub fn label(self) -> &'static str {
         match self {
             Tab::Simulation => "Simulation",

@@ -65,7 +65,7 @@ fn sheffield_table_to_printed_precision() {
             assert!((f[3] - 102.6).abs() <= 0.05, "{}", f[3]);
         }
     }
-    // Derived constants of PHYSICS.md.
+    // Derived constants of docs/physics.md.
     let a = ArmParams::sheffield();
     assert!((a.second_moment() / 5.1924e-11 - 1.0).abs() < 1e-4);
     assert!((a.mass_per_length() / 0.16486 - 1.0).abs() < 1e-4);
@@ -168,7 +168,7 @@ fn fd_peaks_converge_to_the_analytic_modes_at_second_order() {
         let e20 = fd_mode_errors(&arm, 20);
         let e40 = fd_mode_errors(&arm, 40);
         eprintln!("payload {payload}: n=20 {e20:.3?} %, n=40 {e40:.3?} %");
-        // PHYSICS.md: "about" 0.4 / 0.8 / 2 % at n = 20 and 0.15 / 0.25 / 0.6 %
+        // docs/physics.md: "about" 0.4 / 0.8 / 2 % at n = 20 and 0.15 / 0.25 / 0.6 %
         // at n = 40. Its n = 20 figures are rough (0.4 → 0.15 is not the
         // fourfold fall it asks for); we hold n = 40 to them exactly and
         // n = 20 to them + 20 %. Measured here (also n = 80, release), payload 0:
@@ -267,7 +267,7 @@ fn hub_row_limit_brackets_the_true_edge() {
             ..ArmParams::sheffield()
         };
         let edge = hub_inertia_limit(&base, n, lambda) / HUB_LIMIT_MARGIN;
-        // PHYSICS.md: "about 3e-6 kg·m² or less for the Sheffield arm at n = 20".
+        // docs/physics.md: "about 3e-6 kg·m² or less for the Sheffield arm at n = 20".
         if n == 20 && lambda == 0.25 {
             assert!((edge - 3.168e-6).abs() < 1e-9, "{edge}");
         }

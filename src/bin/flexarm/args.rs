@@ -1,5 +1,5 @@
 //! Option groups shared by the `flexarm` subcommands: ARM, SIM and
-//! EXCITATION of INTERFACES.md. Every option is taken as raw text and
+//! EXCITATION of docs/interfaces.md. Every option is taken as raw text and
 //! validated by `engine::params` (the same code as the page), so a bad
 //! value gets the page's message, prefixed with the option name. Help texts
 //! come from `params::FIELDS`: unit, valid range and default.

@@ -3,7 +3,7 @@
 //! FD arm, for the simulation's duration.
 //!
 //! Output:
-//! - the record as CSV: the INTERFACES.md columns plus `reference` (the
+//! - the record as CSV: the docs/interfaces.md columns plus `reference` (the
 //!   shaped reference, rad), rows every `--sample-period` if given, else
 //!   every control period; to `--out FILE`, else stdout;
 //! - the figures as JSON (`{"controller": {...}, "figures": {...},

@@ -1,6 +1,6 @@
 //! `flexarm identify`: fit a model to one input-output pair of a CSV data
 //! set, validate it (OSA, MPO, correlation tests; `engine::validation`) and
-//! write the JSON report of INTERFACES.md to `--report` or stdout, and the
+//! write the JSON report of docs/interfaces.md to `--report` or stdout, and the
 //! model file (`engine::ident::ModelFile`) to `--model-out`.
 //!
 //! The record is split at `round(split · N)`: samples before it estimate,

@@ -1,5 +1,5 @@
 //! `flexarm`: the native command line over the same engine as the page.
-//! Subcommands and their contracts are in INTERFACES.md.
+//! Subcommands and their contracts are in docs/interfaces.md.
 
 #[cfg(not(target_arch = "wasm32"))]
 mod cli {

@@ -1,6 +1,6 @@
 //! `flexarm modes [ARM] [--count N]`: the analytic natural frequencies of
 //! the arm (Hz, ascending, rigid-body mode excluded) as
-//! `{"modes_hz":[f1, f2, …]}` on stdout (PHYSICS.md's closed form).
+//! `{"modes_hz":[f1, f2, …]}` on stdout (docs/physics.md's closed form).
 
 use crate::args::ArmArgs;
 use flexarm::engine::arm::{MAX_MODES, natural_frequencies};

@@ -1,5 +1,5 @@
 //! `flexarm simulate [ARM] [SIM] [EXCITATION] [--out FILE]`: one FD run of
-//! the arm, written as the CSV of INTERFACES.md (header
+//! the arm, written as the CSV of docs/interfaces.md (header
 //! `t,torque,hub_angle,…,end_acceleration`, SI units, first row at t = 0)
 //! to FILE or stdout.
 

@@ -1,4 +1,4 @@
-//! The explicit finite-difference solver of the arm (PHYSICS.md, "Finite
+//! The explicit finite-difference solver of the arm (docs/physics.md, "Finite
 //! differences"), O(n) per step with three preallocated level buffers.
 //!
 //! Grid `x_i = iΔx`, `Δx = L/n`, unknowns `y_1 … y_n` (total displacement,
@@ -549,7 +549,7 @@ mod tests {
 
     #[test]
     fn dt_matches_physics_md() {
-        // PHYSICS.md: 0.24 ms at n = 20, λ = 0.25; 15 µs at n = 80.
+        // docs/physics.md: 0.24 ms at n = 20, λ = 0.25; 15 µs at n = 80.
         let arm = ArmParams::sheffield();
         let s = FdSolver::new(&arm, 20, 0.25).unwrap();
         assert!((s.dt() - 2.436e-4).abs() < 2e-7, "{}", s.dt());

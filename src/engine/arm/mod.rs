@@ -2,7 +2,7 @@
 //! settings, the finite-difference solver ([`FdSolver`]) and the analytic
 //! natural frequencies ([`natural_frequencies`]).
 //!
-//! Model (PHYSICS.md): a pinned-free Euler-Bernoulli beam of length `L` with
+//! Model (docs/physics.md): a pinned-free Euler-Bernoulli beam of length `L` with
 //! hub inertia `I_h` and tip payload `M_p`, driven by a hub torque `τ`:
 //!
 //! ```text
@@ -25,7 +25,7 @@ pub use modes::{MAX_MODES, eigenvalues, frequency_equation, natural_frequencies}
 use serde::{Deserialize, Serialize};
 
 /// Physical parameters of the arm, SI units. `Default` is the Sheffield rig
-/// of PHYSICS.md ([`ArmParams::sheffield`]).
+/// of docs/physics.md ([`ArmParams::sheffield`]).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ArmParams {
     /// Beam length `L` from the hub axis to the tip, m (Sheffield: 0.96).

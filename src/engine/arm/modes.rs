@@ -1,5 +1,5 @@
 //! Analytic natural frequencies of the pinned-free beam with hub inertia and
-//! tip payload: the oracle the FD solver is checked against (PHYSICS.md).
+//! tip payload: the oracle the FD solver is checked against (docs/physics.md).
 //!
 //! With `β⁴ = m ω²/EI`, `λ = βL`, `η = I_h/(m L³)`, `μ = M_p/(m L)` the
 //! frequency equation is
@@ -107,7 +107,7 @@ pub fn natural_frequencies(arm: &ArmParams, count: usize) -> Vec<f64> {
 mod tests {
     use super::*;
 
-    /// The 3×3 determinant of PHYSICS.md in (A, C, D), independent of the
+    /// The 3×3 determinant of docs/physics.md in (A, C, D), independent of the
     /// closed form.
     fn det3(beta: f64, arm: &ArmParams) -> f64 {
         let m = arm.mass_per_length();

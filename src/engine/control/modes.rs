@@ -4,7 +4,7 @@
 //! Under hub PD control the hub is no longer free: at a frequency ω the
 //! controller adds `-Kp θ` (and `-Kd θ̇`, left out here) to the hub moment
 //! balance `I_h θ̈ - EI y_xx(0) = τ`. A torsional spring `Kp` enters the
-//! frequency equation of PHYSICS.md exactly as an inertia `-Kp/ω²` does, so
+//! frequency equation of docs/physics.md exactly as an inertia `-Kp/ω²` does, so
 //! with `ω² = λ⁴ EI/(m L⁴)`
 //!
 //! ```text

@@ -19,7 +19,7 @@
 //!   states (never all-zero).
 //! - **Random**: uniform in [-A, A] from `Xoshiro256PlusPlus::seed_from_u64(seed)`,
 //!   held for one pulse width.
-//! - **Bang-bang** (INTERFACES.md): +A on [0, w), −A on [w, 2w), then 0, with
+//! - **Bang-bang** (docs/interfaces.md): +A on [0, w), −A on [w, 2w), then 0, with
 //!   `w` rounded to whole FD steps so the net impulse is exactly zero.
 
 use rand::{RngExt, SeedableRng};

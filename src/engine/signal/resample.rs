@@ -1,5 +1,5 @@
 //! Causal anti-alias resampling from the FD step to the identification
-//! sample period (PHYSICS.md, "Data for identification").
+//! sample period (docs/physics.md §4, "Sampling the run for identification").
 //!
 //! The sample period `T` is rounded to `k` whole FD steps (`T = kΔt`). For
 //! `k ≥ 2` every channel passes the same causal 6th-order Butterworth

@@ -24,7 +24,7 @@
 //! Lags reported: `ee` and `e_eu` on `0..=max_lag`; `ue`, `u2e`, `u2e2` on
 //! `-max_lag..=max_lag` (negative τ: the residual leads the input, which
 //! shows feedback rather than a model defect). `within_band` is the fraction
-//! with `|φ| ≤ band` over the contract's lags (INTERFACES.md): `1..=max_lag`
+//! with `|φ| ≤ band` over the contract's lags (docs/interfaces.md): `1..=max_lag`
 //! for `ee`, `0..=max_lag` for the others.
 //!
 //! Verdict (`passed`). White residuals put each lag outside the band with

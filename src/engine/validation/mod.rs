@@ -1,6 +1,6 @@
 //! Model validation: one-step-ahead (OSA) and model predicted output (MPO,
 //! seed eq. 14) predictions, fit metrics, the five correlation tests of seed
-//! eq. 17–18, and the `identify` report (INTERFACES.md).
+//! eq. 17–18, and the `identify` report (docs/interfaces.md).
 //!
 //! - [`predict`]: OSA and MPO of any [`Predictor`], divergence capping
 //! - [`metrics`]: SSE, MSE, RRSE, fit %

@@ -1,4 +1,4 @@
-//! The identification report: the JSON of `flexarm identify` (INTERFACES.md)
+//! The identification report: the JSON of `flexarm identify` (docs/interfaces.md)
 //! and the page's "Validation" export.
 //!
 //! ```text
