@@ -7,6 +7,7 @@
 //! - inputs: no panic from any user, URL or file text (property tests)
 //! - control: closed-loop PD, input shaping, saturation
 //! - identification: LS ARX and MLP free runs on the default FD data
+//! - sweep: parameter sweeps (FD modes against the analytic ones), `flexarm sweep`
 #[path = "integration/control.rs"]
 mod control;
 #[path = "integration/fd.rs"]
@@ -21,5 +22,7 @@ mod inputs;
 mod nn;
 #[path = "integration/signal.rs"]
 mod signal;
+#[path = "integration/sweep.rs"]
+mod sweep;
 #[path = "integration/validation.rs"]
 mod validation;

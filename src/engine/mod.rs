@@ -13,6 +13,7 @@
 //! - [`validation`]: OSA / MPO predictions, metrics, correlation tests, reports
 //! - [`session`]: versioned session files (form, data, models) for export and storage
 //! - [`control`]: closed-loop hub-angle control test-bed
+//! - [`sweep`]: parameter sweeps: analytic and FD-measured modes against payload, hub inertia, …
 
 pub mod arm;
 pub mod control;
@@ -25,4 +26,5 @@ pub mod params;
 pub mod session;
 pub mod signal;
 pub mod simulate;
+pub mod sweep;
 pub mod validation;

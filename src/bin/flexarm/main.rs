@@ -26,6 +26,8 @@ mod cli {
         Identify(super::identify::IdentifyArgs),
         /// Closed-loop hub-angle control test-bed; CSV and JSON figures.
         Control(super::control::ControlArgs),
+        /// Analytic and FD-measured modes against one parameter; JSON.
+        Sweep(super::sweep::SweepArgs),
     }
 
     pub fn main() -> std::process::ExitCode {
@@ -35,6 +37,7 @@ mod cli {
             Command::Modes(a) => super::modes::run(a),
             Command::Identify(a) => super::identify::run(a),
             Command::Control(a) => super::control::run(a),
+            Command::Sweep(a) => super::sweep::run(a),
         };
         match result {
             Ok(()) => std::process::ExitCode::SUCCESS,
@@ -60,6 +63,8 @@ mod identify_nn;
 mod modes;
 #[cfg(not(target_arch = "wasm32"))]
 mod simulate;
+#[cfg(not(target_arch = "wasm32"))]
+mod sweep;
 
 #[cfg(not(target_arch = "wasm32"))]
 fn main() -> std::process::ExitCode {

@@ -225,6 +225,23 @@ impl Spectrum {
         }
     }
 
+    /// The peak at bin `k` (`1 ≤ k < len - 1`), refined by the parabola
+    /// through the log PSD of bins `k - 1, k, k + 1` (see [`Spectrum::peaks`]).
+    pub fn refined_peak(&self, k: usize) -> Peak {
+        let ln = |p: f64| p.max(f64::MIN_POSITIVE).ln();
+        let (a, b, c) = (ln(self.psd[k - 1]), ln(self.psd[k]), ln(self.psd[k + 1]));
+        let denom = a - 2.0 * b + c;
+        let p = if denom < 0.0 {
+            (0.5 * (a - c) / denom).clamp(-0.5, 0.5)
+        } else {
+            0.0
+        };
+        Peak {
+            freq: self.freqs[k] + p * self.bin_width(),
+            level: (b - 0.25 * (a - c) * p).exp(),
+        }
+    }
+
     /// The `count` strongest local maxima (excluding the end bins), at least
     /// `min_separation_hz` apart (a weaker peak closer than that to a stronger
     /// one is skipped), returned in ascending frequency.
@@ -239,23 +256,9 @@ impl Spectrum {
         if count == 0 || n < 3 {
             return Vec::new();
         }
-        let df = self.bin_width();
-        let ln = |p: f64| p.max(f64::MIN_POSITIVE).ln();
         let mut candidates: Vec<Peak> = (1..n - 1)
             .filter(|&k| self.psd[k] > self.psd[k - 1] && self.psd[k] >= self.psd[k + 1])
-            .map(|k| {
-                let (a, b, c) = (ln(self.psd[k - 1]), ln(self.psd[k]), ln(self.psd[k + 1]));
-                let denom = a - 2.0 * b + c;
-                let p = if denom < 0.0 {
-                    (0.5 * (a - c) / denom).clamp(-0.5, 0.5)
-                } else {
-                    0.0
-                };
-                Peak {
-                    freq: self.freqs[k] + p * df,
-                    level: (b - 0.25 * (a - c) * p).exp(),
-                }
-            })
+            .map(|k| self.refined_peak(k))
             .collect();
         candidates.sort_by(|x, y| y.level.total_cmp(&x.level));
         let sep = if min_separation_hz.is_finite() {

@@ -1,0 +1,399 @@
+//! Parameter sweeps: how the arm's resonances move as one parameter
+//! (payload, hub inertia, length, thickness or damping) runs over a range.
+//!
+//! For each of `K` evenly spaced values the sweep reports the analytic
+//! natural frequencies ([`natural_frequencies`], the oracle) and the modes
+//! measured on an FD run of that arm ([`fd_modes`]: the prominent peaks of
+//! the end deflection's spectrum under a broadband torque, refined between
+//! bins), `None` where the FD spectrum shows fewer resonances than asked.
+//!
+//! The values are independent, so a caller may run them in any order and on
+//! any number of threads or workers ([`SweepPlan::setup_at`] and
+//! [`measure`]); the result is the same bit for bit. [`SweepPlan::new`]
+//! checks everything before anything runs: the range, the step count, every
+//! value's FD limits and the total cost ([`MAX_SWEEP_POINT_UPDATES`]).
+
+mod fd_modes;
+
+pub use fd_modes::{FdModes, PROMINENCE, fd_modes};
+
+use serde::{Deserialize, Serialize};
+
+use crate::engine::arm::{FdError, FdSolver, natural_frequencies};
+use crate::engine::params::{self, FieldError, FieldSpec, Setup};
+use crate::engine::signal::excitation::{DEFAULT_AMPLITUDE, DEFAULT_SEED};
+use crate::engine::signal::{Excitation, ExcitationKind};
+
+/// Fewest and most values of a sweep.
+pub const MIN_STEPS: usize = 2;
+pub const MAX_STEPS: usize = 100;
+/// Most modes per value (the page's chart and table stay readable).
+pub const MAX_SWEEP_MODES: usize = 10;
+/// Modes per value unless asked otherwise: the three the default 5 ms
+/// sample period resolves (mode 4 of the default arm, 102.6 Hz, is above
+/// its 70 Hz anti-alias cutoff).
+pub const DEFAULT_SWEEP_MODES: usize = 3;
+/// Most FD point updates (segments × steps) of a whole sweep: the cost of
+/// the longest single run the form allows ([`params::MAX_POINT_UPDATES`]).
+pub const MAX_SWEEP_POINT_UPDATES: f64 = params::MAX_POINT_UPDATES;
+
+/// The parameter a sweep varies.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum SweepParam {
+    #[default]
+    Payload,
+    HubInertia,
+    Length,
+    Thickness,
+    Damping,
+}
+
+impl SweepParam {
+    pub const ALL: [SweepParam; 5] = [
+        SweepParam::Payload,
+        SweepParam::HubInertia,
+        SweepParam::Length,
+        SweepParam::Thickness,
+        SweepParam::Damping,
+    ];
+
+    /// The CLI option / URL key of the parameter ("hub-inertia").
+    pub fn key(self) -> &'static str {
+        match self {
+            SweepParam::Payload => "payload",
+            SweepParam::HubInertia => "hub-inertia",
+            SweepParam::Length => "length",
+            SweepParam::Thickness => "thickness",
+            SweepParam::Damping => "damping",
+        }
+    }
+
+    /// The parameter's form field (label, unit, range).
+    pub fn spec(self) -> &'static FieldSpec {
+        params::field(self.key()).expect("sweep parameters are form fields")
+    }
+
+    /// The parameter named `key` ("payload", …), or a message listing them.
+    pub fn parse(key: &str) -> Result<SweepParam, FieldError> {
+        SweepParam::ALL
+            .into_iter()
+            .find(|p| p.key() == key.trim())
+            .ok_or_else(|| FieldError {
+                key: "param",
+                message: format!(
+                    "parameter must be one of payload, hub-inertia, length, thickness, damping, got '{}'",
+                    key.trim()
+                ),
+            })
+    }
+
+    /// `setup` with this parameter set to `value`.
+    pub fn apply(self, setup: &Setup, value: f64) -> Setup {
+        let mut s = *setup;
+        match self {
+            SweepParam::Payload => s.arm.payload = value,
+            SweepParam::HubInertia => s.arm.hub_inertia = value,
+            SweepParam::Length => s.arm.length = value,
+            SweepParam::Thickness => s.arm.thickness = value,
+            SweepParam::Damping => s.arm.damping = value,
+        }
+        s
+    }
+}
+
+/// The raw text of a sweep's own settings (the CLI options, the page's fields).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct SweepText {
+    pub param: String,
+    pub from: String,
+    pub to: String,
+    pub steps: String,
+    /// Empty = [`DEFAULT_SWEEP_MODES`].
+    pub modes: String,
+}
+
+/// A checked sweep: the base setup, the parameter and its values.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SweepPlan {
+    pub base: Setup,
+    pub param: SweepParam,
+    pub values: Vec<f64>,
+    pub modes: usize,
+}
+
+/// `what` (e.g. "steps") as a whole number in `min..=max`.
+fn parse_count(key: &'static str, text: &str, min: usize, max: usize) -> Result<usize, FieldError> {
+    let t = text.trim();
+    match t.parse::<usize>() {
+        Ok(n) if (min..=max).contains(&n) => Ok(n),
+        _ => Err(FieldError {
+            key,
+            message: format!("{key} must be a whole number in {min}..={max}, got '{t}'"),
+        }),
+    }
+}
+
+impl SweepPlan {
+    /// Checks a sweep of `base` (already validated) before anything runs.
+    /// Errors carry the key of the setting to fix: `param`, `from`, `to`,
+    /// `steps` or `modes`. A value whose FD run the form would refuse is
+    /// reported on `from` (the first value) or `to` (any later one), naming
+    /// the value; a sweep costing more than [`MAX_SWEEP_POINT_UPDATES`] on
+    /// `steps`.
+    pub fn new(base: &Setup, text: &SweepText) -> Result<SweepPlan, Vec<FieldError>> {
+        let mut errors = Vec::new();
+        let param = SweepParam::parse(&text.param).map_err(|e| vec![e])?;
+        let spec = param.spec();
+        let bound = |key: &'static str, label: &'static str, t: &str| {
+            let s = FieldSpec {
+                key,
+                label,
+                ..*spec
+            };
+            params::parse_field(&s, t)
+        };
+        let from = bound("from", "From", &text.from)
+            .map_err(|e| errors.push(e))
+            .ok();
+        let to = bound("to", "To", &text.to).map_err(|e| errors.push(e)).ok();
+        let steps = parse_count("steps", &text.steps, MIN_STEPS, MAX_STEPS)
+            .map_err(|e| errors.push(e))
+            .ok();
+        let modes = if text.modes.trim().is_empty() {
+            Some(DEFAULT_SWEEP_MODES)
+        } else {
+            parse_count("modes", &text.modes, 1, MAX_SWEEP_MODES)
+                .map_err(|e| errors.push(e))
+                .ok()
+        };
+        if let (Some(a), Some(b)) = (from, to)
+            && b <= a
+        {
+            errors.push(FieldError {
+                key: "to",
+                message: format!(
+                    "to ({}) must be greater than from ({a}), got {b}",
+                    spec.unit
+                ),
+            });
+        }
+        let (Some(a), Some(b), Some(k), Some(modes), true) =
+            (from, to, steps, modes, errors.is_empty())
+        else {
+            return Err(errors);
+        };
+        // Evenly spaced, both ends exact.
+        let values: Vec<f64> = (0..k)
+            .map(|i| {
+                if i + 1 == k {
+                    b
+                } else {
+                    a + (b - a) * i as f64 / (k - 1) as f64
+                }
+            })
+            .collect();
+        let plan = SweepPlan {
+            base: *base,
+            param,
+            values,
+            modes,
+        };
+        let mut cost = 0.0;
+        for (i, &v) in plan.values.iter().enumerate() {
+            let s = plan.setup_at(i);
+            // The form's own checks (FD limits) on this value's setup.
+            if let Err(e) =
+                Setup::from_text(|key| s.value(key).map(|x| x.to_string()), s.excitation.kind)
+            {
+                let key = if i == 0 { "from" } else { "to" };
+                return Err(vec![FieldError {
+                    key,
+                    message: format!(
+                        "at {} = {v} {} (value {} of {k}): {}",
+                        spec.label.to_lowercase(),
+                        spec.unit,
+                        i + 1,
+                        e[0].message
+                    ),
+                }]);
+            }
+            cost += s.sim.duration / s.fd_dt() * s.sim.segments as f64;
+        }
+        if cost > MAX_SWEEP_POINT_UPDATES {
+            return Err(vec![FieldError {
+                key: "steps",
+                message: format!(
+                    "steps: the sweep would cost {cost:.3e} FD point updates, at most {MAX_SWEEP_POINT_UPDATES:e}: use fewer steps, fewer segments or a shorter duration, got {k}"
+                ),
+            }]);
+        }
+        Ok(plan)
+    }
+
+    /// The setup of value `i`: the base with the parameter set.
+    pub fn setup_at(&self, i: usize) -> Setup {
+        self.param.apply(&self.base, self.values[i])
+    }
+
+    /// Runs every value here, one after another (see [`SweepResult::from_points`]).
+    pub fn run(&self) -> Result<SweepResult, FdError> {
+        let points = (0..self.values.len())
+            .map(|i| measure(&self.setup_at(i), self.modes))
+            .collect::<Result<Vec<_>, _>>()?;
+        Ok(SweepResult::from_points(self, points))
+    }
+}
+
+/// The torque of every sweep run: a bang-bang doublet of one FD step each
+/// way (+0.05 N·m, the form's default amplitude, then −0.05 N·m, then
+/// nothing), so the record is the arm's free vibration after a broadband
+/// kick. A doublet of width `w` carries `|τ(f)| ∝ sin²(πfw)/f`, nonzero up
+/// to `1/w = 1/Δt`, above every FD mode (see [`measure`]).
+///
+/// Why not a random or PRBS torque, as for identification: under a
+/// stationary random torque an undamped mode's response over a few seconds
+/// is a narrow band whose spectral peak wanders with the torque's own
+/// random spectrum near it, measured up to 1.7 % off at n = 40 on the
+/// default arm (mode 1, any segment length). Free vibration is a sum of
+/// decaying sinusoids, whose Hann-windowed peaks interpolate to a few
+/// hundredths of a bin.
+pub fn broadband(setup: &Setup) -> Excitation {
+    Excitation {
+        kind: ExcitationKind::BangBang,
+        amplitude: DEFAULT_AMPLITUDE,
+        pulse_width: setup.fd_dt(),
+        seed: DEFAULT_SEED,
+    }
+}
+
+/// One value's modes.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SweepPoint {
+    /// The analytic natural frequencies, Hz (the first `modes`).
+    pub analytic_hz: Vec<f64>,
+    /// The FD modes, Hz; `None` where not found.
+    pub fd_hz: Vec<Option<f64>>,
+}
+
+/// Runs the FD solver of `setup` for its duration under [`broadband`] and
+/// measures its first `modes` modes on the end deflection (and gives the
+/// analytic ones beside them).
+///
+/// The deflection is read at every FD step, neither filtered nor
+/// decimated to the sample period: a mode above half the sample rate would
+/// alias into the band (measured: mode 4 of the pinned arm, 145 Hz, shows
+/// at 56 Hz through the 70 Hz anti-alias filter of a 5 ms period, 45 dB
+/// above its surroundings, because free vibration has no noise floor to
+/// hide it). At the step rate nothing aliases: the explicit scheme is
+/// stable only while every FD mode has `ωΔt < 2`, i.e. `f < 1/(πΔt)`,
+/// below the Nyquist frequency `1/(2Δt)`. The sample period therefore
+/// plays no part in a sweep.
+pub fn measure(setup: &Setup, modes: usize) -> Result<SweepPoint, FdError> {
+    let mut solver = FdSolver::new(&setup.arm, setup.sim.segments, setup.sim.stability)?;
+    let dt = solver.dt();
+    let steps = ((setup.sim.duration / dt + 1e-9).floor() as usize + 1).max(2);
+    let kick = broadband(setup).generate(dt, 2);
+    let mut x = Vec::with_capacity(steps);
+    for j in 0..steps {
+        solver.step(kick.get(j).copied().unwrap_or(0.0))?;
+        x.push(solver.outputs().end_deflection);
+    }
+    Ok(SweepPoint {
+        analytic_hz: natural_frequencies(&setup.arm, modes),
+        fd_hz: fd_modes(&x, dt, 0.5 / dt, modes).modes_hz,
+    })
+}
+
+/// A whole sweep: the JSON of `flexarm sweep` (INTERFACES.md).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SweepResult {
+    /// The parameter's key, e.g. "payload".
+    pub param: String,
+    /// Its SI unit, e.g. "kg".
+    pub unit: String,
+    pub values: Vec<f64>,
+    /// Per value, the analytic modes (Hz).
+    pub analytic_hz: Vec<Vec<f64>>,
+    /// Per value, the FD modes (Hz), `null` where not found.
+    pub fd_hz: Vec<Vec<Option<f64>>>,
+}
+
+impl SweepResult {
+    /// Assembles the result from the points of every value, in order.
+    pub fn from_points(plan: &SweepPlan, points: Vec<SweepPoint>) -> SweepResult {
+        let (analytic_hz, fd_hz) = points.into_iter().map(|p| (p.analytic_hz, p.fd_hz)).unzip();
+        SweepResult {
+            param: plan.param.key().into(),
+            unit: plan.param.spec().unit.into(),
+            values: plan.values.clone(),
+            analytic_hz,
+            fd_hz,
+        }
+    }
+
+    /// Compact JSON.
+    pub fn to_json(&self) -> String {
+        serde_json::to_string(self).unwrap_or_default()
+    }
+
+    /// The result as CSV: `<param> (<unit>),analytic_1_hz,…,fd_1_hz,…`, one
+    /// row per value, an empty cell where an FD mode was not found.
+    pub fn to_csv(&self) -> String {
+        let n = self.analytic_hz.first().map_or(0, Vec::len);
+        let mut out = format!("{} ({})", self.param, self.unit);
+        for kind in ["analytic", "fd"] {
+            for k in 1..=n {
+                out.push_str(&format!(",{kind}_{k}_hz"));
+            }
+        }
+        out.push('\n');
+        for (i, v) in self.values.iter().enumerate() {
+            out.push_str(&format!("{v}"));
+            for k in 0..n {
+                let a = self.analytic_hz[i].get(k);
+                out.push(',');
+                if let Some(a) = a {
+                    out.push_str(&format!("{a}"));
+                }
+            }
+            for k in 0..n {
+                out.push(',');
+                if let Some(Some(f)) = self.fd_hz[i].get(k) {
+                    out.push_str(&format!("{f}"));
+                }
+            }
+            out.push('\n');
+        }
+        out
+    }
+
+    /// Checks the shape (for a result read back from storage or a session).
+    pub fn check(&self) -> Result<(), String> {
+        let k = self.values.len();
+        if SweepParam::parse(&self.param).is_err() {
+            return Err(format!("unknown sweep parameter '{}'", self.param));
+        }
+        if !(MIN_STEPS..=MAX_STEPS).contains(&k)
+            || self.analytic_hz.len() != k
+            || self.fd_hz.len() != k
+        {
+            return Err("the sweep's rows do not match its values".into());
+        }
+        let all_finite = self.values.iter().all(|v| v.is_finite())
+            && self.analytic_hz.iter().flatten().all(|v| v.is_finite())
+            && self.fd_hz.iter().flatten().flatten().all(|v| v.is_finite());
+        let widths_ok = self
+            .analytic_hz
+            .iter()
+            .zip(&self.fd_hz)
+            .all(|(a, f)| a.len() <= MAX_SWEEP_MODES && f.len() <= MAX_SWEEP_MODES);
+        if !all_finite || !widths_ok {
+            return Err("the sweep holds a non-finite value or too many modes".into());
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests;
