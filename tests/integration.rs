@@ -1,6 +1,7 @@
 //! Native integration tests, one binary. Modules:
 //! - fd: analytic limits, FD convergence to the analytic modes, stability, divergence, excitations
 //! - signal: spectra (Welch, Parseval, peaks), CSV round trip and refusal of malformed files
+//! - import: headerless archive-format tables and ';'-separated CSV, refusals with line and reason
 //! - validation: metrics, OSA/MPO, correlation tests, LS ARX recovery, the identify report
 //! - nn: MLP/RBF, Jacobian, LM, NARX recovery
 //! - ga: operators, convergence, ARX fitting against least squares
@@ -16,6 +17,8 @@ mod fd;
 mod ga;
 #[path = "integration/identification.rs"]
 mod identification;
+#[path = "integration/import.rs"]
+mod import;
 #[path = "integration/inputs.rs"]
 mod inputs;
 #[path = "integration/nn.rs"]

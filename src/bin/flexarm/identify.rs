@@ -29,7 +29,10 @@ const MAX_CORRELATION_LAG: usize = 10_000;
 /// Options of `flexarm identify`.
 #[derive(clap::Args)]
 pub struct IdentifyArgs {
-    /// CSV data set (the `simulate` format; needs `t` or --sample-period).
+    /// Data file: CSV with a header (the `simulate` format, `,` or `;`
+    /// separated; needs `t` or --sample-period) or a headerless numeric table
+    /// (whitespace, tab, `,` or `;` separated; columns column1, column2, …;
+    /// needs --sample-period). Formats: docs/interfaces.md §2.
     #[arg(long, value_name = "FILE")]
     pub data: PathBuf,
     /// Output column to model, e.g. end_acceleration.
@@ -39,7 +42,7 @@ pub struct IdentifyArgs {
     /// or ls (least-squares ARX, the reference).
     #[arg(long, value_name = "METHOD", value_parser = ["mlp", "rbf", "ga", "ls"])]
     pub method: String,
-    /// Input column.
+    /// Input column (column1, column2, … in a headerless table).
     #[arg(long, value_name = "COLUMN", default_value = "torque")]
     pub input: String,
     /// Model structure.
@@ -70,7 +73,8 @@ pub struct IdentifyArgs {
         allow_negative_numbers = true
     )]
     pub seed: u64,
-    /// Sample period in seconds, for a file without a `t` column.
+    /// Sample period in seconds, for a file without a `t` column (always
+    /// needed for a headerless table; nothing is guessed).
     #[arg(long, value_name = "S", allow_negative_numbers = true)]
     pub sample_period: Option<f64>,
     /// Write the JSON report here instead of stdout.

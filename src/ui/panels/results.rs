@@ -287,14 +287,14 @@ pub fn ResultsPanel() -> impl IntoView {
                     <span class="spacer"></span>
                     <button on:click=export_csv disabled=move || state.data.with(|d| d.is_none())>"Export CSV"</button>
                     <button on:click=move |_| { if let Some(i) = file_input.get() { i.click(); } }>"Import data"</button>
-                    <input type="file" class="hidden-file" accept=".csv,text/csv,text/plain" node_ref=file_input aria-label="Data file" tabindex="-1" on:change=on_file/>
+                    <input type="file" class="hidden-file" accept=".csv,.dat,.txt,.asc,text/csv,text/plain" node_ref=file_input aria-label="Data file" tabindex="-1" on:change=on_file/>
                     <label for="import-period">"Import sample period (s)"</label>
-                    <input id="import-period" type="text" class="w10" placeholder="from the t column" prop:value=move || import_period.get()
+                    <input id="import-period" type="text" class="w10" placeholder="from t; needed if no header" prop:value=move || import_period.get()
                         on:input=move |ev| import_period.set(event_target_value(&ev))/>
                 </div>
                 {move || import_message.get().map(|(err, m)| view! { <p role="alert" class:error-text=err>{m}</p> })}
                 <p class="muted">{move || state.data.with(|d| d.as_ref().map_or_else(
-                    || "No data yet: run a simulation (Simulation tab) or import a measured CSV.".to_string(),
+                    || "No data yet: run a simulation (Simulation tab) or import a measured file.".to_string(),
                     |d| format!("Data: {} · {} samples at {} s", d.source, d.len(), period_text(d.sample_period))))}
                     {move || state.reference.with(|r| r.as_ref().map(|r| format!(" · reference: {}", r.data.source)))}
                 </p>
