@@ -298,6 +298,7 @@ mod tests {
             columns: vec![vec![0.0, 1.0, -1.0], vec![0.0, 0.5, 0.25]],
             sample_period: 0.005,
             source: "test".into(),
+            name: "test.csv".into(),
         };
         let settings = BTreeMap::from([("nn.epochs".to_string(), "30".to_string())]);
         Session::new(fields, "random", Some(data), true, vec![], settings)

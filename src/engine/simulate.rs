@@ -255,12 +255,21 @@ impl Simulator {
             held_pulse_width(e.pulse_width, dt, self.factor),
             e.seed
         );
+        // Short enough for a table cell; what tells two runs apart most often.
+        let name = format!(
+            "simulation ({} seed {}, {} s, payload {} kg)",
+            e.kind.key(),
+            e.seed,
+            setup.sim.duration,
+            setup.arm.payload
+        );
         Simulation {
             data: DataSet {
                 names: SIGNALS.iter().map(|s| s.to_string()).collect(),
                 columns: self.columns,
                 sample_period: period,
                 source,
+                name,
             },
             surface: self.surface,
             fd_dt: dt,

@@ -18,10 +18,18 @@ use super::state::{self, AppState, Tab};
 pub fn App() -> impl IntoView {
     let state = AppState::new();
     provide_context(state);
-    restore(state);
+    let restored = restore(state);
     let problems = state.apply_query(&browser::query_pairs());
     if !problems.is_empty() {
         state.error(format!("Link ignored: {}", problems.join("; ")));
+    }
+    if !restored && state.setup.get_untracked().is_ok() {
+        // First visit: the preset (or the link's settings) is simulated at
+        // once, a task after mounting so the page paints first.
+        wasm_bindgen_futures::spawn_local(async move {
+            browser::next_task().await;
+            panels::simulation::run_simulation(state, true, true);
+        });
     }
     if state.embed.get_untracked()
         && let Some(body) = web_sys::window()
@@ -188,7 +196,7 @@ pub fn apply_session(state: AppState, session: Session) {
     let models = session
         .models
         .iter()
-        .filter_map(|m| panels::models::restore_model(state, &m.to_string(), data.as_deref()).ok())
+        .filter_map(|m| panels::models::restore_model(state, &m.to_string(), data.clone()).ok())
         .map(Arc::new)
         .collect::<Vec<_>>();
     state.models.set(models);
@@ -199,14 +207,21 @@ pub fn apply_session(state: AppState, session: Session) {
     }
 }
 
-/// Loads the state saved by a previous visit (a damaged store is reported and left alone).
-fn restore(state: AppState) {
+/// Loads the state saved by a previous visit (a damaged store is reported
+/// and left alone); true when a saved state was applied.
+fn restore(state: AppState) -> bool {
     let Some(json) = browser::load(state::STORAGE_KEY) else {
-        return;
+        return false;
     };
     match Session::from_json(&json, state::is_field) {
-        Ok(session) => apply_session(state, session),
-        Err(e) => state.error(format!("Saved state not restored: {e}")),
+        Ok(session) => {
+            apply_session(state, session);
+            true
+        }
+        Err(e) => {
+            state.error(format!("Saved state not restored: {e}"));
+            false
+        }
     }
 }
 

@@ -4,7 +4,6 @@
 
 use wasm_bindgen::JsCast;
 
-/// Milliseconds from `performance.now()` (0 when unavailable).
 /// Resolves in a later task (a zero-delay timeout), after the browser has
 /// had the chance to handle input and paint.
 pub async fn next_task() {
@@ -16,6 +15,7 @@ pub async fn next_task() {
     let _ = wasm_bindgen_futures::JsFuture::from(promise).await;
 }
 
+/// Milliseconds from `performance.now()` (0 when unavailable).
 pub fn now_ms() -> f64 {
     web_sys::window()
         .and_then(|w| w.performance())

@@ -83,8 +83,14 @@ pub struct TrainedModel {
     pub method: String,
     pub output: String,
     pub history: Vec<f64>,
-    /// Validation on the data set it was trained on (None if that data is gone).
+    /// The data set it was identified on (file name or "simulation (…)").
+    pub data_set: String,
+    /// Validation on `validation_data` (None when no loaded data set has
+    /// its input and output columns).
     pub evaluation: Option<Arc<Evaluation>>,
+    /// The data set `evaluation` was computed on: the model's own for a
+    /// model trained here; the loaded one for a restored or imported model.
+    pub validation_data: Option<Arc<DataSet>>,
     /// Sum-squared error of the least-squares ARX of the same structure (GA's bar).
     pub ls_sse: Option<f64>,
     /// Wall time of the training job in ms.

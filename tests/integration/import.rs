@@ -300,6 +300,8 @@ fn identify_reads_a_daisy_layout_table() {
     assert_eq!(report["output"], "column2");
     let m: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&model).unwrap()).unwrap();
+    // The model remembers the data set it was identified on.
+    assert_eq!(m["meta"]["data_set"], "arx.dat");
     let coef = |key: &str| -> Vec<f64> {
         m["model"][key]
             .as_array()

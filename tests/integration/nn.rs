@@ -468,6 +468,7 @@ fn round_trip(max_ulps: u64) {
                 trainer: Some(TrainerKind::Adam),
                 init: Some(InitKind::LeastSquares),
                 selection: Some(Selection::OneStep),
+                data_set: Some("robot_arm.dat".into()),
             },
         );
         let text = file.to_json();

@@ -229,6 +229,7 @@ fn sample_set(rows: usize, seed: u64) -> DataSet {
         columns,
         sample_period: [1e-3, 0.00037, 1.0 / 3.0, 2.5e-4][seed as usize % 4],
         source: "test".into(),
+        name: "test".into(),
     }
 }
 
@@ -620,6 +621,7 @@ proptest! {
             columns: vec![values[..half].to_vec(), values[half..2 * half].to_vec()],
             sample_period: period,
             source: String::new(),
+            name: String::new(),
         };
         let back = DataSet::from_csv(&d.to_csv(), &ImportOptions::default()).unwrap();
         prop_assert_eq!(back.sample_period.to_bits(), period.to_bits());

@@ -239,6 +239,7 @@ impl<'a> Problem<'a> {
             source: self.data.source.clone(),
             history: history.to_vec(),
             estimation_end: Some(self.split),
+            data_set: Some(self.data.display_name().to_string()),
             ..ModelMeta::default()
         }
     }
@@ -284,6 +285,10 @@ pub fn run(args: IdentifyArgs) -> Result<(), String> {
     let mut data = DataSet::from_csv(&text, &options)
         .map_err(|e| format!("option '--data': '{}': {e}", args.data.display()))?;
     data.source = format!("{} ({})", args.data.display(), data.source);
+    data.name = args.data.file_name().map_or_else(
+        || args.data.display().to_string(),
+        |n| n.to_string_lossy().into_owned(),
+    );
     let problem = Problem::new(&args, &data)?;
 
     let (model, history, model_json) = match args.method.as_str() {

@@ -243,6 +243,7 @@ impl ClosedLoop {
                 columns: self.columns,
                 sample_period: self.record_steps as f64 * dt,
                 source,
+                name: "closed-loop run".into(),
             },
             saturated: self.saturated_updates > 0,
             figures,

@@ -102,6 +102,7 @@ mod tests {
             columns: vec![vec![1.0, -2.0, 0.5], vec![0.0, 1e-7, 3.0]],
             sample_period: 0.25,
             source: String::new(),
+            name: String::new(),
         };
         assert_eq!(
             d.to_csv(),
@@ -116,6 +117,7 @@ mod tests {
             columns: vec![],
             sample_period: 1.0,
             source: String::new(),
+            name: String::new(),
         };
         assert_eq!(empty.to_csv(), "t\n");
     }

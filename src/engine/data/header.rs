@@ -288,6 +288,7 @@ pub(super) fn read(text: &str, sep: Separator, opts: &ImportOptions) -> Result<D
         columns,
         sample_period,
         source,
+        name: String::new(),
     })
 }
 

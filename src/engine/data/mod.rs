@@ -83,8 +83,14 @@ pub struct DataSet {
     pub columns: Vec<Vec<f64>>,
     /// Sample period in seconds (> 0).
     pub sample_period: f64,
-    /// Where the data came from (e.g. "FD simulation, PRBS seed 1" or a file name).
+    /// Where the data came from and how it was read (e.g. the simulation's
+    /// settings, or what an import ignored).
     pub source: String,
+    /// The data set's short name, as model tables show it: the imported
+    /// file's name, or "simulation (…)"; empty in files written before it
+    /// existed (see [`DataSet::display_name`]).
+    #[serde(default)]
+    pub name: String,
 }
 
 impl DataSet {
@@ -104,6 +110,15 @@ impl DataSet {
             .iter()
             .position(|n| n == name)
             .map(|i| self.columns[i].as_slice())
+    }
+
+    /// The name to show: [`DataSet::name`], or the source when it has none.
+    pub fn display_name(&self) -> &str {
+        if self.name.is_empty() {
+            &self.source
+        } else {
+            &self.name
+        }
     }
 
     /// The time of row `k` in seconds.

@@ -116,5 +116,6 @@ pub(super) fn read(
         names,
         columns,
         sample_period,
+        name: String::new(),
     })
 }

@@ -132,6 +132,10 @@ pub struct ModelMeta {
     /// absent for other methods and in older files.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub selection: Option<Selection>,
+    /// The data set the model was identified on: the imported file's name,
+    /// or "simulation (…)"; absent in older files.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub data_set: Option<String>,
 }
 
 /// A model file: format tag, version, the model, metadata.

@@ -180,6 +180,31 @@ pub struct Peak {
     pub level: f64,
 }
 
+/// Relative tolerance of [`matching_mode`]: a peak within 5 % of an analytic
+/// mode is that mode.
+pub const MODE_MATCH_REL: f64 = 0.05;
+
+/// The analytic mode (Hz) a spectral peak at `freq` shows, or `None` ("no
+/// mode near"): the nearest of `modes` if it lies within
+/// `max(MODE_MATCH_REL · mode, 2 · bin_width)`.
+///
+/// Why this tolerance: FD peaks land within about 2 % of the analytic modes
+/// at n = 20 and closer on finer grids (docs/physics.md §5), and an
+/// interpolated Welch peak is within a bin of the true one; 5 % leaves room
+/// for coarse grids while the modes of the arm stay far apart (11.85 and
+/// 32.24 Hz for the preset), so a bump of the excitation's spectrum between
+/// them (a PRBS's 2.55, 7.03 or 15.7 Hz) is not called a mode. Two bins
+/// cover a mode below the spectral resolution's reach.
+pub fn matching_mode(freq: f64, modes: &[f64], bin_width: f64) -> Option<f64> {
+    let nearest = modes
+        .iter()
+        .copied()
+        .filter(|m| m.is_finite())
+        .min_by(|a, b| (a - freq).abs().total_cmp(&(b - freq).abs()))?;
+    let tol = (MODE_MATCH_REL * nearest.abs()).max(2.0 * bin_width.max(0.0));
+    ((nearest - freq).abs() <= tol).then_some(nearest)
+}
+
 impl Spectrum {
     fn empty() -> Self {
         Spectrum::default()
@@ -440,6 +465,20 @@ impl SpectrumAnalyzer {
 
 #[cfg(test)]
 mod tests {
+
+    #[test]
+    fn peaks_match_a_mode_only_when_near() {
+        let modes = [11.85, 32.24, 58.49];
+        assert_eq!(matching_mode(11.9, &modes, 0.2), Some(11.85));
+        assert_eq!(matching_mode(31.0, &modes, 0.2), Some(32.24)); // 3.8 %
+        for bump in [2.55, 7.03, 15.7, 45.0] {
+            assert_eq!(matching_mode(bump, &modes, 0.2), None, "{bump}");
+        }
+        // Two bins when the resolution is coarse: 1.5 Hz bins around 11.85.
+        assert_eq!(matching_mode(14.5, &modes, 1.5), Some(11.85));
+        assert_eq!(matching_mode(5.0, &[], 0.2), None);
+    }
+
     use super::*;
 
     /// Naive O(L²) DFT periodogram of one segment with the given window.

@@ -51,14 +51,24 @@ fn evaluate_on(
     Some(Arc::new(evaluate(&file.model, u, y, split, MAX_LAG)))
 }
 
-/// A model from a model file's JSON (session restore, "Import model").
+/// The data set a model file names, for tables ("unknown data set" in
+/// files written before models remembered it).
+pub fn data_set_of(file: &ModelFile) -> String {
+    file.meta
+        .data_set
+        .clone()
+        .unwrap_or_else(|| "unknown data set".into())
+}
+
+/// A model from a model file's JSON (session restore, "Import model"),
+/// validated on the loaded data set `data` if it has the model's columns.
 pub fn restore_model(
     state: AppState,
     json: &str,
-    data: Option<&DataSet>,
+    data: Option<Arc<DataSet>>,
 ) -> Result<TrainedModel, String> {
     let file = ModelFile::from_json(json)?;
-    let evaluation = data.and_then(|d| {
+    let evaluation = data.as_deref().and_then(|d| {
         let split = file.meta.estimation_end.unwrap_or(d.len() / 2).min(d.len());
         evaluate_on(&file, d, split)
     });
@@ -69,6 +79,8 @@ pub fn restore_model(
         output: file.meta.output.clone(),
         history: file.meta.history.clone(),
         file_json: json.to_string(),
+        data_set: data_set_of(&file),
+        validation_data: evaluation.as_ref().and(data),
         evaluation,
         ls_sse: None,
         train_ms: 0.0,
@@ -139,6 +151,7 @@ pub fn start_job(state: AppState, slot: Slot, kind: JobKind, problem: Problem, m
             source: problem.data.source.clone(),
             history: Vec::new(),
             estimation_end: Some(problem.split),
+            data_set: Some(problem.data.display_name().to_string()),
             ..ModelMeta::default()
         },
     };
@@ -240,6 +253,8 @@ fn add_model(
         output: file.meta.output.clone(),
         history: file.meta.history.clone(),
         evaluation: evaluate_on(&file, &problem.data, problem.split),
+        validation_data: Some(problem.data.clone()),
+        data_set: data_set_of(&file),
         file_json: json.to_string(),
         ls_sse,
         train_ms: ms,
@@ -328,7 +343,7 @@ pub fn ModelFiles() -> impl IntoView {
         let name = file.name();
         browser::read_file(file, 16e6, move |text| {
             let data = state.data.get_untracked();
-            match text.and_then(|t| restore_model(state, &t, data.as_deref())) {
+            match text.and_then(|t| restore_model(state, &t, data)) {
                 Ok(m) => {
                     let id = m.id;
                     message.set(Some((false, format!("Imported {} from {name}.", m.name))));
@@ -351,7 +366,7 @@ pub fn ModelFiles() -> impl IntoView {
     view! {
         <h3>"Models"</h3>
         <table class="data" aria-label="Models">
-            <thead><tr><th>"Model"</th><th>"Test MPO fit %"</th><th></th></tr></thead>
+            <thead><tr><th>"Model"</th><th>"Data set"</th><th>"Test MPO fit %"</th><th></th></tr></thead>
             <tbody>
                 {move || state.models.get().into_iter().map(|m| {
                     let json = m.file_json.clone();
@@ -359,7 +374,7 @@ pub fn ModelFiles() -> impl IntoView {
                     let id = m.id;
                     let fit = m.evaluation.as_ref().map(|e| format!("{:.1}", e.test.mpo.fit_percent)).unwrap_or_else(|| "–".into());
                     view! { <tr>
-                        <td>{m.name.clone()}</td><td>{fit}</td>
+                        <td>{m.name.clone()}</td><td>{m.data_set.clone()}</td><td>{fit}</td>
                         <td>
                             <button on:click=move |_| export(json.clone(), name.clone())>"Export model"</button>
                             " "

@@ -7,7 +7,9 @@ use std::sync::Arc;
 use leptos::prelude::*;
 
 use crate::engine::data::{DataSet, ImportOptions, SIGNAL_LABELS, SIGNALS};
-use crate::engine::signal::spectrum::{Peak, Scale, SpectrumAnalyzer, WelchConfig};
+use crate::engine::signal::spectrum::{
+    MODE_MATCH_REL, Peak, Scale, SpectrumAnalyzer, WelchConfig, matching_mode,
+};
 use crate::engine::signal::stats::{minmax_decimate, stats};
 use crate::engine::simulate::Simulation;
 use crate::ui::browser;
@@ -101,12 +103,16 @@ pub fn spectrum_plot(
     reference: Option<&DataSet>,
     scale: Scale,
     modes: &[f64],
-) -> (LinePlot, Vec<Peak>) {
+) -> (LinePlot, Vec<Peak>, f64) {
     let mut lines = Vec::new();
     let mut peaks = Vec::new();
+    let mut bin_width = 0.0;
     if let Some(col) = data.column(name) {
         let (pts, p) = psd(col, data.sample_period);
         peaks = p;
+        if let [a, b, ..] = pts.as_slice() {
+            bin_width = b.0 - a.0;
+        }
         lines.push(Line::new(
             if reference.is_some() { "this run" } else { "" },
             to_scale(&pts, scale),
@@ -146,6 +152,7 @@ pub fn spectrum_plot(
             ..Default::default()
         },
         peaks,
+        bin_width,
     )
 }
 
@@ -249,6 +256,7 @@ pub fn ResultsPanel() -> impl IntoView {
             match result {
                 Ok(mut data) => {
                     data.source = format!("imported from {name}");
+                    data.name = name.clone();
                     let msg = format!(
                         "Imported {} rows × {} columns from {name} (sample period {} s).",
                         data.len(),
@@ -307,19 +315,25 @@ pub fn ResultsPanel() -> impl IntoView {
                 <div class="card">
                     <Chart label="Spectrum" plot=spectrum_plot_sig file="spectrum"/>
                     <table class="data" aria-label="Spectral peaks">
-                        <thead><tr><th>"Peak"</th><th>"Frequency (Hz)"</th><th>"Level (dB)"</th><th>"Nearest analytic mode (Hz)"</th></tr></thead>
+                        <thead><tr><th>"Peak"</th><th>"Frequency (Hz)"</th><th>"Level (dB)"</th><th>"Analytic mode (Hz)"</th></tr></thead>
                         <tbody>
                             {move || {
                                 let m = modes();
+                                let bin = spectrum.with(|s| s.as_ref().map_or(0.0, |s| s.2));
                                 peaks().into_iter().enumerate().map(|(i, p)| {
-                                    let near = m.iter().copied().min_by(|a, b| (a - p.freq).abs().total_cmp(&(b - p.freq).abs()));
+                                    let mode = if m.is_empty() {
+                                        "–".to_string()
+                                    } else {
+                                        matching_mode(p.freq, &m, bin).map_or_else(|| "no mode near".into(), |f| format!("{f:.2}"))
+                                    };
                                     view! { <tr><td>{i + 1}</td><td>{format!("{:.2}", p.freq)}</td>
                                         <td>{format!("{:.1}", 10.0 * p.level.max(1e-300).log10())}</td>
-                                        <td>{near.map(|f| format!("{f:.2}")).unwrap_or_else(|| "–".into())}</td></tr> }
+                                        <td>{mode}</td></tr> }
                                 }).collect_view()
                             }}
                         </tbody>
                     </table>
+                    <p class="muted">{format!("A peak shows an analytic mode when within {:.0} % of it (or two frequency bins); otherwise \"no mode near\".", 100.0 * MODE_MATCH_REL)}</p>
                 </div>
             </div>
             <div class="grid2">

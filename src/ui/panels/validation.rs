@@ -41,8 +41,10 @@ pub fn ValidationPanel() -> impl IntoView {
         })
     });
     let series = move |m: &TrainedModel| -> Option<Shown> {
+        // The data the evaluation was computed on, never whatever is
+        // loaded now (another import would not match the predictions).
         let e = m.evaluation.clone()?;
-        let data = state.data.get()?;
+        let data = m.validation_data.clone()?;
         let y = data.column(&m.output)?.to_vec();
         let yhat = match prediction.get() {
             Prediction::Osa => e.osa.clone(),
@@ -163,7 +165,7 @@ pub fn ValidationPanel() -> impl IntoView {
                         {move || {
                             let sel = selected.get().map(|m| m.id);
                             state.models.get().into_iter().map(|m| view! {
-                                <option value=m.id.to_string() selected=sel == Some(m.id)>{m.name.clone()}</option>
+                                <option value=m.id.to_string() selected=sel == Some(m.id)>{format!("{} · {}", m.name, m.data_set)}</option>
                             }).collect_view()
                         }}
                     </select>
@@ -183,9 +185,11 @@ pub fn ValidationPanel() -> impl IntoView {
                 {move || if state.models.with(|m| m.is_empty()) {
                     Some(view! { <p class="muted">"No model yet: train a network (NN model) or run the GA (GA model)."</p> })
                 } else { None }}
-                {move || selected.get().and_then(|m| if m.evaluation.is_none() {
-                    Some(view! { <p class="error-text">"This model's data set is not loaded (its input or output column is missing): load or generate matching data to validate it."</p> })
-                } else { None })}
+                {move || selected.get().map(|m| match &m.validation_data {
+                    None => view! { <p class="error-text">{format!("{} was identified on {}, which is not loaded (no loaded data set has its input and output columns): load or generate matching data to validate it.", m.name, m.data_set)}</p> }.into_any(),
+                    Some(d) if d.display_name() == m.data_set => view! { <p class="muted">{format!("Validated on its own data set: {}.", m.data_set)}</p> }.into_any(),
+                    Some(d) => view! { <p class="error-text">{format!("Identified on {}; validated on the loaded data set {}, which is another one.", m.data_set, d.display_name())}</p> }.into_any(),
+                })}
             </div>
             <div class="grid2">
                 <div class="card"><Chart label="Actual and predicted" plot=actual_plot file="actual-predicted"/></div>
@@ -230,7 +234,7 @@ fn ModelTable() -> impl IntoView {
     view! {
         <table class="data" aria-label="Model comparison">
             <thead><tr>
-                <th>"Model"</th><th>"Output"</th><th>"Train OSA fit %"</th><th>"Train MPO fit %"</th>
+                <th>"Model"</th><th>"Data set"</th><th>"Output"</th><th>"Train OSA fit %"</th><th>"Train MPO fit %"</th>
                 <th>"Test OSA fit %"</th><th>"Test MPO fit %"</th><th>"Test MPO RRSE"</th><th>"Test MPO MSE"</th>
                 <th>"φee"</th><th>"φue"</th><th>"φu²e"</th><th>"φu²e²"</th><th>"φe(eu)"</th><th>"Time (ms)"</th>
             </tr></thead>
@@ -248,7 +252,7 @@ fn ModelTable() -> impl IntoView {
                         }
                     });
                     view! { <tr>
-                        <td>{m.name.clone()}</td><td>{signal_label(&m.output)}</td>
+                        <td>{m.name.clone()}</td><td>{m.data_set.clone()}</td><td>{signal_label(&m.output)}</td>
                         {cells}
                         <td>{if m.train_ms > 0.0 { format!("{:.0}", m.train_ms) } else { "–".into() }}</td>
                     </tr> }
