@@ -48,9 +48,9 @@ test("a headerless DaISy-layout table imports with the given sample period", asy
   const done = await importFile(page, "robot_arm_like.dat", table);
   assert.match(done, /Imported 1024 rows × 2 columns from robot_arm_like\.dat \(sample period 0\.1 s\)/);
   assert.match(await page.getByText(/samples at 0\.1 s/).textContent(), /robot_arm_like\.dat/);
-  const signals = await page.getByLabel("Signal").locator("option").allTextContents();
+  const signals = await page.getByLabel("Signal", { exact: true }).locator("option").allTextContents();
   assert.deepEqual(signals, ["column1", "column2"]);
-  await page.getByLabel("Signal").selectOption("column2");
+  await page.getByLabel("Signal", { exact: true }).selectOption("column2");
   assert.ok((await inkFraction(page, "Time response")) > 0.01);
 
   // The NN section offers the table's columns.
