@@ -1,6 +1,6 @@
 //! `flexarm sweep --param P --from A --to B --steps K [ARM] [SIM] [--modes N]
 //! [--out FILE]`: the analytic and FD-measured modes of the arm at K evenly
-//! spaced values of one parameter, as the JSON of INTERFACES.md
+//! spaced values of one parameter, as the JSON of docs/interfaces.md
 //! (`{"param", "unit", "values", "analytic_hz", "fd_hz"}`, `null` where an
 //! FD mode is not found). The values run on every core (one thread each,
 //! from `std::thread::available_parallelism`); the result does not depend

@@ -305,7 +305,7 @@ pub fn measure(setup: &Setup, modes: usize) -> Result<SweepPoint, FdError> {
     })
 }
 
-/// A whole sweep: the JSON of `flexarm sweep` (INTERFACES.md).
+/// A whole sweep: the JSON of `flexarm sweep` (docs/interfaces.md).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct SweepResult {
     /// The parameter's key, e.g. "payload".
