@@ -29,3 +29,5 @@ mod signal;
 mod sweep;
 #[path = "integration/validation.rs"]
 mod validation;
+#[path = "integration/calibration.rs"]
+mod calibration;

@@ -1,5 +1,6 @@
 //! Validation integration tests: the correlation tests against their
-//! statistics (white residuals inside the band about 95 % of the time, a
+//! statistics (white residuals inside the band about 95 % of the time, their
+//! p-values uniform, a
 //! too-low model order caught by φee, a u² term in the residuals caught by
 //! φu²e), metrics against hand-computed values, OSA = MPO without output lags
 //! (seed eq. 16), least squares recovering a known ARX system, and the
@@ -79,6 +80,7 @@ fn white_residuals_stay_inside_the_band_about_95_percent_of_lags() {
     let n = 1000;
     let mut within = [0.0; 5];
     let mut passes = [0usize; 5];
+    let (mut below_05, mut below_50, mut overall) = (0usize, 0usize, 0usize);
     for seed in 0..seeds {
         let mut rng = Xoshiro256PlusPlus::seed_from_u64(1000 + seed);
         let u = gaussian(&mut rng, n);
@@ -89,7 +91,10 @@ fn white_residuals_stay_inside_the_band_about_95_percent_of_lags() {
             assert!((r.band - 1.96 / (n as f64).sqrt()).abs() < 1e-15);
             within[k] += r.within_band / seeds as f64;
             passes[k] += r.passed as usize;
+            below_05 += (r.p_value < 0.05) as usize;
+            below_50 += (r.p_value < 0.5) as usize;
         }
+        overall += !c.iter().all(|r| r.passed) as usize;
     }
     eprintln!("mean within_band {within:?}, passes of {seeds}: {passes:?}");
     for (k, t) in CorrelationTest::ALL.iter().enumerate() {
@@ -99,10 +104,17 @@ fn white_residuals_stay_inside_the_band_about_95_percent_of_lags() {
             t.key(),
             within[k]
         );
-        // The verdict's false-rejection rate is about 2 % (module notes).
+        // Holm over five tests rejects each true one about 1 % of the time.
         let rate = passes[k] as f64 / seeds as f64;
-        assert!(rate >= 0.93, "{}: pass rate {rate}", t.key());
+        assert!(rate >= 0.97, "{}: pass rate {rate}", t.key());
     }
+    // The p-values are uniform: 1000 of them, 5 % ± 1.5 below 0.05, 50 % ± 4
+    // below 0.5 (about two standard errors each).
+    let (p05, p50) = (below_05 as f64 / 1000.0, below_50 as f64 / 1000.0);
+    eprintln!("p < 0.05: {p05}, p < 0.5: {p50}, rejected overall {overall}/{seeds}");
+    assert!((0.035..=0.065).contains(&p05), "P(p < 0.05) = {p05}");
+    assert!((0.46..=0.54).contains(&p50), "P(p < 0.5) = {p50}");
+    assert!(overall <= 20, "white residuals rejected {overall}/{seeds}");
     // 200 seeds × 5 tests × ~21 lags: the grand mean is 0.95 ± 0.002.
     let grand = within.iter().sum::<f64>() / 5.0;
     assert!((0.94..=0.96).contains(&grand), "grand mean {grand}");
@@ -142,9 +154,9 @@ fn too_low_order_fails_phi_ee_and_the_right_order_passes() {
         assert!(ev.test.osa.rrse < 0.1, "seed {seed}: {}", ev.test.osa.rrse);
     }
     eprintln!("right order passed all five for {right_all_pass}/{seeds} seeds");
-    // Five tests at ~2 % false rejection each: ≈ 90 % of seeds pass all.
+    // Rejected at the rule's 5 % level: about 19 of 20 seeds pass all.
     assert!(
-        right_all_pass >= 15,
+        right_all_pass >= 17,
         "right order passed all five for {right_all_pass}/{seeds} seeds"
     );
 }

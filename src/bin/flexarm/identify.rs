@@ -19,6 +19,7 @@ use flexarm::engine::data::{DataSet, ImportOptions};
 use flexarm::engine::ident::arx::fit_least_squares;
 use flexarm::engine::ident::{AnyModel, ModelFile, ModelMeta};
 use flexarm::engine::model::{Lags, Predictor};
+use flexarm::engine::validation::uncertainty::arx_coefficient_errors;
 use flexarm::engine::validation::{Report, evaluate};
 
 /// Largest accepted `--ny`, `--nu`, `--delay` (samples).
@@ -324,6 +325,12 @@ pub fn run(args: IdentifyArgs) -> Result<(), String> {
         history,
     );
     report.model = model_json.get("model").cloned();
+    if args.method == "ls" {
+        // Standard errors of the least-squares coefficients (refitted: cheap).
+        report.coefficients = fit_least_squares(problem.u, problem.y, lags, 0..problem.split)
+            .ok()
+            .and_then(|m| arx_coefficient_errors(&m, problem.u, problem.y, 0..problem.split).ok());
+    }
 
     let report_text = serde_json::to_string_pretty(&report)
         .map_err(|e| format!("cannot serialise the report: {e}"))?;

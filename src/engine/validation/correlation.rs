@@ -27,15 +27,13 @@
 //! with `|φ| ≤ band` over the contract's lags (docs/interfaces.md): `1..=max_lag`
 //! for `ee`, `0..=max_lag` for the others.
 //!
-//! Verdict (`passed`). White residuals put each lag outside the band with
-//! probability 0.05, so over m lags the count outside is about Binomial(m,
-//! 0.05): demanding `within_band ≥ 0.95` (at most one of 20 lags outside)
-//! would reject truly white residuals about 27 % of the time. A test passes
-//! when (a) the count outside is at most the 95th percentile of
-//! Binomial(m, 0.05) (3 of 20 or 21 lags) and (b) no lag reaches twice the
-//! band (white noise does that with probability ≈ 0.2 % over 21 lags; a
-//! model of too low an order puts φ_εε(1) far beyond it). Together they
-//! reject white residuals about 2 % of the time.
+//! Verdict (`passed`): the calibrated rule of [`super::portmanteau`]: per
+//! test a portmanteau statistic `Q` over the judged lags (the input's own
+//! correlation and the model's estimation error accounted for) against its
+//! χ² distribution, the applicable tests combined by Holm's procedure at
+//! 5 % family-wise. `within_band` stays as a description of the plots; the
+//! plots show the raw correlations and their bands, which are not the
+//! verdict (neighbouring lags of a coloured input are not independent).
 //!
 //! A sequence with zero energy after mean removal (e.g. exactly zero
 //! residuals) has no structure to test: its correlations are reported as 0.
@@ -111,6 +109,8 @@ impl CorrelationTest {
     }
 }
 
+use super::portmanteau::{self, EstimationError, Judged};
+
 /// One normalised correlation function and its verdict.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Correlation {
@@ -125,7 +125,13 @@ pub struct Correlation {
     /// Fraction of the judged lags (`1..=max_lag` for ee, `0..=max_lag`
     /// otherwise) with `|φ| ≤ band`.
     pub within_band: f64,
-    /// The verdict of the module notes.
+    /// The portmanteau statistic `Q` over the judged lags (NaN when void).
+    pub statistic: f64,
+    /// Its degrees of freedom: the number of judged lags.
+    pub dof: usize,
+    /// `P(χ²(dof) > Q)` (NaN when void).
+    pub p_value: f64,
+    /// Not rejected by Holm's procedure over the applicable tests at 5 %.
     pub passed: bool,
     /// False when the test cannot say anything on this input: the u² tests
     /// on a two-level input (then `values` are 0 and the test passes).
@@ -135,8 +141,21 @@ pub struct Correlation {
 }
 
 /// The five tests of seed eq. 17 on residuals `e` and input `u` (over their
-/// common length N), lags up to `max_lag`.
+/// common length N), lags up to `max_lag`, for residuals of a known model
+/// (no estimation error: see [`correlation_tests_with`]).
 pub fn correlation_tests(u: &[f64], e: &[f64], max_lag: usize) -> Vec<Correlation> {
+    correlation_tests_with(u, e, max_lag, None)
+}
+
+/// [`correlation_tests`] for the residuals of an estimated model, whose
+/// estimation error `est` the verdict accounts for
+/// (see [`super::portmanteau`]).
+pub fn correlation_tests_with(
+    u: &[f64],
+    e: &[f64],
+    max_lag: usize,
+    est: Option<&EstimationError>,
+) -> Vec<Correlation> {
     let n = u.len().min(e.len());
     let (u, e) = (&u[..n], &e[..n]);
 
@@ -167,7 +186,7 @@ pub fn correlation_tests(u: &[f64], e: &[f64], max_lag: usize) -> Vec<Correlatio
     };
     let max = max_lag as i64;
 
-    CorrelationTest::ALL
+    let mut tests: Vec<Correlation> = CorrelationTest::ALL
         .iter()
         .map(|&test| {
             let lags: Vec<i64> = if test.two_sided() {
@@ -191,19 +210,56 @@ pub fn correlation_tests(u: &[f64], e: &[f64], max_lag: usize) -> Vec<Correlatio
                 .collect();
             let applicable =
                 u2_applicable || !matches!(test, CorrelationTest::U2e | CorrelationTest::U2e2);
-            let (within_band, passed) = verdict(test, &lags, &values, band, n);
+            let within_band = within(test, &lags, &values, band, n);
+            let (shifts, judged): (Vec<usize>, Vec<f64>) = lags
+                .iter()
+                .zip(&values)
+                .filter(|(tau, _)| **tau >= test.first_judged_lag())
+                .map(|(tau, v)| ((*tau + offset) as usize, *v))
+                .unzip();
+            let dof = shifts.len();
+            let statistic = if applicable && n > 0 {
+                portmanteau::statistic(
+                    &Judged {
+                        a,
+                        shifts,
+                        values: judged,
+                        ljung_box: test == CorrelationTest::Ee,
+                        white: matches!(test, CorrelationTest::Ee | CorrelationTest::EEu),
+                        corrected: matches!(
+                            test,
+                            CorrelationTest::Ee | CorrelationTest::Ue | CorrelationTest::U2e
+                        ),
+                    },
+                    est,
+                )
+            } else {
+                f64::NAN
+            };
             Correlation {
                 test,
                 lags,
                 values,
                 band,
                 within_band,
-                passed,
+                statistic,
+                dof,
+                p_value: portmanteau::p_value(statistic, dof),
+                passed: true,
                 applicable,
                 n,
             }
         })
-        .collect()
+        .collect();
+    // Holm over the applicable tests; nothing passes on no data.
+    let p: Vec<Option<f64>> = tests
+        .iter()
+        .map(|c| (c.applicable || n == 0).then_some(c.p_value))
+        .collect();
+    for (c, passed) in tests.iter_mut().zip(portmanteau::holm(&p, portmanteau::LEVEL)) {
+        c.passed = passed && n > 0;
+    }
+    tests
 }
 
 /// `v - mean(v)` collected.
@@ -253,51 +309,21 @@ fn normalised_with(a: &[f64], b: &[f64], tau: i64, ea: f64, eb: f64) -> f64 {
     num / denom
 }
 
-/// `(within_band, passed)` over the judged lags.
-fn verdict(
-    test: CorrelationTest,
-    lags: &[i64],
-    values: &[f64],
-    band: f64,
-    n: usize,
-) -> (f64, bool) {
+/// `within_band` over the judged lags (0 without data).
+fn within(test: CorrelationTest, lags: &[i64], values: &[f64], band: f64, n: usize) -> f64 {
     if n == 0 {
-        return (0.0, false);
+        return 0.0;
     }
-    let judged = lags
+    let (mut m, mut inside) = (0usize, 0usize);
+    for (_, v) in lags
         .iter()
         .zip(values)
         .filter(|(tau, _)| **tau >= test.first_judged_lag())
-        .map(|(_, v)| *v);
-    let (mut m, mut outside, mut worst) = (0usize, 0usize, 0.0_f64);
-    for v in judged {
+    {
         m += 1;
-        if v.is_nan() || v.abs() > band {
-            outside += 1;
-        }
-        worst = worst.max(v.abs());
+        inside += (v.abs() <= band) as usize;
     }
-    if m == 0 {
-        return (1.0, true);
-    }
-    let within = (m - outside) as f64 / m as f64;
-    let passed = outside <= binomial_quantile_95(m) && worst < 2.0 * band;
-    (within, passed)
-}
-
-/// Smallest k with P(Binomial(m, 0.05) ≤ k) ≥ 0.95.
-fn binomial_quantile_95(m: usize) -> usize {
-    let p: f64 = 0.05;
-    let mut pmf = (1.0 - p).powi(m as i32); // P(X = 0)
-    let mut cdf = pmf;
-    let mut k = 0;
-    while cdf < 0.95 && k < m {
-        // P(X = k+1) = P(X = k) · (m-k)/(k+1) · p/(1-p)
-        pmf *= (m - k) as f64 / (k + 1) as f64 * p / (1.0 - p);
-        cdf += pmf;
-        k += 1;
-    }
-    k
+    if m == 0 { 1.0 } else { inside as f64 / m as f64 }
 }
 
 #[cfg(test)]
@@ -313,17 +339,6 @@ mod tests {
             serde_json::to_string(&CorrelationTest::EEu).unwrap(),
             "\"e_eu\""
         );
-    }
-
-    #[test]
-    fn binomial_quantiles() {
-        // Bin(20, .05): P(≤2) = 0.9245, P(≤3) = 0.9841.
-        assert_eq!(binomial_quantile_95(20), 3);
-        // Bin(21, .05): P(≤2) = 0.9151, P(≤3) = 0.9811.
-        assert_eq!(binomial_quantile_95(21), 3);
-        // Bin(1, .05): P(0) = 0.95.
-        assert_eq!(binomial_quantile_95(1), 0);
-        assert_eq!(binomial_quantile_95(0), 0);
     }
 
     #[test]

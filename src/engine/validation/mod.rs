@@ -4,7 +4,9 @@
 //!
 //! - [`predict`]: OSA and MPO of any [`Predictor`], divergence capping
 //! - [`metrics`]: SSE, MSE, RRSE, fit %
-//! - [`correlation`]: the Billings–Voon tests and their verdict
+//! - [`correlation`]: the Billings–Voon tests
+//! - [`portmanteau`], [`chi2`]: their calibrated verdict (χ² per test, Holm)
+//! - [`uncertainty`]: standard errors of least-squares ARX coefficients
 //! - [`report`]: the JSON report of `flexarm identify` and the page
 //!
 //! [`evaluate`] is the whole procedure of the seed: the record is split at
@@ -17,17 +19,23 @@
 //!   "prediction" is the measurement itself: train is
 //!   `lags.start()..split`, test is `max(split, lags.start())..N`;
 //! - the correlation tests use the OSA residuals `ε = y - ŷ` and the input of
-//!   the test part only (held-out data).
+//!   the test part only (held-out data); the verdict accounts for the
+//!   estimation error of a model fitted on the estimation part through the
+//!   model's lagged regressors on both parts ([`portmanteau`]).
 //!
 //! The spectrum comparison of the page uses `engine::signal` on `y` and
 //! [`Evaluation::mpo`].
 
+pub mod chi2;
 pub mod correlation;
 pub mod metrics;
+pub mod portmanteau;
 pub mod predict;
 pub mod report;
+pub mod uncertainty;
 
-pub use correlation::{Correlation, CorrelationTest, correlation_tests};
+pub use correlation::{Correlation, CorrelationTest, correlation_tests, correlation_tests_with};
+pub use portmanteau::{EstimationError, LEVEL, RULE};
 pub use metrics::{Metrics, metrics};
 pub use predict::{
     DIVERGENCE_FACTOR, FreeRun, model_predicted, model_predicted_into, model_predicted_run,
@@ -102,7 +110,9 @@ pub fn evaluate(
         .zip(&osa[test.clone()])
         .map(|(a, b)| a - b)
         .collect();
-    let correlations = correlation_tests(&u[test.clone()], &residuals, max_lag);
+    let est = estimation_error(model.lags(), u, y, train.clone(), test.clone());
+    let correlations =
+        correlation_tests_with(&u[test.clone()], &residuals, max_lag, est.as_ref());
 
     Evaluation {
         train: part(train),
@@ -115,6 +125,29 @@ pub fn evaluate(
         mpo_diverged_at: run.diverged_at,
         max_lag,
     }
+}
+
+/// The regressor rows of the estimation part `train` and the test part
+/// `test`, for the verdict's estimation-error term.
+fn estimation_error(
+    lags: crate::engine::model::Lags,
+    u: &[f64],
+    y: &[f64],
+    train: std::ops::Range<usize>,
+    test: std::ops::Range<usize>,
+) -> Option<EstimationError> {
+    let p = lags.ny + lags.nu;
+    let rows = |r: std::ops::Range<usize>| {
+        let mut out = Vec::with_capacity(r.len() * p);
+        let (mut yp, mut up) = (vec![0.0; lags.ny], vec![0.0; lags.nu]);
+        for t in r {
+            lags.gather(y, u, t, &mut yp, &mut up);
+            out.extend_from_slice(&yp);
+            out.extend_from_slice(&up);
+        }
+        out
+    };
+    EstimationError::new(&rows(train), rows(test), p)
 }
 
 #[cfg(test)]

@@ -6,12 +6,20 @@
 //!  "train": {"osa": Metrics, "mpo": Metrics, "sse_osa"},
 //!  "test":  {"osa": Metrics, "mpo": Metrics, "sse_osa"},
 //!  "mpo_diverged", "mpo_diverged_at",
-//!  "correlation": {"band", "max_lag", "n", "passed",
+//!  "correlation": {"band", "max_lag", "n", "passed", "rule", "level",
 //!                  "tests": {"ee" | "ue" | "u2e" | "u2e2" | "e_eu":
-//!                            {"label", "within_band", "passed", "applicable",
+//!                            {"label", "within_band", "statistic", "dof",
+//!                             "p_value", "passed", "applicable",
 //!                             "lags", "values"}}},
-//!  "history": [...], "model": {...}?}
+//!  "history": [...], "model": {...}?,
+//!  "coefficients": {"a", "a_se", "b", "b_se", "sigma", "dof", "covariance"}?}
 //! ```
+//!
+//! `passed` per test: not rejected by the rule (`rule`, at family-wise
+//! `level` 0.05; [`super::portmanteau`]); `statistic` is the portmanteau Q
+//! on `dof` degrees of freedom and `p_value` its χ² upper tail (`null` for
+//! a void test). `coefficients`: for `ls`, the standard errors of the ARX
+//! coefficients ([`super::uncertainty`]).
 //!
 //! `Metrics` is `{"rrse", "fit_percent", "mse", "sse", "n"}`. `sse_osa` is
 //! the part's one-step-ahead SSE (seed eq. 13). `history` is the best
@@ -21,6 +29,7 @@
 use serde::{Deserialize, Deserializer, Serialize};
 
 use super::metrics::f64_or_nan;
+use super::uncertainty::CoefficientErrors;
 use super::{Correlation, CorrelationTest, Evaluation, Metrics, PartMetrics};
 use crate::engine::model::Lags;
 
@@ -53,7 +62,16 @@ pub struct TestReport {
     pub label: String,
     /// Fraction of judged lags inside the band (see [`super::correlation`]).
     pub within_band: f64,
-    /// The verdict.
+    /// Portmanteau statistic Q (NaN/`null` when void).
+    #[serde(default = "nan", deserialize_with = "f64_or_nan")]
+    pub statistic: f64,
+    /// Degrees of freedom of Q.
+    #[serde(default)]
+    pub dof: usize,
+    /// `P(χ²(dof) > Q)` (NaN/`null` when void).
+    #[serde(default = "nan", deserialize_with = "f64_or_nan")]
+    pub p_value: f64,
+    /// Not rejected by the rule.
     pub passed: bool,
     /// False for the u² tests on a two-level input (see [`super::correlation`]).
     #[serde(default = "yes")]
@@ -69,6 +87,9 @@ impl From<&Correlation> for TestReport {
         TestReport {
             label: c.test.label().to_string(),
             within_band: c.within_band,
+            statistic: c.statistic,
+            dof: c.dof,
+            p_value: c.p_value,
             passed: c.passed,
             applicable: c.applicable,
             lags: c.lags.clone(),
@@ -102,8 +123,14 @@ pub struct CorrelationReport {
     pub max_lag: usize,
     /// Residual samples N (the test part).
     pub n: usize,
-    /// All five tests passed.
+    /// No test rejected by the rule.
     pub passed: bool,
+    /// The rule, in words ([`super::RULE`]).
+    #[serde(default)]
+    pub rule: String,
+    /// Its family-wise level ([`super::LEVEL`]).
+    #[serde(default = "nan", deserialize_with = "f64_or_nan")]
+    pub level: f64,
     /// The tests by key.
     pub tests: CorrelationTests,
 }
@@ -143,10 +170,17 @@ pub struct Report {
     /// The fitted model as JSON, when the caller attaches it.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub model: Option<serde_json::Value>,
+    /// Standard errors of a least-squares ARX model's coefficients.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub coefficients: Option<CoefficientErrors>,
 }
 
 fn yes() -> bool {
     true
+}
+
+fn nan() -> f64 {
+    f64::NAN
 }
 
 fn vec_f64_or_nan<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<f64>, D::Error> {
@@ -173,6 +207,9 @@ impl Report {
                 .unwrap_or_else(|| TestReport {
                     label: t.label().to_string(),
                     within_band: 0.0,
+                    statistic: f64::NAN,
+                    dof: 0,
+                    p_value: f64::NAN,
                     passed: false,
                     applicable: true,
                     lags: Vec::new(),
@@ -209,10 +246,13 @@ impl Report {
                 max_lag: eval.max_lag,
                 n,
                 passed,
+                rule: super::RULE.to_string(),
+                level: super::LEVEL,
                 tests,
             },
             history,
             model: None,
+            coefficients: None,
         }
     }
 }
@@ -266,7 +306,19 @@ mod tests {
             );
         }
         assert!(v.get("model").is_none());
+        assert_eq!(v["correlation"]["level"], 0.05);
+        assert!(v["correlation"]["rule"].as_str().unwrap().contains("Holm"));
+        for key in ["ee", "ue", "e_eu"] {
+            let t = &v["correlation"]["tests"][key];
+            let p = t["p_value"].as_f64().unwrap();
+            assert!((0.0..=1.0).contains(&p) && t["statistic"].as_f64().unwrap() >= 0.0);
+            assert!(t["passed"].is_boolean() && t["dof"].as_u64().unwrap() >= 20);
+        }
+        // NaN p-values (void tests) do not compare equal: compare the text.
         let back: Report = serde_json::from_value(v).unwrap();
-        assert_eq!(back, r);
+        assert_eq!(
+            serde_json::to_string(&back).unwrap(),
+            serde_json::to_string(&r).unwrap()
+        );
     }
 }
