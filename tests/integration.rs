@@ -9,6 +9,9 @@
 //! - control: closed-loop PD, input shaping, saturation
 //! - identification: LS ARX and MLP free runs on the default FD data
 //! - sweep: parameter sweeps (FD modes against the analytic ones), `flexarm sweep`
+//! - calibration: Monte Carlo of the validation verdict's false-rejection rate and power, LS coefficient standard errors
+#[path = "integration/calibration.rs"]
+mod calibration;
 #[path = "integration/control.rs"]
 mod control;
 #[path = "integration/fd.rs"]
@@ -29,5 +32,3 @@ mod signal;
 mod sweep;
 #[path = "integration/validation.rs"]
 mod validation;
-#[path = "integration/calibration.rs"]
-mod calibration;

@@ -19,7 +19,7 @@ use flexarm::engine::ident::arx::{ArxModel, fit_least_squares};
 use flexarm::engine::model::{Lags, Predictor};
 use flexarm::engine::signal::excitation::{Excitation, ExcitationKind};
 use flexarm::engine::validation::uncertainty::arx_coefficient_errors;
-use flexarm::engine::validation::evaluate;
+use flexarm::engine::validation::{correlation_tests, evaluate};
 use nalgebra::{DMatrix, DVector};
 use rand::{RngExt, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;
@@ -103,15 +103,16 @@ fn record(kind: Input, seed: u64) -> (Vec<f64>, Vec<f64>) {
     (u, y)
 }
 
-/// Rejection counts of `RUNS` records for a model of `structure`:
-/// (overall, per test in the order of `CorrelationTest::ALL`, applicable).
+/// Rejection counts of `runs` records for a model of `structure`:
+/// (overall, per test in the order of `CorrelationTest::ALL`, applicable,
+/// overall without the estimation-error term).
 fn rejections(
     kind: Input,
     structure: Lags,
     seed0: u64,
     runs: u64,
-) -> (usize, [usize; 5], [usize; 5]) {
-    let mut overall = 0;
+) -> (usize, [usize; 5], [usize; 5], usize) {
+    let (mut overall, mut uncorrected) = (0, 0);
     let (mut per, mut applicable) = ([0; 5], [0; 5]);
     for run in 0..runs {
         let (u, y) = record(kind, seed0 + run);
@@ -119,12 +120,17 @@ fn rejections(
         let m = fit_least_squares(&u, &y, structure, 0..split).unwrap();
         let ev = evaluate(&m, &u, &y, split, MAX_LAG);
         overall += !ev.correlations.iter().all(|c| c.passed) as usize;
+        if structure == truth().lags {
+            let e: Vec<f64> = (split..SAMPLES).map(|t| y[t] - ev.osa[t]).collect();
+            let plain = correlation_tests(&u[split..], &e, MAX_LAG);
+            uncorrected += !plain.iter().all(|c| c.passed) as usize;
+        }
         for (k, c) in ev.correlations.iter().enumerate() {
             per[k] += !c.passed as usize;
             applicable[k] += c.applicable as usize;
         }
     }
-    (overall, per, applicable)
+    (overall, per, applicable, uncorrected)
 }
 
 /// `runs`, or `FLEXARM_MC_RUNS` when set (more runs for the README).
@@ -147,13 +153,17 @@ fn a_true_order_model_is_rejected_at_the_stated_rate() {
         (Input::CompositePrbs, 30_000),
     ] {
         let n = runs(RUNS);
-        let (overall, per, applicable) = rejections(kind, lags(2, 2), seed0, n);
+        let (overall, per, applicable, uncorrected) = rejections(kind, lags(2, 2), seed0, n);
         eprintln!(
-            "{kind:?}: true order rejected {:.1} % ({per:?} per test [ee, ue, u2e, u2e2, e_eu] of {n}; applicable {applicable:?})",
+            "{kind:?}: true order rejected {:.1} % ({per:?} per test [ee, ue, u2e, u2e2, e_eu] of {n}; applicable {applicable:?}); without the estimation-error term {:.1} %",
             pct(overall, n),
+            pct(uncorrected, n),
         );
         let rate = pct(overall, n);
         assert!((3.0..=7.0).contains(&rate), "{kind:?}: {rate} %");
+        // Held-out residuals still carry the estimation error: ignoring it
+        // rejects a correct model more often than stated.
+        assert!(uncorrected > overall, "{kind:?}: {uncorrected} ≤ {overall}");
         // The u² tests are void for the two-level input, run for the others.
         let u2 = [applicable[2], applicable[3]];
         match kind {
@@ -172,8 +182,8 @@ fn wrong_structures_are_rejected() {
         (Input::CompositePrbs, 60_000),
     ] {
         let n = runs(POWER_RUNS);
-        let (under, per_under, _) = rejections(kind, lags(1, 1), seed0, n);
-        let (missing, per_missing, _) = rejections(kind, lags(2, 1), seed0, n);
+        let (under, per_under, _, _) = rejections(kind, lags(1, 1), seed0, n);
+        let (missing, per_missing, _, _) = rejections(kind, lags(2, 1), seed0, n);
         let (under, missing) = (pct(under, n), pct(missing, n));
         eprintln!(
             "{kind:?}: ny = nu = 1 rejected {under:.1} % {per_under:?}; nu = 1 (u(t-2) missing) rejected {missing:.1} % {per_missing:?} of {n}",

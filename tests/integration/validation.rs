@@ -423,6 +423,23 @@ fn identify_ls_writes_the_interfaces_report_and_model() {
         assert!((0.0..=1.0).contains(&w), "{key}");
     }
     assert!(v["history"].as_array().unwrap().is_empty());
+    assert_eq!(v["correlation"]["level"], 0.05);
+    assert!(v["correlation"]["rule"].as_str().unwrap().contains("Holm"));
+    for key in ["ee", "ue", "e_eu"] {
+        let t = &v["correlation"]["tests"][key];
+        assert!((0.0..=1.0).contains(&t["p_value"].as_f64().unwrap()), "{key}");
+        assert!(t["statistic"].as_f64().unwrap() >= 0.0 && t["passed"].is_boolean());
+    }
+    // Two-level input: the u² tests are void, their p-values null.
+    assert!(v["correlation"]["tests"]["u2e"]["p_value"].is_null());
+    // Least squares reports its coefficients' standard errors.
+    let ce = &v["coefficients"];
+    for (key, n) in [("a_se", 2), ("b_se", 2)] {
+        let se: Vec<f64> = serde_json::from_value(ce[key].clone()).unwrap();
+        assert_eq!(se.len(), n, "{key}");
+        assert!(se.iter().all(|s| *s > 0.0 && *s < 0.01), "{key}: {se:?}");
+    }
+    assert_eq!(ce["dof"], 498 - 4);
     // The report parses back into the engine's type.
     let _: Report = serde_json::from_value(v).unwrap();
 

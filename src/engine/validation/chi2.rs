@@ -18,7 +18,7 @@
 /// `P(a, x)`, the regularized lower incomplete gamma function, for `a > 0`,
 /// `x ≥ 0`; NaN outside that domain.
 pub fn gamma_p(a: f64, x: f64) -> f64 {
-    if !(a > 0.0) || !(x >= 0.0) || a.is_infinite() {
+    if a.is_nan() || a <= 0.0 || x.is_nan() || x < 0.0 || a.is_infinite() {
         return f64::NAN;
     }
     if x == 0.0 {
@@ -36,7 +36,7 @@ pub fn gamma_p(a: f64, x: f64) -> f64 {
 
 /// `Q(a, x) = 1 - P(a, x)`, computed without cancellation in the upper tail.
 pub fn gamma_q(a: f64, x: f64) -> f64 {
-    if !(a > 0.0) || !(x >= 0.0) || a.is_infinite() {
+    if a.is_nan() || a <= 0.0 || x.is_nan() || x < 0.0 || a.is_infinite() {
         return f64::NAN;
     }
     if x == 0.0 {
@@ -196,7 +196,10 @@ mod tests {
     fn closed_forms() {
         // k = 2: F = 1 - e^{-x/2}; k = 1: F(1) = erf(1/√2) = 0.682689492137086.
         for x in [0.01, 0.5, 2.0, 7.0, 30.0, 80.0] {
-            assert!(close(chi2_cdf(x, 2), 1.0 - (-x / 2.0f64).exp(), 1e-13), "{x}");
+            assert!(
+                close(chi2_cdf(x, 2), 1.0 - (-x / 2.0f64).exp(), 1e-13),
+                "{x}"
+            );
             assert!(close(chi2_sf(x, 2), (-x / 2.0f64).exp(), 1e-12), "{x}");
         }
         assert!(close(chi2_cdf(1.0, 1), 0.682_689_492_137_086, 1e-13));
@@ -204,7 +207,11 @@ mod tests {
         assert!(close(gamma_q(1.0, 700.0), (-700.0f64).exp(), 1e-10));
         // χ²(4): Q = e^{-x/2} (1 + x/2).
         let x = 9.0;
-        assert!(close(chi2_sf(x, 4), (-x / 2.0f64).exp() * (1.0 + x / 2.0), 1e-13));
+        assert!(close(
+            chi2_sf(x, 4),
+            (-x / 2.0f64).exp() * (1.0 + x / 2.0),
+            1e-13
+        ));
     }
 
     #[test]

@@ -256,7 +256,10 @@ pub fn correlation_tests_with(
         .iter()
         .map(|c| (c.applicable || n == 0).then_some(c.p_value))
         .collect();
-    for (c, passed) in tests.iter_mut().zip(portmanteau::holm(&p, portmanteau::LEVEL)) {
+    for (c, passed) in tests
+        .iter_mut()
+        .zip(portmanteau::holm(&p, portmanteau::LEVEL))
+    {
         c.passed = passed && n > 0;
     }
     tests
@@ -323,7 +326,11 @@ fn within(test: CorrelationTest, lags: &[i64], values: &[f64], band: f64, n: usi
         m += 1;
         inside += (v.abs() <= band) as usize;
     }
-    if m == 0 { 1.0 } else { inside as f64 / m as f64 }
+    if m == 0 {
+        1.0
+    } else {
+        inside as f64 / m as f64
+    }
 }
 
 #[cfg(test)]

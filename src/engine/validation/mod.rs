@@ -35,8 +35,8 @@ pub mod report;
 pub mod uncertainty;
 
 pub use correlation::{Correlation, CorrelationTest, correlation_tests, correlation_tests_with};
-pub use portmanteau::{EstimationError, LEVEL, RULE};
 pub use metrics::{Metrics, metrics};
+pub use portmanteau::{EstimationError, LEVEL, RULE};
 pub use predict::{
     DIVERGENCE_FACTOR, FreeRun, model_predicted, model_predicted_into, model_predicted_run,
     one_step_ahead, one_step_ahead_into,
@@ -77,6 +77,10 @@ pub struct Evaluation {
     pub mpo_diverged_at: Option<usize>,
     /// Largest correlation lag.
     pub max_lag: usize,
+    /// Standard errors of a linear (ARX) model's coefficients on the
+    /// estimation part, when the caller adds them ([`uncertainty`]).
+    #[serde(default)]
+    pub coefficients: Option<uncertainty::CoefficientErrors>,
 }
 
 /// Validates `model` on the record `(u, y)` split at `split` (see the module
@@ -111,8 +115,7 @@ pub fn evaluate(
         .map(|(a, b)| a - b)
         .collect();
     let est = estimation_error(model.lags(), u, y, train.clone(), test.clone());
-    let correlations =
-        correlation_tests_with(&u[test.clone()], &residuals, max_lag, est.as_ref());
+    let correlations = correlation_tests_with(&u[test.clone()], &residuals, max_lag, est.as_ref());
 
     Evaluation {
         train: part(train),
@@ -124,6 +127,7 @@ pub fn evaluate(
         mpo_diverged: run.diverged_at.is_some(),
         mpo_diverged_at: run.diverged_at,
         max_lag,
+        coefficients: None,
     }
 }
 

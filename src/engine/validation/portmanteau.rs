@@ -137,7 +137,11 @@ pub(super) fn statistic(j: &Judged<'_>, est: Option<&EstimationError>) -> f64 {
         m,
         j.shifts.iter().zip(&j.values).map(|(&s, &r)| {
             let rest = (n.saturating_sub(s)).max(1) as f64;
-            let w = if j.ljung_box { (nf + 2.0) / rest } else { nf / rest };
+            let w = if j.ljung_box {
+                (nf + 2.0) / rest
+            } else {
+                nf / rest
+            };
             nf.sqrt() * r * w.sqrt()
         }),
     );
@@ -145,7 +149,14 @@ pub(super) fn statistic(j: &Judged<'_>, est: Option<&EstimationError>) -> f64 {
     let mut v = DMatrix::<f64>::identity(m, m);
     if !j.white && ea > 0.0 {
         let rho: Vec<f64> = (0..=max_gap(&j.shifts))
-            .map(|d| j.a[..n.saturating_sub(d)].iter().zip(&j.a[d.min(n)..]).map(|(x, y)| x * y).sum::<f64>() / ea)
+            .map(|d| {
+                j.a[..n.saturating_sub(d)]
+                    .iter()
+                    .zip(&j.a[d.min(n)..])
+                    .map(|(x, y)| x * y)
+                    .sum::<f64>()
+                    / ea
+            })
             .collect();
         for (r, &si) in j.shifts.iter().enumerate() {
             for (c, &sj) in j.shifts.iter().enumerate() {
@@ -184,7 +195,10 @@ pub(super) fn statistic(j: &Judged<'_>, est: Option<&EstimationError>) -> f64 {
     }
     match v.cholesky() {
         Some(ch) => {
-            let w = ch.l().solve_lower_triangular(&z).unwrap_or_else(|| z.clone());
+            let w = ch
+                .l()
+                .solve_lower_triangular(&z)
+                .unwrap_or_else(|| z.clone());
             w.norm_squared()
         }
         None => f64::NAN,
@@ -261,7 +275,9 @@ mod tests {
     fn a_coloured_reference_discounts_correlated_lags() {
         // a held over 2 samples: ρ(1) ≈ 1/2. Equal correlations at two
         // neighbouring lags carry less evidence than at two independent ones.
-        let a: Vec<f64> = (0..1000).map(|k| if (k / 2) % 3 == 0 { 1.0 } else { -0.5 }).collect();
+        let a: Vec<f64> = (0..1000)
+            .map(|k| if (k / 2) % 3 == 0 { 1.0 } else { -0.5 })
+            .collect();
         let mean = a.iter().sum::<f64>() / 1000.0;
         let a: Vec<f64> = a.iter().map(|x| x - mean).collect();
         let mk = |white| Judged {

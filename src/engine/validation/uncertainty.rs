@@ -92,7 +92,7 @@ pub fn arx_coefficient_errors(
     let mut scale = vec![1.0; p];
     for (c, s) in scale.iter_mut().enumerate() {
         let rms = (phi.column(c).norm_squared() / rows as f64).sqrt();
-        if !(rms > 0.0) {
+        if rms.is_nan() || rms <= 0.0 {
             return Err(IdentError::Singular {
                 regressor: None,
                 reciprocal_condition: 0.0,
@@ -108,7 +108,7 @@ pub fn arx_coefficient_errors(
     })?;
     let s = &svd.singular_values;
     let (s_max, s_min) = (s.max(), s.min());
-    if !(s_min > s_max * rows.max(p) as f64 * f64::EPSILON) {
+    if s_min.is_nan() || s_min <= s_max * rows.max(p) as f64 * f64::EPSILON {
         return Err(IdentError::Singular {
             regressor: None,
             reciprocal_condition: if s_max > 0.0 { s_min / s_max } else { 0.0 },
@@ -160,7 +160,11 @@ mod tests {
         let rss: f64 = (1..50).map(|t| (y[t] - fit.b[0] * u[t - 1]).powi(2)).sum();
         let suu: f64 = u[..49].iter().map(|v| v * v).sum();
         let se = (rss / 48.0 / suu).sqrt();
-        assert!((ce.b_se[0] - se).abs() < 1e-12 * se, "{} vs {se}", ce.b_se[0]);
+        assert!(
+            (ce.b_se[0] - se).abs() < 1e-12 * se,
+            "{} vs {se}",
+            ce.b_se[0]
+        );
         assert_eq!(ce.dof, 48);
     }
 

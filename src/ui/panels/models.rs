@@ -11,6 +11,7 @@ use crate::engine::data::DataSet;
 use crate::engine::ident::{AnyModel, ModelFile, ModelMeta};
 use crate::engine::jobs::{JobEvent, JobKind, JobRequest};
 use crate::engine::validation::evaluate;
+use crate::engine::validation::uncertainty::arx_coefficient_errors;
 use crate::ui::browser;
 use crate::ui::chart::Chart;
 use crate::ui::jobs;
@@ -48,7 +49,11 @@ fn evaluate_on(
 ) -> Option<Arc<crate::engine::validation::Evaluation>> {
     let u = data.column(&file.meta.input)?;
     let y = data.column(&file.meta.output)?;
-    Some(Arc::new(evaluate(&file.model, u, y, split, MAX_LAG)))
+    let mut ev = evaluate(&file.model, u, y, split, MAX_LAG);
+    if let AnyModel::Arx(m) = &file.model {
+        ev.coefficients = arx_coefficient_errors(m, u, y, 0..split).ok();
+    }
+    Some(Arc::new(ev))
 }
 
 /// The data set a model file names, for tables ("unknown data set" in

@@ -1,11 +1,14 @@
 //! The Validation section (the seed's NN and GA validation GUIs): actual
 //! against predicted (OSA or MPO), the error, spectra compared, the SSE
-//! history, the five correlation tests with their 95 % bands, and a table
-//! comparing every model trained so far.
+//! history, the five correlation tests with their 95 % bands and the
+//! calibrated verdict (its rule and level stated in one line), and a table
+//! comparing every model trained so far (with an ARX model's coefficients
+//! and their standard errors).
 
 use leptos::prelude::*;
 
 use crate::engine::signal::stats::stats;
+use crate::engine::validation::{Correlation, LEVEL, RULE};
 use crate::ui::chart::Chart;
 use crate::ui::panels::fields::keep_choice;
 use crate::ui::panels::nn::MODEL_OUTPUTS;
@@ -199,13 +202,20 @@ pub fn ValidationPanel() -> impl IntoView {
             </div>
             <div class="card">
                 <h2>"Correlation tests (test part, one-step-ahead residuals, 95 % bands)"</h2>
+                <p aria-label="Correlation verdict">{move || {
+                    let verdict = selected.get().and_then(|m| m.evaluation.clone()).map(|e| {
+                        let ok = e.correlations.iter().all(|c| c.passed);
+                        format!(": this model {}", if ok { "passes" } else { "is rejected" })
+                    }).unwrap_or_default();
+                    format!("Verdict: {RULE}, family-wise level {:.0} %{verdict}. The plots show the raw correlations; a lag outside its band is not by itself a failure.", 100.0 * LEVEL)
+                }}</p>
                 <div class="grid3">
                     {(0..5).map(|i| {
                         let plot = Signal::derive(move || {
                             let e = selected.get()?.evaluation.clone()?;
                             let c = e.correlations.get(i)?;
                             Some(LinePlot {
-                                title: format!("{} {}", c.test.label(), if !c.applicable { "n/a: u² ∝ u for a two-level input" } else if c.passed { "✓ within band" } else { "✗ outside band" }),
+                                title: format!("{} {}", c.test.label(), verdict(c)),
                                 x_label: "Lag".into(),
                                 y_label: "Normalised correlation".into(),
                                 lines: vec![Line { label: String::new(), points: c.lags.iter().zip(&c.values).map(|(l, v)| (*l as f64, *v)).collect(), color: PALETTE[0], stems: true }],
@@ -227,6 +237,28 @@ pub fn ValidationPanel() -> impl IntoView {
     }
 }
 
+/// A correlation plot's verdict: "✓ p = 0.42", "✗ p = 1.2e-5", "n/a …".
+fn verdict(c: &Correlation) -> String {
+    if !c.applicable {
+        "n/a: u² ∝ u for a two-level input".into()
+    } else {
+        format!(
+            "{} p = {}",
+            if c.passed { "✓" } else { "✗" },
+            p_text(c.p_value)
+        )
+    }
+}
+
+/// A p-value in three figures (small ones in exponent form).
+fn p_text(p: f64) -> String {
+    if p >= 0.001 {
+        format!("{p:.3}")
+    } else {
+        format!("{p:.1e}")
+    }
+}
+
 #[component]
 fn ModelTable() -> impl IntoView {
     let state = expect_context::<AppState>();
@@ -236,19 +268,27 @@ fn ModelTable() -> impl IntoView {
             <thead><tr>
                 <th>"Model"</th><th>"Data set"</th><th>"Output"</th><th>"Train OSA fit %"</th><th>"Train MPO fit %"</th>
                 <th>"Test OSA fit %"</th><th>"Test MPO fit %"</th><th>"Test MPO RRSE"</th><th>"Test MPO MSE"</th>
-                <th>"φee"</th><th>"φue"</th><th>"φu²e"</th><th>"φu²e²"</th><th>"φe(eu)"</th><th>"Time (ms)"</th>
+                <th>"φee"</th><th>"φue"</th><th>"φu²e"</th><th>"φu²e²"</th><th>"φe(eu)"</th><th>"ARX coefficients ± SE"</th><th>"Time (ms)"</th>
             </tr></thead>
             <tbody>
                 {move || state.models.get().into_iter().map(|m| {
                     let cells = m.evaluation.as_ref().map(|e| {
                         let verdicts = e.correlations.iter().map(|c| view! {
-                            <td class=if !c.applicable { "" } else if c.passed { "pass" } else { "fail" }>{if c.applicable { format!("{} {:.0}%", if c.passed { "pass" } else { "fail" }, 100.0 * c.within_band) } else { "n/a".to_string() }}</td>
+                            <td class=if !c.applicable { "" } else if c.passed { "pass" } else { "fail" }>{if c.applicable { format!("{} p={}", if c.passed { "pass" } else { "fail" }, p_text(c.p_value)) } else { "n/a".to_string() }}</td>
                         }).collect_view();
+                        let coefficients = e.coefficients.as_ref().map(|ce| {
+                            let names = (1..=ce.a.len()).map(|k| format!("a{k}")).chain((1..=ce.b.len()).map(|k| format!("b{k}")));
+                            let lines = names.zip(ce.a.iter().chain(&ce.b).zip(ce.a_se.iter().chain(&ce.b_se)))
+                                .map(|(n, (v, se))| format!("{n} {v:.4e} ± {se:.1e}"))
+                                .collect::<Vec<_>>().join("\n");
+                            view! { <details><summary>{format!("{} ± SE", ce.a.len() + ce.b.len())}</summary><pre>{lines}</pre></details> }
+                        });
                         view! {
                             <td>{pct(e.train.osa.fit_percent)}</td><td>{pct(e.train.mpo.fit_percent)}</td>
                             <td>{pct(e.test.osa.fit_percent)}</td><td>{pct(e.test.mpo.fit_percent)}{e.mpo_diverged.then_some(" (diverged)")}</td>
                             <td>{format!("{:.4}", e.test.mpo.rrse)}</td><td>{format!("{:.3e}", e.test.mpo.mse)}</td>
                             {verdicts}
+                            <td>{coefficients}</td>
                         }
                     });
                     view! { <tr>

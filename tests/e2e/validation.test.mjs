@@ -1,0 +1,38 @@
+// Issue 17: the Validation section states its rule and level in one line,
+// gives each correlation test its p-value, and shows an ARX model's
+// coefficients with their standard errors in the model table.
+import { test, after } from "node:test";
+import assert from "node:assert/strict";
+import { openPage, closeBrowser, simulate, inkFraction } from "./helpers.mjs";
+
+after(closeBrowser);
+
+test("a GA ARX model: the calibrated verdict, p-values and coefficient standard errors", async () => {
+  const { context, page, watch } = await openPage();
+  await simulate(page);
+  await page.getByRole("tab", { name: "GA model" }).click();
+  await page.getByRole("button", { name: "Generate data set" }).click();
+  await page.getByText(/^Generated \d+ samples/).waitFor();
+  await page.getByRole("button", { name: "Run GA" }).click();
+  await page.getByText(/^Trained GA/).waitFor({ timeout: 120000 });
+  await page.getByRole("tab", { name: "Validation" }).click();
+  const rule = await page.getByLabel("Correlation verdict").textContent();
+  assert.match(rule, /portmanteau χ² per test/);
+  assert.match(rule, /Holm/);
+  assert.match(rule, /family-wise level 5 %: this model (passes|is rejected)/);
+  for (const n of ["φee", "φue", "φe(eu)"]) {
+    assert.ok((await inkFraction(page, `${n} correlation`)) > 0.01, `${n} drawn`);
+  }
+  const table = page.getByRole("table", { name: "Model comparison" });
+  const text = await table.textContent();
+  assert.match(text, /(pass|fail) p=\d/);
+  assert.match(text, /ARX coefficients ± SE/);
+  const summary = table.locator("summary").first();
+  assert.match(await summary.textContent(), /^\d+ ± SE$/);
+  await summary.click();
+  const lines = (await table.locator("details pre").first().textContent()).split("\n");
+  assert.ok(lines.length >= 2, lines.join("|"));
+  for (const l of lines) assert.match(l, /^[ab]\d+ -?\d\.\d{4}e-?\d+ ± \d\.\de-?\d+$/);
+  assert.deepEqual(watch.errors, []);
+  await context.close();
+});
