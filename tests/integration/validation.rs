@@ -427,7 +427,10 @@ fn identify_ls_writes_the_interfaces_report_and_model() {
     assert!(v["correlation"]["rule"].as_str().unwrap().contains("Holm"));
     for key in ["ee", "ue", "e_eu"] {
         let t = &v["correlation"]["tests"][key];
-        assert!((0.0..=1.0).contains(&t["p_value"].as_f64().unwrap()), "{key}");
+        assert!(
+            (0.0..=1.0).contains(&t["p_value"].as_f64().unwrap()),
+            "{key}"
+        );
         assert!(t["statistic"].as_f64().unwrap() >= 0.0 && t["passed"].is_boolean());
     }
     // Two-level input: the u² tests are void, their p-values null.
