@@ -36,3 +36,35 @@ test("a GA ARX model: the calibrated verdict, p-values and coefficient standard 
   assert.deepEqual(watch.errors, []);
   await context.close();
 });
+
+// Issue 15 items 3 and 4: coherence and frequency response in Results; the
+// k-steps-ahead prediction and a model's frequency response in Validation.
+test("Results draws Coherence and Frequency response; Validation offers k steps ahead", async () => {
+  const { context, page, watch } = await openPage();
+  await simulate(page);
+  await page.getByRole("tab", { name: "Results" }).click();
+  for (const n of ["Coherence", "Frequency response"]) {
+    assert.ok((await inkFraction(page, n)) > 0.02, `${n} drawn`);
+  }
+  await page.getByRole("tab", { name: "GA model" }).click();
+  await page.getByRole("button", { name: "Generate data set" }).click();
+  await page.getByText(/^Generated \d+ samples/).waitFor();
+  await page.getByRole("button", { name: "Run GA" }).click();
+  await page.getByText(/^Trained GA/).waitFor({ timeout: 120000 });
+  await page.getByRole("tab", { name: "Validation" }).click();
+  const kind = page.getByLabel("Prediction", { exact: true });
+  assert.equal(await page.getByLabel("Horizon (samples)").count(), 0, "no horizon field for MPO");
+  await kind.selectOption({ label: "k steps ahead" });
+  const horizon = page.getByLabel("Horizon (samples)");
+  await horizon.fill("0");
+  await page.getByText(/horizon \(samples\) must be a whole number in 1\.\.=1000/).waitFor();
+  await horizon.fill("5");
+  assert.ok((await inkFraction(page, "Actual and predicted")) > 0.02);
+  assert.ok((await inkFraction(page, "Model frequency response")) > 0.02);
+  // Kept across a reload, like the other Validation choices.
+  await page.reload();
+  await page.getByRole("tab", { name: "Validation" }).click();
+  assert.equal(await page.getByLabel("Horizon (samples)").inputValue(), "5");
+  assert.deepEqual(watch.errors, []);
+  await context.close();
+});

@@ -7,5 +7,6 @@ pub mod resample;
 
 pub use excitation::{Excitation, ExcitationKind, ParseExcitationError};
 pub use resample::{AntiAlias, resample};
+pub mod frf;
 pub mod spectrum;
 pub mod stats;

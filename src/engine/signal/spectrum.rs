@@ -139,7 +139,7 @@ impl WelchConfig {
     }
 
     /// The segment length actually used for `n ≥ 2` samples.
-    fn effective_segment_len(&self, n: usize) -> usize {
+    pub(super) fn effective_segment_len(&self, n: usize) -> usize {
         let l = if self.segment_len == 0 {
             Self::auto_segment_len(n)
         } else {
@@ -149,7 +149,7 @@ impl WelchConfig {
     }
 
     /// Samples between segment starts (≥ 1).
-    fn step(&self, l: usize) -> usize {
+    pub(super) fn step(&self, l: usize) -> usize {
         let ov = if self.overlap.is_finite() {
             self.overlap.clamp(0.0, MAX_OVERLAP)
         } else {
@@ -387,6 +387,27 @@ impl SpectrumAnalyzer {
             return Spectrum::empty();
         }
         self.estimate(x, sample_period, n, n, 1, Window::Boxcar)
+    }
+
+    /// The FFT of one mean-removed, Hann-windowed segment (its length
+    /// planned if need be), for the cross-spectra of [`super::frf`].
+    pub(super) fn hann_fft(&mut self, seg: &[f64]) -> &[Complex<f64>] {
+        let l = seg.len();
+        self.prepare(l, Window::Hann);
+        let Some(fft) = self.fft.clone() else {
+            return &[];
+        };
+        let mean = seg.iter().sum::<f64>() / l as f64;
+        for ((b, &v), &w) in self.buffer.iter_mut().zip(seg).zip(&self.window) {
+            *b = Complex::new((v - mean) * w, 0.0);
+        }
+        fft.process_with_scratch(&mut self.buffer, &mut self.scratch);
+        &self.buffer
+    }
+
+    /// The cached window (after [`Self::hann_fft`]: the Hann window).
+    pub(super) fn hann_window(&self) -> &[f64] {
+        &self.window
     }
 
     /// Plans length `l` and builds the window, unless already cached.

@@ -38,8 +38,8 @@ pub use correlation::{Correlation, CorrelationTest, correlation_tests, correlati
 pub use metrics::{Metrics, metrics};
 pub use portmanteau::{EstimationError, LEVEL, RULE};
 pub use predict::{
-    DIVERGENCE_FACTOR, FreeRun, model_predicted, model_predicted_into, model_predicted_run,
-    one_step_ahead, one_step_ahead_into,
+    DIVERGENCE_FACTOR, FreeRun, k_step_ahead, model_predicted, model_predicted_into,
+    model_predicted_run, one_step_ahead, one_step_ahead_into,
 };
 pub use report::Report;
 

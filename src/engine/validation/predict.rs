@@ -112,6 +112,58 @@ pub fn model_predicted_into(
     diverged_at
 }
 
+/// k-steps-ahead prediction: `ŷ(t)` from the measured outputs up to
+/// `o = max(t - k, lags.start() - 1)` and the model's own outputs after
+/// that (a free run of `t - o` steps from origin `o`). `k = 1` is
+/// [`one_step_ahead`]; `k ≥ N` (every origin clamped to the seeds) is the
+/// free run [`model_predicted`] from sample 0; `k = 0` is treated as 1. For
+/// `t < lags.start()` the measured `y[t]` is returned. Values are capped as
+/// the free run's; cost `O(N·k)` model evaluations.
+pub fn k_step_ahead(model: &dyn Predictor, u: &[f64], y: &[f64], k: usize) -> Vec<f64> {
+    let lags = model.lags();
+    let n = u.len().min(y.len());
+    let start = lags.start().min(n);
+    let k = k.max(1);
+    if k >= n {
+        return model_predicted(model, u, y, 0);
+    }
+    let mut out = vec![0.0; n];
+    out[..start].copy_from_slice(&y[..start]);
+    let max_abs = y[..n]
+        .iter()
+        .filter(|v| v.is_finite())
+        .fold(0.0_f64, |m, v| m.max(v.abs()));
+    let cap = DIVERGENCE_FACTOR * if max_abs > 0.0 { max_abs } else { 1.0 };
+    // `run[j]` holds the output at sample `o + 1 - ny + j`: the ny measured
+    // values up to the origin, then the predictions.
+    let mut run = Vec::with_capacity(lags.ny + k);
+    let mut y_past = vec![0.0; lags.ny];
+    let mut u_past = vec![0.0; lags.nu];
+    for t in start..n {
+        let origin = (t.saturating_sub(k)).max(start.saturating_sub(1));
+        let first = origin + 1; // first predicted sample
+        let base = first - lags.ny; // sample of run[0]
+        run.clear();
+        run.extend_from_slice(&y[base..first]);
+        for s in first..=t {
+            // Output lags from `run`, input lags from `u`.
+            for (j, v) in y_past.iter_mut().enumerate() {
+                *v = run[s - 1 - j - base];
+            }
+            for (j, v) in u_past.iter_mut().enumerate() {
+                *v = u[s - lags.delay - j];
+            }
+            let mut v = model.predict(&y_past, &u_past);
+            if !v.is_finite() || v.abs() > cap {
+                v = if v.is_nan() { cap } else { v.clamp(-cap, cap) };
+            }
+            run.push(v);
+        }
+        out[t] = run[t - base];
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -176,11 +228,50 @@ mod tests {
     }
 
     #[test]
+    fn k_step_is_osa_at_one_and_mpo_beyond_the_record() {
+        let m = arx(&[1.2, -0.5], &[0.4, 0.3], 2);
+        let n = 60;
+        let u: Vec<f64> = (0..n).map(|k| ((k * 7 % 11) as f64 - 5.0) / 3.0).collect();
+        let y: Vec<f64> = (0..n).map(|k| (k as f64 * 0.7).sin()).collect();
+        assert_eq!(k_step_ahead(&m, &u, &y, 1), one_step_ahead(&m, &u, &y));
+        assert_eq!(k_step_ahead(&m, &u, &y, 0), one_step_ahead(&m, &u, &y));
+        let mpo = model_predicted(&m, &u, &y, 0);
+        // start = 3: from k = n - 3 + 1 every origin is the seeds' end.
+        for k in [n - 2, n, n + 7] {
+            assert_eq!(k_step_ahead(&m, &u, &y, k), mpo, "k = {k}");
+        }
+        // Between the two: differs from both.
+        let k5 = k_step_ahead(&m, &u, &y, 5);
+        assert!(k5 != mpo && k5 != one_step_ahead(&m, &u, &y));
+    }
+
+    #[test]
+    fn two_steps_by_hand() {
+        // ŷ(t|t-2) = a (a y(t-2) + b u(t-2)) + b u(t-1)
+        let (a, b) = (0.5, 2.0);
+        let m = arx(&[a], &[b], 1);
+        let u = [1.0, 0.0, -1.0, 0.5, 2.0];
+        let y = [3.0, 1.0, 4.0, 1.0, 5.0];
+        let p = k_step_ahead(&m, &u, &y, 2);
+        assert_eq!(p[0], 3.0);
+        assert_eq!(p[1], a * 3.0 + b * 1.0); // origin clamped to the seed
+        for t in 2..5 {
+            assert_eq!(
+                p[t],
+                a * (a * y[t - 2] + b * u[t - 2]) + b * u[t - 1],
+                "t = {t}"
+            );
+        }
+    }
+
+    #[test]
     fn short_records_do_not_panic() {
         let m = arx(&[0.5, 0.1], &[1.0], 3);
         let u = [1.0, 2.0];
         let y = [0.0, 1.0, 2.0];
         assert_eq!(one_step_ahead(&m, &u, &y), vec![0.0, 1.0]);
         assert_eq!(model_predicted(&m, &u, &y, 10), vec![0.0, 1.0]);
+        assert_eq!(k_step_ahead(&m, &u, &y, 3), vec![0.0, 1.0]);
+        assert!(k_step_ahead(&m, &[], &[], 3).is_empty());
     }
 }

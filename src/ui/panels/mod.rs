@@ -1,6 +1,7 @@
 //! One module per section of the page. Panels call engine functions and
 //! state methods; the numerical work lives in the engine.
 
+pub mod analysis;
 pub mod control;
 pub mod fields;
 pub mod ga;

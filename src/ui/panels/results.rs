@@ -14,6 +14,7 @@ use crate::engine::signal::stats::{minmax_decimate, stats};
 use crate::engine::simulate::Simulation;
 use crate::ui::browser;
 use crate::ui::chart::Chart;
+use crate::ui::panels::analysis::AnalysisCharts;
 use crate::ui::panels::fields::{keep_choice, keep_text};
 use crate::ui::plot::{self, ColourMap, Line, LinePlot, PALETTE, SurfacePlot};
 use crate::ui::state::AppState;
@@ -336,6 +337,7 @@ pub fn ResultsPanel() -> impl IntoView {
                     <p class="muted">{format!("A peak shows an analytic mode when within {:.0} % of it (or two frequency bins); otherwise \"no mode near\".", 100.0 * MODE_MATCH_REL)}</p>
                 </div>
             </div>
+            <AnalysisCharts signal_name=signal_name modes=Signal::derive(modes)/>
             <div class="grid2">
                 <div class="card"><Motion3d/></div>
                 <div class="card"><ArmAnimation/></div>

@@ -7,10 +7,12 @@
 
 use leptos::prelude::*;
 
+use crate::engine::ident::{AnyModel, ModelFile};
 use crate::engine::signal::stats::stats;
-use crate::engine::validation::{Correlation, LEVEL, RULE};
+use crate::engine::validation::{Correlation, LEVEL, RULE, k_step_ahead};
 use crate::ui::chart::Chart;
-use crate::ui::panels::fields::keep_choice;
+use crate::ui::panels::analysis::analysis_plots;
+use crate::ui::panels::fields::{NumberSetting, SettingField, keep_choice};
 use crate::ui::panels::nn::MODEL_OUTPUTS;
 use crate::ui::panels::results::{psd, signal_label};
 use crate::ui::plot::{Line, LinePlot, PALETTE};
@@ -29,6 +31,15 @@ struct Shown {
 enum Prediction {
     Osa,
     Mpo,
+    /// k steps ahead, k = the "Horizon (samples)" field.
+    KStep,
+}
+
+/// The model of a trained model's file (for k-step predictions and the
+/// frequency response), with its input column.
+fn model_of(m: &TrainedModel) -> Option<(AnyModel, String)> {
+    let file = ModelFile::from_json(&m.file_json).ok()?;
+    Some((file.model, file.meta.input))
 }
 
 #[component]
@@ -36,12 +47,26 @@ pub fn ValidationPanel() -> impl IntoView {
     let state = expect_context::<AppState>();
     let prediction = RwSignal::new(Prediction::Mpo);
     keep_choice(state, "validation.prediction", prediction);
+    let horizon = NumberSetting::new("Horizon", "samples", 10.0, 1.0, 1000.0, true)
+        .kept(state, "validation.horizon");
     let selected = Memo::new(move |_| {
         let id = state.selected_model.get();
         state.models.with(|ms| {
             id.and_then(|id| ms.iter().find(|m| m.id == id).cloned())
                 .or_else(|| ms.last().cloned())
         })
+    });
+    // k steps ahead, computed when chosen: O(N·k) model evaluations.
+    let k_step = Memo::new(move |_| {
+        if prediction.get() != Prediction::KStep {
+            return None;
+        }
+        let k = horizon.value().ok()? as usize;
+        let m = selected.get()?;
+        let data = m.validation_data.clone()?;
+        let (model, input) = model_of(&m)?;
+        let (u, y) = (data.column(&input)?, data.column(&m.output)?);
+        Some(k_step_ahead(&model, u, y, k))
     });
     let series = move |m: &TrainedModel| -> Option<Shown> {
         // The data the evaluation was computed on, never whatever is
@@ -52,6 +77,7 @@ pub fn ValidationPanel() -> impl IntoView {
         let yhat = match prediction.get() {
             Prediction::Osa => e.osa.clone(),
             Prediction::Mpo => e.mpo.clone(),
+            Prediction::KStep => k_step.get()?,
         };
         Some(Shown {
             y,
@@ -61,8 +87,9 @@ pub fn ValidationPanel() -> impl IntoView {
         })
     };
     let which = move || match prediction.get() {
-        Prediction::Osa => "one-step-ahead",
-        Prediction::Mpo => "model predicted",
+        Prediction::Osa => "one-step-ahead".to_string(),
+        Prediction::Mpo => "model predicted".to_string(),
+        Prediction::KStep => format!("{}-step-ahead", horizon.text.get().trim()),
     };
     let actual_plot = Signal::derive(move || {
         let m = selected.get()?;
@@ -151,6 +178,27 @@ pub fn ValidationPanel() -> impl IntoView {
             ..Default::default()
         })
     });
+    // A linear model's response over the nonparametric estimate of its data.
+    let frf_plot = Signal::derive(move || {
+        let m = selected.get()?;
+        let data = m.validation_data.clone()?;
+        let (model, _) = model_of(&m)?;
+        let cov = m
+            .evaluation
+            .as_ref()
+            .and_then(|e| e.coefficients.as_ref())
+            .map(|c| c.covariance.clone());
+        let arx = match &model {
+            AnyModel::Arx(a) => Some((a, cov.as_deref())),
+            _ => None,
+        };
+        let (_, mut plot) = analysis_plots(&data, &m.output, &[], arx)?;
+        if arx.is_none() {
+            plot.title
+                .push_str(" — a linear model's response is drawn for ARX models");
+        }
+        Some(plot)
+    });
     let select_output = move |output: &'static str| {
         let id = state
             .models
@@ -180,10 +228,12 @@ pub fn ValidationPanel() -> impl IntoView {
                         </button>
                     }).collect_view()}
                     <label for="prediction-kind">"Prediction"</label>
-                    <select id="prediction-kind" on:change=move |ev| prediction.set(if event_target_value(&ev) == "osa" { Prediction::Osa } else { Prediction::Mpo })>
-                        <option value="mpo">"Model predicted output (MPO)"</option>
-                        <option value="osa">"One-step-ahead (OSA)"</option>
+                    <select id="prediction-kind" on:change=move |ev| prediction.set(match event_target_value(&ev).as_str() { "osa" => Prediction::Osa, "k" => Prediction::KStep, _ => Prediction::Mpo })>
+                        <option value="mpo" selected=move || prediction.get() == Prediction::Mpo>"Model predicted output (MPO)"</option>
+                        <option value="osa" selected=move || prediction.get() == Prediction::Osa>"One-step-ahead (OSA)"</option>
+                        <option value="k" selected=move || prediction.get() == Prediction::KStep>"k steps ahead"</option>
                     </select>
+                    {move || (prediction.get() == Prediction::KStep).then(|| view! { <SettingField setting=horizon id="validation-horizon"/> })}
                 </div>
                 {move || if state.models.with(|m| m.is_empty()) {
                     Some(view! { <p class="muted">"No model yet: train a network (NN model) or run the GA (GA model)."</p> })
@@ -199,6 +249,7 @@ pub fn ValidationPanel() -> impl IntoView {
                 <div class="card"><Chart label="Prediction error" plot=error_plot file="prediction-error"/></div>
                 <div class="card"><Chart label="Spectra compared" plot=spectra_plot file="spectra-compared" zoom=true/></div>
                 <div class="card"><Chart label="SSE history" plot=history_plot file="sse-history"/></div>
+                <div class="card"><Chart label="Model frequency response" plot=frf_plot file="model-frequency-response" zoom=true/></div>
             </div>
             <div class="card">
                 <h2>"Correlation tests (test part, one-step-ahead residuals, 95 % bands)"</h2>
