@@ -7,6 +7,7 @@
 //! - ga: operators, convergence, ARX fitting against least squares
 //! - inputs: no panic from any user, URL or file text (property tests)
 //! - control: closed-loop PD, input shaping, saturation
+//! - settings: every setting's edges parse alike on the page and the CLI, in one wording
 //! - identification: LS ARX and MLP free runs on the default FD data
 //! - sweep: parameter sweeps (FD modes against the analytic ones), `flexarm sweep`
 //! - calibration: Monte Carlo of the validation verdict's false-rejection rate and power, LS coefficient standard errors
@@ -26,6 +27,8 @@ mod import;
 mod inputs;
 #[path = "integration/nn.rs"]
 mod nn;
+#[path = "integration/settings.rs"]
+mod settings;
 #[path = "integration/signal.rs"]
 mod signal;
 #[path = "integration/sweep.rs"]

@@ -102,13 +102,27 @@ fn fingerprints() -> Vec<(&'static str, u64)> {
     out
 }
 
+/// With `FLEXARM_PRINT_FINGERPRINTS` set the fingerprints are printed first
+/// (how to regenerate the golden file: docs/architecture.md); the test
+/// checks them all the same, so it cannot pass by printing.
 #[test]
 fn seeded_results_are_bit_identical_to_the_golden_native_ones() {
-    for (name, value) in fingerprints() {
-        if std::env::var("FLEXARM_PRINT_FINGERPRINTS").is_ok() {
+    let computed = fingerprints();
+    if std::env::var("FLEXARM_PRINT_FINGERPRINTS").is_ok() {
+        for (name, value) in &computed {
             println!("{name} {value}");
-            continue;
         }
+    }
+    // The golden file holds exactly these names: none missing, none stale.
+    let mut golden_names: Vec<&str> = GOLDEN
+        .lines()
+        .filter_map(|l| l.split_whitespace().next())
+        .collect();
+    let mut names: Vec<&str> = computed.iter().map(|(n, _)| *n).collect();
+    golden_names.sort_unstable();
+    names.sort_unstable();
+    assert_eq!(names, golden_names, "names in tests/data/fingerprints.txt");
+    for (name, value) in computed {
         assert_eq!(value, golden(name), "fingerprint of '{name}'");
     }
 }
@@ -148,7 +162,15 @@ fn fd_spectrum_peaks_at_the_first_analytic_mode() {
 fn csv_round_trip_is_exact() {
     let sim = simulate(&Setup::default()).expect("simulates");
     let back = DataSet::from_csv(&sim.data.to_csv(), &ImportOptions::default()).expect("parses");
+    assert_eq!(back.names, sim.data.names);
+    assert_eq!(back.len(), sim.data.len());
+    assert!(back.len() > 100);
+    assert_eq!(
+        back.sample_period.to_bits(),
+        sim.data.sample_period.to_bits()
+    );
     for (a, b) in sim.data.columns.iter().zip(&back.columns) {
+        assert_eq!(a.len(), b.len());
         assert!(a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits()));
     }
 }

@@ -1,6 +1,7 @@
 //! The numerical core. Everything here builds and tests natively and in wasm;
 //! nothing here touches the web, a clock, a global RNG or the file system.
 //!
+//! - [`settings`]: one definition of every numeric setting and its parsing
 //! - [`params`]: user text → validated arm, simulation and excitation settings
 //! - [`arm`]: the arm model, the FD solver, analytic natural frequencies
 //! - [`signal`]: excitations, anti-alias resampling, spectra, statistics
@@ -24,6 +25,7 @@ pub mod jobs;
 pub mod model;
 pub mod params;
 pub mod session;
+pub mod settings;
 pub mod signal;
 pub mod simulate;
 pub mod sweep;

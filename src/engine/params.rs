@@ -15,36 +15,19 @@
 //! - `duration`: at most [`MAX_POINT_UPDATES`] FD point updates (segments × steps).
 
 use crate::engine::arm::{self, ArmParams, SimParams};
+use crate::engine::settings::{Setting, SettingError, num};
 use crate::engine::signal::excitation::{DEFAULT_AMPLITUDE, DEFAULT_PULSE_WIDTH, DEFAULT_SEED};
 use crate::engine::signal::{Excitation, ExcitationKind};
 use serde::{Deserialize, Serialize};
-use std::fmt;
 
 /// Most output rows a run may produce (memory guard).
 pub const MAX_ROWS: f64 = 1_000_000.0;
 /// Most FD point updates (segments × steps) a run may cost (about 15 s natively).
 pub const MAX_POINT_UPDATES: f64 = 5e9;
 
-/// One user-settable parameter.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct FieldSpec {
-    /// CLI option name and URL query key, e.g. "hub-inertia".
-    pub key: &'static str,
-    /// Label on the page, e.g. "Hub inertia".
-    pub label: &'static str,
-    /// SI unit, "" for dimensionless.
-    pub unit: &'static str,
-    /// Smallest valid value.
-    pub min: f64,
-    /// Largest valid value.
-    pub max: f64,
-    /// Whole numbers only.
-    pub integer: bool,
-    /// Default (Sheffield preset).
-    pub default: f64,
-    /// One-line help.
-    pub help: &'static str,
-}
+/// One parameter of the form: a [`Setting`] (the one definition every
+/// parser reads).
+pub type FieldSpec = Setting;
 
 #[allow(clippy::too_many_arguments)] // a table row: positional keeps FIELDS readable
 const fn spec(
@@ -56,8 +39,8 @@ const fn spec(
     integer: bool,
     default: f64,
     help: &'static str,
-) -> FieldSpec {
-    FieldSpec {
+) -> Setting {
+    Setting {
         key,
         label,
         unit,
@@ -225,91 +208,16 @@ pub const FIELDS: &[FieldSpec] = &[
 
 /// The field called `key`.
 pub fn field(key: &str) -> Option<&'static FieldSpec> {
-    FIELDS.iter().find(|f| f.key == key)
+    crate::engine::settings::find(FIELDS, key)
 }
 
-/// A field's text or value is invalid.
-#[derive(Clone, Debug, PartialEq)]
-pub struct FieldError {
-    /// The field's key.
-    pub key: &'static str,
-    /// Lowercase message naming the parameter, unit and valid range.
-    pub message: String,
-}
+/// A field's text or value is invalid (key and message).
+pub type FieldError = SettingError;
 
-impl fmt::Display for FieldError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(&self.message)
-    }
-}
-
-impl std::error::Error for FieldError {}
-
-/// A number as people read it in a range: plain for integers and moderate
-/// magnitudes, exponent form for very large or small ones (1e12, 1e-4).
-fn num(v: f64) -> String {
-    let a = v.abs();
-    if v == v.trunc() && a < 1e15 && (a < 1e6 || a % 1e6 != 0.0) {
-        format!("{v}")
-    } else if a >= 1e6 || (a != 0.0 && a < 1e-3) {
-        format!("{v:e}")
-    } else {
-        format!("{v}")
-    }
-}
-
-impl FieldSpec {
-    /// "length (m)" or "segments": the lowercase name with its unit.
-    pub fn name(&self) -> String {
-        let label = self.label.to_lowercase();
-        if self.unit.is_empty() {
-            label
-        } else {
-            format!("{label} ({})", self.unit)
-        }
-    }
-
-    /// "0.05..=5".
-    pub fn range(&self) -> String {
-        format!("{}..={}", num(self.min), num(self.max))
-    }
-
-    fn error(&self, message: String) -> FieldError {
-        FieldError {
-            key: self.key,
-            message,
-        }
-    }
-
-    fn range_error(&self, text: &str) -> FieldError {
-        let kind = if self.integer {
-            "a whole number"
-        } else {
-            "a number"
-        };
-        self.error(format!(
-            "{} must be {kind} in {}, got '{}'",
-            self.name(),
-            self.range(),
-            text
-        ))
-    }
-}
-
-/// Parses one field's text: a finite number in range (whole for integer fields).
+/// Parses one field's text: a finite number in range (whole for integer
+/// fields), in the one wording of [`Setting::parse`].
 pub fn parse_field(spec: &FieldSpec, text: &str) -> Result<f64, FieldError> {
-    let t = text.trim();
-    match t.parse::<f64>() {
-        Ok(v)
-            if v.is_finite()
-                && v >= spec.min
-                && v <= spec.max
-                && (!spec.integer || v == v.trunc()) =>
-        {
-            Ok(v)
-        }
-        _ => Err(spec.range_error(t)),
-    }
+    spec.parse(text)
 }
 
 /// Everything one simulation needs, validated. `Default` is the Sheffield

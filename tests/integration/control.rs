@@ -191,7 +191,7 @@ fn unstable_gains_are_an_error_naming_them() {
     let e = run_closed_loop(&setup, &bad).unwrap_err();
     assert_eq!(
         e.to_string(),
-        "torque limit (N·m) must be in 0.000001..=10000, got 0"
+        "torque limit (N·m) must be a number in 1e-6..=10000, got '0'"
     );
 }
 

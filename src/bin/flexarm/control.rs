@@ -40,7 +40,7 @@ fn help(key: &str) -> String {
         h.extend(c.to_uppercase());
         h.push_str(chars.as_str());
     }
-    format!("{h} [{unit}{}..={}, default {default}]", f.min, f.max)
+    format!("{h} [{unit}{}, default {default}]", f.range())
 }
 
 /// Options of `flexarm control`.
@@ -118,27 +118,12 @@ pub struct ControllerArgs {
     pub settle_window: Option<String>,
 }
 
-/// A number option in its field's range: "--kd: kd (N·m·s/rad) must be a number in -1000..=1000, got 'abc'".
+/// A number option in its field's range, in the one wording of
+/// `engine::settings`: "--kd: kd (N·m·s/rad) must be a number in -1000..=1000, got 'abc'".
 fn number(key: &str, text: &Option<String>) -> Result<Option<f64>, String> {
     let Some(t) = text else { return Ok(None) };
     let f: &ControlField = control_field(key).expect("known key");
-    let t = t.trim();
-    match t.parse::<f64>() {
-        Ok(v) if v.is_finite() && v >= f.min && v <= f.max => Ok(Some(v)),
-        _ => {
-            let unit = if f.unit.is_empty() {
-                String::new()
-            } else {
-                format!(" ({})", f.unit)
-            };
-            Err(format!(
-                "--{key}: {}{unit} must be a number in {}..={}, got '{t}'",
-                f.label.to_lowercase(),
-                f.min,
-                f.max
-            ))
-        }
-    }
+    f.parse(t).map(Some).map_err(|e| format!("--{key}: {e}"))
 }
 
 fn choice<T: std::str::FromStr>(key: &str, text: &Option<String>) -> Result<Option<T>, String>

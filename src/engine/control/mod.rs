@@ -56,6 +56,7 @@ pub use reference::{Impulses, ParseChoiceError, ReferenceKind, ShaperKind, traje
 use crate::engine::arm::FdError;
 use crate::engine::data::{DataSet, SIGNALS};
 use crate::engine::params::Setup;
+use crate::engine::settings::Setting;
 use serde::{Deserialize, Serialize};
 use std::fmt;
 use std::str::FromStr;
@@ -135,18 +136,9 @@ impl FromStr for EndFeedback {
     }
 }
 
-/// One numeric controller setting: CLI option name (also the page's id),
-/// label, unit, valid range and default.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct ControlField {
-    pub key: &'static str,
-    pub label: &'static str,
-    pub unit: &'static str,
-    pub min: f64,
-    pub max: f64,
-    pub default: f64,
-    pub help: &'static str,
-}
+/// One numeric controller setting: CLI option name (also the page's id and
+/// URL key), label, unit, valid range and default: a [`Setting`].
+pub type ControlField = Setting;
 
 /// Default proportional gain, N·m/rad (module [`ControlConfig::default`]).
 pub const DEFAULT_KP: f64 = 20.0;
@@ -161,6 +153,7 @@ pub const CONTROL_FIELDS: &[ControlField] = &[
         unit: "N·m/rad",
         min: 0.0,
         max: 1e4,
+        integer: false,
         default: DEFAULT_KP,
         help: "proportional gain on the hub-angle error",
     },
@@ -170,6 +163,7 @@ pub const CONTROL_FIELDS: &[ControlField] = &[
         unit: "N·m·s/rad",
         min: -1e3,
         max: 1e3,
+        integer: false,
         default: DEFAULT_KD,
         help: "derivative gain on the hub velocity (negative only to show instability)",
     },
@@ -179,6 +173,7 @@ pub const CONTROL_FIELDS: &[ControlField] = &[
         unit: "rad",
         min: -10.0,
         max: 10.0,
+        integer: false,
         default: 0.5,
         help: "final hub angle of the move",
     },
@@ -188,6 +183,7 @@ pub const CONTROL_FIELDS: &[ControlField] = &[
         unit: "s",
         min: 1e-3,
         max: 60.0,
+        integer: false,
         default: 1.0,
         help: "duration of the smooth or bang-bang reference move (not used by a step)",
     },
@@ -197,6 +193,7 @@ pub const CONTROL_FIELDS: &[ControlField] = &[
         unit: "s",
         min: 0.0,
         max: 1.0,
+        integer: false,
         default: 0.001,
         help: "controller update period, rounded to whole FD steps; 0 = every FD step",
     },
@@ -206,6 +203,7 @@ pub const CONTROL_FIELDS: &[ControlField] = &[
         unit: "N·m",
         min: 1e-6,
         max: 1e4,
+        integer: false,
         default: 1.0,
         help: "saturation of the hub torque, ±",
     },
@@ -215,6 +213,7 @@ pub const CONTROL_FIELDS: &[ControlField] = &[
         unit: "Hz",
         min: 0.01,
         max: 1000.0,
+        integer: false,
         default: 0.0,
         help: "natural frequency of the mode the shaper cancels",
     },
@@ -224,6 +223,7 @@ pub const CONTROL_FIELDS: &[ControlField] = &[
         unit: "",
         min: 0.0,
         max: 0.99,
+        integer: false,
         default: 0.0,
         help: "damping ratio of the mode the shaper cancels",
     },
@@ -233,6 +233,7 @@ pub const CONTROL_FIELDS: &[ControlField] = &[
         unit: "N·m/m or N·m·s²/m",
         min: -1e4,
         max: 1e4,
+        integer: false,
         default: 0.0,
         help: "gain of the end-point feedback (deflection: N·m/m; acceleration: N·m·s²/m)",
     },
@@ -242,6 +243,7 @@ pub const CONTROL_FIELDS: &[ControlField] = &[
         unit: "s",
         min: 0.0,
         max: 60.0,
+        integer: false,
         default: 0.0,
         help: "wait after the move's end before the residual vibration is measured",
     },
@@ -251,6 +253,7 @@ pub const CONTROL_FIELDS: &[ControlField] = &[
         unit: "s",
         min: 0.0,
         max: 1.0,
+        integer: false,
         default: 0.0,
         help: "row period of the recorded data; default the control period; 0 = every FD step",
     },
@@ -258,7 +261,7 @@ pub const CONTROL_FIELDS: &[ControlField] = &[
 
 /// The field `key` of [`CONTROL_FIELDS`].
 pub fn control_field(key: &str) -> Option<&'static ControlField> {
-    CONTROL_FIELDS.iter().find(|f| f.key == key)
+    crate::engine::settings::find(CONTROL_FIELDS, key)
 }
 
 /// A controller design and test: plain data, SI units. `Default` is the
@@ -338,7 +341,7 @@ impl ControlConfig {
     pub fn validate(&self) -> Result<(), ControlError> {
         let check = |key: &'static str, v: f64| -> Result<(), ControlError> {
             let f = control_field(key).expect("known key");
-            if v.is_finite() && v >= f.min && v <= f.max {
+            if f.accepts(v) {
                 Ok(())
             } else {
                 Err(ControlError::OutOfRange {
@@ -430,15 +433,22 @@ impl fmt::Display for ControlError {
                 min,
                 max,
             } => {
-                let name = control_field(field)
-                    .map_or(*field, |c| c.label)
-                    .to_lowercase();
-                let unit = if unit.is_empty() {
-                    String::new()
-                } else {
-                    format!(" ({unit})")
-                };
-                write!(f, "{name}{unit} must be in {min}..={max}, got {value}")
+                // The one wording of `engine::settings`.
+                let known = control_field(field).copied();
+                let setting = known.unwrap_or(Setting {
+                    key: field,
+                    label: field,
+                    unit,
+                    min: *min,
+                    max: *max,
+                    integer: false,
+                    default: *min,
+                    help: "",
+                });
+                match setting.check(*value) {
+                    Err(e) => f.write_str(&e.message),
+                    Ok(_) => write!(f, "{} is out of range", setting.name()),
+                }
             }
             ControlError::Fd(e) => e.fmt(f),
             ControlError::Diverged {

@@ -31,7 +31,7 @@ fn setting(state: AppState, key: &str) -> NumberSetting {
 
 fn unkept_setting(key: &str) -> NumberSetting {
     let f = control_field(key).expect("known key");
-    NumberSetting::new(f.label, f.unit, f.default, f.min, f.max, false)
+    NumberSetting::of(f)
 }
 
 /// One run with the label it is shown under.

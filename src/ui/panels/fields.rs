@@ -7,6 +7,7 @@ use serde::Serialize;
 use serde::de::DeserializeOwned;
 
 use crate::engine::params;
+use crate::engine::settings::Setting;
 use crate::engine::signal::ExcitationKind;
 use crate::ui::state::AppState;
 
@@ -173,34 +174,38 @@ impl NumberSetting {
         self.value().err()
     }
 
+    /// A setting of an engine table ([`Setting`]), at its default.
+    pub fn of(spec: &Setting) -> Self {
+        Self::new(
+            spec.label,
+            spec.unit,
+            spec.default,
+            spec.min,
+            spec.max,
+            spec.integer,
+        )
+    }
+
+    /// This setting as an engine [`Setting`]: its text is parsed by the
+    /// same code, with the same wording, as every CLI option.
+    pub fn spec(&self) -> Setting {
+        Setting {
+            key: "",
+            label: self.label,
+            unit: self.unit,
+            min: self.min,
+            max: self.max,
+            integer: self.integer,
+            default: f64::NAN,
+            help: "",
+        }
+    }
+
     /// The value, or a message naming the setting, its unit and range.
     pub fn value(&self) -> Result<f64, String> {
-        let text = self.text.get();
-        let unit = if self.unit.is_empty() {
-            String::new()
-        } else {
-            format!(" ({})", self.unit)
-        };
-        let kind = if self.integer {
-            "a whole number"
-        } else {
-            "a number"
-        };
-        let range = format!("{}..={}", self.min, self.max);
-        let name = self.label.to_lowercase();
-        let v: f64 = text.trim().parse().map_err(|_| {
-            format!(
-                "{name}{unit} must be {kind} in {range}, got '{}'",
-                text.trim()
-            )
-        })?;
-        if !v.is_finite() || v < self.min || v > self.max || (self.integer && v.fract() != 0.0) {
-            return Err(format!(
-                "{name}{unit} must be {kind} in {range}, got {}",
-                text.trim()
-            ));
-        }
-        Ok(v)
+        self.text
+            .with(|t| self.spec().parse(t))
+            .map_err(|e| e.message)
     }
 }
 

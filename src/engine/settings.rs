@@ -1,0 +1,203 @@
+//! One definition of every numeric setting: [`Setting`] (key, label, unit,
+//! range, default, integer flag, help) and the one way user text becomes a
+//! value ([`Setting::parse`]), with the one out-of-range wording
+//!
+//! ```text
+//! length (m) must be a number in 0.05..=5, got 'abc'
+//! segments must be a whole number in 4..=200, got '3.5'
+//! ```
+//!
+//! (`lo..` when there is no upper bound). The tables are owned by the areas
+//! they configure: `engine::params::FIELDS` (arm, simulation, excitation)
+//! and `engine::control::CONTROL_FIELDS`. The CLI's value parsers, the
+//! page's fields, the URL query and session import all read them; the CLI
+//! prefixes a message with `--key: `.
+
+use std::fmt;
+
+/// One user-settable numeric parameter.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Setting {
+    /// CLI option name and URL query key, e.g. "hub-inertia".
+    pub key: &'static str,
+    /// Label on the page, e.g. "Hub inertia".
+    pub label: &'static str,
+    /// SI unit, "" for dimensionless.
+    pub unit: &'static str,
+    /// Smallest valid value.
+    pub min: f64,
+    /// Largest valid value (`f64::INFINITY` for none).
+    pub max: f64,
+    /// Whole numbers only.
+    pub integer: bool,
+    /// Default value.
+    pub default: f64,
+    /// One-line help.
+    pub help: &'static str,
+}
+
+/// A setting's text or value is invalid.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SettingError {
+    /// The setting's key.
+    pub key: &'static str,
+    /// Lowercase message naming the parameter, unit and valid range.
+    pub message: String,
+}
+
+impl fmt::Display for SettingError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.message)
+    }
+}
+
+impl std::error::Error for SettingError {}
+
+/// A number as people read it in a range: plain for integers and moderate
+/// magnitudes, exponent form for very large or small ones (1e12, 1e-4).
+pub fn num(v: f64) -> String {
+    let a = v.abs();
+    if v == v.trunc() && a < 1e15 && (a < 1e6 || a % 1e6 != 0.0) {
+        format!("{v}")
+    } else if a >= 1e6 || (a != 0.0 && a < 1e-3) {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
+    }
+}
+
+impl Setting {
+    /// "length (m)" or "segments": the lowercase name with its unit.
+    pub fn name(&self) -> String {
+        let label = self.label.to_lowercase();
+        if self.unit.is_empty() {
+            label
+        } else {
+            format!("{label} ({})", self.unit)
+        }
+    }
+
+    /// "Length (m)": the label with its unit, as the page shows it.
+    pub fn label_with_unit(&self) -> String {
+        if self.unit.is_empty() {
+            self.label.to_string()
+        } else {
+            format!("{} ({})", self.label, self.unit)
+        }
+    }
+
+    /// "0.05..=5", or "2.." without an upper bound.
+    pub fn range(&self) -> String {
+        if self.max == f64::INFINITY {
+            format!("{}..", num(self.min))
+        } else {
+            format!("{}..={}", num(self.min), num(self.max))
+        }
+    }
+
+    /// The default as the form shows it ("20", "0.96").
+    pub fn default_text(&self) -> String {
+        if self.integer && self.default.abs() < 9e15 {
+            format!("{}", self.default as i64)
+        } else {
+            format!("{}", self.default)
+        }
+    }
+
+    /// An error of this setting with its own message.
+    pub fn error(&self, message: String) -> SettingError {
+        SettingError {
+            key: self.key,
+            message,
+        }
+    }
+
+    fn range_error(&self, text: &str) -> SettingError {
+        let kind = if self.integer {
+            "a whole number"
+        } else {
+            "a number"
+        };
+        self.error(format!(
+            "{} must be {kind} in {}, got '{}'",
+            self.name(),
+            self.range(),
+            text
+        ))
+    }
+
+    /// Whether `v` is a valid value: finite, in range, whole if integer.
+    pub fn accepts(&self, v: f64) -> bool {
+        v.is_finite() && v >= self.min && v <= self.max && (!self.integer || v == v.trunc())
+    }
+
+    /// Parses text (trimmed): a valid value, or the one wording.
+    pub fn parse(&self, text: &str) -> Result<f64, SettingError> {
+        let t = text.trim();
+        match t.parse::<f64>() {
+            Ok(v) if self.accepts(v) => Ok(v),
+            _ => Err(self.range_error(t)),
+        }
+    }
+
+    /// Checks a value that did not come as text (a config built in code, a
+    /// file's number), in the same wording.
+    pub fn check(&self, v: f64) -> Result<f64, SettingError> {
+        if self.accepts(v) {
+            Ok(v)
+        } else {
+            Err(self.range_error(&num(v)))
+        }
+    }
+}
+
+/// The setting called `key` in `table`.
+pub fn find(table: &'static [Setting], key: &str) -> Option<&'static Setting> {
+    table.iter().find(|s| s.key == key)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const S: Setting = Setting {
+        key: "epochs",
+        label: "Epochs",
+        unit: "",
+        min: 1.0,
+        max: f64::INFINITY,
+        integer: true,
+        default: 100.0,
+        help: "",
+    };
+
+    #[test]
+    fn one_wording() {
+        assert_eq!(S.parse(" 7 "), Ok(7.0));
+        assert_eq!(
+            S.parse("2.5").unwrap_err().message,
+            "epochs must be a whole number in 1.., got '2.5'"
+        );
+        let t = Setting {
+            unit: "s",
+            label: "Move time",
+            integer: false,
+            max: 60.0,
+            min: 1e-3,
+            ..S
+        };
+        assert_eq!(
+            t.parse("61").unwrap_err().to_string(),
+            "move time (s) must be a number in 0.001..=60, got '61'"
+        );
+        assert_eq!(
+            t.check(f64::NAN).unwrap_err().to_string(),
+            "move time (s) must be a number in 0.001..=60, got 'NaN'"
+        );
+        assert_eq!(t.label_with_unit(), "Move time (s)");
+        assert_eq!(S.default_text(), "100");
+        assert_eq!(num(1e12), "1e12");
+        assert_eq!(num(1e-4), "1e-4");
+        assert_eq!(num(-1000.0), "-1000");
+    }
+}
