@@ -57,7 +57,7 @@ test("Results draws Coherence and Frequency response; Validation offers k steps 
   await kind.selectOption({ label: "k steps ahead" });
   const horizon = page.getByLabel("Horizon (samples)");
   await horizon.fill("0");
-  await page.getByText(/horizon \(samples\) must be a whole number in 1\.\.=1000, got 0/).waitFor();
+  await page.getByText(/horizon \(samples\) must be a whole number in 1\.\.=1000, got '0'/).waitFor();
   await horizon.fill("5");
   assert.ok((await inkFraction(page, "Actual and predicted")) > 0.02);
   assert.ok((await inkFraction(page, "Model frequency response")) > 0.02);
