@@ -5,6 +5,7 @@
 //! - validation: metrics, OSA/MPO, correlation tests, LS ARX recovery, the identify report
 //! - nn: MLP/RBF, Jacobian, LM, NARX recovery
 //! - ga: operators, convergence, ARX fitting against least squares
+//! - ga_models: pole coding oracles, stability, default-data and measured-arm figures
 //! - inputs: no panic from any user, URL or file text (property tests)
 //! - control: closed-loop PD, input shaping, saturation
 //! - settings: every setting's edges parse alike on the page and the CLI, in one wording
@@ -19,6 +20,8 @@ mod control;
 mod fd;
 #[path = "integration/ga.rs"]
 mod ga;
+#[path = "integration/ga_models.rs"]
+mod ga_models;
 #[path = "integration/identification.rs"]
 mod identification;
 #[path = "integration/import.rs"]

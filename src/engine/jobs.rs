@@ -22,9 +22,8 @@ pub enum JobKind {
     Mlp(MlpConfig),
     Rbf(RbfConfig),
     Ga(ArxGaConfig),
-    /// "Best of attempted orders": a GA fit of every order `lowest..=cfg.order`
-    /// (each searching ±C(k, ⌊k/2⌋), which contains every stable model of
-    /// order k), keeping the one with the lowest estimation SSE.
+    /// "Best of attempted orders": a GA fit of every order `lowest..=cfg.order`,
+    /// keeping the one with the lowest Akaike criterion (`ArxGa::aic`).
     GaOrders {
         cfg: ArxGaConfig,
         lowest: usize,
@@ -85,15 +84,13 @@ struct OrderScan {
     lowest: usize,
     /// Generations run by the orders already finished.
     done_before: usize,
-    /// Best so far: (SSE, model, history, order).
+    /// Best so far: (AIC, model, history, order).
     best: Option<(f64, crate::engine::ident::arx::ArxModel, Vec<f64>, usize)>,
 }
 
 fn scan_config(cfg: &ArxGaConfig, order: usize) -> ArxGaConfig {
-    let bound = ArxGaConfig::stability_bound(order);
     ArxGaConfig {
         order,
-        bounds: (-bound, bound),
         ..cfg.clone()
     }
 }
@@ -230,16 +227,14 @@ impl Job {
                     Ok(JobEvent::Progress {
                         done: scan.done_before + s.generation,
                         total: self.total,
-                        best: scan
-                            .best
-                            .as_ref()
-                            .map_or(s.best_sse, |b| b.0.min(s.best_sse)),
+                        best: s.best_sse,
                         mean: Some(s.mean_sse),
                     })
                 } else {
                     let sse = scan.ga.best_sse();
-                    if scan.best.as_ref().is_none_or(|b| sse < b.0) {
-                        scan.best = Some((sse, scan.ga.model(), scan.ga.history(), scan.order));
+                    let aic = scan.ga.aic();
+                    if scan.best.as_ref().is_none_or(|b| aic < b.0) {
+                        scan.best = Some((aic, scan.ga.model(), scan.ga.history(), scan.order));
                     }
                     scan.done_before += scan.cfg.ga.generations;
                     if scan.order < scan.cfg.order {
@@ -251,7 +246,7 @@ impl Job {
                                 Ok(JobEvent::Progress {
                                     done: scan.done_before,
                                     total: self.total,
-                                    best: scan.best.as_ref().map_or(sse, |b| b.0),
+                                    best: sse,
                                     mean: Some(s.mean_sse),
                                 })
                             }
@@ -265,7 +260,7 @@ impl Job {
                             AnyModel::Arx(model),
                             history,
                             format!(
-                                "best of orders {}..={}: order {order}",
+                                "best of orders {}..={} by AIC: order {order}",
                                 scan.lowest, scan.cfg.order
                             ),
                         ))

@@ -5,7 +5,7 @@
 use flexarm::engine::ga::chromosome::{Layout, from_gray, gene_value, to_gray};
 use flexarm::engine::ga::operators::{crossover_single_point, mutate, ranking, sus};
 use flexarm::engine::ga::{
-    ArxGa, ArxGaConfig, ArxObjective, Fitness, Ga, GaConfig, GaError, best_of_orders,
+    ArxGa, ArxGaConfig, ArxObjective, Coding, Fitness, Ga, GaConfig, GaError, best_of_orders,
 };
 use flexarm::engine::ident::arx::{ArxModel, fit_least_squares};
 use flexarm::engine::model::Lags;
@@ -286,27 +286,34 @@ fn converges_on_2d_rastrigin() {
 // ------------------------------------------------------------- ARX vs LS
 
 #[test]
-fn osa_ga_reaches_the_least_squares_sse() {
+fn whitened_classic_osa_ga_reaches_the_least_squares_sse() {
     // Equation-error data, so least squares is the optimum of the osa SSE.
+    // The classic coefficient coding in whitened coordinates at the default
+    // budget (40 × 100), without the memetic refinement: the GA alone.
     let n = 2000;
     let (u, y) = arx_data(n, 0.1, 21);
     let est = 0..n / 2;
     let ls = fit_least_squares(&u, &y, LAGS2, est.clone()).unwrap();
-    let mut yard = ArxObjective::new(&u, &y, est.clone(), LAGS2, Fitness::Osa).unwrap();
+    let mut yard = ArxObjective::new(
+        &u,
+        &y,
+        est.clone(),
+        LAGS2,
+        Fitness::Osa,
+        Coding::Coefficients,
+    )
+    .unwrap();
     let ls_sse = yard.sse_of(&ls).unwrap();
-    // Larger than the default GA: 100 individuals, 400 generations; bounds
-    // ±C(2, 1) = ±2, the stability bound of order 2. Every one of five seeds.
-    let bound = ArxGaConfig::stability_bound(2);
     for seed in 1..=5 {
         let cfg = ArxGaConfig {
             ga: GaConfig {
-                population: 100,
-                generations: 400,
                 seed,
                 ..GaConfig::default()
             },
             order: 2,
-            bounds: (-bound, bound),
+            coding: Coding::Coefficients,
+            fitness: Fitness::Osa,
+            refine: false,
             ..ArxGaConfig::default()
         };
         let mut ga = ArxGa::new(&u, &y, est.clone(), &cfg).unwrap();
@@ -320,9 +327,10 @@ fn osa_ga_reaches_the_least_squares_sse() {
         );
         // The history is the best SSE per generation, non-increasing.
         let h = ga.history();
-        assert_eq!(h.len(), 400);
+        assert_eq!(h.len(), 100);
         assert!(h.windows(2).all(|w| w[1] <= w[0]));
         assert_eq!(*h.last().unwrap(), ga.best_sse());
+        assert!(ga.refined_at().is_empty());
     }
 }
 
@@ -346,18 +354,14 @@ fn mpo_ga_beats_least_squares_in_free_run_on_output_error_data() {
     };
     let ls_test = test_sse(&ls);
     let dist = |m: &ArxModel| sse(&m.a, &A);
-    let bound = ArxGaConfig::stability_bound(2);
     for seed in 1..=5 {
+        // The defaults: pole coding, free-run fitness, refinement; order 2.
         let cfg = ArxGaConfig {
             ga: GaConfig {
-                population: 100,
-                generations: 400,
                 seed,
                 ..GaConfig::default()
             },
             order: 2,
-            fitness: Fitness::Mpo,
-            bounds: (-bound, bound),
             ..ArxGaConfig::default()
         };
         let mut ga = ArxGa::new(&u, &y, est.clone(), &cfg).unwrap();
@@ -412,18 +416,18 @@ fn same_seed_same_bits() {
 }
 
 #[test]
-fn best_of_orders_rejects_a_too_low_order() {
+fn best_of_orders_rejects_too_low_and_too_high_orders() {
     let (u, y) = arx_data(1000, 0.1, 51);
     let cfg = ArxGaConfig {
         ga: GaConfig {
             generations: 150,
             ..GaConfig::default()
         },
-        bounds: (-3.0, 3.0),
         ..ArxGaConfig::default()
     };
-    let (order, model, history) = best_of_orders(&u, &y, 0..500, &cfg, 1..=3).unwrap();
-    assert!(order >= 2, "chose order {order}");
+    // AIC, not the SSE: the SSE alone always prefers the highest order.
+    let (order, model, history) = best_of_orders(&u, &y, 0..500, &cfg, 1..=5).unwrap();
+    assert!((2..5).contains(&order), "chose order {order}");
     assert_eq!(model.a.len(), order);
     assert_eq!(history.len(), 150);
     let empty = std::ops::RangeInclusive::new(3, 2);
@@ -468,4 +472,19 @@ fn config_errors_name_the_field_and_range() {
     assert_eq!(partial.order, 6);
     assert_eq!(partial.fitness, Fitness::Mpo);
     assert_eq!(partial.ga.population, 40);
+    assert_eq!(partial.coding, Coding::Poles);
+    assert!(partial.refine);
+    let d = ArxGaConfig::default();
+    assert_eq!(
+        (d.coding, d.fitness, d.refine),
+        (Coding::Poles, Fitness::Mpo, true)
+    );
+    let bad = ArxGaConfig {
+        refine_every: 0,
+        ..ArxGaConfig::default()
+    };
+    insta::assert_snapshot!(
+        bad.validate().unwrap_err().to_string(),
+        @"ga parameter 'refine_every' is 0, not in the allowed range 1 ..= 10000 (generations)"
+    );
 }

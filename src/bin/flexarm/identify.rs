@@ -331,6 +331,14 @@ pub fn run(args: IdentifyArgs) -> Result<(), String> {
             .ok()
             .and_then(|m| arx_coefficient_errors(&m, problem.u, problem.y, 0..problem.split).ok());
     }
+    // Every linear model reports its stability margin.
+    if let Some(AnyModel::Arx(arx)) = report
+        .model
+        .clone()
+        .and_then(|v| serde_json::from_value::<AnyModel>(v).ok())
+    {
+        report.max_pole_modulus = Some(arx.max_pole_modulus());
+    }
 
     let report_text = serde_json::to_string_pretty(&report)
         .map_err(|e| format!("cannot serialise the report: {e}"))?;

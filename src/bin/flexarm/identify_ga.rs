@@ -5,9 +5,10 @@
 //! The model is ARX with ny = nu = --order (the --ny / --nu options are not
 //! used by this method) and the input delay of --delay. The fit runs on the
 //! estimation part; the report's history is the best SSE (data units) after
-//! each generation.
+//! each generation. Defaults are the engine's (`ArxGaConfig::default`) and
+//! the page's: pole coding, free-run fitness, refinement on.
 
-use flexarm::engine::ga::{ArxGa, ArxGaConfig, Fitness, GaConfig, GaError};
+use flexarm::engine::ga::{ArxGa, ArxGaConfig, Coding, Fitness, GaConfig, GaError};
 use flexarm::engine::ident::AnyModel;
 
 use super::identify::{Fitted, Problem};
@@ -56,15 +57,47 @@ pub struct GaArgs {
         allow_negative_numbers = true
     )]
     pub order: usize,
+    /// GA: what the chromosome codes: poles (the poles of A(q), stable by
+    /// construction, with the numerator B solved by least squares for each
+    /// candidate) or coefficients (the Sheffield classic: all ARX
+    /// coefficients, searched in whitened coordinates).
+    #[arg(long, value_name = "poles|coefficients", default_value = "poles")]
+    pub coding: String,
     /// GA: error minimised: osa (one-step-ahead SSE, seed eq. 13) or mpo
-    /// (free-run / output-error SSE).
-    #[arg(long, value_name = "osa|mpo", default_value = "osa")]
-    pub fitness: String,
-    /// GA: search interval LO,HI of every coefficient, applied to the a's and
-    /// to the b's of RMS-normalised data (default ±C(K, ⌊K/2⌋), which holds
-    /// every stable model's a's: ±6 for order 4).
+    /// (free-run / output-error SSE) [default: mpo with --coding poles, osa
+    /// with --coding coefficients].
+    #[arg(long, value_name = "osa|mpo")]
+    pub fitness: Option<String>,
+    /// GA, --coding coefficients: search interval LO,HI of every whitened
+    /// coordinate, in units of the RMS-normalised estimation output's norm
+    /// ‖y‖ (default -1,1, which contains the least-squares fit).
     #[arg(long, value_name = "LO,HI", allow_hyphen_values = true)]
     pub bounds: Option<String>,
+    /// GA: memetic refinement: Levenberg–Marquardt iterations on the best
+    /// individual every --refine-every generations (true) or none (false).
+    #[arg(long, value_name = "BOOL", default_value_t = true, action = clap::ArgAction::Set)]
+    pub refine: bool,
+    /// GA: generations between refinements (1..=10000).
+    #[arg(
+        long,
+        value_name = "N",
+        default_value_t = 10,
+        allow_negative_numbers = true
+    )]
+    pub refine_every: usize,
+    /// GA: Levenberg–Marquardt iterations per refinement (1..=10000).
+    #[arg(
+        long,
+        value_name = "N",
+        default_value_t = 5,
+        allow_negative_numbers = true
+    )]
+    pub refine_iterations: usize,
+    /// GA, --coding poles: start one individual at the poles of the
+    /// least-squares ARX fit of the same order (reflected into the unit
+    /// circle if unstable) (true) or start all at random (false).
+    #[arg(long, value_name = "BOOL", default_value_t = true, action = clap::ArgAction::Set)]
+    pub ls_start: bool,
     /// GA: Gray-code the chromosomes (true) or plain binary (false).
     #[arg(long, value_name = "BOOL", default_value_t = true, action = clap::ArgAction::Set)]
     pub gray: bool,
@@ -98,7 +131,7 @@ fn option_of(field: &str) -> String {
 fn parse_bounds(text: &str) -> Result<(f64, f64), String> {
     let bad = || {
         format!(
-            "option '--bounds' is '{text}'; expected LO,HI: two finite numbers with LO < HI (coefficient values, dimensionless)"
+            "option '--bounds' is '{text}'; expected LO,HI: two finite numbers with LO < HI (whitened coordinates, in units of ‖y‖)"
         )
     };
     let (lo, hi) = text.split_once(',').ok_or_else(bad)?;
@@ -113,16 +146,19 @@ fn parse_bounds(text: &str) -> Result<(f64, f64), String> {
 
 /// The validated engine configuration of these options.
 pub fn config(args: &GaArgs, delay: usize, seed: u64) -> Result<ArxGaConfig, String> {
-    let fitness: Fitness = args
-        .fitness
+    let coding: Coding = args
+        .coding
         .parse()
-        .map_err(|e: GaError| format!("option '--fitness': {e}"))?;
+        .map_err(|e: GaError| format!("option '--coding': {e}"))?;
+    let fitness: Fitness = match &args.fitness {
+        Some(text) => text
+            .parse()
+            .map_err(|e: GaError| format!("option '--fitness': {e}"))?,
+        None => coding.default_fitness(),
+    };
     let bounds = match &args.bounds {
         Some(text) => parse_bounds(text)?,
-        None => {
-            let b = ArxGaConfig::stability_bound(args.order);
-            (-b, b)
-        }
+        None => ArxGaConfig::default().bounds,
     };
     let cfg = ArxGaConfig {
         ga: GaConfig {
@@ -138,8 +174,13 @@ pub fn config(args: &GaArgs, delay: usize, seed: u64) -> Result<ArxGaConfig, Str
         },
         order: args.order,
         delay,
+        coding,
         fitness,
         bounds,
+        refine: args.refine,
+        refine_every: args.refine_every,
+        refine_iterations: args.refine_iterations,
+        ls_start: args.ls_start,
     };
     cfg.validate().map_err(|e| cli_error(&e))?;
     Ok(cfg)

@@ -9,35 +9,29 @@
 //! ŷ(t) = Σ_{j=1..k} a_j y(t-j) + Σ_{j=0..k-1} b_j u(t-d-j)
 //! ```
 //!
-//! The chromosome holds the 2k coefficients `[a_1 … a_k, b'_0 … b'_{k-1}]`.
+//! What the chromosome codes and what it scores are the objective's
+//! ([`super::objective`]): by default the poles of A (stable by
+//! construction) with B by least squares, and the free-run SSE.
 //!
-//! Fitness (minimised), over the samples `t ∈ [s + lags.start(), e)` of the
-//! estimation range `s..e`, using only data inside the range:
-//! - `osa`: `Σ (y(t) - ŷ(t))²` with measured past outputs (seed eq. 13, the
-//!   one-step-ahead error; its minimiser is the least-squares fit);
-//! - `mpo`: the same sum with the model's own past outputs (free run, output
-//!   error), started from the measured first `lags.start()` outputs. A free
-//!   run that leaves `±10³·(max y - min y)` or turns non-finite is stopped
-//!   and scored with a finite penalty larger than any bounded run's SSE,
-//!   larger still the earlier it blew up (so ranking still orders them).
+//! Memetic refinement (on by default): every `refine_every` generations the
+//! best individual gets `refine_iterations` Levenberg–Marquardt iterations
+//! ([`super::refine`]) on the same SSE and goes back into the population;
+//! [`ArxGa::refined_at`] lists the generations where it ran, and the drops
+//! it causes show in the history.
 //!
-//! Normalisation: the GA works on `u' = u/σ_u`, `y' = y/σ_y` (σ = RMS over
-//! the estimation range, 1 if zero). Scaling without removing means keeps
-//! the ARX structure exact: `a_j` are unchanged and `b_j = b'_j·σ_y/σ_u`.
-//! The coefficient `bounds` therefore apply to `a_j` and to the normalised
-//! `b'_j`. For a stable denominator every `|a_j| ≤ C(k, j)`, so
-//! `±C(k, ⌊k/2⌋)` ([`ArxGaConfig::stability_bound`]) contains every stable
-//! model's `a`; the default `(-6, 6)` is that bound for the default order 4.
-//! `b'_j` of well-scaled data is O(1). Reported SSEs (history, stats) are in
-//! the data's units (`σ_y²` times the normalised SSE).
+//! Order selection ([`best_of_orders`], the page's "best of attempted
+//! orders"): every order is fitted and the one with the lowest Akaike
+//! information criterion `AIC = m·ln(SSE/m) + 2·2k` (m scored samples, 2k
+//! parameters, SSE of the chosen fitness on the estimation part) is kept:
+//! the SSE alone always prefers the highest order.
 
-use std::fmt;
 use std::ops::{Range, RangeInclusive};
-use std::str::FromStr;
 
 use serde::{Deserialize, Serialize};
 
-use super::engine::{Ga, GenerationStats, Objective};
+use super::engine::{Ga, GenerationStats};
+use super::objective::{ArxObjective, Coding, Fitness};
+use super::refine::{Lm, Residuals};
 use super::{GaConfig, GaError};
 use crate::engine::ident::arx::ArxModel;
 use crate::engine::model::Lags;
@@ -46,43 +40,10 @@ use crate::engine::model::Lags;
 pub const MAX_ORDER: usize = 50;
 /// Largest input delay accepted, in samples.
 pub const MAX_DELAY: usize = 1000;
-/// A free run beyond this many times the output's range counts as unstable.
-pub const BLOW_UP_FACTOR: f64 = 1e3;
+/// Largest refinement interval / iteration count accepted.
+pub const MAX_REFINE: usize = 10_000;
 
-/// Which error the GA minimises.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Fitness {
-    /// One-step-ahead prediction SSE (seed eq. 13).
-    #[default]
-    Osa,
-    /// Model-predicted (free-run, output-error) SSE.
-    Mpo,
-}
-
-impl FromStr for Fitness {
-    type Err = GaError;
-    fn from_str(s: &str) -> Result<Self, GaError> {
-        match s.trim().to_ascii_lowercase().as_str() {
-            "osa" => Ok(Self::Osa),
-            "mpo" => Ok(Self::Mpo),
-            _ => Err(GaError::UnknownFitness {
-                given: s.to_string(),
-            }),
-        }
-    }
-}
-
-impl fmt::Display for Fitness {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(match self {
-            Self::Osa => "osa",
-            Self::Mpo => "mpo",
-        })
-    }
-}
-
-/// Settings of a GA ARX fit.
+/// Settings of a GA ARX fit. The defaults are the page's and the CLI's.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
 pub struct ArxGaConfig {
@@ -92,11 +53,24 @@ pub struct ArxGaConfig {
     pub order: usize,
     /// Input delay d in samples (default 1; 0 ..= 1000).
     pub delay: usize,
-    /// Error minimised (default one-step-ahead).
+    /// What the chromosome codes (default poles).
+    pub coding: Coding,
+    /// Error minimised (default free run, `mpo`).
     pub fitness: Fitness,
-    /// Search interval of every coefficient in the normalised space (see the
-    /// module docs) (default (-6, 6) = ±C(4, 2)).
+    /// Coefficient coding only: the search interval of every whitened
+    /// coordinate, in units of ‖y‖ of the normalised estimation output
+    /// (default (-1, 1), which contains the least-squares fit).
     pub bounds: (f64, f64),
+    /// Pole coding: one individual of the initial population holds the poles
+    /// of the least-squares ARX fit of the same order (reflected into the
+    /// unit circle if unstable); the rest are random (default on).
+    pub ls_start: bool,
+    /// Memetic refinement of the elite by Levenberg–Marquardt (default on).
+    pub refine: bool,
+    /// Generations between refinements (default 10; 1 ..= 10 000).
+    pub refine_every: usize,
+    /// LM iterations per refinement (default 5; 1 ..= 10 000).
+    pub refine_iterations: usize,
 }
 
 impl Default for ArxGaConfig {
@@ -105,24 +79,18 @@ impl Default for ArxGaConfig {
             ga: GaConfig::default(),
             order: 4,
             delay: 1,
-            fitness: Fitness::Osa,
-            bounds: (-6.0, 6.0),
+            coding: Coding::Poles,
+            fitness: Fitness::Mpo,
+            bounds: (-1.0, 1.0),
+            ls_start: true,
+            refine: true,
+            refine_every: 10,
+            refine_iterations: 5,
         }
     }
 }
 
 impl ArxGaConfig {
-    /// `max_j C(k, j) = C(k, ⌊k/2⌋)` (at least 2): bounds `±` this contain the
-    /// `a` coefficients of every stable model of order `k`.
-    pub fn stability_bound(order: usize) -> f64 {
-        let k = order as u128;
-        let mut c: f64 = 1.0;
-        for j in 0..k / 2 {
-            c = c * (k - j) as f64 / (j + 1) as f64;
-        }
-        c.round().max(2.0)
-    }
-
     /// The lag structure of this order and delay.
     pub fn lags(&self) -> Lags {
         Lags {
@@ -153,209 +121,29 @@ impl ArxGaConfig {
                 unit: "samples",
             });
         }
-        self.ga.validate()
-    }
-}
-
-/// SSE of an ARX model (`a`, `b` on `lags`) over `t ∈ [lags.start(), y.len())`,
-/// one-step-ahead or free-run. `yhat` is scratch of `y.len()`; `limit` the
-/// free-run blow-up bound and `penalty` the score of a run that hits it at
-/// the very end (earlier blow-ups score up to twice that).
-#[allow(clippy::too_many_arguments)]
-fn arx_sse(
-    u: &[f64],
-    y: &[f64],
-    lags: Lags,
-    a: &[f64],
-    b: &[f64],
-    fitness: Fitness,
-    yhat: &mut [f64],
-    limit: f64,
-    penalty: f64,
-) -> f64 {
-    let s = lags.start();
-    let n = y.len();
-    let d = lags.delay;
-    let mut sse = 0.0;
-    match fitness {
-        Fitness::Osa => {
-            for t in s..n {
-                let mut p = 0.0;
-                for (j, aj) in a.iter().enumerate() {
-                    p += aj * y[t - 1 - j];
-                }
-                for (j, bj) in b.iter().enumerate() {
-                    p += bj * u[t - d - j];
-                }
-                let e = y[t] - p;
-                sse += e * e;
-            }
-        }
-        Fitness::Mpo => {
-            yhat[..s].copy_from_slice(&y[..s]);
-            for t in s..n {
-                let mut p = 0.0;
-                for (j, aj) in a.iter().enumerate() {
-                    p += aj * yhat[t - 1 - j];
-                }
-                for (j, bj) in b.iter().enumerate() {
-                    p += bj * u[t - d - j];
-                }
-                if p.is_nan() || p.abs() > limit {
-                    // Unstable (or NaN): worse than any bounded run, and the
-                    // earlier it left the bound the worse.
-                    return penalty * (1.0 + (n - t) as f64 / (n - s) as f64);
-                }
-                yhat[t] = p;
-                let e = y[t] - p;
-                sse += e * e;
-            }
-        }
-    }
-    sse
-}
-
-/// The GA objective: SSE of an ARX candidate on the normalised estimation data.
-#[derive(Clone, Debug)]
-pub struct ArxObjective {
-    u: Vec<f64>,
-    y: Vec<f64>,
-    lags: Lags,
-    fitness: Fitness,
-    yhat: Vec<f64>,
-    limit: f64,
-    penalty: f64,
-    scale_u: f64,
-    scale_y: f64,
-}
-
-impl ArxObjective {
-    /// Copies and normalises `u[estimation]`, `y[estimation]`.
-    pub fn new(
-        u: &[f64],
-        y: &[f64],
-        estimation: Range<usize>,
-        lags: Lags,
-        fitness: Fitness,
-    ) -> Result<Self, GaError> {
-        if u.len() != y.len() {
-            return Err(GaError::LengthMismatch {
-                input: u.len(),
-                output: y.len(),
-            });
-        }
-        let (s, e) = (estimation.start, estimation.end);
-        if s >= e || e > y.len() {
-            return Err(GaError::BadRange {
-                start: s,
-                end: e,
-                len: y.len(),
-            });
-        }
-        let needed = lags.start() + lags.ny + lags.nu + 1;
-        if e - s < needed {
-            return Err(GaError::TooFewSamples {
-                needed,
-                available: e - s,
-            });
-        }
-        for (signal, v) in [("input", u), ("output", y)] {
-            if let Some(k) = v[s..e].iter().position(|x| !x.is_finite()) {
-                return Err(GaError::NonFinite {
-                    signal,
-                    index: s + k,
+        for (field, v) in [
+            ("refine_every", self.refine_every),
+            ("refine_iterations", self.refine_iterations),
+        ] {
+            if !(1..=MAX_REFINE).contains(&v) {
+                return Err(GaError::OutOfRange {
+                    field,
+                    value: v as f64,
+                    min: 1.0,
+                    max: MAX_REFINE as f64,
+                    unit: if field == "refine_every" {
+                        "generations"
+                    } else {
+                        "iterations"
+                    },
                 });
             }
         }
-        let rms = |v: &[f64]| {
-            let r = (v.iter().map(|x| x * x).sum::<f64>() / v.len() as f64).sqrt();
-            if r > 0.0 && r.is_finite() { r } else { 1.0 }
-        };
-        let scale_u = rms(&u[s..e]);
-        let scale_y = rms(&y[s..e]);
-        let un: Vec<f64> = u[s..e].iter().map(|x| x / scale_u).collect();
-        let yn: Vec<f64> = y[s..e].iter().map(|x| x / scale_y).collect();
-        let (lo, hi) = yn
-            .iter()
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| {
-                (lo.min(v), hi.max(v))
-            });
-        let span = if hi > lo { hi - lo } else { 1.0 };
-        let limit = BLOW_UP_FACTOR * span;
-        let ymax = lo.abs().max(hi.abs());
-        let count = (yn.len() - lags.start()) as f64;
-        // Any run with |ŷ| ≤ limit has SSE ≤ count·(limit + max|y|)².
-        let penalty = count * (limit + ymax) * (limit + ymax);
-        let len = yn.len();
-        Ok(Self {
-            u: un,
-            y: yn,
-            lags,
-            fitness,
-            yhat: vec![0.0; len],
-            limit,
-            penalty,
-            scale_u,
-            scale_y,
-        })
-    }
-
-    /// `(σ_u, σ_y)`: the RMS values the data were divided by.
-    pub fn scales(&self) -> (f64, f64) {
-        (self.scale_u, self.scale_y)
-    }
-
-    /// The model in data units from normalised coefficients
-    /// `[a_1 … a_ny, b'_0 … b'_{nu-1}]`.
-    pub fn model(&self, params: &[f64]) -> ArxModel {
-        let ny = self.lags.ny;
-        let g = self.scale_y / self.scale_u;
-        ArxModel {
-            lags: self.lags,
-            a: params[..ny].to_vec(),
-            b: params[ny..].iter().map(|b| b * g).collect(),
+        let (lo, hi) = self.bounds;
+        if !(lo.is_finite() && hi.is_finite() && lo < hi) {
+            return Err(GaError::InvalidBounds { index: 0, lo, hi });
         }
-    }
-
-    /// This objective's SSE of any ARX model with the same lags, in data
-    /// units (e.g. to score the least-squares fit by the same yardstick).
-    /// `None` if the lags differ.
-    pub fn sse_of(&mut self, model: &ArxModel) -> Option<f64> {
-        if model.lags != self.lags || model.a.len() != self.lags.ny || model.b.len() != self.lags.nu
-        {
-            return None;
-        }
-        let g = self.scale_u / self.scale_y;
-        let b: Vec<f64> = model.b.iter().map(|b| b * g).collect();
-        let sse = arx_sse(
-            &self.u,
-            &self.y,
-            self.lags,
-            &model.a,
-            &b,
-            self.fitness,
-            &mut self.yhat,
-            self.limit,
-            self.penalty,
-        );
-        Some(sse * self.scale_y * self.scale_y)
-    }
-}
-
-impl Objective for ArxObjective {
-    fn evaluate(&mut self, params: &[f64]) -> f64 {
-        let (a, b) = params.split_at(self.lags.ny);
-        arx_sse(
-            &self.u,
-            &self.y,
-            self.lags,
-            a,
-            b,
-            self.fitness,
-            &mut self.yhat,
-            self.limit,
-            self.penalty,
-        )
+        self.ga.validate()
     }
 }
 
@@ -363,7 +151,10 @@ impl Objective for ArxObjective {
 pub struct ArxGa {
     ga: Ga<ArxObjective>,
     cfg: ArxGaConfig,
+    bounds: Vec<(f64, f64)>,
+    lm: Lm,
     history: Vec<f64>,
+    refined_at: Vec<usize>,
 }
 
 impl ArxGa {
@@ -375,13 +166,22 @@ impl ArxGa {
         cfg: &ArxGaConfig,
     ) -> Result<ArxGa, GaError> {
         cfg.validate()?;
-        let objective = ArxObjective::new(u, y, estimation, cfg.lags(), cfg.fitness)?;
-        let bounds = vec![cfg.bounds; 2 * cfg.order];
-        let ga = Ga::new(cfg.ga.clone(), bounds, objective)?;
+        let objective = ArxObjective::new(u, y, estimation, cfg.lags(), cfg.fitness, cfg.coding)?;
+        let bounds = objective.bounds(cfg.bounds);
+        let lm = Lm::new(bounds.len(), objective.residual_count());
+        let initial: Vec<Vec<f64>> = if cfg.ls_start {
+            objective.ls_start().into_iter().collect()
+        } else {
+            Vec::new()
+        };
+        let ga = Ga::with_initial(cfg.ga.clone(), bounds.clone(), objective, &initial)?;
         Ok(ArxGa {
             ga,
             cfg: cfg.clone(),
+            bounds,
+            lm,
             history: Vec::with_capacity(cfg.ga.generations),
+            refined_at: Vec::new(),
         })
     }
 
@@ -390,17 +190,25 @@ impl ArxGa {
         (v * sy * sy).min(f64::MAX)
     }
 
-    /// One generation. SSEs are in the data's units and `best_params` are
-    /// the data-unit coefficients `[a_1 … a_k, b_0 … b_{k-1}]`. After
+    /// One generation (and, every `refine_every`, the refinement of the
+    /// elite). SSEs are in the data's units and `best_params` are the
+    /// data-unit coefficients `[a_1 … a_k, b_0 … b_{k-1}]`. After
     /// [`ArxGa::done`] the last report is repeated and nothing changes.
     pub fn step(&mut self) -> GenerationStats {
         let was_done = self.ga.done();
         let s = self.ga.step();
-        let best_sse = self.to_data_units(s.best_sse);
+        if !was_done && self.cfg.refine && s.generation.is_multiple_of(self.cfg.refine_every) {
+            let (lm, bounds, iters) = (&mut self.lm, &self.bounds, self.cfg.refine_iterations);
+            self.ga.improve_elite(1, |obj, x| {
+                lm.refine(obj, x, bounds, iters);
+            });
+            self.refined_at.push(s.generation);
+        }
+        let best_sse = self.to_data_units(self.ga.best().1);
         if !was_done {
             self.history.push(best_sse);
         }
-        let m = self.ga.objective().model(&s.best_params);
+        let m = self.model();
         GenerationStats {
             generation: s.generation,
             best_sse,
@@ -431,6 +239,11 @@ impl ArxGa {
         self.ga.objective().model(self.ga.best().0)
     }
 
+    /// The best genes so far (pole genes, or whitened coordinates).
+    pub fn best_genes(&self) -> &[f64] {
+        self.ga.best().0
+    }
+
     /// The best SSE so far, in data units (the fitness chosen).
     pub fn best_sse(&self) -> f64 {
         self.to_data_units(self.ga.best().1)
@@ -439,6 +252,11 @@ impl ArxGa {
     /// Best SSE (data units) after each generation run so far.
     pub fn history(&self) -> Vec<f64> {
         self.history.clone()
+    }
+
+    /// The generations after which the elite was refined.
+    pub fn refined_at(&self) -> &[usize] {
+        &self.refined_at
     }
 
     /// The settings.
@@ -450,10 +268,19 @@ impl ArxGa {
     pub fn objective(&self) -> &ArxObjective {
         self.ga.objective()
     }
+
+    /// Akaike's criterion of the best model: `m·ln(SSE/m) + 2·(ny + nu)`
+    /// on the normalised estimation data (m scored samples).
+    pub fn aic(&self) -> f64 {
+        let m = self.ga.objective().residual_count() as f64;
+        let sse = self.ga.best().1.max(f64::MIN_POSITIVE);
+        let p = (self.cfg.lags().ny + self.cfg.lags().nu) as f64;
+        m * (sse / m).ln() + 2.0 * p
+    }
 }
 
 /// Fits every order in `orders` with `cfg` (same seed each) and keeps the one
-/// with the lowest final SSE ("the best set of parameters among all the
+/// with the lowest [`ArxGa::aic`] ("the best set of parameters among all the
 /// attempted orders"); ties go to the lower order. Returns the order, its
 /// model and its history.
 pub fn best_of_orders(
@@ -471,9 +298,9 @@ pub fn best_of_orders(
         };
         let mut g = ArxGa::new(u, y, estimation.clone(), &c)?;
         g.run();
-        let sse = g.best_sse();
-        if best.as_ref().is_none_or(|b| sse < b.0) {
-            best = Some((sse, order, g.model(), g.history()));
+        let aic = g.aic();
+        if best.as_ref().is_none_or(|b| aic < b.0) {
+            best = Some((aic, order, g.model(), g.history()));
         }
     }
     best.map(|(_, k, m, h)| (k, m, h)).ok_or(GaError::NoOrders)
@@ -484,21 +311,17 @@ mod tests {
     use super::*;
 
     #[test]
-    fn stability_bound_is_the_central_binomial() {
-        assert_eq!(ArxGaConfig::stability_bound(1), 2.0);
-        assert_eq!(ArxGaConfig::stability_bound(2), 2.0);
-        assert_eq!(ArxGaConfig::stability_bound(4), 6.0);
-        assert_eq!(ArxGaConfig::stability_bound(6), 20.0);
-        assert_eq!(ArxGaConfig::stability_bound(7), 35.0);
-    }
-
-    #[test]
     fn fitness_parses_and_prints() {
         assert_eq!("osa".parse::<Fitness>(), Ok(Fitness::Osa));
         assert_eq!(" MPO ".parse::<Fitness>(), Ok(Fitness::Mpo));
         assert!("ls".parse::<Fitness>().is_err());
         assert_eq!(Fitness::Mpo.to_string(), "mpo");
         assert_eq!(serde_json::to_string(&Fitness::Osa).unwrap(), "\"osa\"");
+        assert_eq!("Poles".parse::<Coding>(), Ok(Coding::Poles));
+        assert_eq!("coefficients".parse::<Coding>(), Ok(Coding::Coefficients));
+        assert!("zeros".parse::<Coding>().is_err());
+        assert_eq!(Coding::Poles.default_fitness(), Fitness::Mpo);
+        assert_eq!(Coding::Coefficients.default_fitness(), Fitness::Osa);
     }
 
     #[test]
@@ -515,7 +338,8 @@ mod tests {
             delay: 1,
         };
         for fitness in [Fitness::Osa, Fitness::Mpo] {
-            let mut obj = ArxObjective::new(&u, &y, 0..6, lags, fitness).unwrap();
+            let mut obj =
+                ArxObjective::new(&u, &y, 0..6, lags, fitness, Coding::Coefficients).unwrap();
             let truth = ArxModel {
                 lags,
                 a: vec![0.5],
@@ -547,10 +371,20 @@ mod tests {
             nu: 1,
             delay: 1,
         };
-        let mut obj = ArxObjective::new(&u, &y, 0..200, lags, Fitness::Mpo).unwrap();
-        let fast = obj.evaluate(&[3.0, 1.0]);
-        let slow = obj.evaluate(&[1.05, 1.0]);
-        let stable = obj.evaluate(&[0.5, 1.0]);
+        let mut obj =
+            ArxObjective::new(&u, &y, 0..200, lags, Fitness::Mpo, Coding::Coefficients).unwrap();
+        let (su, sy) = obj.scales();
+        let mut score = |a: f64| {
+            let m = ArxModel {
+                lags,
+                a: vec![a],
+                b: vec![sy / su],
+            };
+            obj.sse_of(&m).unwrap()
+        };
+        let fast = score(3.0);
+        let slow = score(1.05);
+        let stable = score(0.5);
         assert!(fast.is_finite() && slow.is_finite());
         assert!(fast > slow && slow > stable, "{fast} {slow} {stable}");
     }

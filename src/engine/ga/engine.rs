@@ -15,7 +15,7 @@ use rand_xoshiro::Xoshiro256PlusPlus;
 use serde::{Deserialize, Serialize};
 
 use super::chromosome::Layout;
-use super::operators::{crossover_single_point, mutate, ranking, reinsert, sus};
+use super::operators::{crossover_single_point, mutate, ranking, reinsert, sus, worst_first};
 use super::{GaConfig, GaError};
 
 /// The function the GA minimises. `&mut self` lets it keep scratch buffers,
@@ -61,6 +61,7 @@ pub struct Ga<F: Objective> {
     order: Vec<usize>,
     selected: Vec<usize>,
     params: Vec<f64>,
+    saved: Vec<u8>,
     best_params: Vec<f64>,
     best_value: f64,
     generation: usize,
@@ -70,6 +71,17 @@ pub struct Ga<F: Objective> {
 impl<F: Objective> Ga<F> {
     /// Validates the settings, draws and evaluates the initial population.
     pub fn new(cfg: GaConfig, bounds: Vec<(f64, f64)>, objective: F) -> Result<Self, GaError> {
+        Self::with_initial(cfg, bounds, objective, &[])
+    }
+
+    /// [`Ga::new`] with the first rows of the random population replaced by
+    /// `initial` (parameter vectors, encoded onto the grid; at most N used).
+    pub fn with_initial(
+        cfg: GaConfig,
+        bounds: Vec<(f64, f64)>,
+        objective: F,
+        initial: &[Vec<f64>],
+    ) -> Result<Self, GaError> {
         cfg.validate()?;
         let layout = Layout::new(bounds, cfg.precision, cfg.gray)?;
         let n = cfg.population;
@@ -89,6 +101,11 @@ impl<F: Objective> Ga<F> {
         let mut rng = Xoshiro256PlusPlus::seed_from_u64(cfg.seed);
         let mut chrom = vec![0u8; n * len];
         Layout::random_bits(&mut chrom, &mut rng);
+        for (row, x) in chrom.chunks_exact_mut(len).zip(initial) {
+            if x.len() == layout.parameters() {
+                layout.encode(x, row);
+            }
+        }
         let p = layout.parameters();
         let mut ga = Self {
             layout,
@@ -105,6 +122,7 @@ impl<F: Objective> Ga<F> {
             order: vec![0; n],
             selected: vec![0; nsel],
             params: vec![0.0; p],
+            saved: vec![0u8; len],
             best_params: vec![0.0; p],
             best_value: f64::INFINITY,
             generation: 0,
@@ -190,6 +208,44 @@ impl<F: Objective> Ga<F> {
         };
         self.last = Some(stats.clone());
         stats
+    }
+
+    /// Lets `improve` move the genes of the `count` best individuals of the
+    /// population (a local optimiser: the memetic step). Each result is
+    /// encoded back onto the chromosome grid, re-evaluated, and kept only if
+    /// it is no worse than before. Returns true if the best value improved.
+    pub fn improve_elite(
+        &mut self,
+        count: usize,
+        mut improve: impl FnMut(&mut F, &mut [f64]),
+    ) -> bool {
+        let n = self.objv.len();
+        let before = self.best_value;
+        worst_first(&self.objv, &mut self.order);
+        let len = self.len;
+        for e in 0..count.min(n) {
+            let i = self.order[n - 1 - e];
+            let row = i * len..(i + 1) * len;
+            self.layout
+                .decode(&self.chrom[row.clone()], &mut self.params);
+            improve(&mut self.objective, &mut self.params);
+            self.saved.copy_from_slice(&self.chrom[row.clone()]);
+            self.layout
+                .encode(&self.params, &mut self.chrom[row.clone()]);
+            let v = self.evaluate_row(i, false);
+            if v <= self.objv[i] {
+                self.objv[i] = v;
+                self.consider_best(v);
+            } else {
+                self.chrom[row].copy_from_slice(&self.saved);
+            }
+        }
+        self.best_value < before
+    }
+
+    /// The objective, mutably (e.g. to evaluate other parameters).
+    pub fn objective_mut(&mut self) -> &mut F {
+        &mut self.objective
     }
 
     /// Runs the remaining generations; returns the best objective value.

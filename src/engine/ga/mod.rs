@@ -21,8 +21,12 @@
 //! - [`chromosome`]: binary / Gray chromosomes, decoding with bounds (`crtbp`, `bs2rv`)
 //! - [`operators`]: ranking, SUS, single-point crossover, bit mutation, reinsertion
 //! - [`engine`]: [`Ga`], the seeded generation loop, one [`Ga::step`] per generation
-//! - [`arx_fit`]: the ARX objective (one-step-ahead or free-run SSE), [`ArxGa`],
-//!   [`best_of_orders`]
+//! - [`objective`]: the ARX objective: pole coding with B by least squares
+//!   (default) or whitened coefficients; one-step-ahead or free-run SSE
+//! - [`poles`]: the stable-by-construction pole genes
+//! - [`refine`]: Levenberg–Marquardt refinement of the elite (memetic step)
+//! - [`lsq`]: allocation-free Householder QR and Cholesky solves
+//! - [`arx_fit`]: [`ArxGa`] and [`best_of_orders`]
 //!
 //! Everything is deterministic for a seed (Xoshiro256++), allocation-free per
 //! generation after construction, and wasm-safe (no clock, no threads).
@@ -30,15 +34,20 @@
 pub mod arx_fit;
 pub mod chromosome;
 pub mod engine;
+pub mod lsq;
+pub mod objective;
 pub mod operators;
+pub mod poles;
+pub mod refine;
 
 use std::fmt;
 
 use serde::{Deserialize, Serialize};
 
-pub use arx_fit::{ArxGa, ArxGaConfig, ArxObjective, Fitness, best_of_orders};
+pub use arx_fit::{ArxGa, ArxGaConfig, best_of_orders};
 pub use chromosome::Layout;
 pub use engine::{Ga, GenerationStats, Objective};
+pub use objective::{ArxObjective, Coding, Fitness};
 
 /// Largest population accepted (keeps the chromosome matrix within memory).
 pub const MAX_POPULATION: usize = 100_000;
@@ -227,6 +236,11 @@ pub enum GaError {
         /// The text given.
         given: String,
     },
+    /// A coding name other than "poles" or "coefficients".
+    UnknownCoding {
+        /// The text given.
+        given: String,
+    },
 }
 
 impl fmt::Display for GaError {
@@ -266,6 +280,10 @@ impl fmt::Display for GaError {
             Self::UnknownFitness { given } => write!(
                 f,
                 "ga fitness '{given}' is unknown; use 'osa' (one-step-ahead) or 'mpo' (free-run)"
+            ),
+            Self::UnknownCoding { given } => write!(
+                f,
+                "ga coding '{given}' is unknown; use 'poles' (stable pole coding) or 'coefficients' (the classic ARX coefficients)"
             ),
         }
     }

@@ -30,6 +30,31 @@ pub struct ArxModel {
     pub b: Vec<f64>,
 }
 
+impl ArxModel {
+    /// The poles: roots of `zⁿʸ - a_1 zⁿʸ⁻¹ - … - a_ny` (Durand–Kerner,
+    /// platform-independent bits), as `(re, im)`. Empty when `ny = 0`.
+    pub fn poles(&self) -> Vec<(f64, f64)> {
+        let k = self.a.len();
+        if k == 0 {
+            return Vec::new();
+        }
+        if self.a.iter().any(|a| !a.is_finite()) {
+            return vec![(f64::NAN, f64::NAN); k];
+        }
+        // zᵏ + c_1 zᵏ⁻¹ + … with c_j = -a_j.
+        let c: Vec<f64> = self.a.iter().map(|a| -a).collect();
+        crate::engine::ga::poles::roots(&c)
+    }
+
+    /// The largest pole modulus `max |p|` (0 when `ny = 0`): below 1 the
+    /// model is stable, its free run cannot diverge. Computed by bisection
+    /// on the Schur–Cohn test (see `ga::poles::max_pole_modulus`), robust
+    /// where root finders lose accuracy on clustered poles near 1.
+    pub fn max_pole_modulus(&self) -> f64 {
+        crate::engine::ga::poles::max_pole_modulus(&self.a)
+    }
+}
+
 impl Predictor for ArxModel {
     fn lags(&self) -> Lags {
         self.lags
@@ -299,6 +324,40 @@ mod tests {
         {
             assert!((e - t).abs() < 1e-9, "{e} vs {t}");
         }
+    }
+
+    #[test]
+    fn poles_are_the_roots_of_the_output_polynomial() {
+        // (z - 0.5)(z² - 1.2 z + 0.72): poles 0.5 and 0.6 ± 0.6i (|p| = 0.8485).
+        // z³ - 1.7 z² + 1.32 z - 0.36 → a = [1.7, -1.32, 0.36].
+        let m = ArxModel {
+            lags: lags(3, 1, 1),
+            a: vec![1.7, -1.32, 0.36],
+            b: vec![1.0],
+        };
+        let mut p = m.poles();
+        p.sort_by(|x, y| x.1.total_cmp(&y.1));
+        assert!(
+            (p[0].0 - 0.6).abs() < 1e-12 && (p[0].1 + 0.6).abs() < 1e-12,
+            "{p:?}"
+        );
+        assert!(
+            (p[1].0 - 0.5).abs() < 1e-12 && p[1].1.abs() < 1e-12,
+            "{p:?}"
+        );
+        assert!((m.max_pole_modulus() - 0.72f64.sqrt()).abs() < 1e-12);
+        let unstable = ArxModel {
+            a: vec![1.1],
+            lags: lags(1, 1, 1),
+            b: vec![1.0],
+        };
+        assert!((unstable.max_pole_modulus() - 1.1).abs() < 1e-12);
+        let none = ArxModel {
+            a: vec![],
+            lags: lags(0, 1, 1),
+            b: vec![1.0],
+        };
+        assert_eq!(none.max_pole_modulus(), 0.0);
     }
 
     #[test]

@@ -167,6 +167,10 @@ pub struct Report {
     /// Best sum-squared error per epoch or generation.
     #[serde(deserialize_with = "vec_f64_or_nan")]
     pub history: Vec<f64>,
+    /// The largest |root| of a linear model's output polynomial A(q) (below
+    /// 1: stable), when the caller attaches it (ls, ga).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_pole_modulus: Option<f64>,
     /// The fitted model as JSON, when the caller attaches it.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub model: Option<serde_json::Value>,
@@ -251,6 +255,7 @@ impl Report {
                 tests,
             },
             history,
+            max_pole_modulus: None,
             model: None,
             coefficients: None,
         }

@@ -5,7 +5,7 @@
 
 use leptos::prelude::*;
 
-use crate::engine::ga::{ArxGaConfig, Fitness, GaConfig};
+use crate::engine::ga::{ArxGaConfig, Coding, Fitness, GaConfig};
 use crate::engine::jobs::JobKind;
 use crate::ui::panels::fields::{NumberSetting, SettingField, keep_choice};
 use crate::ui::panels::models::{self, JobView, Slot};
@@ -48,42 +48,21 @@ pub fn GaPanel() -> impl IntoView {
     .kept(state, "ga.precision");
     let order = NumberSetting::new("Order of GA model", "", d.order as f64, 1.0, 20.0, true)
         .kept(state, "ga.order");
-    let lo = NumberSetting::new(
-        "Lower bound",
-        "normalised",
-        d.bounds.0,
-        -1000.0,
-        1000.0,
-        false,
-    )
-    .kept(state, "ga.lo");
-    let hi = NumberSetting::new(
-        "Upper bound",
-        "normalised",
-        d.bounds.1,
-        -1000.0,
-        1000.0,
-        false,
-    )
-    .kept(state, "ga.hi");
-    // The default search interval follows the order: ±C(k, ⌊k/2⌋) contains
-    // every stable model of order k (edit the bounds after choosing the order).
-    // (Only when the order changes: kept bounds stay as they were.)
-    Effect::new(move |previous: Option<String>| {
-        let text = order.text.get();
-        if previous.is_some_and(|p| p != text)
-            && let Ok(k) = order.value()
-        {
-            let bound = ArxGaConfig::stability_bound(k as usize);
-            lo.text.set(format!("{}", -bound));
-            hi.text.set(format!("{bound}"));
-        }
-        text
-    });
+    // Coefficient coding only: whitened coordinates in units of ‖y‖.
+    let lo = NumberSetting::new("Lower bound", "× ‖y‖", d.bounds.0, -1000.0, 1000.0, false)
+        .kept(state, "ga.wlo");
+    let hi = NumberSetting::new("Upper bound", "× ‖y‖", d.bounds.1, -1000.0, 1000.0, false)
+        .kept(state, "ga.whi");
     let seed = NumberSetting::new("GA seed", "", d.ga.seed as f64, 0.0, 4294967295.0, true)
         .kept(state, "ga.seed");
-    let fitness = RwSignal::new(Fitness::Osa);
-    keep_choice(state, "ga.fitness", fitness);
+    let coding = RwSignal::new(d.coding);
+    keep_choice(state, "ga.coding", coding);
+    let fitness = RwSignal::new(d.fitness);
+    keep_choice(state, "ga.objective", fitness);
+    let refine = RwSignal::new(d.refine);
+    keep_choice(state, "ga.refine", refine);
+    let ls_start = RwSignal::new(d.ls_start);
+    keep_choice(state, "ga.ls_start", ls_start);
     let gray = RwSignal::new(d.ga.gray);
     keep_choice(state, "ga.gray", gray);
     let scan = RwSignal::new(false);
@@ -110,8 +89,11 @@ pub fn GaPanel() -> impl IntoView {
                 ..GaConfig::default()
             },
             order: order.value()? as usize,
+            coding: coding.get(),
             fitness: fitness.get(),
             bounds: (lo, hi),
+            refine: refine.get(),
+            ls_start: ls_start.get(),
             ..ArxGaConfig::default()
         };
         cfg.validate().map_err(|e| e.to_string())?;
@@ -161,14 +143,37 @@ pub fn GaPanel() -> impl IntoView {
                 <fieldset>
                     <legend>"Fitness and search space"</legend>
                     <div class="field">
-                        <label for="ga-fitness">"Fitness"</label>
-                        <select id="ga-fitness" on:change=move |ev| fitness.set(if event_target_value(&ev) == "mpo" { Fitness::Mpo } else { Fitness::Osa })>
-                            <option value="osa">"One-step-ahead SSE (osa)"</option>
-                            <option value="mpo">"Free-run (model predicted) SSE (mpo)"</option>
+                        <label for="ga-coding">"Coding"</label>
+                        <select id="ga-coding" prop:value=move || coding.get().to_string() on:change=move |ev| {
+                            let c = if event_target_value(&ev) == "coefficients" { Coding::Coefficients } else { Coding::Poles };
+                            coding.set(c);
+                            fitness.set(c.default_fitness());
+                        }>
+                            <option value="poles">"Poles (stable; B by least squares)"</option>
+                            <option value="coefficients">"Coefficients (classic, whitened)"</option>
                         </select>
                     </div>
-                    <SettingField setting=lo id="ga-lo"/>
-                    <SettingField setting=hi id="ga-hi"/>
+                    <div class="field">
+                        <label for="ga-fitness">"Fitness"</label>
+                        <select id="ga-fitness" prop:value=move || fitness.get().to_string() on:change=move |ev| fitness.set(if event_target_value(&ev) == "osa" { Fitness::Osa } else { Fitness::Mpo })>
+                            <option value="mpo">"Free-run (model predicted) SSE (mpo)"</option>
+                            <option value="osa">"One-step-ahead SSE (osa)"</option>
+                        </select>
+                    </div>
+                    <div class="field">
+                        <label for="ga-refine">"Memetic refinement"</label>
+                        <input type="checkbox" id="ga-refine" prop:checked=move || refine.get() on:change=move |ev| refine.set(event_target_checked(&ev))/>
+                    </div>
+                    <Show when=move || coding.get() == Coding::Poles>
+                        <div class="field">
+                            <label for="ga-ls-start">"Start from the LS poles"</label>
+                            <input type="checkbox" id="ga-ls-start" prop:checked=move || ls_start.get() on:change=move |ev| ls_start.set(event_target_checked(&ev))/>
+                        </div>
+                    </Show>
+                    <Show when=move || coding.get() == Coding::Coefficients>
+                        <SettingField setting=lo id="ga-lo"/>
+                        <SettingField setting=hi id="ga-hi"/>
+                    </Show>
                     <div class="field">
                         <label for="ga-gray">"Gray code"</label>
                         <input type="checkbox" id="ga-gray" prop:checked=move || gray.get() on:change=move |ev| gray.set(event_target_checked(&ev))/>
@@ -180,9 +185,9 @@ pub fn GaPanel() -> impl IntoView {
                     </div>
                     <Show when=move || scan.get()>
                         <SettingField setting=lowest id="ga-lowest"/>
-                        <p class="muted">"Fits every order from the lowest to the Order of GA model, each within ±C(k, ⌊k/2⌋), and keeps the lowest estimation SSE."</p>
+                        <p class="muted">"Fits every order from the lowest to the Order of GA model and keeps the lowest Akaike criterion (AIC = m ln(SSE/m) + 2·2k), not the lowest SSE."</p>
                     </Show>
-                    <p class="muted">"Coefficients are searched in normalised units (input and output scaled to unit RMS); ±C(k, k/2) contains every stable model of order k."</p>
+                    <p class="muted">"Poles: the GA searches the poles of A(q) (radius on a log scale towards 1, angle), always stable; B is solved by least squares for each candidate. Coefficients: the Sheffield classic, all ARX coefficients in whitened coordinates. Refinement: Levenberg–Marquardt on the best individual every 10 generations."</p>
                 </fieldset>
                 <div class="actions">
                     <button class="primary" on:click=run disabled=move || !ready() || running()>"Run GA"</button>

@@ -1,0 +1,419 @@
+//! Stable-by-construction coding of the ARX output polynomial by its poles
+//! (Kristinsson & Dumont, 1992: the GA searches pole positions, not
+//! coefficients).
+//!
+//! Order k has `⌊k/2⌋` pole pairs and, when k is odd, one real pole. Genes:
+//!
+//! ```text
+//! pair i:   s_i ∈ [0, S],  w_i ∈ [-W, π + W]   r_i = 1 - 10^(-s_i)
+//!           w ∈ [0, π]:   complex pair  r e^(±jw)
+//!           w < 0:        real pair     r,  r (1 - 2|w|/W)
+//!           w > π:        real pair    -r, -r (1 - 2(w-π)/W)
+//! real:     v ∈ [-S, S]                       p = sign(v) (1 - 10^(-|v|))
+//! ```
+//!
+//! with `W = π/2`: the pair moves continuously from a complex pair through
+//! the double real pole at `±r` (w = 0 or π) to two distinct real poles, so
+//! an integrator-like pole beside another real pole (a hub angle) is as
+//! reachable as a resonance.
+//!
+//! so every pole lies strictly inside the unit circle (`|p| ≤ 1 - 10^(-S)`)
+//! whatever the bits, and the radius is resolved on a log scale towards 1,
+//! where lightly damped modes live (a mode of damping ζ at ωT has
+//! `1 - r ≈ ζωT`). `S` is [`MAX_LOG_RADIUS`] (`|p| ≤ 0.9999`: a pole that close to 1 decays by only e^-0.1 over 1000 samples, yet keeps the coefficient polynomial's roots, which f64 rounding moves by ~1e-6 at high order, inside the circle).
+//!
+//! The polynomial `A(q) = Π (1 - 2 r cos θ q⁻¹ + r² q⁻²) · (1 - p q⁻¹)`
+//! gives the ARX coefficients in this crate's `+` convention:
+//! `a_j = -[q⁻ʲ] A(q)` (so `ŷ(t) = Σ a_j y(t-j) + …`).
+//!
+//! `libm` is used for the powers and cosines so that the page (wasm) and the
+//! CLI decode identical bits to identical poles.
+
+use std::f64::consts::PI;
+
+/// `S`: the largest gene `s`, i.e. `|p| ≤ 1 - 10^(-S)`.
+pub const MAX_LOG_RADIUS: f64 = 4.0;
+
+/// `W`: the angle gene's extension beyond [0, π] that codes real pairs.
+pub const REAL_PAIR_SPAN: f64 = PI / 2.0;
+
+/// Genes of order `k`: `2·⌊k/2⌋ + k mod 2 = k`.
+pub fn genes(order: usize) -> usize {
+    order
+}
+
+/// Search bounds of every gene of order `k`.
+pub fn bounds(order: usize) -> Vec<(f64, f64)> {
+    let mut b = Vec::with_capacity(order);
+    for _ in 0..order / 2 {
+        b.push((0.0, MAX_LOG_RADIUS));
+        b.push((-REAL_PAIR_SPAN, PI + REAL_PAIR_SPAN));
+    }
+    if order % 2 == 1 {
+        b.push((-MAX_LOG_RADIUS, MAX_LOG_RADIUS));
+    }
+    b
+}
+
+/// `r = 1 - 10^(-s)`.
+pub fn radius(s: f64) -> f64 {
+    1.0 - libm::pow(10.0, -s)
+}
+
+/// `s = -log10(1 - r)` for `0 ≤ r < 1` (the inverse of [`radius`]).
+pub fn log_radius(r: f64) -> f64 {
+    -libm::log10(1.0 - r)
+}
+
+/// Writes the ARX `a` (`+` convention, `a.len() == k`) of pole genes `g`.
+/// `work` is scratch of length `k + 1`.
+pub fn to_arx(g: &[f64], a: &mut [f64], work: &mut [f64]) {
+    let k = a.len();
+    debug_assert!(g.len() == k && work.len() == k + 1);
+    // work = coefficients of A(q) in powers of q⁻¹, work[0] = 1.
+    work.fill(0.0);
+    work[0] = 1.0;
+    let mut deg = 0;
+    for pair in g[..2 * (k / 2)].chunks_exact(2) {
+        let (c1, c2) = section(pair[0], pair[1]);
+        for j in (1..=deg + 2).rev() {
+            let mut v = work[j] + c1 * work[j - 1];
+            if j >= 2 {
+                v += c2 * work[j - 2];
+            }
+            work[j] = v;
+        }
+        deg += 2;
+    }
+    if k % 2 == 1 {
+        let v = g[k - 1];
+        let p = radius(v.abs()).copysign(v);
+        for j in (1..=deg + 1).rev() {
+            work[j] -= p * work[j - 1];
+        }
+    }
+    for (aj, w) in a.iter_mut().zip(&work[1..]) {
+        *aj = -w;
+    }
+}
+
+/// The two real poles of a pair gene `w` outside [0, π] at radius `r`.
+fn real_pair(r: f64, w: f64) -> (f64, f64) {
+    if w < 0.0 {
+        (r, r * (1.0 - 2.0 * (-w) / REAL_PAIR_SPAN))
+    } else {
+        (-r, -r * (1.0 - 2.0 * (w - PI) / REAL_PAIR_SPAN))
+    }
+}
+
+/// `(c1, c2)` of the section `1 + c1 q⁻¹ + c2 q⁻²` of pair genes `(s, w)`.
+fn section(s: f64, w: f64) -> (f64, f64) {
+    let r = radius(s);
+    if (0.0..=PI).contains(&w) {
+        (-2.0 * r * libm::cos(w), r * r)
+    } else {
+        let (p1, p2) = real_pair(r, w);
+        (-(p1 + p2), p1 * p2)
+    }
+}
+
+/// The poles of genes `g` as `(re, im)` (per pair the one with `im ≥ 0`
+/// and its conjugate, or two real poles; then the real pole).
+pub fn poles(g: &[f64]) -> Vec<(f64, f64)> {
+    let k = g.len();
+    let mut out = Vec::with_capacity(k);
+    for pair in g[..2 * (k / 2)].chunks_exact(2) {
+        let r = radius(pair[0]);
+        if (0.0..=PI).contains(&pair[1]) {
+            let (s, c) = (libm::sin(pair[1]), libm::cos(pair[1]));
+            out.push((r * c, r * s));
+            out.push((r * c, -r * s));
+        } else {
+            let (p1, p2) = real_pair(r, pair[1]);
+            out.push((p1, 0.0));
+            out.push((p2, 0.0));
+        }
+    }
+    if k % 2 == 1 {
+        let v = g[k - 1];
+        out.push((radius(v.abs()).copysign(v), 0.0));
+    }
+    out
+}
+
+/// Genes (inside [`bounds`]) for `k` given poles `(re, im)` (conjugates in
+/// pairs, as [`roots`] returns them): unstable poles are reflected into the
+/// unit circle (`p → 1/p̄`) and radii capped at `1 - 10^(-S)`. Complex poles
+/// fill pairs, then real poles in pairs (largest |p| first), the one left
+/// over (odd k) goes to the real gene. `None` if the poles do not fit
+/// (more complex pairs than `⌊k/2⌋`, or non-finite).
+pub fn genes_of(p: &[(f64, f64)]) -> Option<Vec<f64>> {
+    let k = p.len();
+    let rmax = radius(MAX_LOG_RADIUS);
+    let clamp = |re: f64, im: f64| {
+        let r = (re * re + im * im).sqrt();
+        let target = if r > 1.0 { 1.0 / r } else { r }.min(rmax);
+        if r > 0.0 {
+            (re * target / r, im * target / r)
+        } else {
+            (0.0, 0.0)
+        }
+    };
+    if p.iter().any(|(re, im)| !(re.is_finite() && im.is_finite())) {
+        return None;
+    }
+    let mut complex: Vec<(f64, f64)> = Vec::new();
+    let mut real: Vec<f64> = Vec::new();
+    for &(re, im) in p {
+        let (re, im) = clamp(re, im);
+        if im > 1e-9 {
+            complex.push((re, im));
+        } else if im >= -1e-9 {
+            real.push(re);
+        }
+    }
+    // Conjugates with im < 0 are dropped; the reals are what is left.
+    if 2 * complex.len() + real.len() != k || complex.len() > k / 2 {
+        return None;
+    }
+    real.sort_by(|a, b| b.abs().total_cmp(&a.abs()));
+    let mut g = Vec::with_capacity(k);
+    for (re, im) in complex {
+        let r = (re * re + im * im).sqrt();
+        g.push(log_radius(r).clamp(0.0, MAX_LOG_RADIUS));
+        g.push(libm::atan2(im, re).clamp(0.0, PI));
+    }
+    let mut it = real.chunks_exact(2);
+    for pair in &mut it {
+        let (p1, p2) = (pair[0], pair[1]);
+        let r = p1.abs();
+        g.push(log_radius(r).clamp(0.0, MAX_LOG_RADIUS));
+        let frac = if r > 0.0 { p2 / p1 } else { 1.0 };
+        // p2 = ±r (1 - 2 d / W), d the distance beyond [0, π].
+        let d = 0.5 * REAL_PAIR_SPAN * (1.0 - frac);
+        g.push(if p1 >= 0.0 { -d } else { PI + d });
+    }
+    if let [v] = it.remainder() {
+        g.push((log_radius(v.abs()).clamp(0.0, MAX_LOG_RADIUS)).copysign(*v));
+    }
+    Some(g)
+}
+
+/// The Schur–Cohn (step-down) test of `A(z) = 1 - a_1 z⁻¹ - … - a_k z⁻ᵏ`
+/// with `z` scaled by `rho` (coefficients `a_j / ρʲ`): true iff every root
+/// of A lies strictly inside the circle `|z| < ρ`. O(k²), no roots needed;
+/// `c` is scratch of length `k + 1`, `prev` of length `k + 1`.
+pub fn schur_cohn_inside(a: &[f64], rho: f64, c: &mut [f64], prev: &mut [f64]) -> bool {
+    let k = a.len();
+    c[0] = 1.0;
+    let mut scale = 1.0;
+    for j in 0..k {
+        scale /= rho;
+        c[j + 1] = -a[j] * scale;
+    }
+    for m in (1..=k).rev() {
+        let r = c[m];
+        if r.is_nan() || r.abs() >= 1.0 {
+            return false;
+        }
+        prev[..=m].copy_from_slice(&c[..=m]);
+        let d = 1.0 - r * r;
+        for i in 0..m {
+            c[i] = (prev[i] - r * prev[m - i]) / d;
+        }
+    }
+    true
+}
+
+/// `max |p|` over the roots of `zᵏ - a_1 zᵏ⁻¹ - … - a_k`, as the smallest
+/// `ρ` for which [`schur_cohn_inside`] holds (bisection, 64 halvings): so
+/// `max_pole_modulus(a) < 1` exactly when the f64 coefficients pass the
+/// Schur–Cohn test, the same test the GA's objective applies.
+pub fn max_pole_modulus(a: &[f64]) -> f64 {
+    let k = a.len();
+    if k == 0 {
+        return 0.0;
+    }
+    if a.iter().any(|v| !v.is_finite()) {
+        return f64::NAN;
+    }
+    let mut c = vec![0.0; k + 1];
+    let mut prev = vec![0.0; k + 1];
+    // Search below 1 when the coefficients pass at ρ = 1 (so the answer is
+    // below 1 exactly then), else up to Cauchy's bound 1 + max |a_j|.
+    let (mut lo, mut hi) = if schur_cohn_inside(a, 1.0, &mut c, &mut prev) {
+        (0.0, 1.0)
+    } else {
+        (1.0, 1.0 + a.iter().fold(0.0_f64, |m, v| m.max(v.abs())))
+    };
+    for _ in 0..64 {
+        let mid = 0.5 * (lo + hi);
+        if schur_cohn_inside(a, mid, &mut c, &mut prev) {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    hi
+}
+
+/// Durand–Kerner iterations at most (clustered roots converge linearly).
+const MAX_ROOT_ITERATIONS: usize = 500;
+
+/// The roots of the monic polynomial `z^k + c_1 z^(k-1) + … + c_k`
+/// (`c = [c_1 … c_k]`) by the Durand–Kerner iteration, as `(re, im)` with
+/// conjugates paired (imaginary parts below `1e-10·|z|` set to 0). Only
+/// arithmetic and square roots: the same bits on every platform.
+pub fn roots(c: &[f64]) -> Vec<(f64, f64)> {
+    let k = c.len();
+    if k == 0 {
+        return Vec::new();
+    }
+    // Cauchy's bound on the root moduli.
+    let bound = 1.0 + c.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+    let mut z: Vec<(f64, f64)> = Vec::with_capacity(k);
+    let (mut wr, mut wi) = (1.0, 0.0);
+    // Powers of 0.4 + 0.9i, scaled: distinct starting points.
+    for _ in 0..k {
+        z.push((wr * bound, wi * bound));
+        let (nr, ni) = (wr * 0.4 - wi * 0.9, wr * 0.9 + wi * 0.4);
+        let m = (nr * nr + ni * ni).sqrt();
+        (wr, wi) = (nr / m, ni / m);
+    }
+    let eval = |zr: f64, zi: f64| {
+        let (mut pr, mut pi) = (1.0, 0.0);
+        for &ci in c {
+            let (nr, ni) = (pr * zr - pi * zi + ci, pr * zi + pi * zr);
+            (pr, pi) = (nr, ni);
+        }
+        (pr, pi)
+    };
+    for _ in 0..MAX_ROOT_ITERATIONS {
+        let mut change: f64 = 0.0;
+        for i in 0..k {
+            let (zr, zi) = z[i];
+            let (mut nr, mut ni) = eval(zr, zi);
+            for (j, &(xr, xi)) in z.iter().enumerate() {
+                if j == i {
+                    continue;
+                }
+                let (dr, di) = (zr - xr, zi - xi);
+                let d2 = dr * dr + di * di;
+                if d2 == 0.0 {
+                    continue;
+                }
+                // (nr + i ni) / (dr + i di)
+                (nr, ni) = ((nr * dr + ni * di) / d2, (ni * dr - nr * di) / d2);
+            }
+            z[i] = (zr - nr, zi - ni);
+            change = change.max((nr * nr + ni * ni).sqrt() / (1.0 + (zr * zr + zi * zi).sqrt()));
+        }
+        if change < 1e-13 {
+            break;
+        }
+    }
+    for p in &mut z {
+        let m = (p.0 * p.0 + p.1 * p.1).sqrt();
+        if p.1.abs() <= 1e-10 * m.max(1e-300) {
+            p.1 = 0.0;
+        }
+    }
+    z
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn one_pair_gives_the_second_order_polynomial() {
+        // r = 0.9 (s = 1), θ = π/3: A = 1 - 2·0.9·0.5 q⁻¹ + 0.81 q⁻².
+        let mut a = [0.0; 2];
+        let mut w = [0.0; 3];
+        to_arx(&[1.0, PI / 3.0], &mut a, &mut w);
+        assert!(
+            (a[0] - 0.9).abs() < 1e-12 && (a[1] + 0.81).abs() < 1e-12,
+            "{a:?}"
+        );
+    }
+
+    #[test]
+    fn odd_order_adds_the_real_pole() {
+        // Pair r = 0.99 at θ = π/2 (A₂ = 1 + 0.9801 q⁻²), real pole -0.9.
+        let mut a = [0.0; 3];
+        let mut w = [0.0; 4];
+        to_arx(&[2.0, PI / 2.0, -1.0], &mut a, &mut w);
+        // (1 + 0.9801 q⁻²)(1 + 0.9 q⁻¹) = 1 + 0.9 q⁻¹ + 0.9801 q⁻² + 0.88209 q⁻³.
+        let want = [-0.9, -0.9801, -0.88209];
+        for (x, y) in a.iter().zip(&want) {
+            assert!((x - y).abs() < 1e-12, "{a:?}");
+        }
+        assert!((log_radius(0.99) - 2.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn real_pairs_and_genes_round_trip() {
+        // Order 5: a complex pair, two real poles (0.99, -0.3) and 0.2.
+        let want = [
+            (0.6, 0.7),
+            (0.6, -0.7),
+            (0.99, 0.0),
+            (-0.3, 0.0),
+            (0.2, 0.0),
+        ];
+        let g = genes_of(&want).expect("fits");
+        for (x, (lo, hi)) in g.iter().zip(bounds(5)) {
+            assert!(*x >= lo && *x <= hi, "{g:?}");
+        }
+        let mut back = poles(&g);
+        let mut w = want.to_vec();
+        let key = |p: &(f64, f64)| (p.0 * 1e6).round() as i64 * 10 + (p.1 > 0.0) as i64;
+        back.sort_by_key(key);
+        w.sort_by_key(key);
+        for (a, b) in back.iter().zip(&w) {
+            assert!(
+                (a.0 - b.0).abs() < 1e-9 && (a.1 - b.1).abs() < 1e-9,
+                "{back:?}"
+            );
+        }
+        // An unstable pole is reflected: 2 → 0.5.
+        let g = genes_of(&[(2.0, 0.0)]).unwrap();
+        assert!((radius(g[0]) - 0.5).abs() < 1e-12);
+    }
+
+    #[test]
+    fn roots_of_a_known_polynomial() {
+        // (z - 0.5)(z + 0.9)(z² - 1.2 z + 0.72) = z⁴ - 0.8 z³ - 0.21 z² + 0.828 z - 0.324
+        let c = [-0.8, -0.21, 0.828, -0.324];
+        let mut r = roots(&c);
+        r.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
+        let want = [(-0.9, 0.0), (0.5, 0.0), (0.6, -0.6), (0.6, 0.6)];
+        for (a, b) in r.iter().zip(&want) {
+            assert!(
+                (a.0 - b.0).abs() < 1e-10 && (a.1 - b.1).abs() < 1e-10,
+                "{r:?}"
+            );
+        }
+    }
+
+    #[test]
+    fn max_pole_modulus_by_bisection_matches_known_poles() {
+        // Poles 0.5, -0.9, 0.6 ± 0.6i: max |p| = 0.9.
+        let a = [0.8, 0.21, -0.828, 0.324];
+        assert!((max_pole_modulus(&a) - 0.9).abs() < 1e-12);
+        // Unstable: a single pole at 1.25.
+        assert!((max_pole_modulus(&[1.25]) - 1.25).abs() < 1e-12);
+        assert_eq!(max_pole_modulus(&[]), 0.0);
+    }
+
+    #[test]
+    fn every_gene_inside_the_bounds_is_a_stable_pole() {
+        for (lo, hi) in bounds(5) {
+            for v in [lo, hi, 0.5 * (lo + hi)] {
+                assert!(radius(v.abs()) < 1.0);
+            }
+        }
+        assert_eq!(bounds(4).len(), genes(4));
+        assert_eq!(bounds(5).len(), 5);
+    }
+}

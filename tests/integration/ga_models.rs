@@ -1,0 +1,353 @@
+//! GA modelling oracles (issue 12): the stable pole coding recovers a known
+//! system, every pole-coded chromosome is stable, the whitened classic
+//! reaches least squares on the default arm data, the old free-run
+//! divergence stays fixed, no order 2–16 model diverges, memetic refinement
+//! shows in the history. The DaISy measured-arm checks are `#[ignore]`d
+//! (data not in the repository): `FLEXARM_DAISY=… cargo test --release
+//! --test integration ga_models -- --ignored`.
+//!
+//! "Default data" = `flexarm simulate` defaults (the Sheffield preset),
+//! first half estimates, the report's metrics (`validation::evaluate`: the
+//! free run starts at sample 0 and runs through both halves).
+
+use flexarm::engine::data::{DataSet, ImportOptions};
+use flexarm::engine::ga::chromosome::Layout;
+use flexarm::engine::ga::{
+    ArxGa, ArxGaConfig, ArxObjective, Coding, Fitness, GaConfig, Objective, poles,
+};
+use flexarm::engine::ident::arx::{ArxModel, fit_least_squares};
+use flexarm::engine::model::Lags;
+use flexarm::engine::params::Setup;
+use flexarm::engine::simulate::simulate;
+use flexarm::engine::validation::{Evaluation, evaluate};
+use proptest::prelude::*;
+use rand::{RngExt, SeedableRng};
+use rand_xoshiro::Xoshiro256PlusPlus;
+
+fn lags(k: usize) -> Lags {
+    Lags {
+        ny: k,
+        nu: k,
+        delay: 1,
+    }
+}
+
+fn default_data() -> DataSet {
+    simulate(&Setup::default())
+        .expect("the preset simulates")
+        .data
+}
+
+/// The Schur–Cohn (step-down) test of `A(z) = 1 - a_1 z⁻¹ - … - a_k z⁻ᵏ`:
+/// the largest |reflection coefficient|; below 1 iff every root is inside
+/// the unit circle. Independent of any root finder, and well conditioned
+/// where eigenvalues of the companion matrix of a high-order polynomial
+/// with clustered poles near 1 are not.
+fn schur_cohn(a: &[f64]) -> f64 {
+    let mut c: Vec<f64> = std::iter::once(1.0).chain(a.iter().map(|v| -v)).collect();
+    let mut worst: f64 = 0.0;
+    for m in (1..c.len()).rev() {
+        let k = c[m];
+        worst = worst.max(k.abs());
+        if k.abs() >= 1.0 {
+            return worst;
+        }
+        let prev = c.clone();
+        for i in 0..m {
+            c[i] = (prev[i] - k * prev[m - i]) / (1.0 - k * k);
+        }
+        c.truncate(m);
+    }
+    worst
+}
+
+/// Largest pole modulus by the companion matrix's eigenvalues (nalgebra):
+/// independent of the engine's own root finder.
+fn max_pole(a: &[f64]) -> f64 {
+    let n = a.len();
+    let mut m = nalgebra::DMatrix::<f64>::zeros(n, n);
+    for (j, &v) in a.iter().enumerate() {
+        m[(0, j)] = v;
+    }
+    for i in 1..n {
+        m[(i, i - 1)] = 1.0;
+    }
+    m.complex_eigenvalues()
+        .iter()
+        .map(|e| e.norm())
+        .fold(0.0, f64::max)
+}
+
+fn ga(u: &[f64], y: &[f64], split: usize, cfg: &ArxGaConfig) -> (ArxGa, Evaluation) {
+    let mut g = ArxGa::new(u, y, 0..split, cfg).expect("GA starts");
+    g.run();
+    let ev = evaluate(&g.model(), u, y, split, 20);
+    (g, ev)
+}
+
+fn seeded(seed: u64, order: usize) -> ArxGaConfig {
+    ArxGaConfig {
+        ga: GaConfig {
+            seed,
+            ..GaConfig::default()
+        },
+        order,
+        ..ArxGaConfig::default()
+    }
+}
+
+// ------------------------------------------------------------- oracles
+
+#[test]
+#[cfg_attr(debug_assertions, ignore = "numeric-heavy: cargo test --release")]
+fn pole_coding_recovers_a_known_stable_system() {
+    // Output-error system of order 4: resonances 0.97 e^{±0.35j} and
+    // 0.9 e^{±1.2j}, numerator known, noise-free, so the free-run optimum
+    // is the truth. (With 1 % measurement noise the optimum itself moves
+    // the weakly excited second mode to 0.917∠1.181, every seed agreeing.)
+    let truth = [(0.97, 0.35), (0.9, 1.2)];
+    let mut a = [0.0; 4];
+    let mut w = [0.0; 5];
+    poles::to_arx(
+        &[
+            poles::log_radius(truth[0].0),
+            truth[0].1,
+            poles::log_radius(truth[1].0),
+            truth[1].1,
+        ],
+        &mut a,
+        &mut w,
+    );
+    let b = [0.5, -0.2, 0.3, 0.1];
+    let n = 1200;
+    let mut r = Xoshiro256PlusPlus::seed_from_u64(5);
+    let u: Vec<f64> = (0..n)
+        .map(|_| if r.random::<bool>() { 1.0 } else { -1.0 })
+        .collect();
+    let mut x = vec![0.0; n];
+    for t in 4..n {
+        x[t] = (0..4)
+            .map(|j| a[j] * x[t - 1 - j] + b[j] * u[t - 1 - j])
+            .sum();
+    }
+    let y = x;
+    for seed in 1..=5 {
+        let (g, _) = ga(&u, &y, n / 2, &seeded(seed, 4));
+        let m = g.model();
+        for &(rt, th) in &truth {
+            let (re, im) = (rt * th.cos(), rt * th.sin());
+            let nearest = m
+                .poles()
+                .iter()
+                .map(|p| (p.0 - re).hypot(p.1 - im))
+                .fold(f64::INFINITY, f64::min);
+            assert!(
+                nearest <= 0.01 * rt,
+                "seed {seed}: pole {rt}∠{th} missed by {nearest} ({:?})",
+                m.poles()
+            );
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(200))]
+    // Up to order 6 every pole-coded chromosome's f64 coefficients are a
+    // stable polynomial (Schur–Cohn, companion eigenvalues, the engine's
+    // max |pole|). Above, clustered poles near 1 can make the rounded
+    // coefficients' polynomial unstable (measured over 2000 random
+    // chromosomes: 0 at order 8, 2 at 12, 18 at 16; rare from order 7); the
+    // objective refuses exactly those (scored above every bounded run), so
+    // no returned model has one: checked next, for orders 1 to 20.
+    #[test]
+    fn every_pole_coded_chromosome_is_stable(order in 1usize..=6, seed in any::<u64>()) {
+        let layout = Layout::new(poles::bounds(order), 20, true).unwrap();
+        let mut r = Xoshiro256PlusPlus::seed_from_u64(seed);
+        let mut bits = vec![0u8; layout.len()];
+        Layout::random_bits(&mut bits, &mut r);
+        let mut g = vec![0.0; order];
+        layout.decode(&bits, &mut g);
+        let mut a = vec![0.0; order];
+        let mut w = vec![0.0; order + 1];
+        poles::to_arx(&g, &mut a, &mut w);
+        let k = schur_cohn(&a);
+        prop_assert!(k < 1.0, "order {order}: reflection coefficient {k} of genes {g:?}");
+        let e = max_pole(&a);
+        prop_assert!(e < 1.0, "order {order}: eigenvalue {e} of genes {g:?}");
+        let model = ArxModel { lags: lags(order), a, b: vec![0.0; order] };
+        let m = model.max_pole_modulus();
+        prop_assert!(m < 1.0, "order {order}: max |pole| {m} of genes {g:?}");
+    }
+
+    #[test]
+    fn chromosomes_are_stable_or_refused(order in 1usize..=20, seed in any::<u64>()) {
+        let layout = Layout::new(poles::bounds(order), 20, true).unwrap();
+        let mut r = Xoshiro256PlusPlus::seed_from_u64(seed);
+        let mut bits = vec![0u8; layout.len()];
+        Layout::random_bits(&mut bits, &mut r);
+        let mut g = vec![0.0; order];
+        layout.decode(&bits, &mut g);
+        let mut a = vec![0.0; order];
+        let mut w = vec![0.0; order + 1];
+        poles::to_arx(&g, &mut a, &mut w);
+        let u: Vec<f64> = (0..400).map(|t| ((t * 7919) % 13) as f64 - 6.0).collect();
+        let mut obj = ArxObjective::new(&u, &u, 0..400, lags(order), Fitness::Mpo, Coding::Poles).unwrap();
+        let sse = obj.evaluate(&g);
+        let worst_bounded = obj.evaluate(&vec![0.0; order]).max(1.0);
+        let model = ArxModel { lags: lags(order), a: a.clone(), b: vec![0.0; order] };
+        if schur_cohn(&a) < 1.0 {
+            prop_assert!(model.max_pole_modulus() < 1.0);
+            prop_assert!(sse.is_finite());
+        } else {
+            prop_assert!(model.max_pole_modulus() >= 1.0);
+            prop_assert!(sse > 1e6 * worst_bounded, "refused candidate scored {sse}");
+        }
+    }
+}
+
+#[test]
+#[cfg_attr(debug_assertions, ignore = "numeric-heavy: cargo test --release")]
+fn whitened_classic_reaches_least_squares_on_the_default_data() {
+    // Default data, end acceleration, order 4, one-step fitness, 40 × 100,
+    // classic coefficient coding: estimation SSE ≤ 1.01 × LS, every seed,
+    // with the defaults (refinement on) and by the GA alone.
+    let d = default_data();
+    let u = d.column("torque").unwrap();
+    let y = d.column("end_acceleration").unwrap();
+    let split = u.len() / 2;
+    let ls = fit_least_squares(u, y, lags(4), 0..split).unwrap();
+    let mut yard =
+        ArxObjective::new(u, y, 0..split, lags(4), Fitness::Osa, Coding::Coefficients).unwrap();
+    let ls_sse = yard.sse_of(&ls).unwrap();
+    for refine in [true, false] {
+        for seed in 1..=5 {
+            let cfg = ArxGaConfig {
+                coding: Coding::Coefficients,
+                fitness: Fitness::Osa,
+                refine,
+                ..seeded(seed, 4)
+            };
+            let (g, _) = ga(u, y, split, &cfg);
+            let ratio = yard.sse_of(&g.model()).unwrap() / ls_sse;
+            assert!(ratio <= 1.01, "refine {refine}, seed {seed}: {ratio}");
+        }
+    }
+}
+
+#[test]
+#[cfg_attr(debug_assertions, ignore = "numeric-heavy: cargo test --release")]
+fn free_run_at_order_6_no_longer_diverges() {
+    // The old divergence (issue 12): free-run fitness at order 6 on the
+    // default data returned a model whose test free run had an RRSE in the
+    // thousands. Defaults now: test free-run fit ≥ 85 % for ≥ 4 of 5 seeds,
+    // every model stable, while LS ARX of order 6 free-runs far worse.
+    let d = default_data();
+    let u = d.column("torque").unwrap();
+    let y = d.column("end_acceleration").unwrap();
+    let split = u.len() / 2;
+    let ls = fit_least_squares(u, y, lags(6), 0..split).unwrap();
+    let ls_rrse = evaluate(&ls, u, y, split, 20).test.mpo.rrse;
+    assert!(ls_rrse > 0.5, "LS order 6 free run RRSE {ls_rrse}");
+    let mut good = 0;
+    for seed in 1..=5 {
+        let (g, ev) = ga(u, y, split, &seeded(seed, 6));
+        assert!(!ev.mpo_diverged, "seed {seed}");
+        assert!(max_pole(&g.model().a) < 1.0, "seed {seed}");
+        assert!(schur_cohn(&g.model().a) < 1.0, "seed {seed}");
+        if ev.test.mpo.rrse <= 0.15 {
+            good += 1;
+        }
+    }
+    assert!(good >= 4, "only {good}/5 seeds free-run at ≥ 85 %");
+}
+
+#[test]
+#[cfg_attr(debug_assertions, ignore = "numeric-heavy: cargo test --release")]
+fn no_default_model_of_order_2_to_16_diverges() {
+    let d = default_data();
+    let u = d.column("torque").unwrap();
+    let split = u.len() / 2;
+    for output in ["hub_angle", "hub_velocity", "end_acceleration"] {
+        let y = d.column(output).unwrap();
+        for order in 2..=16 {
+            let (g, ev) = ga(u, y, split, &seeded(1, order));
+            let m = g.model();
+            let p = m.max_pole_modulus();
+            assert!(p < 1.0, "{output} order {order}: max |pole| {p}");
+            assert!(schur_cohn(&m.a) < 1.0, "{output} order {order}");
+            assert!(!ev.mpo_diverged, "{output} order {order}");
+            assert!(ev.test.mpo.rrse.is_finite(), "{output} order {order}");
+        }
+    }
+}
+
+#[test]
+#[cfg_attr(debug_assertions, ignore = "numeric-heavy: cargo test --release")]
+fn refinement_runs_on_schedule_and_only_helps() {
+    let d = default_data();
+    let u = d.column("torque").unwrap();
+    let y = d.column("end_acceleration").unwrap();
+    let split = u.len() / 2;
+    let (on, _) = ga(u, y, split, &seeded(2, 6));
+    let want: Vec<usize> = (1..=10).map(|k| 10 * k).collect();
+    assert_eq!(on.refined_at(), want.as_slice());
+    let h = on.history();
+    assert!(h.windows(2).all(|w| w[1] <= w[0]));
+    let off = ArxGaConfig {
+        refine: false,
+        ..seeded(2, 6)
+    };
+    let (off, _) = ga(u, y, split, &off);
+    assert!(off.refined_at().is_empty());
+    assert!(
+        on.best_sse() <= off.best_sse(),
+        "{} vs {}",
+        on.best_sse(),
+        off.best_sse()
+    );
+}
+
+// ------------------------------------------------------ the measured arm
+
+fn daisy() -> (Vec<f64>, Vec<f64>) {
+    let path = std::env::var("FLEXARM_DAISY").unwrap_or_else(|_| {
+        format!(
+            "{}/.cache/flexarm-data/robot_arm.csv",
+            std::env::var("HOME").unwrap_or_default()
+        )
+    });
+    let text = std::fs::read_to_string(&path).expect("the DaISy robot arm CSV");
+    let d = DataSet::from_csv(&text, &ImportOptions::default()).expect("parses");
+    (
+        d.column("column1").unwrap().to_vec(),
+        d.column("column2").unwrap().to_vec(),
+    )
+}
+
+#[test]
+#[ignore = "needs the DaISy robot arm data (FLEXARM_DAISY)"]
+fn measured_arm_order_8_free_runs_like_least_squares() {
+    let (u, y) = daisy();
+    let split = u.len() / 2;
+    let ls = fit_least_squares(&u, &y, lags(8), 0..split).unwrap();
+    let ls_rrse = evaluate(&ls, &u, &y, split, 20).test.mpo.rrse;
+    for seed in 1..=5 {
+        let (_, ev) = ga(&u, &y, split, &seeded(seed, 8));
+        let r = ev.test.mpo.rrse;
+        assert!(r <= 1.25 * ls_rrse, "seed {seed}: {r} vs LS {ls_rrse}");
+    }
+}
+
+#[test]
+#[ignore = "needs the DaISy robot arm data (FLEXARM_DAISY)"]
+fn measured_arm_no_model_of_order_2_to_16_diverges() {
+    let (u, y) = daisy();
+    let split = u.len() / 2;
+    for order in 2..=16 {
+        let (g, ev) = ga(&u, &y, split, &seeded(1, order));
+        let p = g.model().max_pole_modulus();
+        assert!(p < 1.0, "order {order}: max |pole| {p}");
+        assert!(schur_cohn(&g.model().a) < 1.0, "order {order}");
+        assert!(!ev.mpo_diverged, "order {order}");
+    }
+}
