@@ -24,6 +24,7 @@
 
 use super::ArmParams;
 use super::stencil::Stencil;
+use crate::engine::settings::num;
 use std::fmt;
 
 /// Largest number of segments the solver accepts (memory and cost guard;
@@ -84,12 +85,19 @@ impl fmt::Display for FdError {
                 min,
                 max,
             } => {
+                // The one wording of `engine::settings`.
                 let unit = if unit.is_empty() {
                     String::new()
                 } else {
                     format!(" ({unit})")
                 };
-                write!(f, "{field}{unit} must be in {min}..={max}, got {value}")
+                write!(
+                    f,
+                    "{field}{unit} must be a number in {}..={}, got '{}'",
+                    num(*min),
+                    num(*max),
+                    num(*value)
+                )
             }
             FdError::Unstable { factor, limit } => write!(
                 f,

@@ -18,15 +18,10 @@ pub fn label_with_unit(key: &str) -> String {
     };
     // "Pulse width" would also match a search for the "Width" field: the
     // bang-bang pulse gets a label of its own.
-    let name = if key == "pulse-width" {
-        "Bang-bang pulse"
+    if key == "pulse-width" {
+        "Bang-bang pulse (s)".to_string()
     } else {
-        spec.label
-    };
-    if spec.unit.is_empty() {
-        name.to_string()
-    } else {
-        format!("{name} ({})", spec.unit)
+        spec.label_with_unit()
     }
 }
 
