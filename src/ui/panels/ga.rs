@@ -7,7 +7,9 @@ use leptos::prelude::*;
 
 use crate::engine::ga::{ArxGaConfig, Coding, Fitness, GaConfig};
 use crate::engine::jobs::JobKind;
+use crate::ui::chart::Chart;
 use crate::ui::panels::fields::{NumberSetting, SettingField, keep_choice};
+use crate::ui::plot::{Line, LinePlot, PALETTE};
 use crate::ui::panels::models::{self, JobView, Slot};
 use crate::ui::panels::nn::{DataChoice, DataChooser};
 use crate::ui::state::{AppState, Tab};
@@ -127,6 +129,23 @@ pub fn GaPanel() -> impl IntoView {
             .models
             .with(|m| m.iter().rev().find(|m| m.method == "ga").cloned())
     };
+    // The last GA model's poles in the z-plane, the unit circle, and on
+    // simulated data the analytic modes' angles ω·T.
+    let z_plane = Signal::derive(move || {
+        let m = last_ga()?;
+        let arx = models::arx_of(&m)?;
+        let modes_t = if state.data_imported.get() {
+            Vec::new()
+        } else {
+            let t = state.data.with(|d| d.as_ref().map(|d| d.sample_period));
+            let hz = state
+                .simulation
+                .with(|s| s.as_ref().map(|s| s.modes_hz.clone()).unwrap_or_default());
+            t.map(|t| hz.iter().map(|f| std::f64::consts::TAU * f * t).collect())
+                .unwrap_or_default()
+        };
+        Some(z_plane_plot(&arx.poles(), &modes_t))
+    });
     view! {
         <section class="panel" aria-label="GA model">
             <div class="card">
@@ -208,12 +227,53 @@ pub fn GaPanel() -> impl IntoView {
                                 <tr><td>"GA best"</td><td>{ga_sse.map(|v| format!("{v:.5e}")).unwrap_or_default()}</td></tr>
                                 <tr><td>"Least-squares ARX optimum (one-step-ahead)"</td><td>{m.ls_sse.map(|v| format!("{v:.5e}")).unwrap_or_else(|| "–".into())}</td></tr>
                                 <tr><td>"GA / LS"</td><td>{match (ga_sse, m.ls_sse) { (Some(g), Some(l)) if l > 0.0 => format!("{:.4}", g / l), _ => "–".into() }}</td></tr>
+                                <tr><td>"max |pole| (GA model)"</td><td>{models::max_pole_text(&m)}</td></tr>
                             </tbody>
                         </table>
                     }
                 })}
+                <Chart label="GA model poles" plot=z_plane file="ga-poles" width=360 height=340/>
                 <models::ModelFiles/>
             </div>
         </section>
+    }
+}
+
+/// The z-plane: unit circle, poles as crosses, rays at the analytic modes'
+/// angles `±ω·T` (when known).
+fn z_plane_plot(poles: &[(f64, f64)], mode_angles: &[f64]) -> LinePlot {
+    let circle: Vec<(f64, f64)> = (0..=180)
+        .map(|k| {
+            let t = std::f64::consts::TAU * k as f64 / 180.0;
+            (t.cos(), t.sin())
+        })
+        .collect();
+    let mut lines = vec![Line::new("unit circle", circle, PALETTE[2])];
+    for (i, &w) in mode_angles.iter().enumerate() {
+        for sign in [1.0, -1.0] {
+            let label = if i == 0 && sign > 0.0 { "analytic modes (±ωT)" } else { "" };
+            let ray = vec![(0.0, 0.0), (w.cos(), sign * w.sin())];
+            lines.push(Line::new(label, ray, PALETTE[1]));
+        }
+    }
+    let d = 0.04;
+    for (i, &(re, im)) in poles.iter().enumerate() {
+        let cross = vec![
+            (re - d, im - d),
+            (re + d, im + d),
+            (re, im),
+            (re - d, im + d),
+            (re + d, im - d),
+        ];
+        lines.push(Line::new(if i == 0 { "poles" } else { "" }, cross, PALETTE[0]));
+    }
+    LinePlot {
+        title: "Poles of the GA model (z-plane)".into(),
+        x_label: "Re z".into(),
+        y_label: "Im z".into(),
+        lines,
+        x_range: Some((-1.15, 1.15)),
+        y_range: Some((-1.15, 1.15)),
+        ..Default::default()
     }
 }

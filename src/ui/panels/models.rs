@@ -3,6 +3,8 @@
 //! sessions and model files, and the job progress view shared by the NN and
 //! GA sections.
 
+use std::cell::RefCell;
+use std::rc::Rc;
 use std::sync::Arc;
 
 use leptos::prelude::*;
@@ -175,26 +177,55 @@ pub fn start_job(state: AppState, slot: Slot, kind: JobKind, problem: Problem, m
         started_ms: started,
         ..Default::default()
     });
+    // Progress is coalesced: the worker posts one message per generation or
+    // epoch, often several per frame; they are queued and applied in one
+    // update (one redraw of the bar and the curve) per animation frame.
+    type Queued = (usize, usize, f64, Option<f64>);
+    let queued: Rc<RefCell<Vec<Queued>>> = Rc::default();
+    let flush = {
+        let queued = queued.clone();
+        Rc::new(move || {
+            let items = std::mem::take(&mut *queued.borrow_mut());
+            // A frame scheduled by an earlier job of this slot changes nothing.
+            if items.is_empty() || progress.with_untracked(|p| p.started_ms != started) {
+                return;
+            }
+            progress.update(|p| {
+                for (done, total, best, mean) in items {
+                    p.done = done;
+                    p.total = total;
+                    p.best.push(best);
+                    if let Some(m) = mean {
+                        p.mean.push(m);
+                    }
+                }
+            });
+        })
+    };
     let result = jobs::start(&request, move |event| match event {
         JobEvent::Progress {
             done,
             total,
             best,
             mean,
-        } => progress.update(|p| {
-            p.done = done;
-            p.total = total;
-            p.best.push(best);
-            if let Some(m) = mean {
-                p.mean.push(m);
+        } => {
+            let first = {
+                let mut q = queued.borrow_mut();
+                q.push((done, total, best, mean));
+                q.len() == 1
+            };
+            if first {
+                let flush = flush.clone();
+                request_animation_frame(move || flush());
             }
-        }),
+        }
         JobEvent::Finished {
             model_json,
             history,
             ls_sse,
             note,
         } => {
+            flush();
             let ms = browser::now_ms() - started;
             match add_model(state, &model_json, &problem, ls_sse, ms) {
                 Ok(name) => progress.update(|p| {
@@ -218,11 +249,14 @@ pub fn start_job(state: AppState, slot: Slot, kind: JobKind, problem: Problem, m
                 }),
             }
         }
-        JobEvent::Failed { message } => progress.update(|p| {
-            p.running = false;
-            p.failed = true;
-            p.message = format!("Stopped: {message}");
-        }),
+        JobEvent::Failed { message } => {
+            flush();
+            progress.update(|p| {
+                p.running = false;
+                p.failed = true;
+                p.message = format!("Stopped: {message}");
+            })
+        }
     });
     if let Err(e) = result {
         progress.set(JobProgress {
@@ -268,6 +302,25 @@ fn add_model(
     state.models.update(|m| m.push(Arc::new(model)));
     state.selected_model.set(Some(id));
     Ok(name)
+}
+
+/// The ARX model of a trained model, if it is linear.
+pub fn arx_of(m: &TrainedModel) -> Option<crate::engine::ident::arx::ArxModel> {
+    match ModelFile::from_json(&m.file_json).ok()?.model {
+        AnyModel::Arx(a) => Some(a),
+        _ => None,
+    }
+}
+
+/// `max |pole|` of a linear model (below 1: stable), "–" for networks.
+pub fn max_pole_text(m: &TrainedModel) -> String {
+    arx_of(m).map_or_else(
+        || "–".into(),
+        |a| {
+            let p = a.max_pole_modulus();
+            format!("{p:.5}{}", if p < 1.0 { "" } else { " (unstable)" })
+        },
+    )
 }
 
 /// Progress bar, live error curve, and the last outcome of a job slot.
@@ -371,7 +424,7 @@ pub fn ModelFiles() -> impl IntoView {
     view! {
         <h3>"Models"</h3>
         <table class="data" aria-label="Models">
-            <thead><tr><th>"Model"</th><th>"Data set"</th><th>"Test MPO fit %"</th><th></th></tr></thead>
+            <thead><tr><th>"Model"</th><th>"Data set"</th><th>"Test MPO fit %"</th><th>"max |pole|"</th><th></th></tr></thead>
             <tbody>
                 {move || state.models.get().into_iter().map(|m| {
                     let json = m.file_json.clone();
@@ -379,7 +432,7 @@ pub fn ModelFiles() -> impl IntoView {
                     let id = m.id;
                     let fit = m.evaluation.as_ref().map(|e| format!("{:.1}", e.test.mpo.fit_percent)).unwrap_or_else(|| "–".into());
                     view! { <tr>
-                        <td>{m.name.clone()}</td><td>{m.data_set.clone()}</td><td>{fit}</td>
+                        <td>{m.name.clone()}</td><td>{m.data_set.clone()}</td><td>{fit}</td><td>{max_pole_text(&m)}</td>
                         <td>
                             <button on:click=move |_| export(json.clone(), name.clone())>"Export model"</button>
                             " "

@@ -319,7 +319,7 @@ fn ModelTable() -> impl IntoView {
             <thead><tr>
                 <th>"Model"</th><th>"Data set"</th><th>"Output"</th><th>"Train OSA fit %"</th><th>"Train MPO fit %"</th>
                 <th>"Test OSA fit %"</th><th>"Test MPO fit %"</th><th>"Test MPO RRSE"</th><th>"Test MPO MSE"</th>
-                <th>"φee"</th><th>"φue"</th><th>"φu²e"</th><th>"φu²e²"</th><th>"φe(eu)"</th><th>"ARX coefficients ± SE"</th><th>"Time (ms)"</th>
+                <th>"φee"</th><th>"φue"</th><th>"φu²e"</th><th>"φu²e²"</th><th>"φe(eu)"</th><th>"ARX coefficients ± SE"</th><th>"Time (ms)"</th><th>"max |pole|"</th>
             </tr></thead>
             <tbody>
                 {move || state.models.get().into_iter().map(|m| {
@@ -346,6 +346,7 @@ fn ModelTable() -> impl IntoView {
                         <td>{m.name.clone()}</td><td>{m.data_set.clone()}</td><td>{signal_label(&m.output)}</td>
                         {cells}
                         <td>{if m.train_ms > 0.0 { format!("{:.0}", m.train_ms) } else { "–".into() }}</td>
+                        <td>{crate::ui::panels::models::max_pole_text(&m)}</td>
                     </tr> }
                 }).collect_view()}
             </tbody>

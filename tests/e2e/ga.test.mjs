@@ -1,0 +1,59 @@
+// Issues 12 and 15 (GA section): the default GA run (pole coding, free-run
+// fitness, refinement) never drops a frame (progress coalesced to one redraw
+// per animation frame: no requestAnimationFrame gap over 50 ms, measured as
+// gaps, not wall time), draws its poles in the z-plane, and reports a stable
+// model (max |pole| < 1) in the GA table and the model tables.
+import { test, after } from "node:test";
+import assert from "node:assert/strict";
+import { openPage, closeBrowser, simulate, inkFraction } from "./helpers.mjs";
+
+after(closeBrowser);
+
+test("default GA run: no rAF gap over 50 ms, poles drawn, stable model", async () => {
+  const { context, page, watch } = await openPage();
+  await simulate(page);
+  await page.getByRole("tab", { name: "GA model" }).click();
+  await page.getByRole("button", { name: "Generate data set" }).click();
+  await page.getByText(/^Generated \d+ samples/).waitFor();
+  assert.equal(await page.getByLabel("Coding", { exact: true }).inputValue(), "poles");
+  assert.equal(await page.getByLabel("Fitness", { exact: true }).inputValue(), "mpo");
+  assert.ok(await page.getByLabel("Memetic refinement").isChecked());
+  await page.evaluate(() => {
+    window.__gaps = [];
+    window.__rafOn = true;
+    let last = performance.now();
+    const tick = (t) => {
+      window.__gaps.push(t - last);
+      window.__at = window.__at || [];
+      window.__at.push([Math.round(t - (window.__click || t)), document.querySelector('[aria-label="GA progress"]')?.getAttribute("aria-valuenow")]);
+      last = t;
+      if (window.__rafOn) requestAnimationFrame(tick);
+    };
+    requestAnimationFrame(tick);
+  });
+  await page.evaluate(() => { window.__click = performance.now(); });
+  await page.getByRole("button", { name: "Run GA" }).click();
+  await page.getByText(/^Trained GA/).waitFor({ timeout: 120000 });
+  // A few frames after the result, so its redraw is measured too.
+  await page.waitForTimeout(300);
+  const gaps = await page.evaluate(() => {
+    window.__rafOn = false;
+    return window.__gaps;
+  });
+  const worst = Math.max(...gaps);
+  const at = await page.evaluate(() => window.__at);
+  console.log(JSON.stringify(gaps.map((g, i) => [Math.round(g), ...at[i]]).filter((x) => x[0] > 25)));
+  console.log(`GA run: ${gaps.length} frames, largest rAF gap ${worst.toFixed(1)} ms`);
+  assert.ok(gaps.length > 10, `only ${gaps.length} frames measured`);
+  assert.ok(worst <= 50, `rAF gap of ${worst.toFixed(1)} ms during the GA run`);
+  assert.ok((await inkFraction(page, "GA fitness")) > 0.01);
+  assert.ok((await inkFraction(page, "GA model poles")) > 0.01);
+  const cmp = await page.getByRole("table", { name: "GA against least squares" }).textContent();
+  const m = cmp.match(/max \|pole\| \(GA model\)([0-9.]+)/);
+  assert.ok(m, cmp);
+  assert.ok(Number(m[1]) < 1, `max |pole| ${m[1]}`);
+  const models = await page.getByRole("table", { name: "Models" }).textContent();
+  assert.match(models, /max \|pole\|/);
+  assert.deepEqual(watch.errors, []);
+  await context.close();
+});
