@@ -43,7 +43,8 @@ test("default GA run: no rAF gap over 50 ms, poles drawn, stable model", async (
   const worst = Math.max(...gaps);
   const at = await page.evaluate(() => window.__at);
   console.log(JSON.stringify(gaps.map((g, i) => [Math.round(g), ...at[i]]).filter((x) => x[0] > 25)));
-  console.log(`GA run: ${gaps.length} frames, largest rAF gap ${worst.toFixed(1)} ms`);
+  const status = await page.getByText(/^Trained GA/).textContent();
+  console.log(`GA run: ${gaps.length} frames, largest rAF gap ${worst.toFixed(1)} ms; ${status}`);
   assert.ok(gaps.length > 10, `only ${gaps.length} frames measured`);
   assert.ok(worst <= 50, `rAF gap of ${worst.toFixed(1)} ms during the GA run`);
   assert.ok((await inkFraction(page, "GA fitness")) > 0.01);

@@ -9,9 +9,9 @@ use crate::engine::ga::{ArxGaConfig, Coding, Fitness, GaConfig};
 use crate::engine::jobs::JobKind;
 use crate::ui::chart::Chart;
 use crate::ui::panels::fields::{NumberSetting, SettingField, keep_choice};
-use crate::ui::plot::{Line, LinePlot, PALETTE};
 use crate::ui::panels::models::{self, JobView, Slot};
 use crate::ui::panels::nn::{DataChoice, DataChooser};
+use crate::ui::plot::{Line, LinePlot, PALETTE};
 use crate::ui::state::{AppState, Tab};
 
 #[component]
@@ -251,7 +251,11 @@ fn z_plane_plot(poles: &[(f64, f64)], mode_angles: &[f64]) -> LinePlot {
     let mut lines = vec![Line::new("unit circle", circle, PALETTE[2])];
     for (i, &w) in mode_angles.iter().enumerate() {
         for sign in [1.0, -1.0] {
-            let label = if i == 0 && sign > 0.0 { "analytic modes (±ωT)" } else { "" };
+            let label = if i == 0 && sign > 0.0 {
+                "analytic modes (±ωT)"
+            } else {
+                ""
+            };
             let ray = vec![(0.0, 0.0), (w.cos(), sign * w.sin())];
             lines.push(Line::new(label, ray, PALETTE[1]));
         }
@@ -265,7 +269,11 @@ fn z_plane_plot(poles: &[(f64, f64)], mode_angles: &[f64]) -> LinePlot {
             (re - d, im + d),
             (re + d, im - d),
         ];
-        lines.push(Line::new(if i == 0 { "poles" } else { "" }, cross, PALETTE[0]));
+        lines.push(Line::new(
+            if i == 0 { "poles" } else { "" },
+            cross,
+            PALETTE[0],
+        ));
     }
     LinePlot {
         title: "Poles of the GA model (z-plane)".into(),
