@@ -53,6 +53,9 @@ pub struct Session {
     /// and ignored, so a newer build's settings survive an older one.
     #[serde(default)]
     pub settings: BTreeMap<String, String>,
+    /// The last parameter sweep's result (the Sweep section), if any.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sweep: Option<crate::engine::sweep::SweepResult>,
 }
 
 /// Why a session file was refused.
@@ -131,6 +134,7 @@ impl Session {
             data_imported,
             models,
             settings,
+            sweep: None,
         }
     }
 
@@ -233,6 +237,9 @@ impl Session {
         }
         if let Some(data) = &self.data {
             check_data(data).map_err(|what| SessionError::Invalid { what })?;
+        }
+        if let Some(sweep) = &self.sweep {
+            sweep.check().map_err(|what| SessionError::Invalid { what })?;
         }
         Ok(())
     }

@@ -45,6 +45,7 @@ pub fn App() -> impl IntoView {
         state.data.track();
         state.models.track();
         state.settings.track();
+        state.sweep_result.track();
         state.persist();
     });
     let update_ready = RwSignal::new(false);
@@ -78,6 +79,7 @@ pub fn App() -> impl IntoView {
                 Tab::Ga => view! { <panels::ga::GaPanel/> }.into_any(),
                 Tab::Validation => view! { <panels::validation::ValidationPanel/> }.into_any(),
                 Tab::Control => view! { <panels::control::ControlPanel/> }.into_any(),
+                Tab::Sweep => view! { <panels::sweep::SweepPanel/> }.into_any(),
             }}
         </main>
         <footer>"FlexArm Lab runs entirely in your browser; nothing is sent anywhere. Rebuilt from SCEFMAS (University of Sheffield)."</footer>
@@ -191,6 +193,7 @@ pub fn apply_session(state: AppState, session: Session) {
     );
     state.data_imported.set(session.data_imported);
     state.settings.set(session.settings);
+    state.sweep_result.set(session.sweep.map(Arc::new));
     let data = session.data.map(Arc::new);
     state.data.set(data.clone());
     let models = session

@@ -149,7 +149,7 @@ pub fn Chart(
 fn data_extent(p: &LinePlot) -> Option<(f64, f64)> {
     let mut lo = f64::INFINITY;
     let mut hi = f64::NEG_INFINITY;
-    for l in &p.lines {
+    for l in p.lines.iter().chain(&p.dots) {
         for &(x, _) in &l.points {
             if x.is_finite() {
                 lo = lo.min(x);

@@ -12,6 +12,7 @@ mod panels;
 mod plot;
 mod slices;
 mod state;
+mod sweep_pool;
 pub mod worker;
 
 /// Mounts the app on the page's body.

@@ -61,6 +61,9 @@ pub struct LinePlot {
     pub markers: Vec<(f64, String)>,
     /// Horizontal dashed lines at ±band (95 % confidence bands).
     pub band: Option<f64>,
+    /// Point series, drawn as "+" marks without a joining line (measured
+    /// values over model lines).
+    pub dots: Vec<Line>,
 }
 
 /// The drawing area of a canvas, sized from its width/height attributes.
@@ -142,7 +145,11 @@ impl LinePlot {
                 y.is_finite().then_some(y)
             }
         };
-        let all_x = self.lines.iter().flat_map(|l| l.points.iter().map(|p| p.0));
+        let all_x = self
+            .lines
+            .iter()
+            .chain(&self.dots)
+            .flat_map(|l| l.points.iter().map(|p| p.0));
         let Some(data_x) = self.x_range.or_else(|| extent(all_x)) else {
             root.draw(&Text::new(
                 "No data yet",
@@ -158,7 +165,7 @@ impl LinePlot {
         } else {
             data_x
         };
-        let visible_y = self.lines.iter().flat_map(|l| {
+        let visible_y = self.lines.iter().chain(&self.dots).flat_map(|l| {
             l.points
                 .iter()
                 .filter(move |p| p.0 >= x0 && p.0 <= x1)
@@ -245,6 +252,34 @@ impl LinePlot {
                 labelled = true;
                 anno.label(line.label.clone()).legend(move |(x, y)| {
                     PathElement::new(vec![(x, y), (x + 18, y)], color.stroke_width(2))
+                });
+            }
+        }
+        for dots in &self.dots {
+            let color = dots.color;
+            let pts: Vec<(f64, f64)> = dots
+                .points
+                .iter()
+                .filter_map(|&(x, y)| transform(y).map(|y| (x, y)))
+                .collect();
+            // A "+" of two short strokes per point, 9 px across.
+            let (px, py) = (
+                (x1 - x0) * 4.5 / canvas.width().max(1) as f64,
+                (y1 - y0) * 4.5 / canvas.height().max(1) as f64,
+            );
+            let strokes = pts.iter().flat_map(|&(x, y)| {
+                [
+                    vec![(x - px, y), (x + px, y)],
+                    vec![(x, y - py), (x, y + py)],
+                ]
+            });
+            let anno = chart
+                .draw_series(strokes.map(|s| PathElement::new(s, color.stroke_width(2))))
+                .map_err(err)?;
+            if !dots.label.is_empty() {
+                labelled = true;
+                anno.label(dots.label.clone()).legend(move |(x, y)| {
+                    PathElement::new(vec![(x + 4, y), (x + 14, y)], color.stroke_width(2))
                 });
             }
         }

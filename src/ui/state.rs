@@ -29,16 +29,18 @@ pub enum Tab {
     Ga,
     Validation,
     Control,
+    Sweep,
 }
 
 impl Tab {
-    pub const ALL: [Tab; 6] = [
+    pub const ALL: [Tab; 7] = [
         Tab::Simulation,
         Tab::Results,
         Tab::Nn,
         Tab::Ga,
         Tab::Validation,
         Tab::Control,
+        Tab::Sweep,
     ];
 
     /// The tab's accessible name (docs/interfaces.md).
@@ -50,6 +52,7 @@ impl Tab {
             Tab::Ga => "GA model",
             Tab::Validation => "Validation",
             Tab::Control => "Control",
+            Tab::Sweep => "Sweep",
         }
     }
 
@@ -61,6 +64,7 @@ impl Tab {
             Tab::Ga => "ga",
             Tab::Validation => "validation",
             Tab::Control => "control",
+            Tab::Sweep => "sweep",
         }
     }
 }
@@ -150,6 +154,9 @@ pub struct AppState {
     pub embed: RwSignal<bool>,
     pub nn_job: RwSignal<JobProgress>,
     pub ga_job: RwSignal<JobProgress>,
+    /// The Sweep section's running sweep and its last result.
+    pub sweep_job: RwSignal<super::panels::sweep::SweepJob>,
+    pub sweep_result: RwSignal<Option<Arc<crate::engine::sweep::SweepResult>>>,
 }
 
 impl AppState {
@@ -180,6 +187,8 @@ impl AppState {
             embed: RwSignal::new(false),
             nn_job: RwSignal::new(JobProgress::default()),
             ga_job: RwSignal::new(JobProgress::default()),
+            sweep_job: RwSignal::new(Default::default()),
+            sweep_result: RwSignal::new(None),
         }
     }
 
@@ -254,6 +263,13 @@ impl AppState {
             } else if params::field(k).is_some() {
                 // Raw text as given: the form shows any error beside the field.
                 self.set_text(k, field_text(v));
+            } else if let Some(name) = k.strip_prefix("sweep-")
+                && super::panels::sweep::URL_KEYS.iter().any(|(n, _)| *n == name)
+            {
+                let v = field_text(v);
+                self.settings.update(|m| {
+                    m.insert(format!("sweep.{name}"), v);
+                });
             } else if control_field(k).is_some() {
                 let v = field_text(v);
                 self.settings.update(|m| {
@@ -279,6 +295,8 @@ impl AppState {
         if kind != ExcitationKind::default() {
             out.push(("excitation".into(), kind.key().into()));
         }
+        self.settings
+            .with(|m| out.extend(super::panels::sweep::share_pairs(m)));
         // The Control section's settings that differ from their defaults
         // (an empty optional one means its default too).
         self.settings.with(|m| {
@@ -301,14 +319,16 @@ impl AppState {
                 .filter_map(|m| serde_json::from_str(&m.file_json).ok())
                 .collect()
         });
-        Session::new(
+        let mut session = Session::new(
             self.texts.get(),
             self.excitation.get().key(),
             self.data.get().map(|d| (*d).clone()),
             self.data_imported.get(),
             models,
             self.settings.get(),
-        )
+        );
+        session.sweep = self.sweep_result.get().map(|r| (*r).clone());
+        session
     }
 
     /// Writes the state to browser storage, reporting a full quota.

@@ -1,7 +1,8 @@
 //! The Web Worker side of long jobs. The worker posts "ready" once its wasm is
 //! running (messages sent before that would be lost), then for each
 //! [`JobRequest`] it receives, steps an [`engine::jobs::Job`](crate::engine::jobs::Job)
-//! and posts every [`JobEvent`]. Cancelling terminates the worker; the page
+//! and posts every [`JobEvent`]; for each sweep task (a `Float64Array`,
+//! [`SweepTask::to_numbers`]) it measures that value and posts its numbers. Cancelling terminates the worker; the page
 //! starts a fresh one for the next job.
 
 use wasm_bindgen::JsCast;
@@ -9,6 +10,7 @@ use wasm_bindgen::prelude::*;
 use web_sys::{DedicatedWorkerGlobalScope, MessageEvent};
 
 use crate::engine::jobs::{Job, JobEvent, JobRequest};
+use crate::engine::sweep::SweepTask;
 
 fn post(scope: &DedicatedWorkerGlobalScope, event: &JobEvent) {
     match serde_wasm_bindgen::to_value(event) {
@@ -25,7 +27,21 @@ fn post(scope: &DedicatedWorkerGlobalScope, event: &JobEvent) {
 pub fn start() {
     let scope: DedicatedWorkerGlobalScope = js_sys::global().unchecked_into();
     let reply = scope.clone();
+    let reply_scope = scope.clone();
     let on_message = Closure::<dyn FnMut(MessageEvent)>::new(move |ev: MessageEvent| {
+        // One value of a parameter sweep (src/ui/sweep_pool.rs), as numbers:
+        // measure it, answer with numbers (or the reason as text), stay.
+        if let Some(numbers) = ev.data().dyn_ref::<js_sys::Float64Array>() {
+            let answer = match SweepTask::from_numbers(&numbers.to_vec()) {
+                Some(task) => task.run(),
+                None => Err("the sweep task could not be read".into()),
+            };
+            let _ = match answer {
+                Ok(v) => reply_scope.post_message(&js_sys::Float64Array::from(&v[..])),
+                Err(e) => reply_scope.post_message(&JsValue::from_str(&format!("sweep: {e}"))),
+            };
+            return;
+        }
         let request: JobRequest = match serde_wasm_bindgen::from_value(ev.data()) {
             Ok(r) => r,
             Err(e) => {

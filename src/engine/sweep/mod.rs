@@ -305,6 +305,116 @@ pub fn measure(setup: &Setup, modes: usize) -> Result<SweepPoint, FdError> {
     })
 }
 
+/// One value of a sweep sent to a worker (the page's Web Workers), as a
+/// flat list of numbers ([`SweepTask::to_numbers`]): the page and the worker
+/// exchange plain `Float64Array`s, which need no serialisation code.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SweepTask {
+    /// Which value of the sweep (its place in [`SweepPlan::values`]).
+    pub sweep_index: usize,
+    pub setup: Setup,
+    pub modes: usize,
+}
+
+/// Length of a task's number list.
+const TASK_LEN: usize = 14;
+
+impl SweepTask {
+    /// `[index, modes, length, width, thickness, hub inertia, payload,
+    /// damping, E, ρ, duration, segments, λ, sample period]` (the
+    /// excitation is the sweep's own, [`broadband`]).
+    pub fn to_numbers(&self) -> Vec<f64> {
+        let (a, s) = (&self.setup.arm, &self.setup.sim);
+        vec![
+            self.sweep_index as f64,
+            self.modes as f64,
+            a.length,
+            a.width,
+            a.thickness,
+            a.hub_inertia,
+            a.payload,
+            a.damping,
+            a.youngs_modulus,
+            a.density,
+            s.duration,
+            s.segments as f64,
+            s.stability,
+            s.sample_period,
+        ]
+    }
+
+    /// The task of [`SweepTask::to_numbers`]' list; `None` for any other list.
+    pub fn from_numbers(v: &[f64]) -> Option<SweepTask> {
+        if v.len() != TASK_LEN || v.iter().any(|x| !x.is_finite()) {
+            return None;
+        }
+        let mut setup = Setup::default();
+        let (a, s) = (&mut setup.arm, &mut setup.sim);
+        [
+            a.length,
+            a.width,
+            a.thickness,
+            a.hub_inertia,
+            a.payload,
+            a.damping,
+            a.youngs_modulus,
+            a.density,
+        ] = std::array::from_fn(|i| v[2 + i]);
+        s.duration = v[10];
+        s.segments = v[11] as usize;
+        s.stability = v[12];
+        s.sample_period = v[13];
+        Some(SweepTask {
+            sweep_index: v[0] as usize,
+            setup,
+            modes: (v[1] as usize).min(MAX_SWEEP_MODES),
+        })
+    }
+
+    /// Measures the task's value: the point's numbers
+    /// ([`SweepPoint::to_numbers`]) or why it failed.
+    pub fn run(&self) -> Result<Vec<f64>, String> {
+        let p = measure(&self.setup, self.modes).map_err(|e| e.to_string())?;
+        Ok(p.to_numbers(self.sweep_index))
+    }
+}
+
+impl SweepPoint {
+    /// `[index, N, analytic 1..N, FD 1..N]`, NaN for an FD mode not found.
+    pub fn to_numbers(&self, index: usize) -> Vec<f64> {
+        let mut v = vec![index as f64, self.analytic_hz.len() as f64];
+        v.extend(&self.analytic_hz);
+        v.extend(self.fd_hz.iter().map(|f| f.unwrap_or(f64::NAN)));
+        v
+    }
+
+    /// The index and point of [`SweepPoint::to_numbers`]' list.
+    pub fn from_numbers(v: &[f64]) -> Option<(usize, SweepPoint)> {
+        let n = *v.get(1)? as usize;
+        if v.len() != 2 + 2 * n || !v[0].is_finite() {
+            return None;
+        }
+        Some((
+            v[0] as usize,
+            SweepPoint {
+                analytic_hz: v[2..2 + n].to_vec(),
+                fd_hz: v[2 + n..].iter().map(|f| f.is_finite().then_some(*f)).collect(),
+            },
+        ))
+    }
+}
+
+impl SweepPlan {
+    /// The task of value `i`.
+    pub fn task(&self, i: usize) -> SweepTask {
+        SweepTask {
+            sweep_index: i,
+            setup: self.setup_at(i),
+            modes: self.modes,
+        }
+    }
+}
+
 /// A whole sweep: the JSON of `flexarm sweep` (docs/interfaces.md).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct SweepResult {

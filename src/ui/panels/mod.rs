@@ -9,4 +9,5 @@ pub mod models;
 pub mod nn;
 pub mod results;
 pub mod simulation;
+pub mod sweep;
 pub mod validation;

@@ -1,0 +1,179 @@
+//! The page side of parameter sweeps: a pool of job workers (each one an
+//! instance of the page's own module, `www/job_worker.js`), one per core,
+//! each given the next value of the sweep as soon as it answers the last.
+//! The workers stay after a sweep (idle, for the next one: loading the
+//! module costs more than a value at the default settings); Cancel
+//! terminates them all, and the next sweep starts fresh ones.
+
+use std::cell::RefCell;
+use std::collections::VecDeque;
+use std::rc::Rc;
+
+use wasm_bindgen::JsCast;
+use wasm_bindgen::prelude::*;
+use web_sys::{MessageEvent, Worker, WorkerOptions, WorkerType};
+
+use crate::engine::sweep::{SweepPlan, SweepPoint, SweepTask};
+
+/// Most workers a sweep uses, whatever the browser reports.
+pub const MAX_WORKERS: usize = 8;
+
+/// Workers by default: one per logical core (`navigator.hardwareConcurrency`),
+/// at most [`MAX_WORKERS`].
+pub fn default_workers() -> usize {
+    web_sys::window()
+        .map(|w| w.navigator().hardware_concurrency())
+        .filter(|n| n.is_finite() && *n >= 1.0)
+        .map_or(1, |n| (n as usize).min(MAX_WORKERS))
+}
+
+/// What the page hears from a sweep: each value as it lands (its index and
+/// the point, or why it failed).
+pub type OnPoint = Rc<dyn Fn(usize, Result<SweepPoint, String>)>;
+
+struct Member {
+    worker: Worker,
+    ready: bool,
+    busy: bool,
+    _on_message: Closure<dyn FnMut(MessageEvent)>,
+    _on_error: Closure<dyn FnMut(web_sys::ErrorEvent)>,
+}
+
+#[derive(Default)]
+struct Pool {
+    members: Vec<Member>,
+    queue: VecDeque<SweepTask>,
+    on_point: Option<OnPoint>,
+}
+
+thread_local! {
+    static POOL: Rc<RefCell<Pool>> = Rc::new(RefCell::new(Pool::default()));
+}
+
+/// Starts `plan` on `workers` workers (reusing idle ones); `on_point` hears
+/// every value. A sweep already running is cancelled first.
+pub fn start(plan: &SweepPlan, workers: usize, on_point: OnPoint) -> Result<(), String> {
+    let pool = POOL.with(Rc::clone);
+    let busy = pool.borrow().members.iter().any(|m| m.busy);
+    if busy || pool.borrow().members.len() != workers {
+        cancel();
+    }
+    {
+        let mut p = pool.borrow_mut();
+        p.queue = (0..plan.values.len()).map(|i| plan.task(i)).collect();
+        p.on_point = Some(on_point);
+    }
+    while pool.borrow().members.len() < workers {
+        let member = spawn(&pool, pool.borrow().members.len())?;
+        pool.borrow_mut().members.push(member);
+    }
+    let count = pool.borrow().members.len();
+    for i in 0..count {
+        feed(&pool, i);
+    }
+    Ok(())
+}
+
+/// Terminates every worker; queued values are dropped.
+pub fn cancel() {
+    let pool = POOL.with(Rc::clone);
+    let members = {
+        let mut p = pool.borrow_mut();
+        p.queue.clear();
+        p.on_point = None;
+        std::mem::take(&mut p.members)
+    };
+    for m in &members {
+        m.worker.terminate();
+    }
+    // The closures may be on the stack (Cancel from a callback): drop later.
+    wasm_bindgen_futures::spawn_local(async move {
+        drop(members);
+    });
+}
+
+/// Gives member `i` the next value if it is ready and idle.
+fn feed(pool: &Rc<RefCell<Pool>>, i: usize) {
+    let mut p = pool.borrow_mut();
+    let Some(m) = p.members.get(i) else { return };
+    if !m.ready || m.busy {
+        return;
+    }
+    let Some(task) = p.queue.pop_front() else {
+        return;
+    };
+    let message = js_sys::Float64Array::from(&task.to_numbers()[..]);
+    let m = &mut p.members[i];
+    match m.worker.post_message(&message) {
+        Ok(()) => m.busy = true,
+        Err(_) => {
+            let on_point = p.on_point.clone();
+            drop(p);
+            if let Some(f) = on_point {
+                f(task.sweep_index, Err("the sweep task could not be sent".into()));
+            }
+        }
+    }
+}
+
+fn spawn(pool: &Rc<RefCell<Pool>>, index: usize) -> Result<Member, String> {
+    let options = WorkerOptions::new();
+    options.set_type(WorkerType::Module);
+    let worker = Worker::new_with_options("./job_worker.js", &options)
+        .map_err(|_| "a background worker could not start".to_string())?;
+    let weak = Rc::downgrade(pool);
+    let on_message = Closure::<dyn FnMut(MessageEvent)>::new(move |ev: MessageEvent| {
+        let Some(pool) = weak.upgrade() else { return };
+        let data = ev.data();
+        let outcome = if let Some(text) = data.as_string() {
+            if text == "ready" {
+                if let Some(m) = pool.borrow_mut().members.get_mut(index) {
+                    m.ready = true;
+                }
+                None
+            } else {
+                Some((usize::MAX, Err(text)))
+            }
+        } else {
+            let numbers = data
+                .dyn_ref::<js_sys::Float64Array>()
+                .and_then(|a| SweepPoint::from_numbers(&a.to_vec()));
+            match numbers {
+                Some((i, point)) => Some((i, Ok(point))),
+                None => Some((usize::MAX, Err("unreadable sweep answer".into()))),
+            }
+        };
+        if let Some((i, point)) = outcome {
+            if let Some(m) = pool.borrow_mut().members.get_mut(index) {
+                m.busy = false;
+            }
+            let on_point = pool.borrow().on_point.clone();
+            if let Some(f) = on_point {
+                f(i, point);
+            }
+        }
+        feed(&pool, index);
+    });
+    let weak = Rc::downgrade(pool);
+    let on_error =
+        Closure::<dyn FnMut(web_sys::ErrorEvent)>::new(move |ev: web_sys::ErrorEvent| {
+            ev.prevent_default();
+            let Some(pool) = weak.upgrade() else { return };
+            let on_point = pool.borrow().on_point.clone();
+            if let Some(f) = on_point {
+                f(
+                    usize::MAX,
+                    Err(format!("a background worker failed: {}", ev.message())),
+                );
+            }
+        });
+    worker.set_onmessage(Some(on_message.as_ref().unchecked_ref()));
+    worker.set_onerror(Some(on_error.as_ref().unchecked_ref()));
+    Ok(Member {
+        worker,
+        ready: false,
+        busy: false,
+        _on_message: on_message,
+        _on_error: on_error,
+    })
+}
