@@ -239,7 +239,9 @@ impl Session {
             check_data(data).map_err(|what| SessionError::Invalid { what })?;
         }
         if let Some(sweep) = &self.sweep {
-            sweep.check().map_err(|what| SessionError::Invalid { what })?;
+            sweep
+                .check()
+                .map_err(|what| SessionError::Invalid { what })?;
         }
         Ok(())
     }

@@ -264,7 +264,9 @@ impl AppState {
                 // Raw text as given: the form shows any error beside the field.
                 self.set_text(k, field_text(v));
             } else if let Some(name) = k.strip_prefix("sweep-")
-                && super::panels::sweep::URL_KEYS.iter().any(|(n, _)| *n == name)
+                && super::panels::sweep::URL_KEYS
+                    .iter()
+                    .any(|(n, _)| *n == name)
             {
                 let v = field_text(v);
                 self.settings.update(|m| {

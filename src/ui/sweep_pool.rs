@@ -110,7 +110,10 @@ fn feed(pool: &Rc<RefCell<Pool>>, i: usize) {
             let on_point = p.on_point.clone();
             drop(p);
             if let Some(f) = on_point {
-                f(task.sweep_index, Err("the sweep task could not be sent".into()));
+                f(
+                    task.sweep_index,
+                    Err("the sweep task could not be sent".into()),
+                );
             }
         }
     }

@@ -15,6 +15,10 @@ async function watchFramesAndProgress(page) {
   await page.evaluate(() => {
     window.__gaps = [];
     window.__progress = [];
+    window.__longTasks = [];
+    new PerformanceObserver((list) => {
+      for (const e of list.getEntries()) window.__longTasks.push(Math.round(e.duration));
+    }).observe({ type: "longtask" });
     let last = performance.now();
     const frame = (t) => {
       window.__gaps.push(t - last);
@@ -54,15 +58,15 @@ test("a 6-value payload sweep completes with progress and its chart, the page pa
   await page.getByLabel(/^Steps/).fill("6");
   await watchFramesAndProgress(page);
   const status = await runSweep(page);
-  const { gaps, progress } = await page.evaluate(() => {
+  const { gaps, progress, longTasks } = await page.evaluate(() => {
     window.__stopFrames = true;
-    return { gaps: window.__gaps, progress: window.__progress };
+    return { gaps: window.__gaps, progress: window.__progress, longTasks: window.__longTasks };
   });
   assert.match(status, /^Swept 6 payload values \(n = 40, 5 s each\) in \d+ ms on \d+ workers?$/);
   assert.ok(progress.length > 0 && progress.every(([, max]) => max === 6), JSON.stringify(progress));
   assert.ok(progress.some(([now]) => now > 0 && now < 6), `progress seen: ${JSON.stringify(progress)}`);
   const worst = Math.max(...gaps.slice(1));
-  console.log(`SWEEP FRAMES ${gaps.length} frames, longest gap ${worst.toFixed(1)} ms`);
+  console.log(`SWEEP FRAMES ${gaps.length} frames, longest gap ${worst.toFixed(1)} ms, main-thread long tasks ${JSON.stringify(longTasks)}`);
   assert.ok(worst <= 50, `a frame gap of ${worst.toFixed(1)} ms during the sweep`);
   assert.ok((await inkFraction(page, "Modes against parameter")) > 0.01, "chart drawn");
   assert.ok((await colourCount(page, "Modes against parameter")) > 6, "lines and points in colour");

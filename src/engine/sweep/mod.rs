@@ -398,7 +398,10 @@ impl SweepPoint {
             v[0] as usize,
             SweepPoint {
                 analytic_hz: v[2..2 + n].to_vec(),
-                fd_hz: v[2 + n..].iter().map(|f| f.is_finite().then_some(*f)).collect(),
+                fd_hz: v[2 + n..]
+                    .iter()
+                    .map(|f| f.is_finite().then_some(*f))
+                    .collect(),
             },
         ))
     }

@@ -200,7 +200,8 @@ fn a_session_keeps_the_sweep_and_refuses_a_damaged_one() {
 
 #[test]
 fn tasks_and_points_survive_their_number_lists() {
-    let plan = SweepPlan::new(&Setup::default(), &text("thickness", "0.002", "0.004", "3")).unwrap();
+    let plan =
+        SweepPlan::new(&Setup::default(), &text("thickness", "0.002", "0.004", "3")).unwrap();
     let task = plan.task(2);
     assert_eq!(SweepTask::from_numbers(&task.to_numbers()), Some(task));
     assert_eq!(SweepTask::from_numbers(&[1.0, 2.0]), None);

@@ -35,21 +35,31 @@ fn pulse_label(kind: ExcitationKind) -> &'static str {
     }
 }
 
-/// A text field for one parameter of [`params::FIELDS`].
+/// A text field for one parameter of [`params::FIELDS`]; `slider` =
+/// `(min, max, step)` adds a range input beside it over that span (the
+/// Simulation section's live mode drags it).
 #[component]
-pub fn ParamField(key: &'static str) -> impl IntoView {
+pub fn ParamField(
+    key: &'static str,
+    #[prop(optional)] slider: Option<(f64, f64, f64)>,
+) -> impl IntoView {
     let state = expect_context::<AppState>();
     let id = format!("field-{key}");
     let err_id = format!("error-{key}");
     let help = params::field(key).map(|s| s.help).unwrap_or_default();
     let error = move || state.field_error(key);
     view! {
-        <div class="field" class:invalid=move || error().is_some()>
+        <div class="field" class:with-slider=slider.is_some() class:invalid=move || error().is_some()>
             <label for=id.clone() title=help>{move || if key == "pulse-width" {
                 pulse_label(state.excitation.get()).to_string()
             } else {
                 label_with_unit(key)
             }}</label>
+            {slider.map(|(min, max, step)| view! {
+                <input type="range" id=format!("slider-{key}") min=min max=max step=step tabindex="-1" aria-hidden="true"
+                    prop:value=move || state.text(key)
+                    on:input=move |ev| state.set_text(key, event_target_value(&ev))/>
+            })}
             <input type="text" id=id inputmode="decimal" autocomplete="off" spellcheck="false"
                 prop:value=move || state.text(key)
                 on:input=move |ev| state.set_text(key, event_target_value(&ev))

@@ -5,6 +5,7 @@ pub mod analysis;
 pub mod control;
 pub mod fields;
 pub mod ga;
+pub mod live;
 pub mod models;
 pub mod nn;
 pub mod results;

@@ -1,6 +1,8 @@
 //! The Simulation section (the seed's Initial GUI): the arm, material and
-//! simulation parameters, the excitation, "Simulate", the status line, a time
-//! plot of a chosen output and the analytic natural frequencies.
+//! simulation parameters (sliders beside length, hub inertia, payload and
+//! damping), the excitation, "Simulate" and the "Live" switch
+//! ([`super::live`]), the status line, a time plot and the spectrum of a
+//! chosen output and the analytic natural frequencies.
 
 use std::sync::Arc;
 
@@ -10,11 +12,13 @@ use crate::engine::arm::{FdSolver, natural_frequencies};
 use crate::engine::data::{SIGNAL_LABELS, SIGNALS};
 use crate::engine::params::Setup;
 use crate::engine::signal::ExcitationKind;
+use crate::engine::signal::spectrum::Scale;
 use crate::engine::simulate::{SimError, Simulation, Simulator};
 use crate::ui::browser;
 use crate::ui::chart::Chart;
 use crate::ui::panels::fields::{ParamField, keep_choice};
-use crate::ui::panels::results::time_plot;
+use crate::ui::panels::live::LiveSwitch;
+use crate::ui::panels::results::{spectrum_plot, time_plot};
 use crate::ui::slices::run_in_slices;
 use crate::ui::state::AppState;
 
@@ -175,6 +179,13 @@ pub fn SimulationPanel() -> impl IntoView {
         let k = output.get();
         Some(time_plot(&sim.data, SIGNALS[k], None, &sim.modes_hz))
     });
+    // The output's spectrum (dB), the analytic modes marked: what live mode
+    // shows moving as a value changes.
+    let spectrum = Signal::derive(move || {
+        let sim = state.simulation.get()?;
+        let k = output.get();
+        Some(spectrum_plot(&sim.data, SIGNALS[k], None, Scale::Decibel, &sim.modes_hz).0)
+    });
     view! {
         <section class="panel" aria-label="Simulation">
             <div class="card">
@@ -182,15 +193,15 @@ pub fn SimulationPanel() -> impl IntoView {
                 <form on:submit=move |ev| { ev.prevent_default(); run_simulation(state, true, true); }>
                     <fieldset>
                         <legend>"Manipulator"</legend>
-                        <ParamField key="length"/>
+                        <ParamField key="length" slider=(0.3, 2.0, 0.01)/>
                         <ParamField key="width"/>
                         <ParamField key="thickness"/>
-                        <ParamField key="hub-inertia"/>
-                        <ParamField key="payload"/>
+                        <ParamField key="hub-inertia" slider=(0.0, 0.01, 1e-4)/>
+                        <ParamField key="payload" slider=(0.0, 0.2, 0.002)/>
                     </fieldset>
                     <fieldset>
                         <legend>"Material"</legend>
-                        <ParamField key="damping"/>
+                        <ParamField key="damping" slider=(0.0, 0.05, 0.001)/>
                         <ParamField key="youngs-modulus"/>
                         <ParamField key="density"/>
                     </fieldset>
@@ -222,6 +233,7 @@ pub fn SimulationPanel() -> impl IntoView {
                         <button type="button" on:click=move |_| cancel_simulation(state)
                             disabled=move || state.sim_progress.with(|p| p.is_none())>"Cancel simulation"</button>
                         <button type="button" on:click=move |_| state.reset_to_preset()>"Reset to preset"</button>
+                        <LiveSwitch/>
                     </div>
                     <Show when=move || state.sim_progress.with(|p| p.is_some())>
                         <div class="progress-row">
@@ -254,6 +266,7 @@ pub fn SimulationPanel() -> impl IntoView {
                     </select>
                 </div>
                 <Chart label="Time response" plot=plot file="time-response"/>
+                <Chart label="Spectrum" plot=spectrum file="spectrum" height=240/>
                 <h3>"Analytic natural frequencies"</h3>
                 {move || match modes.get() {
                     Some(m) => view! {

@@ -131,7 +131,10 @@ fn cancel_sweep(state: AppState) {
     state.sweep_job.update(|job| {
         if job.running {
             job.running = false;
-            job.message = format!("Sweep cancelled after {} of {} values.", job.done, job.total);
+            job.message = format!(
+                "Sweep cancelled after {} of {} values.",
+                job.done, job.total
+            );
         }
     });
 }
@@ -139,7 +142,11 @@ fn cancel_sweep(state: AppState) {
 /// The chart of `rows` (value, point): one line per analytic mode, the FD
 /// modes as points in the same colour.
 fn modes_plot(param: SweepParam, rows: &[(f64, &SweepPoint)]) -> LinePlot {
-    let modes = rows.iter().map(|r| r.1.analytic_hz.len()).max().unwrap_or(0);
+    let modes = rows
+        .iter()
+        .map(|r| r.1.analytic_hz.len())
+        .max()
+        .unwrap_or(0);
     let spec = param.spec();
     let mut plot = LinePlot {
         title: format!("Natural frequencies against {}", spec.label.to_lowercase()),
@@ -157,7 +164,11 @@ fn modes_plot(param: SweepParam, rows: &[(f64, &SweepPoint)]) -> LinePlot {
             .iter()
             .filter_map(|(v, p)| p.fd_hz.get(k).copied().flatten().map(|f| (*v, f)))
             .collect();
-        let (a, f) = if k == 0 { ("analytic (lines)", "FD (points)") } else { ("", "") };
+        let (a, f) = if k == 0 {
+            ("analytic (lines)", "FD (points)")
+        } else {
+            ("", "")
+        };
         plot.lines.push(Line::new(a, analytic, colour));
         plot.dots.push(Line::new(f, fd, colour));
     }
@@ -174,7 +185,10 @@ type Checked = Memo<Result<SweepPlan, Vec<FieldError>>>;
 fn problem(plan: Checked, key: &str) -> Option<String> {
     plan.with(|p| match p {
         Ok(_) => None,
-        Err(errors) => errors.iter().find(|e| e.key == key).map(|e| e.message.clone()),
+        Err(errors) => errors
+            .iter()
+            .find(|e| e.key == key)
+            .map(|e| e.message.clone()),
     })
 }
 
@@ -211,7 +225,11 @@ fn SweepField(
 /// The table of a sweep as HTML (numbers and the parameter's label only).
 fn table_html(param: SweepParam, rows: &[(f64, &SweepPoint)]) -> String {
     let spec = param.spec();
-    let n = rows.iter().map(|r| r.1.analytic_hz.len()).max().unwrap_or(0);
+    let n = rows
+        .iter()
+        .map(|r| r.1.analytic_hz.len())
+        .max()
+        .unwrap_or(0);
     let mut h = format!("<thead><tr><th>{} ({})</th>", spec.label, spec.unit);
     for k in 1..=n {
         h.push_str(&format!(
@@ -222,7 +240,10 @@ fn table_html(param: SweepParam, rows: &[(f64, &SweepPoint)]) -> String {
     for (v, p) in rows {
         h.push_str(&format!("<tr><td>{}</td>", crate::ui::plot::tick(*v)));
         for k in 0..n {
-            let a = p.analytic_hz.get(k).map_or("–".into(), |f| format!("{f:.2}"));
+            let a = p
+                .analytic_hz
+                .get(k)
+                .map_or("–".into(), |f| format!("{f:.2}"));
             let f = p.fd_hz.get(k).copied().flatten();
             let f = f.map_or("not found".into(), |f| format!("{f:.2}"));
             h.push_str(&format!("<td>{a}</td><td>{f}</td>"));
@@ -233,7 +254,10 @@ fn table_html(param: SweepParam, rows: &[(f64, &SweepPoint)]) -> String {
 }
 
 /// The rows to show: the running sweep's points so far, else the last result.
-fn with_rows<R>(state: AppState, f: impl FnOnce(SweepParam, &[(f64, &SweepPoint)]) -> R) -> Option<R> {
+fn with_rows<R>(
+    state: AppState,
+    f: impl FnOnce(SweepParam, &[(f64, &SweepPoint)]) -> R,
+) -> Option<R> {
     let job = state.sweep_job.read();
     if job.running
         && let Some(plan) = &job.plan
@@ -304,7 +328,9 @@ pub fn SweepPanel() -> impl IntoView {
     let running = move || job.with(|j| j.running);
     let invalid = move || plan.with(|p| p.is_err()) || workers.error().is_some();
     let run = move || {
-        let Ok(plan) = plan.get_untracked() else { return };
+        let Ok(plan) = plan.get_untracked() else {
+            return;
+        };
         let w = if workers.text.with_untracked(|t| t.trim().is_empty()) {
             auto
         } else {
