@@ -11,7 +11,7 @@ use serde::{Deserialize, Serialize};
 use crate::engine::ga::{ArxGa, ArxGaConfig};
 use crate::engine::ident::arx::fit_least_squares;
 use crate::engine::ident::{
-    AnyModel, MlpConfig, MlpTrainer, ModelFile, ModelMeta, RbfConfig, fit_rbf,
+    AnyModel, MlpConfig, MlpFit, ModelFile, ModelMeta, RbfConfig, Training, fit_rbf,
 };
 use crate::engine::model::Predictor;
 use crate::engine::validation::one_step_ahead;
@@ -55,6 +55,10 @@ pub enum JobEvent {
         total: usize,
         best: f64,
         mean: Option<f64>,
+        /// MLP: which start and phase the epoch trained, e.g.
+        /// "start 2 of 4, free-run phase".
+        #[serde(default)]
+        stage: Option<String>,
     },
     /// The model file (JSON), its history, and the least-squares ARX SSE of
     /// the same lags on the estimation part (the bar a GA should reach).
@@ -70,7 +74,7 @@ pub enum JobEvent {
 }
 
 enum Runner {
-    Mlp(Box<MlpTrainer>),
+    Mlp(Box<MlpFit>),
     Rbf(RbfConfig),
     Ga(Box<ArxGa>),
     GaOrders(Box<OrderScan>),
@@ -123,9 +127,10 @@ impl Job {
         let range = s..e;
         let (runner, total) = match &request.kind {
             JobKind::Mlp(cfg) => {
-                let t = MlpTrainer::new(&request.u, &request.y, cfg, range)
-                    .map_err(|e| e.to_string())?;
-                (Runner::Mlp(Box::new(t)), cfg.epochs)
+                let t =
+                    MlpFit::new(&request.u, &request.y, cfg, range).map_err(|e| e.to_string())?;
+                let total = t.total();
+                (Runner::Mlp(Box::new(t)), total)
             }
             JobKind::Rbf(cfg) => (Runner::Rbf(cfg.clone()), 1),
             JobKind::Ga(cfg) => {
@@ -183,18 +188,30 @@ impl Job {
         let outcome: Result<JobEvent, (AnyModel, Vec<f64>, String)> = match &mut self.runner {
             Runner::Mlp(t) => {
                 let r = t.step();
-                match r.stop {
-                    None => Ok(JobEvent::Progress {
+                match (r.stop, t.model()) {
+                    (Some(reason), Some(model)) => {
+                        let won = t.winner().map(|w| w.describe()).unwrap_or_default();
+                        Err((
+                            AnyModel::Mlp(model.clone()),
+                            t.history().to_vec(),
+                            format!("{} epochs ({reason}); {won}", t.done()),
+                        ))
+                    }
+                    _ => Ok(JobEvent::Progress {
                         done: r.epoch,
                         total: self.total,
                         best: r.sse,
                         mean: None,
+                        stage: Some(format!(
+                            "start {} of {}, {} phase",
+                            r.start + 1,
+                            t.starts(),
+                            match r.phase {
+                                Training::OneStep => "one-step",
+                                Training::FreeRun => "free-run",
+                            }
+                        )),
                     }),
-                    Some(reason) => Err((
-                        AnyModel::Mlp(t.model()),
-                        t.history().to_vec(),
-                        format!("stopped: {reason}"),
-                    )),
                 }
             }
             Runner::Rbf(cfg) => match fit_rbf(&self.request.u, &self.request.y, cfg, range.clone())
@@ -218,6 +235,7 @@ impl Job {
                         total: self.total,
                         best: s.best_sse,
                         mean: Some(s.mean_sse),
+                        stage: None,
                     })
                 }
             }
@@ -229,6 +247,7 @@ impl Job {
                         total: self.total,
                         best: s.best_sse,
                         mean: Some(s.mean_sse),
+                        stage: None,
                     })
                 } else {
                     let sse = scan.ga.best_sse();
@@ -248,6 +267,7 @@ impl Job {
                                     total: self.total,
                                     best: sse,
                                     mean: Some(s.mean_sse),
+                                    stage: None,
                                 })
                             }
                             Err(e) => Ok(JobEvent::Failed {
@@ -293,6 +313,10 @@ impl Job {
             meta.trainer = Some(cfg.trainer);
             meta.init = Some(cfg.init);
             meta.selection = Some(cfg.selection);
+            meta.training = Some(cfg.training);
+            if let Runner::Mlp(t) = &self.runner {
+                meta.winner = t.winner().cloned();
+            }
         }
         JobEvent::Finished {
             model_json: ModelFile::new(model, meta).to_json(),
@@ -408,5 +432,79 @@ mod tests {
         };
         let err = Job::new(request).err().expect("refused");
         assert!(err.contains("lowest attempted order"), "{err}");
+    }
+
+    /// An MLP job runs the default fit (several starts, both phases) and
+    /// its model file says which start and which training won; progress
+    /// counts the epochs actually run, which end before the budget when a
+    /// phase stops early.
+    #[test]
+    fn mlp_job_reports_the_winner_and_the_epochs_run() {
+        let (u, y) = second_order(400);
+        let cfg = MlpConfig {
+            lags: crate::engine::model::Lags {
+                ny: 2,
+                nu: 2,
+                delay: 1,
+            },
+            ..MlpConfig::default()
+        };
+        let request = JobRequest {
+            kind: JobKind::Mlp(cfg),
+            u,
+            y,
+            estimation: (0, 200),
+            meta: ModelMeta::default(),
+        };
+        let mut job = Job::new(request).expect("starts");
+        let total = job.total();
+        let mut last = 0;
+        let mut stages = Vec::new();
+        let finished = loop {
+            match job.step() {
+                JobEvent::Progress {
+                    done,
+                    total: t,
+                    stage,
+                    ..
+                } => {
+                    assert_eq!(t, total);
+                    assert_eq!(done, last + 1, "one epoch per step");
+                    last = done;
+                    stages.extend(stage);
+                }
+                other => break other,
+            }
+        };
+        let JobEvent::Finished {
+            model_json,
+            history,
+            note,
+            ..
+        } = finished
+        else {
+            panic!("job failed: {finished:?}");
+        };
+        assert_eq!(history.len(), last + 1, "the last epoch finishes the job");
+        assert!(
+            history.len() < total,
+            "{} of {total}: some phase stopped early",
+            history.len()
+        );
+        assert!(
+            stages.iter().any(|s| s.contains("free-run phase")),
+            "{stages:?}"
+        );
+        assert!(
+            stages.iter().any(|s| s.contains("one-step phase")),
+            "{stages:?}"
+        );
+        let file = ModelFile::from_json(&model_json).expect("a valid model file");
+        let winner = file.meta.winner.expect("the winner is recorded");
+        assert!(note.contains(&winner.describe()), "{note}");
+        assert_eq!(
+            file.meta.training,
+            Some(crate::engine::ident::Training::FreeRun)
+        );
     }
 }

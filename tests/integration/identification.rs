@@ -1,6 +1,7 @@
 //! Identification of the default FD data (Sheffield arm, composite PRBS,
 //! 5 s, T = 21Δt = 5.1158 ms; first half estimates, second half tests):
-//! least-squares ARX and the MLP must free-run (MPO) on the held-out half.
+//! least-squares ARX and the MLP must free-run (MPO) on the held-out half,
+//! the default MLP better than least squares.
 //!
 //! The arm is linear and the data noise-free, so an ARX of enough order must
 //! reproduce it: two poles per resonance in band (11.85, 32.24, 58.49 Hz),
@@ -23,7 +24,7 @@
 use flexarm::engine::data::DataSet;
 use flexarm::engine::ident::arx::{ArxModel, fit_least_squares};
 use flexarm::engine::ident::narx::Activation;
-use flexarm::engine::ident::train::{InitKind, MlpConfig, MlpTrainer, Selection};
+use flexarm::engine::ident::train::{InitKind, MlpConfig, MlpFit, MlpTrainer, Selection, Training};
 use flexarm::engine::model::Lags;
 use flexarm::engine::params::Setup;
 use flexarm::engine::signal::resample;
@@ -129,30 +130,84 @@ fn the_same_filter_on_torque_and_outputs_makes_free_runs_diverge() {
 }
 
 /// Float rounding of a test-half MPO fit, in percentage points: the MLP's
-/// least-squares start and `ls` free-run the same linear map through
+/// kept least-squares network and `ls` free-run the same linear map through
 /// different arithmetic (z-scored, through a tanh neuron pair), measured
-/// 2.4e-12 … 7.5e-12 apart on these data (end acceleration, hub velocity,
-/// end deflection; tanh nets of 3 to 8 neurons, one or two layers).
+/// 2.4e-12 … 7.5e-12 apart on these data.
 const FIT_ROUNDING: f64 = 1e-10;
 
-/// The target of issue #6: on this noise-free data with lags adequate to the
-/// modes in band, the default MLP (tanh hidden layer, LM, least-squares
-/// start, one-step validation selection) free-runs the test half at least
-/// as well as `ls` with the same lags. Measured (end acceleration, 10/10):
+/// Default MLP identification (`MlpFit`, `MlpConfig::default()`) of `y`.
+fn default_mlp(u: &[f64], y: &[f64], cfg: &MlpConfig) -> (Evaluation, String) {
+    let split = u.len() / 2;
+    let mut f = MlpFit::new(u, y, cfg, 0..split).expect("training starts");
+    f.run();
+    let m = f.model().expect("finished");
+    (evaluate(m, u, y, split, 20), f.winner().unwrap().describe())
+}
+
+/// Issue #13: on this noise-free linear data the default MLP (least-squares
+/// start fine-tuned on the free-run error, random starts, the winner chosen
+/// on the validation rows' free run, least squares as the floor) free-runs
+/// the test half better than `ls` with the same lags, for every seed.
+/// Measured test MPO RRSE, MLP / LS (5 seeds alike: the winner is the
+/// least-squares start's linear fine-tuning, which has no random part):
 ///
-/// | MLP                      | least-squares start | random start |
-/// |--------------------------|---------------------|--------------|
-/// | tanh [3]                 | = LS                | 95.40 %      |
-/// | tanh [5] (the default)   | = LS                | 63.98 %      |
-/// | tanh [8]                 | = LS                | 85.62 %      |
-/// | tanh [5, 5]              | = LS                | 91.44 %      |
+/// | output, lags          | LS RRSE  | MLP RRSE | MLP / LS |
+/// |-----------------------|----------|----------|----------|
+/// | end acceleration, 10  | 0.00388  | 0.00295  | 0.760    |
+/// | end deflection, 10    | 0.00258  | 0.00054  | 0.210    |
+/// | hub velocity, 12      | 0.00338  | 0.00338  | 1 (LS kept) |
 ///
-/// "= LS": 99.6115 %, within 3e-12 points of LS. Every epoch of training
-/// raises the validation rows' SSE, so the trainer keeps its start (epoch
-/// 0), which is the least-squares ARX carried by a tanh neuron pair: the
-/// arm is linear, and a nonlinear net can at best match the linear model.
+/// Hub velocity: the fine-tuned model free-ran the validation rows 20×
+/// better but moved the integrator's pole to 1.00997, and the pole check
+/// refused it, so least squares is kept.
 #[test]
-fn mlp_free_runs_the_default_end_acceleration() {
+fn default_mlp_free_runs_better_than_least_squares() {
+    // (output, lags, largest MLP/LS test RRSE ratio allowed).
+    let d = default_data();
+    let u = d.column("torque").unwrap();
+    for (name, n, most) in [
+        ("end_acceleration", 10, 0.8),
+        ("end_deflection", 10, 0.3),
+        ("hub_velocity", 12, 1.0),
+    ] {
+        let y = d.column(name).unwrap();
+        let (_, reference) = ls(u, y, lags(n));
+        let seeds: &[u64] = if name == "end_acceleration" {
+            &[1, 2, 3, 4, 5]
+        } else {
+            &[1]
+        };
+        for &seed in seeds {
+            let cfg = MlpConfig {
+                lags: lags(n),
+                seed,
+                ..MlpConfig::default()
+            };
+            let (ev, won) = default_mlp(u, y, &cfg);
+            let ratio = ev.test.mpo.rrse / reference.test.mpo.rrse;
+            eprintln!(
+                "{name} {n}/{n} seed {seed}: LS {:.5}, MLP {:.5}, ratio {ratio:.3}; {won}",
+                reference.test.mpo.rrse, ev.test.mpo.rrse
+            );
+            assert!(!ev.mpo_diverged);
+            if most < 1.0 {
+                assert!(ratio <= most, "{name} seed {seed}: ratio {ratio}");
+            } else {
+                assert!(
+                    fit(&ev) >= fit(&reference) - FIT_ROUNDING,
+                    "{name}: {} % < LS {} %",
+                    fit(&ev),
+                    fit(&reference)
+                );
+            }
+        }
+    }
+}
+
+/// The LS floor for other shapes, and a linear hidden layer trained by LM
+/// one-step on every estimation row reaches the least-squares optimum.
+#[test]
+fn mlp_shapes_are_never_worse_than_least_squares() {
     let d = default_data();
     let (u, y) = (
         d.column("torque").unwrap(),
@@ -161,68 +216,58 @@ fn mlp_free_runs_the_default_end_acceleration() {
     let split = u.len() / 2;
     let l = lags(10);
     let (_, reference) = ls(u, y, l);
-    let train = |cfg: &MlpConfig| {
-        let mut t = MlpTrainer::new(u, y, cfg, 0..split).expect("training starts");
-        t.run();
-        (evaluate(&t.model(), u, y, split, 20), t.best_epoch())
-    };
-
-    // A linear hidden layer on every estimation row, trained by LM to the
-    // least-squares optimum (plus an output bias): the MLP reaches LS.
-    let (linear, _) = train(&MlpConfig {
-        lags: l,
-        hidden: vec![1],
-        activations: vec![Activation::Linear],
-        val_fraction: 0.0,
-        min_grad: 0.0,
-        ..MlpConfig::default()
-    });
+    let mut t = MlpTrainer::new(
+        u,
+        y,
+        &MlpConfig {
+            lags: l,
+            hidden: vec![1],
+            activations: vec![Activation::Linear],
+            val_fraction: 0.0,
+            min_grad: 0.0,
+            ..MlpConfig::default()
+        },
+        0..split,
+    )
+    .expect("training starts");
+    t.run();
+    let linear = evaluate(&t.model(), u, y, split, 20);
     eprintln!(
         "LS {:.4} %, linear MLP {:.4} %",
         fit(&reference),
         fit(&linear)
     );
     assert!(fit(&linear) >= fit(&reference) - 0.01);
-
-    // The default, nonlinear MLP and other tanh shapes: at least LS.
-    for hidden in [vec![5], vec![3], vec![8], vec![5, 5]] {
+    for hidden in [vec![3], vec![8], vec![5, 5]] {
         let cfg = MlpConfig {
             lags: l,
             activations: vec![Activation::Tanh; hidden.len()],
             hidden,
             ..MlpConfig::default()
         };
-        let (ev, kept) = train(&cfg);
+        let (ev, won) = default_mlp(u, y, &cfg);
         eprintln!(
-            "tanh {:?} MLP {:.4} % (MLP - LS {:+.2e} points, kept epoch {kept})",
-            cfg.hidden,
-            fit(&ev),
-            fit(&ev) - fit(&reference)
-        );
-        assert!(!ev.mpo_diverged);
-        assert!(
-            fit(&ev) >= fit(&reference) - FIT_ROUNDING,
-            "tanh {:?}: {} % < LS {} %",
+            "tanh {:?}: MLP {:.4} % against LS {:.4} %; {won}",
             cfg.hidden,
             fit(&ev),
             fit(&reference)
         );
+        assert!(!ev.mpo_diverged);
+        assert!(
+            fit(&ev) >= fit(&reference) - FIT_ROUNDING,
+            "{:?}",
+            cfg.hidden
+        );
     }
-    assert_eq!(MlpConfig::default().hidden, vec![5]);
-    assert_eq!(MlpConfig::default().activations, vec![Activation::Tanh]);
-
-    // Random weights (the former default) stay well below LS: 95.40 % for 3
-    // neurons. A tanh network only approximates the linear map, and the free
-    // run of the undamped arm amplifies the approximation error.
-    let (random, _) = train(&MlpConfig {
+    // One-step training alone (the former default) keeps least squares here.
+    let cfg = MlpConfig {
         lags: l,
-        hidden: vec![3],
-        init: InitKind::Random,
+        training: Training::OneStep,
         ..MlpConfig::default()
-    });
-    eprintln!("tanh [3] MLP, random start {:.3} %", fit(&random));
-    assert!(!random.mpo_diverged);
-    assert!(fit(&random) >= 90.0, "{} %", fit(&random));
+    };
+    let (ev, won) = default_mlp(u, y, &cfg);
+    eprintln!("one-step training: {:.4} %; {won}", fit(&ev));
+    assert!(fit(&ev) >= fit(&reference) - FIT_ROUNDING);
 }
 
 /// Prints the table of the module docs (run with `--ignored --nocapture`).

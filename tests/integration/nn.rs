@@ -6,7 +6,8 @@
 use flexarm::engine::ident::arx::ArxModel;
 use flexarm::engine::ident::{
     Activation, AnyModel, CentreSelection, InitKind, MlpConfig, MlpModel, MlpTrainer, ModelFile,
-    ModelMeta, Net, Normalisation, RbfConfig, Selection, StopReason, TrainerKind, fit_rbf,
+    ModelMeta, Net, Normalisation, RbfConfig, Selection, StopReason, TrainerKind, Training, Winner,
+    fit_rbf,
 };
 use flexarm::engine::model::{Lags, Predictor};
 use flexarm::engine::validation::metrics::metrics;
@@ -469,6 +470,17 @@ fn round_trip(max_ulps: u64) {
                 init: Some(InitKind::LeastSquares),
                 selection: Some(Selection::OneStep),
                 data_set: Some("robot_arm.dat".into()),
+                training: Some(Training::FreeRun),
+                winner: Some(Winner {
+                    start: Some(2),
+                    init: InitKind::Random,
+                    seed: 3,
+                    linear_path: false,
+                    training: Some(Training::FreeRun),
+                    selection: Selection::FreeRun,
+                    score: 1.0 / 3.0,
+                    ls_score: 0.5,
+                }),
             },
         );
         let text = file.to_json();
@@ -621,4 +633,44 @@ fn config_and_model_json_are_plain_data() {
         source: String::new(),
     };
     assert!(m.validate().is_err());
+}
+
+/// The default identification (`MlpFit`: least-squares start fine-tuned,
+/// random starts, one-step then free-run training, winner on validation)
+/// learns the nonlinear NARX system and beats least squares by the margin
+/// the MLP tests above hold (≥ 95 % free-run fit; LS ARX of the same lags
+/// cannot carry the u² term). The report says which start won.
+#[test]
+fn default_fit_beats_least_squares_on_the_narx_system() {
+    use flexarm::engine::ident::MlpFit;
+    use flexarm::engine::ident::arx::fit_least_squares;
+    let (u, y) = narx_system(2000, 0.01, 11);
+    let cfg = MlpConfig {
+        lags: LAGS_11,
+        ..MlpConfig::default()
+    };
+    let mut f = MlpFit::new(&u, &y, &cfg, 0..1000).unwrap();
+    let reps = f.run();
+    assert_eq!(reps.last().unwrap().epoch, f.done());
+    assert!(f.done() <= f.total());
+    let won = f.winner().unwrap();
+    let fit = test_half_mpo_fit(f.model().unwrap(), &u, &y);
+    let ls = fit_least_squares(&u, &y, LAGS_11, 0..1000).unwrap();
+    let ls_fit = test_half_mpo_fit(&ls, &u, &y);
+    eprintln!(
+        "default mlp {fit:.2} %, ls {ls_fit:.2} %; {}",
+        won.describe()
+    );
+    assert!(
+        won.start.is_some(),
+        "a trained start must win: {}",
+        won.describe()
+    );
+    assert!(fit >= 95.0, "default mlp free-run fit {fit} %");
+    assert!(fit - ls_fit >= 5.0, "mlp {fit} % against ls {ls_fit} %");
+    assert!(f.model().unwrap().source.contains("start"));
+    // Both phases ran and are told apart in the history.
+    assert!(f.phases().iter().any(|p| p.1 == Training::OneStep));
+    assert!(f.phases().iter().any(|p| p.1 == Training::FreeRun));
+    assert_eq!(f.phases().len(), f.history().len());
 }

@@ -16,10 +16,10 @@
 use serde::{Deserialize, Serialize};
 
 use crate::engine::ident::arx::ArxModel;
-use crate::engine::ident::mlp::{MAX_WIDTH, MlpModel};
-use crate::engine::ident::narx::NnError;
+use crate::engine::ident::mlp::MlpModel;
+use crate::engine::ident::narx::{MAX_WIDTH, NnError};
 use crate::engine::ident::rbf::RbfModel;
-use crate::engine::ident::train::{InitKind, Selection, TrainerKind};
+use crate::engine::ident::train::{InitKind, Selection, TrainerKind, Training, Winner};
 use crate::engine::model::{Lags, Predictor};
 
 /// The `format` string of a model file.
@@ -136,6 +136,14 @@ pub struct ModelMeta {
     /// or "simulation (…)"; absent in older files.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub data_set: Option<String>,
+    /// MLP: what training minimised (`"one-step"` or `"free-run"`);
+    /// absent for other methods and in older files.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub training: Option<Training>,
+    /// MLP: which start and which training won (or that the least-squares
+    /// ARX was kept); absent for other methods and in older files.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub winner: Option<Winner>,
 }
 
 /// A model file: format tag, version, the model, metadata.

@@ -27,11 +27,8 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::engine::ident::narx::{Activation, NnError, Normalisation};
+use crate::engine::ident::narx::{Activation, MAX_WIDTH, NnError, Normalisation};
 use crate::engine::model::{Lags, Predictor};
-
-/// Widest layer (and widest regressor) a network may have.
-pub const MAX_WIDTH: usize = 256;
 
 /// Largest number of hidden layers (3 hidden + the output = 5 layers with the input).
 pub const MAX_HIDDEN_LAYERS: usize = 3;
@@ -254,6 +251,20 @@ impl Net {
             }
         }
         yhat
+    }
+
+    /// `∂ŷ_n/∂x` into `dx` (length [`Net::inputs`]), from the deltas the
+    /// last [`Net::jacobian_row`] left in `buf`: `dx[j] = Σ_i W_1[i][j] δ_1[i]`.
+    /// The free-run (recurrent) Jacobian chains it through the fed-back lags.
+    pub fn input_gradient(&self, p: &[f64], buf: &NetBuffers, dx: &mut [f64]) {
+        let (n_in, n_out) = (self.sizes[0], self.sizes[1]);
+        let w = &p[..n_in * n_out];
+        dx.fill(0.0);
+        for (i, &d) in buf.deltas[0].iter().enumerate() {
+            for (g, &wij) in dx.iter_mut().zip(&w[i * n_in..(i + 1) * n_in]) {
+                *g += wij * d;
+            }
+        }
     }
 }
 

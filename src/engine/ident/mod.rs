@@ -4,7 +4,9 @@
 //! - [`arx`]: linear ARX models and their least-squares fit
 //! - [`narx`]: normalised NARX regressors, activations, [`NnError`]
 //! - [`mlp`]: the MLP network, its backpropagated Jacobian, [`MlpModel`]
-//! - [`train`]: [`MlpTrainer`] (Levenberg–Marquardt, iRprop−, Adam), one epoch per step
+//! - [`train`]: [`MlpFit`] (several starts, one-step then free-run training,
+//!   least squares as the floor) over [`MlpTrainer`] (Levenberg–Marquardt,
+//!   iRprop−, Adam), one epoch per step
 //! - [`rbf`]: Gaussian RBF networks, centres by k-means or OLS, [`fit_rbf`]
 //! - [`any`]: [`AnyModel`] and the JSON [`ModelFile`]
 
@@ -19,4 +21,7 @@ pub use any::{AnyModel, MODEL_FILE_FORMAT, MODEL_FILE_VERSION, ModelFile, ModelM
 pub use mlp::{DenseLayer, MlpModel, Net, NetBuffers};
 pub use narx::{Activation, NnError, Normalisation, Normaliser, Regressors, build_regressors};
 pub use rbf::{CentreSelection, RbfConfig, RbfModel, fit_rbf};
-pub use train::{EpochReport, InitKind, MlpConfig, MlpTrainer, Selection, StopReason, TrainerKind};
+pub use train::{
+    EpochReport, InitKind, MlpConfig, MlpFit, MlpTrainer, Selection, StopReason, TrainerKind,
+    Training, Winner,
+};

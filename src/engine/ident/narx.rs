@@ -20,6 +20,10 @@ use serde::{Deserialize, Serialize};
 
 use crate::engine::model::Lags;
 
+/// Widest regressor (`ny + nu`), and widest layer a network may have, so
+/// that prediction runs on stack buffers without allocating.
+pub const MAX_WIDTH: usize = 256;
+
 /// Errors of the neural identification area (MLP, RBF, trainers, model files).
 #[derive(Clone, Debug, PartialEq)]
 pub enum NnError {
@@ -266,7 +270,7 @@ impl Normalisation {
         u_past: &[f64],
         net: impl FnOnce(&[f64]) -> f64,
     ) -> f64 {
-        let mut x = [0.0; crate::engine::ident::mlp::MAX_WIDTH];
+        let mut x = [0.0; MAX_WIDTH];
         let w = lags.ny + lags.nu;
         self.regressor(&y_past[..lags.ny], &u_past[..lags.nu], &mut x[..w]);
         self.output.inverse(net(&x[..w]))
@@ -327,15 +331,15 @@ pub fn build_regressors(
             field: "ny + nu",
             value: 0.0,
             min: 1.0,
-            max: 256.0,
+            max: MAX_WIDTH as f64,
         });
     }
-    if lags.ny + lags.nu > crate::engine::ident::mlp::MAX_WIDTH {
+    if lags.ny + lags.nu > MAX_WIDTH {
         return Err(NnError::OutOfRange {
             field: "ny + nu",
             value: (lags.ny + lags.nu) as f64,
             min: 1.0,
-            max: crate::engine::ident::mlp::MAX_WIDTH as f64,
+            max: MAX_WIDTH as f64,
         });
     }
     for (i, &v) in u[estimation.clone()].iter().enumerate() {

@@ -28,8 +28,7 @@ use rand::{RngExt, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;
 use serde::{Deserialize, Serialize};
 
-use crate::engine::ident::mlp::MAX_WIDTH;
-use crate::engine::ident::narx::{NnError, Normalisation, Regressors, build_regressors};
+use crate::engine::ident::narx::{MAX_WIDTH, NnError, Normalisation, Regressors, build_regressors};
 use crate::engine::model::{Lags, Predictor};
 
 /// Largest number of centres.

@@ -1,0 +1,459 @@
+//! [`MlpFit`]: the default NARX MLP identification, one epoch per
+//! [`MlpFit::step`]. With the least-squares start and free-run training,
+//! the first candidate is the least-squares ARX of the training rows
+//! fine-tuned on the free-run error as a linear model (its linear path
+//! alone; on linear data the nonlinear neurons only overfit the training
+//! run). Then every start (the `init` start, then seeded random ones) is
+//! trained on the one-step error with early stopping on the
+//! validation rows' one-step SSE, then fine-tuned on the free-run error
+//! ([`Training::FreeRun`]); the winner is the start whose kept weights have
+//! the lowest validation score ([`Selection`], free-run by default), set
+//! against the least-squares ARX of the training rows: when no start beats
+//! it, the model kept is the least-squares ARX of the whole estimation part
+//! (what `ls` fits), carried exactly by the network, so the MLP is never
+//! worse than least squares on the validation rows by construction.
+
+use std::ops::Range;
+
+use crate::engine::ident::mlp::MlpModel;
+use crate::engine::ident::narx::NnError;
+use crate::engine::ident::train::config::{
+    EpochReport, InitKind, MlpConfig, Selection, Training, Winner,
+};
+use crate::engine::ident::train::trainer::{MlpTrainer, StartSpec};
+use crate::engine::model::Predictor;
+use crate::engine::validation::predict::model_predicted;
+
+/// Free-run SSE (raw units) of `model` over the samples `first..end`, the
+/// run seeded with the measured samples before `first`.
+fn fresh_sse(
+    model: &MlpModel,
+    u: &[f64],
+    y: &[f64],
+    first: usize,
+    end: usize,
+    reach: usize,
+) -> f64 {
+    let end = end.min(u.len()).min(y.len());
+    if first >= end {
+        return 0.0;
+    }
+    let from = first.saturating_sub(reach);
+    let y_hat = model_predicted(model, &u[..end], &y[..end], from);
+    let s: f64 = (first..end).map(|t| (y[t] - y_hat[t]).powi(2)).sum();
+    if s.is_finite() { s } else { f64::INFINITY }
+}
+
+/// Poles a candidate's linearisation may have at most (modulus): the
+/// undamped modes and the rigid-body integrator of the arm sit on the unit
+/// circle, and least squares puts them a hair outside
+/// (tests/integration/identification.rs); beyond that a free run drifts off.
+const POLE_LIMIT: f64 = 1.002;
+
+/// True when every root of `zⁿ − a₁zⁿ⁻¹ − … − aₙ` has modulus below `rho`:
+/// the step-down (Schur–Cohn) recursion on the coefficients of the
+/// polynomial with roots scaled by `1/rho`, `+ − × ÷` only (the same
+/// answer native and in the browser).
+fn roots_within(a: &[f64], rho: f64) -> bool {
+    // c = [1, c1..cn] of 1 + c1 z⁻¹ + … + cn z⁻ⁿ, roots scaled by 1/rho.
+    let mut c: Vec<f64> = Vec::with_capacity(a.len());
+    let mut g = 1.0;
+    for &ak in a {
+        g /= rho;
+        c.push(-ak * g);
+    }
+    while let Some(&k) = c.last() {
+        if k.is_nan() || k.abs() >= 1.0 {
+            return false;
+        }
+        let n = c.len();
+        let d = 1.0 - k * k;
+        let next: Vec<f64> = (0..n - 1).map(|i| (c[i] - k * c[n - 2 - i]) / d).collect();
+        c = next;
+    }
+    true
+}
+
+/// The output-lag coefficients of `model` linearised about the estimation
+/// means (central differences in raw units), and whether its poles are
+/// within [`POLE_LIMIT`].
+fn stable_linearisation(model: &MlpModel) -> bool {
+    let lags = model.lags;
+    let (ny, nu) = (lags.ny, lags.nu);
+    let n = model.normalisation;
+    let mut yp = vec![n.output.mean; ny];
+    let up = vec![n.input.mean; nu];
+    let h = 1e-4 * n.output.std;
+    let mut a = vec![0.0; ny];
+    for k in 0..ny {
+        yp[k] = n.output.mean + h;
+        let fp = model.predict(&yp, &up);
+        yp[k] = n.output.mean - h;
+        let fm = model.predict(&yp, &up);
+        yp[k] = n.output.mean;
+        a[k] = (fp - fm) / (2.0 * h);
+    }
+    a.iter().all(|v| v.is_finite()) && roots_within(&a, POLE_LIMIT)
+}
+
+/// The best trained start so far.
+struct Candidate {
+    score: f64,
+    model: MlpModel,
+    start: usize,
+    init: InitKind,
+    seed: u64,
+    linear_path: bool,
+    training: Training,
+}
+
+/// A multi-start, two-phase MLP identification being run.
+pub struct MlpFit {
+    cfg: MlpConfig,
+    u: Vec<f64>,
+    y: Vec<f64>,
+    estimation: Range<usize>,
+    trainer: MlpTrainer,
+    /// The starts to train, in order; `true`: skip the one-step phase.
+    plan: Vec<(StartSpec, bool)>,
+    spec: StartSpec,
+    ls_score: f64,
+    /// Fresh-start validation free-run SSE of the least-squares ARX.
+    ls_fresh: f64,
+    /// The first validation sample.
+    val_first: usize,
+    best: Option<Candidate>,
+    done: usize,
+    history: Vec<f64>,
+    phases: Vec<(usize, Training)>,
+    winner: Option<Winner>,
+    model: Option<MlpModel>,
+}
+
+impl MlpFit {
+    /// Validates the settings and data and prepares the first start.
+    pub fn new(
+        u: &[f64],
+        y: &[f64],
+        cfg: &MlpConfig,
+        estimation: Range<usize>,
+    ) -> Result<MlpFit, NnError> {
+        let exact_ls = StartSpec {
+            init: InitKind::LeastSquares,
+            seed: cfg.seed,
+            exact: true,
+            all_rows: false,
+            linear_only: false,
+        };
+        // The least-squares ARX of the training rows, scored as every start is.
+        let ls = MlpTrainer::with_start(u, y, cfg, estimation.clone(), exact_ls, 0)?;
+        let ls_score = ls.best_score();
+        let (n_train, _) = ls.rows();
+        let val_first = estimation.start.max(cfg.lags.start()) + n_train;
+        let ls_fresh = fresh_sse(
+            &ls.model(),
+            u,
+            y,
+            val_first,
+            estimation.end,
+            cfg.lags.start(),
+        );
+        let end = estimation.end.min(u.len()).min(y.len());
+        let mut plan = Vec::new();
+        if cfg.init == InitKind::LeastSquares && cfg.training == Training::FreeRun {
+            // The least-squares ARX itself, fine-tuned on the free run as a
+            // linear model: the one-step phase has nothing to add to it.
+            plan.push((
+                StartSpec {
+                    linear_only: true,
+                    ..exact_ls
+                },
+                true,
+            ));
+        }
+        plan.push((
+            StartSpec {
+                init: cfg.init,
+                exact: false,
+                ..exact_ls
+            },
+            false,
+        ));
+        for k in 1..cfg.starts {
+            plan.push((
+                StartSpec {
+                    init: InitKind::Random,
+                    seed: cfg.seed.wrapping_add(k as u64),
+                    exact: false,
+                    ..exact_ls
+                },
+                false,
+            ));
+        }
+        let (spec, skip) = plan[0];
+        let trainer = Self::trainer(u, y, cfg, estimation.clone(), spec, 0, skip)?;
+        Ok(MlpFit {
+            cfg: cfg.clone(),
+            u: u[..end].to_vec(),
+            y: y[..end].to_vec(),
+            estimation,
+            trainer,
+            plan,
+            spec,
+            ls_score,
+            ls_fresh,
+            val_first,
+            best: None,
+            done: 0,
+            history: Vec::new(),
+            phases: Vec::new(),
+            winner: None,
+            model: None,
+        })
+    }
+
+    fn trainer(
+        u: &[f64],
+        y: &[f64],
+        cfg: &MlpConfig,
+        estimation: Range<usize>,
+        spec: StartSpec,
+        start: usize,
+        skip_one_step: bool,
+    ) -> Result<MlpTrainer, NnError> {
+        let mut t = MlpTrainer::with_start(u, y, cfg, estimation, spec, start)?;
+        if skip_one_step {
+            t.begin_free_run(cfg.selection, cfg.free_run_epochs);
+        } else {
+            // The one-step phase stops early on the one-step validation error.
+            t.set_selection(Selection::OneStep);
+        }
+        Ok(t)
+    }
+
+    /// Epochs the fit runs at most: every start's one-step and free-run budget.
+    pub fn total(&self) -> usize {
+        self.cfg.epoch_budget()
+    }
+
+    /// Number of starts trained (the linear fine-tuning of least squares included).
+    pub fn starts(&self) -> usize {
+        self.plan.len()
+    }
+
+    /// Epochs run so far, over every start and phase.
+    pub fn done(&self) -> usize {
+        self.done
+    }
+
+    /// Runs ONE epoch. The report's `stop` is set only on the last epoch of
+    /// the whole fit (with the stop of the last phase); after that, calls
+    /// repeat it and do no work.
+    pub fn step(&mut self) -> EpochReport {
+        if self.winner.is_some() {
+            let mut r = self.trainer.step();
+            r.epoch = self.done;
+            return r;
+        }
+        // The trainer of a running start has not stopped: this is one epoch.
+        let mut r = self.trainer.step();
+        self.history.push(r.sse);
+        self.phases.push((r.start, r.phase));
+        self.done += 1;
+        r.epoch = self.done;
+        let Some(stop) = r.stop else {
+            return r;
+        };
+        if self.trainer.phase() == Training::OneStep && self.cfg.training == Training::FreeRun {
+            self.trainer
+                .begin_free_run(self.cfg.selection, self.cfg.free_run_epochs);
+            if self.trainer.stopped().is_none() {
+                r.stop = None;
+                return r;
+            }
+        }
+        self.trainer.set_selection(self.cfg.selection);
+        let score = self.trainer.best_score();
+        let model = self.trainer.model();
+        // A second opinion on the same rows: the free run started afresh at
+        // the first validation row. A candidate must beat least squares on
+        // it too; and its linearisation must not have a pole beyond
+        // POLE_LIMIT (the free-run fine-tuning of hub velocity moved the
+        // integrator's pole to 1.00997: better on the validation rows, five
+        // times worse than least squares over the longer test half).
+        let fresh = fresh_sse(
+            &model,
+            &self.u,
+            &self.y,
+            self.val_first,
+            self.estimation.end,
+            self.cfg.lags.start(),
+        );
+        if fresh < self.ls_fresh
+            && stable_linearisation(&model)
+            && self.best.as_ref().is_none_or(|b| score < b.score)
+        {
+            self.best = Some(Candidate {
+                score,
+                model,
+                start: r.start,
+                init: self.spec.init,
+                seed: self.spec.seed,
+                linear_path: self.spec.linear_only,
+                training: self.trainer.best_phase(),
+            });
+        }
+        let next = r.start + 1;
+        if next < self.plan.len() {
+            let (spec, skip) = self.plan[next];
+            self.spec = spec;
+            // The data and settings were accepted by the first start.
+            if let Ok(t) = Self::trainer(
+                &self.u,
+                &self.y,
+                &self.cfg,
+                self.estimation.clone(),
+                spec,
+                next,
+                skip,
+            ) {
+                self.trainer = t;
+                r.stop = None;
+                return r;
+            }
+        }
+        self.finish();
+        r.stop = Some(stop);
+        r
+    }
+
+    /// Picks the winner: the best start, unless least squares scores lower.
+    fn finish(&mut self) {
+        let best = self.best.take();
+        let trained_wins = best.as_ref().is_some_and(|b| b.score < self.ls_score);
+        let (winner, model) = match best {
+            Some(b) if trained_wins => (
+                Winner {
+                    start: Some(b.start),
+                    init: b.init,
+                    seed: b.seed,
+                    linear_path: b.linear_path,
+                    training: Some(b.training),
+                    selection: self.cfg.selection,
+                    score: b.score,
+                    ls_score: self.ls_score,
+                },
+                b.model,
+            ),
+            _ => {
+                let spec = StartSpec {
+                    init: InitKind::LeastSquares,
+                    seed: self.cfg.seed,
+                    exact: true,
+                    all_rows: true,
+                    linear_only: false,
+                };
+                let t = MlpTrainer::with_start(
+                    &self.u,
+                    &self.y,
+                    &self.cfg,
+                    self.estimation.clone(),
+                    spec,
+                    0,
+                )
+                .expect("accepted by the first start");
+                (
+                    Winner {
+                        start: None,
+                        init: InitKind::LeastSquares,
+                        seed: self.cfg.seed,
+                        linear_path: false,
+                        training: None,
+                        selection: self.cfg.selection,
+                        score: self.ls_score,
+                        ls_score: self.ls_score,
+                    },
+                    t.model(),
+                )
+            }
+        };
+        let hidden: Vec<String> = self.cfg.hidden.iter().map(|h| h.to_string()).collect();
+        let acts: Vec<&str> = self.cfg.activations.iter().map(|a| a.name()).collect();
+        let source = format!(
+            "mlp {} ({}), trainer {}, {} training, {} starts, {} epochs; {}",
+            hidden.join(","),
+            acts.join(","),
+            self.cfg.trainer,
+            self.cfg.training,
+            self.plan.len(),
+            self.done,
+            winner.describe()
+        );
+        self.model = Some(MlpModel { source, ..model });
+        self.winner = Some(winner);
+    }
+
+    /// Steps until the fit ends; returns every epoch's report.
+    pub fn run(&mut self) -> Vec<EpochReport> {
+        let mut out = Vec::new();
+        loop {
+            let r = self.step();
+            out.push(r);
+            if r.stop.is_some() {
+                return out;
+            }
+        }
+    }
+
+    /// True once the winner is chosen.
+    pub fn finished(&self) -> bool {
+        self.winner.is_some()
+    }
+
+    /// The kept model, once finished.
+    pub fn model(&self) -> Option<&MlpModel> {
+        self.model.as_ref()
+    }
+
+    /// Which candidate won, once finished.
+    pub fn winner(&self) -> Option<&Winner> {
+        self.winner.as_ref()
+    }
+
+    /// Training SSE of every epoch run (normalised units; one-step in the
+    /// one-step phases, free-run in the free-run phases).
+    pub fn history(&self) -> &[f64] {
+        &self.history
+    }
+
+    /// Start and phase of every entry of [`MlpFit::history`].
+    pub fn phases(&self) -> &[(usize, Training)] {
+        &self.phases
+    }
+
+    /// The configuration.
+    pub fn config(&self) -> &MlpConfig {
+        &self.cfg
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::roots_within;
+
+    #[test]
+    fn schur_cohn_counts_roots_inside_the_radius() {
+        // z² − 1.5z + 0.56 = (z − 0.7)(z − 0.8).
+        assert!(roots_within(&[1.5, -0.56], 1.0));
+        assert!(!roots_within(&[1.5, -0.56], 0.75));
+        // z² − 2r cos θ z + r²: a complex pair of modulus r = 1.01.
+        let (r, th) = (1.01_f64, 0.3_f64);
+        let a = [2.0 * r * th.cos(), -r * r];
+        assert!(!roots_within(&a, 1.0));
+        assert!(!roots_within(&a, 1.002));
+        assert!(roots_within(&a, 1.02));
+        // An integrator z − 1 is inside any radius above 1.
+        assert!(roots_within(&[1.0], 1.002));
+        assert!(!roots_within(&[1.0], 0.999));
+    }
+}

@@ -1,0 +1,751 @@
+//! [`MlpTrainer`]: one start of the NARX MLP trained one epoch per
+//! [`MlpTrainer::step`], first on the one-step-ahead error, then (after
+//! [`MlpTrainer::begin_free_run`]) on the free-run error. The module docs of
+//! `train` give the criteria and the Levenberg–Marquardt step.
+
+use std::ops::Range;
+
+use nalgebra::{Cholesky, DMatrix, DVector};
+
+use crate::engine::ident::mlp::{MlpModel, Net, NetBuffers};
+use crate::engine::ident::narx::{NnError, Regressors, build_regressors};
+use crate::engine::ident::train::config::{
+    EpochReport, InitKind, MlpConfig, Selection, StopReason, TrainerKind, Training,
+};
+use crate::engine::ident::train::init::{
+    EXACT_DELTA, initialise, initialise_least_squares, least_squares_map, linear_path_mask,
+    ls_start_delta,
+};
+
+/// How one start's first weights are made.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(super) struct StartSpec {
+    /// Least-squares start or seeded Nguyen–Widrow.
+    pub init: InitKind,
+    /// Seed of the random weights.
+    pub seed: u64,
+    /// Least-squares start only: carry it exactly ([`EXACT_DELTA`], no
+    /// constant) instead of in the trainable region.
+    pub exact: bool,
+    /// Least-squares start only: fit it on every estimation row (the kept
+    /// model when least squares wins) instead of the training rows.
+    pub all_rows: bool,
+    /// Least-squares start only: train the linear path alone
+    /// ([`linear_path_mask`]), a linear output-error fine-tuning.
+    pub linear_only: bool,
+}
+
+/// An MLP being trained. Owns the normalised regressors and the network.
+#[derive(Debug)]
+pub struct MlpTrainer {
+    cfg: MlpConfig,
+    net: Net,
+    buf: NetBuffers,
+    reg: Regressors,
+    n_train: usize,
+    params: Vec<f64>,
+    trial: Vec<f64>,
+    best: Vec<f64>,
+    best_score: f64,
+    /// Epoch of the kept weights (0: the initial ones).
+    best_epoch: usize,
+    free_run_sse: f64,
+    /// Free-run predictions of every estimation row (normalised), reused.
+    free_run: Vec<f64>,
+    /// One regressor row, reused by the free run.
+    x_row: Vec<f64>,
+    fails: usize,
+    row: Vec<f64>,
+    /// Parameters kept at their start (empty: none).
+    frozen: Vec<bool>,
+    /// `∂ŷ/∂x` of one row (free-run phase).
+    dx: Vec<f64>,
+    /// Free-run phase: the last `ny` total derivatives `dŷ/dp`, a ring.
+    sens: Vec<f64>,
+    /// LM: `1/√diag(JᵀJ)` of the epoch.
+    scale: Vec<f64>,
+    /// Row-major upper triangle of JᵀJ (p × p).
+    jtj: Vec<f64>,
+    /// Jᵀr.
+    grad: Vec<f64>,
+    /// The damped system, reused (its storage comes back from `unpack`).
+    a: DMatrix<f64>,
+    rhs: DVector<f64>,
+    mu: f64,
+    epoch: usize,
+    /// The epoch at which the current phase ends.
+    epoch_limit: usize,
+    /// Epochs of the one-step phase (the free-run phase follows them).
+    one_step_epochs: usize,
+    phase: Training,
+    selection: Selection,
+    start: usize,
+    sse: f64,
+    val_sse: f64,
+    history: Vec<f64>,
+    stopped: Option<StopReason>,
+    // Optimiser state of RPROP (step sizes, previous gradient) and Adam (moments).
+    s1: Vec<f64>,
+    s2: Vec<f64>,
+}
+
+/// SSE of `rows` for the parameters `p`.
+fn sse_of(net: &Net, reg: &Regressors, rows: Range<usize>, p: &[f64], buf: &mut NetBuffers) -> f64 {
+    let mut s = 0.0;
+    for r in rows {
+        let e = net.forward(p, reg.row(r), buf) - reg.target[r];
+        s += e * e;
+    }
+    s
+}
+
+/// Free run over the rows `0..end`: from the second row on, the past
+/// outputs in the regressor are the network's own predictions (`yhat`, one
+/// per row), the ones before the first row the measured values. Returns
+/// the SSE of the rows `0..split` and of `split..end`; a free run that
+/// overflows scores `+∞`.
+#[allow(clippy::too_many_arguments)]
+fn free_run_sse_of(
+    net: &Net,
+    reg: &Regressors,
+    ny: usize,
+    split: usize,
+    end: usize,
+    p: &[f64],
+    buf: &mut NetBuffers,
+    x: &mut [f64],
+    yhat: &mut [f64],
+) -> (f64, f64) {
+    let (mut before, mut after) = (0.0, 0.0);
+    for k in 0..end {
+        x.copy_from_slice(reg.row(k));
+        // x[j] = y(t-1-j): row k-1-j's prediction once the run has one.
+        for j in 0..ny.min(k) {
+            x[j] = yhat[k - 1 - j];
+        }
+        let v = net.forward(p, x, buf);
+        yhat[k] = v;
+        let e = v - reg.target[k];
+        if k < split {
+            before += e * e;
+        } else {
+            after += e * e;
+        }
+    }
+    let fin = |s: f64| if s.is_finite() { s } else { f64::INFINITY };
+    (fin(before), fin(after))
+}
+
+/// One-step SSE of the linear map `θᵀx + c` on `rows`.
+fn linear_sse(reg: &Regressors, theta: &[f64], c: f64, rows: Range<usize>) -> f64 {
+    rows.map(|r| {
+        let v: f64 = theta.iter().zip(reg.row(r)).map(|(t, x)| t * x).sum();
+        (v + c - reg.target[r]).powi(2)
+    })
+    .sum()
+}
+
+impl MlpTrainer {
+    /// Validates the settings and data, builds the normalised regressors of
+    /// `estimation` (normalisation fitted there), and initialises the
+    /// network as `cfg.init` says with `cfg.seed`; training is one-step
+    /// until [`MlpTrainer::begin_free_run`].
+    pub fn new(
+        u: &[f64],
+        y: &[f64],
+        cfg: &MlpConfig,
+        estimation: Range<usize>,
+    ) -> Result<MlpTrainer, NnError> {
+        let spec = StartSpec {
+            init: cfg.init,
+            seed: cfg.seed,
+            exact: false,
+            all_rows: false,
+            linear_only: false,
+        };
+        Self::with_start(u, y, cfg, estimation, spec, 0)
+    }
+
+    /// As [`MlpTrainer::new`], with the first weights of `spec`; `start`
+    /// numbers the start in the reports.
+    pub(super) fn with_start(
+        u: &[f64],
+        y: &[f64],
+        cfg: &MlpConfig,
+        estimation: Range<usize>,
+        spec: StartSpec,
+        start: usize,
+    ) -> Result<MlpTrainer, NnError> {
+        cfg.validate()?;
+        let lags = cfg.lags;
+        let net = Net::new(lags.ny + lags.nu, &cfg.hidden, &cfg.activations)?;
+        let np = net.n_params();
+        let reg = build_regressors(u, y, lags, estimation, 1)?;
+        let rows = reg.rows();
+        let n_val = (rows as f64 * cfg.val_fraction).floor() as usize;
+        let n_train = rows - n_val;
+        if n_train < np.max(2) || (cfg.val_fraction > 0.0 && n_val == 0) {
+            return Err(NnError::TooFewSamples {
+                needed: ((np.max(2) as f64) / (1.0 - cfg.val_fraction)).ceil() as usize + 1,
+                got: rows,
+            });
+        }
+        let params = match spec.init {
+            InitKind::Random => initialise(&net, spec.seed),
+            InitKind::LeastSquares => {
+                // Fitted on the training rows only: the validation rows that
+                // judge the training must not have shaped its start.
+                let fit_rows = if spec.all_rows { 0..rows } else { 0..n_train };
+                let (delta, constant) = if spec.exact {
+                    (EXACT_DELTA, false)
+                } else {
+                    // A constant term where the validation rows say the data
+                    // need one (a raw-unit offset least squares cannot carry).
+                    let val = if n_val > 0 { n_train..rows } else { 0..n_train };
+                    let (t0, c0) = least_squares_map(&reg, lags.ny, fit_rows.clone(), false);
+                    let (t1, c1) = least_squares_map(&reg, lags.ny, fit_rows.clone(), true);
+                    let with = linear_sse(&reg, &t1, c1, val.clone());
+                    let without = linear_sse(&reg, &t0, c0, val);
+                    (ls_start_delta(cfg.trainer), with < without)
+                };
+                initialise_least_squares(&net, &reg, lags.ny, fit_rows, delta, constant, spec.seed)
+            }
+        };
+        let mut buf = net.buffers();
+        let sse = sse_of(&net, &reg, 0..n_train, &params, &mut buf);
+        let val_sse = sse_of(&net, &reg, n_train..rows, &params, &mut buf);
+        let lm = cfg.trainer == TrainerKind::LevenbergMarquardt;
+        let mut t = MlpTrainer {
+            cfg: cfg.clone(),
+            buf,
+            n_train,
+            trial: params.clone(),
+            best: params.clone(),
+            params,
+            best_score: f64::INFINITY,
+            best_epoch: 0,
+            free_run_sse: 0.0,
+            free_run: vec![0.0; rows],
+            x_row: vec![0.0; lags.ny + lags.nu],
+            fails: 0,
+            row: vec![0.0; np],
+            frozen: if spec.linear_only && spec.init == InitKind::LeastSquares {
+                linear_path_mask(&net).iter().map(|on| !on).collect()
+            } else {
+                Vec::new()
+            },
+            dx: vec![0.0; lags.ny + lags.nu],
+            sens: vec![0.0; lags.ny * np],
+            jtj: if lm { vec![0.0; np * np] } else { Vec::new() },
+            scale: vec![1.0; np],
+            grad: vec![0.0; np],
+            a: if lm {
+                DMatrix::zeros(np, np)
+            } else {
+                DMatrix::zeros(0, 0)
+            },
+            rhs: if lm {
+                DVector::zeros(np)
+            } else {
+                DVector::zeros(0)
+            },
+            mu: cfg.mu,
+            epoch: 0,
+            epoch_limit: cfg.epochs,
+            one_step_epochs: 0,
+            phase: Training::OneStep,
+            selection: cfg.selection,
+            start,
+            sse,
+            val_sse,
+            history: Vec::new(),
+            stopped: None,
+            s1: Vec::new(),
+            s2: Vec::new(),
+            reg,
+            net,
+        };
+        t.reset_optimiser();
+        t.best_score = t.score();
+        Ok(t)
+    }
+
+    fn reset_optimiser(&mut self) {
+        let np = self.net.n_params();
+        (self.s1, self.s2) = match self.cfg.trainer {
+            TrainerKind::LevenbergMarquardt => (Vec::new(), Vec::new()),
+            TrainerKind::Rprop => (vec![7.0 * self.cfg.learning_rate; np], vec![0.0; np]),
+            TrainerKind::Adam => (vec![0.0; np], vec![0.0; np]),
+        };
+        self.mu = self.cfg.mu;
+    }
+
+    /// Uses `selection` from now on to keep the best weights and to stop
+    /// early; the current best weights are re-scored by it.
+    pub(super) fn set_selection(&mut self, selection: Selection) {
+        self.selection = selection;
+        let keep = std::mem::take(&mut self.params);
+        self.params = self.best.clone();
+        self.best_score = self.score();
+        self.params = keep;
+    }
+
+    /// Ends the one-step phase and starts the free-run phase from the best
+    /// weights so far, for at most `epochs` more epochs, keeping the best
+    /// by `selection` (the starting weights are its epoch 0). The stop of
+    /// the one-step phase is cleared.
+    pub fn begin_free_run(&mut self, selection: Selection, epochs: usize) {
+        self.one_step_epochs = self.epoch;
+        self.phase = Training::FreeRun;
+        self.params.copy_from_slice(&self.best);
+        self.selection = selection;
+        self.stopped = if epochs == 0 {
+            Some(StopReason::Epochs)
+        } else {
+            None
+        };
+        self.epoch_limit = self.epoch + epochs;
+        self.fails = 0;
+        self.reset_optimiser();
+        self.sse = self.train_sse_of_params();
+        self.val_sse = sse_of(
+            &self.net,
+            &self.reg,
+            self.n_train..self.reg.rows(),
+            &self.params,
+            &mut self.buf,
+        );
+        self.best_score = self.score();
+    }
+
+    /// Updates the free-run SSE of the current weights and returns the
+    /// selection score (lower is better; never NaN).
+    fn score(&mut self) -> f64 {
+        let rows = self.reg.rows();
+        let has_val = self.n_train < rows;
+        let (train, val) = free_run_sse_of(
+            &self.net,
+            &self.reg,
+            self.cfg.lags.ny,
+            self.n_train,
+            rows,
+            &self.params,
+            &mut self.buf,
+            &mut self.x_row,
+            &mut self.free_run,
+        );
+        self.free_run_sse = if has_val { val } else { train };
+        let s = match self.selection {
+            Selection::FreeRun => self.free_run_sse,
+            Selection::OneStep if has_val => self.val_sse,
+            Selection::OneStep => sse_of(
+                &self.net,
+                &self.reg,
+                0..self.n_train,
+                &self.params,
+                &mut self.buf,
+            ),
+        };
+        if s.is_nan() { f64::INFINITY } else { s }
+    }
+
+    /// The training criterion of the current phase for the parameters `p`.
+    fn train_sse(&mut self, trial: bool) -> f64 {
+        let p = if trial { &self.trial } else { &self.params };
+        match self.phase {
+            Training::OneStep => sse_of(&self.net, &self.reg, 0..self.n_train, p, &mut self.buf),
+            Training::FreeRun => {
+                free_run_sse_of(
+                    &self.net,
+                    &self.reg,
+                    self.cfg.lags.ny,
+                    self.n_train,
+                    self.n_train,
+                    p,
+                    &mut self.buf,
+                    &mut self.x_row,
+                    &mut self.free_run,
+                )
+                .0
+            }
+        }
+    }
+
+    fn train_sse_of_params(&mut self) -> f64 {
+        self.train_sse(false)
+    }
+
+    /// Adds the current `row` (a Jacobian row) with residual `e` to `grad`
+    /// and, if `with_jtj`, to the upper triangle of `JᵀJ`.
+    fn add_row(&mut self, e: f64, with_jtj: bool) {
+        let np = self.row.len();
+        for (g, j) in self.grad.iter_mut().zip(&self.row) {
+            *g += j * e;
+        }
+        if with_jtj {
+            for i in 0..np {
+                let ri = self.row[i];
+                if ri == 0.0 {
+                    continue;
+                }
+                let dst = &mut self.jtj[i * np + i..(i + 1) * np];
+                for (d, rj) in dst.iter_mut().zip(&self.row[i..]) {
+                    *d += ri * rj;
+                }
+            }
+        }
+    }
+
+    /// One pass over the training rows: SSE, `Jᵀr` into `grad`, and (if
+    /// `with_jtj`) the upper triangle of `JᵀJ`. Allocation-free.
+    ///
+    /// Free-run phase: the regressor's output lags are the run's own past
+    /// predictions, so the total derivative chains through them
+    /// (real-time recurrent learning, exact for the whole run):
+    ///
+    /// ```text
+    /// dŷ_k/dp = ∂f/∂p |_k + Σ_{j < min(ny, k)} ∂f/∂x_j |_k · dŷ_{k−1−j}/dp
+    /// ```
+    fn accumulate(&mut self, with_jtj: bool) -> f64 {
+        let np = self.net.n_params();
+        let ny = self.cfg.lags.ny;
+        self.grad.fill(0.0);
+        if with_jtj {
+            self.jtj.fill(0.0);
+        }
+        let free = self.phase == Training::FreeRun;
+        let mut sse = 0.0;
+        for r in 0..self.n_train {
+            self.x_row.copy_from_slice(self.reg.row(r));
+            let fed = if free { ny.min(r) } else { 0 };
+            for j in 0..fed {
+                self.x_row[j] = self.free_run[r - 1 - j];
+            }
+            let yhat =
+                self.net
+                    .jacobian_row(&self.params, &self.x_row, &mut self.buf, &mut self.row);
+            for (d, &f) in self.row.iter_mut().zip(&self.frozen) {
+                if f {
+                    *d = 0.0;
+                }
+            }
+            if free && ny > 0 {
+                self.net
+                    .input_gradient(&self.params, &self.buf, &mut self.dx);
+                for j in 0..fed {
+                    let g = self.dx[j];
+                    let slot = (r - 1 - j) % ny;
+                    for (d, s) in self
+                        .row
+                        .iter_mut()
+                        .zip(&self.sens[slot * np..(slot + 1) * np])
+                    {
+                        *d += g * s;
+                    }
+                }
+                let slot = r % ny;
+                self.sens[slot * np..(slot + 1) * np].copy_from_slice(&self.row);
+                self.free_run[r] = yhat;
+            }
+            let e = yhat - self.reg.target[r];
+            sse += e * e;
+            self.add_row(e, with_jtj);
+        }
+        if sse.is_finite() { sse } else { f64::INFINITY }
+    }
+
+    /// LM with Marquardt's scaling: tries `(JᵀJ + μ·diag(JᵀJ)) Δp = −Jᵀr`
+    /// with growing μ until the SSE falls. Scaling the damping by the
+    /// curvature of each parameter makes the step invariant to the scale of
+    /// its Jacobian column (a floor of 1e-12 of the largest diagonal keeps
+    /// the system definite for parameters the data do not reach yet).
+    /// Returns the stop reason if μ ran past `mu_max`.
+    fn lm_epoch(&mut self) -> Option<StopReason> {
+        let np = self.net.n_params();
+        let d_max = (0..np).map(|i| self.jtj[i * np + i]).fold(0.0, f64::max);
+        let floor = (1e-12 * d_max).max(1e-300);
+        // Solved in the scaled variables z = D^½ Δp (D = diag(JᵀJ), floored):
+        // (D^-½ JᵀJ D^-½ + μI) z = −D^-½ Jᵀr, the same step with a unit
+        // diagonal, so Cholesky sees no spread of column scales.
+        for i in 0..np {
+            self.scale[i] = 1.0 / self.jtj[i * np + i].max(floor).sqrt();
+        }
+        loop {
+            for i in 0..np {
+                let si = self.scale[i];
+                for j in i..np {
+                    let v = self.jtj[i * np + j] * si * self.scale[j];
+                    self.a[(i, j)] = v;
+                    self.a[(j, i)] = v;
+                }
+                self.a[(i, i)] += self.mu;
+                self.rhs[i] = -self.grad[i] * si;
+            }
+            let m = std::mem::replace(&mut self.a, DMatrix::zeros(0, 0));
+            let solved = match Cholesky::new(m) {
+                Some(ch) => {
+                    ch.solve_mut(&mut self.rhs);
+                    self.a = ch.unpack();
+                    true
+                }
+                None => {
+                    // Rare (μ tiny against a rank-deficient JᵀJ): rebuild the buffer.
+                    self.a = DMatrix::zeros(np, np);
+                    false
+                }
+            };
+            if solved {
+                for (((t, p), d), s) in self
+                    .trial
+                    .iter_mut()
+                    .zip(&self.params)
+                    .zip(self.rhs.iter())
+                    .zip(&self.scale)
+                {
+                    *t = p + d * s;
+                }
+                let trial_sse = self.train_sse(true);
+                if trial_sse < self.sse {
+                    std::mem::swap(&mut self.params, &mut self.trial);
+                    self.sse = trial_sse;
+                    self.mu = (self.mu * self.cfg.mu_dec).max(1e-20);
+                    return None;
+                }
+            }
+            self.mu *= self.cfg.mu_inc;
+            if self.mu > self.cfg.mu_max {
+                return Some(StopReason::MuMax);
+            }
+        }
+    }
+    /// iRprop−: sign-based per-weight steps; a sign change shrinks the step
+    /// and skips that weight's update for this epoch.
+    fn rprop_epoch(&mut self) {
+        const INC: f64 = 1.2;
+        const DEC: f64 = 0.5;
+        const D_MAX: f64 = 50.0;
+        const D_MIN: f64 = 1e-9;
+        for k in 0..self.params.len() {
+            let g = self.grad[k];
+            let prod = g * self.s2[k];
+            let mut gk = g;
+            if prod > 0.0 {
+                self.s1[k] = (self.s1[k] * INC).min(D_MAX);
+            } else if prod < 0.0 {
+                self.s1[k] = (self.s1[k] * DEC).max(D_MIN);
+                gk = 0.0;
+            }
+            if gk != 0.0 {
+                self.params[k] -= gk.signum() * self.s1[k];
+            }
+            self.s2[k] = gk;
+        }
+    }
+
+    /// Adam, full batch, bias-corrected moments (β₁ = 0.9, β₂ = 0.999).
+    fn adam_epoch(&mut self) {
+        const B1: f64 = 0.9;
+        const B2: f64 = 0.999;
+        const EPS: f64 = 1e-8;
+        let t = (self.epoch - self.one_step_epochs) as i32;
+        let c1 = 1.0 - B1.powi(t);
+        let c2 = 1.0 - B2.powi(t);
+        let lr = self.cfg.learning_rate;
+        for k in 0..self.params.len() {
+            let g = 2.0 * self.grad[k];
+            self.s1[k] = B1 * self.s1[k] + (1.0 - B1) * g;
+            self.s2[k] = B2 * self.s2[k] + (1.0 - B2) * g * g;
+            let mh = self.s1[k] / c1;
+            let vh = self.s2[k] / c2;
+            self.params[k] -= lr * mh / (vh.sqrt() + EPS);
+        }
+    }
+
+    /// Runs ONE epoch and reports it. After a stop, further calls do no work
+    /// and repeat the last state with the same stop reason.
+    pub fn step(&mut self) -> EpochReport {
+        if let Some(stop) = self.stopped {
+            return self.report(0.0, Some(stop));
+        }
+        self.epoch += 1;
+        let lm = self.cfg.trainer == TrainerKind::LevenbergMarquardt;
+        self.sse = self.accumulate(lm);
+        let grad_norm = 2.0 * self.grad.iter().map(|g| g * g).sum::<f64>().sqrt();
+        let mut stop = None;
+        if !grad_norm.is_finite() {
+            // The free run of the current weights overflowed: nothing to descend.
+            stop = Some(StopReason::MuMax);
+        } else if grad_norm < self.cfg.min_grad {
+            stop = Some(StopReason::MinGradient);
+        } else {
+            match self.cfg.trainer {
+                TrainerKind::LevenbergMarquardt => stop = self.lm_epoch(),
+                TrainerKind::Rprop => self.rprop_epoch(),
+                TrainerKind::Adam => self.adam_epoch(),
+            }
+            if !lm {
+                self.sse = self.train_sse_of_params();
+            }
+        }
+        let rows = self.reg.rows();
+        let has_val = self.n_train < rows;
+        self.val_sse = sse_of(
+            &self.net,
+            &self.reg,
+            self.n_train..rows,
+            &self.params,
+            &mut self.buf,
+        );
+        let score = self.score();
+        if score < self.best_score {
+            self.best_score = score;
+            self.best.copy_from_slice(&self.params);
+            self.best_epoch = self.epoch;
+            self.fails = 0;
+        } else {
+            self.fails += 1;
+        }
+        self.history.push(self.sse);
+        if stop.is_none() {
+            if self.sse <= self.cfg.goal {
+                stop = Some(StopReason::Goal);
+            } else if has_val && self.cfg.max_fail > 0 && self.fails >= self.cfg.max_fail {
+                stop = Some(StopReason::ValidationFailures);
+            } else if self.epoch >= self.epoch_limit {
+                stop = Some(StopReason::Epochs);
+            }
+        }
+        self.stopped = stop;
+        self.report(grad_norm, stop)
+    }
+
+    fn report(&self, grad_norm: f64, stop: Option<StopReason>) -> EpochReport {
+        EpochReport {
+            epoch: self.epoch,
+            sse: self.sse,
+            val_sse: self.val_sse,
+            free_run_sse: self.free_run_sse,
+            mu: if self.cfg.trainer == TrainerKind::LevenbergMarquardt {
+                self.mu
+            } else {
+                0.0
+            },
+            grad_norm,
+            stop,
+            phase: self.phase,
+            start: self.start,
+        }
+    }
+
+    /// Steps until a stopping rule fires; returns every epoch's report.
+    pub fn run(&mut self) -> Vec<EpochReport> {
+        let mut out = Vec::new();
+        loop {
+            let r = self.step();
+            out.push(r);
+            if r.stop.is_some() {
+                return out;
+            }
+        }
+    }
+
+    /// The model with the best weights so far (the lowest selection score,
+    /// the initial weights included), in raw units; `source` says where it
+    /// came from.
+    pub fn model_with_source(&self, source: String) -> MlpModel {
+        MlpModel::from_flat(&self.net, &self.best, self.cfg.lags, self.reg.norm, source)
+    }
+
+    /// The model with the best weights so far, in raw units.
+    pub fn model(&self) -> MlpModel {
+        let hidden: Vec<String> = self.cfg.hidden.iter().map(|h| h.to_string()).collect();
+        let acts: Vec<&str> = self.cfg.activations.iter().map(|a| a.name()).collect();
+        let source = format!(
+            "mlp {} ({}), trainer {}, init {}, {} epochs, kept epoch {} ({} selection), seed {}",
+            hidden.join(","),
+            acts.join(","),
+            self.cfg.trainer,
+            self.cfg.init,
+            self.epoch,
+            self.best_epoch,
+            self.selection,
+            self.cfg.seed
+        );
+        self.model_with_source(source)
+    }
+
+    /// The epoch whose weights [`MlpTrainer::model`] returns (0: the initial ones).
+    pub fn best_epoch(&self) -> usize {
+        self.best_epoch
+    }
+
+    /// The selection score of the kept weights (lower is better).
+    pub fn best_score(&self) -> f64 {
+        self.best_score
+    }
+
+    /// The phase whose epoch produced the kept weights (the free-run
+    /// phase's epoch 0 is the one-step phase's result).
+    pub fn best_phase(&self) -> Training {
+        if self.phase == Training::FreeRun && self.best_epoch > self.one_step_epochs {
+            Training::FreeRun
+        } else {
+            Training::OneStep
+        }
+    }
+
+    /// The phase being trained.
+    pub fn phase(&self) -> Training {
+        self.phase
+    }
+
+    /// Training SSE (normalised units) after each epoch so far.
+    pub fn history(&self) -> &[f64] {
+        &self.history
+    }
+
+    /// Epochs run so far.
+    pub fn epoch(&self) -> usize {
+        self.epoch
+    }
+
+    /// The stop reason, once training has stopped.
+    pub fn stopped(&self) -> Option<StopReason> {
+        self.stopped
+    }
+
+    /// The training SSE of the current weights (normalised units; one-step
+    /// or free-run as the phase is).
+    pub fn sse(&self) -> f64 {
+        self.sse
+    }
+
+    /// `(SSE, ∇SSE)` of the current phase at the current weights.
+    #[cfg(test)]
+    pub(super) fn free_run_gradient(&mut self) -> (f64, Vec<f64>) {
+        let sse = self.accumulate(false);
+        (sse, self.grad.iter().map(|g| 2.0 * g).collect())
+    }
+
+    /// The current phase's training SSE at the weights `p`.
+    #[cfg(test)]
+    pub(super) fn free_run_sse_at(&mut self, p: &[f64]) -> f64 {
+        self.trial.copy_from_slice(p);
+        self.train_sse(true)
+    }
+
+    /// Current (not necessarily best) flat parameters.
+    pub fn params(&self) -> &[f64] {
+        &self.params
+    }
+
+    /// The configuration.
+    pub fn config(&self) -> &MlpConfig {
+        &self.cfg
+    }
+
+    /// Training and validation row counts.
+    pub fn rows(&self) -> (usize, usize) {
+        (self.n_train, self.reg.rows() - self.n_train)
+    }
+}
