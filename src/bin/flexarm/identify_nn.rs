@@ -8,17 +8,21 @@
 //! report's history is the training SSE per epoch in normalised units
 //! (z-scored output), empty for rbf (no epochs: one least-squares solve).
 //!
-//! MLP defaults (`MlpConfig::default`): 5 tanh neurons, Levenberg–Marquardt,
-//! 100 epochs, 6 validation failures, `--init ls` (the least-squares start)
-//! and `--selection one-step`. With lags adequate to the arm's modes (e.g.
+//! MLP defaults (`MlpConfig::default`, run by `MlpFit`): 5 tanh neurons,
+//! Levenberg–Marquardt, `--training free-run` (100 one-step epochs, then
+//! 30 free-run epochs, each phase with 6 validation failures), `--starts 3`
+//! (`--init ls`: the least-squares start, plus its linear free-run
+//! fine-tuning, plus 2 random starts), the winner by `--selection
+//! free-run` on the last 30 % of the estimation part, least squares kept
+//! where no start beats it. With lags adequate to the arm's modes (e.g.
 //! `--ny 10 --nu 10` for end acceleration) they free-run the default FD
-//! data's test half as well as `--method ls` (tests/integration/identification.rs).
-//! The model file's meta records `init` and `selection`, the model's
-//! `source` (also in the report) the epoch whose weights were kept.
+//! data's test half better than `--method ls`
+//! (tests/integration/identification.rs). The model file's meta records
+//! `init`, `selection`, `training` and `winner`; stderr says which won.
 
 use flexarm::engine::ident::{
-    Activation, AnyModel, CentreSelection, InitKind, MlpConfig, MlpTrainer, NnError, RbfConfig,
-    Selection, TrainerKind, fit_rbf,
+    Activation, AnyModel, CentreSelection, InitKind, MlpConfig, MlpFit, NnError, RbfConfig,
+    Selection, TrainerKind, Training, fit_rbf,
 };
 
 use super::identify::{Fitted, Problem};
@@ -42,11 +46,31 @@ pub struct NnArgs {
     /// random (Nguyen–Widrow).
     #[arg(long, value_name = "ls|random", default_value = "ls")]
     pub init: String,
-    /// MLP: the validation-row error that keeps the best weights and stops
-    /// early, one-step (one-step-ahead SSE) or free-run (model predicted
-    /// output SSE).
-    #[arg(long, value_name = "one-step|free-run", default_value = "one-step")]
+    /// MLP: the validation-row error that keeps the best weights of the
+    /// free-run phase and picks the winning start, free-run (model
+    /// predicted output SSE) or one-step (one-step-ahead SSE).
+    #[arg(long, value_name = "free-run|one-step", default_value = "free-run")]
     pub selection: String,
+    /// MLP: what training minimises, free-run (one-step, then fine-tuning
+    /// on the free-run error) or one-step (one-step-ahead error only).
+    #[arg(long, value_name = "free-run|one-step", default_value = "free-run")]
+    pub training: String,
+    /// MLP: number of starts (1..=10): the --init start, then seeded random ones.
+    #[arg(
+        long,
+        value_name = "N",
+        default_value_t = 3,
+        allow_negative_numbers = true
+    )]
+    pub starts: usize,
+    /// MLP: maximum epochs of the free-run phase of each start (0..=1000000).
+    #[arg(
+        long,
+        value_name = "N",
+        default_value_t = 30,
+        allow_negative_numbers = true
+    )]
+    pub free_run_epochs: usize,
     /// MLP: maximum number of epochs (1..=1000000).
     #[arg(
         long,
@@ -99,6 +123,8 @@ fn option_of(field: &str) -> &str {
         "hidden" | "hidden layers" => "--hidden",
         "epochs" => "--epochs",
         "max_fail" => "--max-fail",
+        "starts" => "--starts",
+        "free_run_epochs" => "--free-run-epochs",
         "learning_rate" => "--learning-rate",
         "centres" => "--centres",
         "width" => "--width",
@@ -173,6 +199,10 @@ pub fn mlp_config(a: &NnArgs, p: &Problem<'_>) -> Result<MlpConfig, String> {
         .selection
         .parse()
         .map_err(|e| format!("option '--selection': {e}"))?;
+    let training: Training = a
+        .training
+        .parse()
+        .map_err(|e| format!("option '--training': {e}"))?;
     let cfg = MlpConfig {
         lags: p.lags,
         hidden,
@@ -180,6 +210,9 @@ pub fn mlp_config(a: &NnArgs, p: &Problem<'_>) -> Result<MlpConfig, String> {
         trainer,
         init,
         selection,
+        training,
+        starts: a.starts,
+        free_run_epochs: a.free_run_epochs,
         epochs: a.epochs,
         max_fail: a.max_fail,
         learning_rate: a.learning_rate,
@@ -210,28 +243,28 @@ pub fn fit_nn(p: &Problem<'_>, a: &NnArgs, method: &str) -> Result<Fitted, Strin
     match method {
         "mlp" => {
             let cfg = mlp_config(a, p)?;
-            let mut trainer =
-                MlpTrainer::new(p.u, p.y, &cfg, 0..p.split).map_err(|e| nn_error("mlp", e))?;
-            let reports = trainer.run();
-            if let Some(last) = reports.last()
-                && let Some(stop) = last.stop
-            {
+            let mut fit =
+                MlpFit::new(p.u, p.y, &cfg, 0..p.split).map_err(|e| nn_error("mlp", e))?;
+            let reports = fit.run();
+            let (Some(model), Some(winner)) = (fit.model().cloned(), fit.winner().cloned()) else {
+                return Err("method 'mlp': training did not finish".into());
+            };
+            if let Some(stop) = reports.last().and_then(|r| r.stop) {
                 eprintln!(
-                    "flexarm: mlp (init {}, {} selection) trained {} epochs ({stop}), kept epoch {}; training sse {:.6e}, validation sse {:.6e} (normalised units)",
-                    cfg.init,
-                    cfg.selection,
-                    last.epoch,
-                    trainer.best_epoch(),
-                    last.sse,
-                    last.val_sse
+                    "flexarm: mlp ({} training, {} starts) ran {} epochs (last phase: {stop}); {}",
+                    cfg.training,
+                    fit.starts(),
+                    fit.done(),
+                    winner.describe()
                 );
             }
-            let model = trainer.model();
-            let history = trainer.history().to_vec();
+            let history = fit.history().to_vec();
             let mut meta = p.meta("mlp", &history);
             meta.trainer = Some(cfg.trainer);
             meta.init = Some(cfg.init);
             meta.selection = Some(cfg.selection);
+            meta.training = Some(cfg.training);
+            meta.winner = Some(winner);
             let json = p.file_json(AnyModel::Mlp(model.clone()), meta);
             Ok((Box::new(model), history, json))
         }
