@@ -111,6 +111,10 @@ pub struct JobProgress {
     pub best: Vec<f64>,
     /// Population mean SSE per generation (GA only).
     pub mean: Vec<f64>,
+    /// MLP: per entry of `best`, true when the epoch trained on the free-run error.
+    pub free_run: Vec<bool>,
+    /// MLP: the start and phase being trained ("start 2 of 4, free-run phase").
+    pub stage: String,
     pub started_ms: f64,
     /// The last outcome ("Trained in 840 ms", "Cancelled", an error).
     pub message: String,

@@ -163,7 +163,7 @@ pub fn start_job(state: AppState, slot: Slot, kind: JobKind, problem: Problem, m
         },
     };
     let total = match &request.kind {
-        JobKind::Mlp(c) => c.epochs,
+        JobKind::Mlp(c) => c.epoch_budget(),
         JobKind::Rbf(_) => 1,
         JobKind::Ga(c) => c.ga.generations,
         JobKind::GaOrders { cfg, lowest } => {
@@ -180,7 +180,7 @@ pub fn start_job(state: AppState, slot: Slot, kind: JobKind, problem: Problem, m
     // Progress is coalesced: the worker posts one message per generation or
     // epoch, often several per frame; they are queued and applied in one
     // update (one redraw of the bar and the curve) per animation frame.
-    type Queued = (usize, usize, f64, Option<f64>);
+    type Queued = (usize, usize, f64, Option<f64>, Option<String>);
     let queued: Rc<RefCell<Vec<Queued>>> = Rc::default();
     let flush = {
         let queued = queued.clone();
@@ -191,10 +191,14 @@ pub fn start_job(state: AppState, slot: Slot, kind: JobKind, problem: Problem, m
                 return;
             }
             progress.update(|p| {
-                for (done, total, best, mean) in items {
+                for (done, total, best, mean, stage) in items {
                     p.done = done;
                     p.total = total;
                     p.best.push(best);
+                    if let Some(stage) = stage {
+                        p.free_run.push(stage.contains("free-run"));
+                        p.stage = stage;
+                    }
                     if let Some(m) = mean {
                         p.mean.push(m);
                     }
@@ -208,10 +212,11 @@ pub fn start_job(state: AppState, slot: Slot, kind: JobKind, problem: Problem, m
             total,
             best,
             mean,
+            stage,
         } => {
             let first = {
                 let mut q = queued.borrow_mut();
-                q.push((done, total, best, mean));
+                q.push((done, total, best, mean, stage));
                 q.len() == 1
             };
             if first {
@@ -230,7 +235,11 @@ pub fn start_job(state: AppState, slot: Slot, kind: JobKind, problem: Problem, m
             match add_model(state, &model_json, &problem, ls_sse, ms) {
                 Ok(name) => progress.update(|p| {
                     p.running = false;
-                    p.done = p.total;
+                    // The epochs actually run (training stops early), not the budget.
+                    p.done = match slot {
+                        Slot::Nn if history.len() > 1 => history.len().min(p.total),
+                        _ => p.total,
+                    };
                     if p.best.len() < history.len() {
                         p.best = history.clone();
                     }
@@ -333,15 +342,23 @@ pub fn JobView(which: Slot, label: &'static str, curve_label: &'static str) -> i
             if p.best.is_empty() {
                 return None;
             }
-            let mut lines = vec![Line::new(
-                "best SSE",
+            // MLP: the one-step and the free-run phases as two lines.
+            let phase = |free: bool| -> Vec<(f64, f64)> {
                 p.best
                     .iter()
                     .enumerate()
+                    .filter(|(i, _)| p.free_run.get(*i).copied().unwrap_or(false) == free)
                     .map(|(i, v)| ((i + 1) as f64, *v))
-                    .collect(),
-                PALETTE[0],
-            )];
+                    .collect()
+            };
+            let mut lines = if p.free_run.iter().any(|&f| f) {
+                vec![
+                    Line::new("one-step SSE", phase(false), PALETTE[0]),
+                    Line::new("free-run SSE", phase(true), PALETTE[2]),
+                ]
+            } else {
+                vec![Line::new("best SSE", phase(false), PALETTE[0])]
+            };
             if !p.mean.is_empty() {
                 lines.push(Line::new(
                     "mean SSE",
@@ -379,7 +396,7 @@ pub fn JobView(which: Slot, label: &'static str, curve_label: &'static str) -> i
             <span class="muted">{move || progress.with(|p| format!("{} / {}", p.done, p.total))}</span>
         </div>
         <p role="status" class:error=move || progress.with(|p| p.failed)>
-            {move || progress.with(|p| if p.running { format!("Running… best SSE {}", p.best.last().map(|v| format!("{v:.4e}")).unwrap_or_default()) } else { p.message.clone() })}
+            {move || progress.with(|p| if p.running { format!("Running… {}{} SSE {}", p.stage, if p.stage.is_empty() { "best" } else { ":" }, p.best.last().map(|v| format!("{v:.4e}")).unwrap_or_default()) } else { p.message.clone() })}
         </p>
         <Chart label=curve_label plot=curve file=curve_label.to_lowercase().replace(' ', "-") height=260/>
     }

@@ -8,7 +8,7 @@ use std::sync::Arc;
 use leptos::prelude::*;
 
 use crate::engine::ident::{
-    Activation, CentreSelection, InitKind, MlpConfig, RbfConfig, Selection, TrainerKind,
+    Activation, CentreSelection, InitKind, MlpConfig, RbfConfig, Selection, TrainerKind, Training,
 };
 use crate::engine::jobs::JobKind;
 use crate::engine::model::Lags;
@@ -273,10 +273,12 @@ pub fn NnPanel() -> impl IntoView {
         true,
     )
     .kept(state, "nn.delay");
-    // The MLP defaults are `MlpConfig::default()`: 5 tanh neurons, LM, the
-    // least-squares start and one-step selection. With the recommended lags
-    // they free-run the default arm data as well as least squares does
-    // (tests/integration/identification.rs).
+    // The MLP defaults are `MlpConfig::default()`, run by `MlpFit`: 5 tanh
+    // neurons, LM, one-step then free-run training of the least-squares
+    // start (also fine-tuned as a linear model) and 2 random starts, the
+    // winner on the validation rows' free run, least squares as the floor.
+    // With the recommended lags they free-run the default arm data better
+    // than least squares (tests/integration/identification.rs).
     let kind = RwSignal::new(NetKind::Mlp);
     keep_choice(state, "nn.kind", kind);
     let layers = RwSignal::new(3usize);
@@ -310,6 +312,10 @@ pub fn NnPanel() -> impl IntoView {
     keep_choice(state, "nn.init", init);
     let selection_score = RwSignal::new(defaults.selection);
     keep_choice(state, "nn.selection", selection_score);
+    let training = RwSignal::new(defaults.training);
+    keep_choice(state, "nn.training", training);
+    let starts = NumberSetting::new("Starts", "", defaults.starts as f64, 1.0, 10.0, true)
+        .kept(state, "nn.starts");
     let epochs = NumberSetting::new("Epochs", "", defaults.epochs as f64, 1.0, 100000.0, true)
         .kept(state, "nn.epochs");
     let max_fail = NumberSetting::new(
@@ -361,6 +367,8 @@ pub fn NnPanel() -> impl IntoView {
                     trainer: trainer.get(),
                     init: init.get(),
                     selection: selection_score.get(),
+                    training: training.get(),
+                    starts: starts.value()? as usize,
                     epochs: epochs.value()? as usize,
                     max_fail: max_fail.value()? as usize,
                     seed: seed.value()? as u64,
@@ -430,6 +438,7 @@ pub fn NnPanel() -> impl IntoView {
                     <SettingField setting=nu id="nn-nu"/>
                     <SettingField setting=delay id="nn-delay"/>
                 </fieldset>
+                <p class="muted">"Defaults: 5 tanh neurons trained by Levenberg–Marquardt on the one-step, then the free-run error, from the least-squares start (also fine-tuned as a linear model) and 2 random starts; the best free run on the last 30 % of the estimation part wins, and least squares is kept when none beats it."</p>
                 <fieldset>
                     <legend>"Network"</legend>
                     <div class="field">
@@ -469,6 +478,14 @@ pub fn NnPanel() -> impl IntoView {
                                 <option value=InitKind::Random.name() selected=move || init.get() == InitKind::Random>"Random (Nguyen–Widrow)"</option>
                             </select>
                         </div>
+                        <div class="field">
+                            <label for="training">"Training"</label>
+                            <select id="training" on:change=move |ev| { if let Ok(k) = event_target_value(&ev).parse::<Training>() { training.set(k) } }>
+                                <option value=Training::FreeRun.name() selected=move || training.get() == Training::FreeRun>"One-step, then free-run"</option>
+                                <option value=Training::OneStep.name() selected=move || training.get() == Training::OneStep>"One-step only"</option>
+                            </select>
+                        </div>
+                        <SettingField setting=starts id="nn-starts"/>
                         <SettingField setting=epochs id="epochs"/>
                         <SettingField setting=max_fail id="max-fail"/>
                         <div class="field">
@@ -484,8 +501,8 @@ pub fn NnPanel() -> impl IntoView {
                         <div class="field">
                             <label for="centre-selection">"Centre selection"</label>
                             <select id="centre-selection" on:change=move |ev| { if let Ok(s) = event_target_value(&ev).parse::<CentreSelection>() { selection.set(s) } }>
-                                <option value="kmeans">"k-means"</option>
-                                <option value="ols">"Orthogonal least squares"</option>
+                                <option value="kmeans" selected=move || selection.get() == CentreSelection::KMeans>"k-means"</option>
+                                <option value="ols" selected=move || selection.get() == CentreSelection::Ols>"Orthogonal least squares"</option>
                             </select>
                         </div>
                         <SettingField setting=width id="rbf-width"/>
