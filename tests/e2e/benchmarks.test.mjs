@@ -46,11 +46,16 @@ test("page timings", async () => {
   await page.getByLabel(/^Neurons in hidden layer 1/).fill("5");
   await page.getByLabel(/^Max validation failures/).fill("0");
   await page.getByLabel(/^Epochs/).fill("100");
+  await page.getByLabel("Training", { exact: true }).selectOption({ label: "One-step only" });
+  await page.getByLabel(/^Starts/).fill("1");
   await watchLongTasks(page);
   await page.getByRole("button", { name: "Train network" }).click();
   figures.train = await page.getByText(/^Trained /).textContent({ timeout: 120000 });
   figures.train_epochs = await page.getByRole("progressbar").getAttribute("aria-valuenow");
   figures.train_long_tasks = await longTasks(page);
+  await page.getByLabel("Training", { exact: true }).selectOption({ label: "One-step, then free-run" });
+  await page.getByLabel(/^Starts/).fill("3");
+  await page.getByLabel(/^Max validation failures/).fill("6");
 
   await page.getByRole("tab", { name: "GA model" }).click();
   await watchLongTasks(page);
@@ -60,5 +65,46 @@ test("page timings", async () => {
   figures.ga_long_tasks = await longTasks(page);
   console.log("PAGE FIGURES " + JSON.stringify(figures, null, 1));
   assert.ok(figures.train.startsWith("Trained"));
+  await context.close();
+});
+
+// Issues 13 and 15: the default NN training on the default data (~980
+// samples, end acceleration, ny = nu = 10, every default) in the worker:
+// its wall time with the worker's start, the main thread's long tasks and
+// the largest gap between animation frames while it runs (no frame dropped:
+// every gap ≤ 50 ms, asserted; the time is only printed).
+test("default NN training: no dropped frame", async () => {
+  const { context, page, watch } = await openPage();
+  await simulate(page);
+  await page.getByRole("tab", { name: "NN model" }).click();
+  await page.getByRole("button", { name: "Generate data set" }).click();
+  await page.getByText(/^Generated \d+ samples/).waitFor();
+  await watchLongTasks(page);
+  await page.evaluate(() => {
+    window.__gaps = [];
+    let last = performance.now();
+    const tick = (t) => {
+      window.__gaps.push(t - last);
+      last = t;
+      if (!window.__stopFrames) requestAnimationFrame(tick);
+    };
+    requestAnimationFrame(tick);
+  });
+  await page.getByRole("button", { name: "Train network" }).click();
+  const trained = await page.getByText(/^Trained /).textContent({ timeout: 120000 });
+  const gaps = await page.evaluate(() => {
+    window.__stopFrames = true;
+    return window.__gaps.slice(1);
+  });
+  const figures = {
+    trained,
+    frames: gaps.length,
+    max_frame_gap_ms: Math.max(...gaps).toFixed(1),
+    long_tasks: await longTasks(page),
+  };
+  console.log("NN DEFAULT FIGURES " + JSON.stringify(figures, null, 1));
+  assert.ok(gaps.length > 5, "frames were drawn while training");
+  assert.ok(Math.max(...gaps) <= 50, `largest rAF gap ${Math.max(...gaps)} ms`);
+  assert.deepEqual(watch.errors, []);
   await context.close();
 });

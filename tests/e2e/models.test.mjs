@@ -29,9 +29,16 @@ test("train a network on the preset, then validate it", async () => {
   await page.getByText(/^Generated \d+ samples/).waitFor();
   await page.getByLabel(/^Epochs/).fill("30");
   await page.getByRole("button", { name: "Train network" }).click();
-  const [now, max] = await progressDone(page, "Training progress");
-  assert.equal(now, max);
-  await page.getByText(/^Trained /).waitFor();
+  const status = await page.getByText(/^Trained /).textContent({ timeout: 120000 });
+  // The bar ends at the epochs actually run (phases stop early), not the budget.
+  const bar = page.getByRole("progressbar", { name: "Training progress" });
+  const now = Number(await bar.getAttribute("aria-valuenow"));
+  const max = Number(await bar.getAttribute("aria-valuemax"));
+  const ran = Number(status.match(/, (\d+) epochs/)[1]);
+  assert.equal(now, ran, status);
+  assert.ok(now < max, `${now} of ${max}`);
+  // The page says which start and training won, or that least squares was kept.
+  assert.match(status, /start \d+ \(.*\) after (free-run|one-step) training|least-squares ARX kept/);
   assert.ok((await inkFraction(page, "Training error")) > 0.01);
   await page.getByRole("button", { name: "Model validation" }).click();
   for (const n of ["φee", "φue", "φu²e", "φu²e²", "φe(eu)"]) {
@@ -64,6 +71,22 @@ test("the NN choices reach the trained model: trainer, initial weights, selectio
   assert.equal(file.meta.init, "random");
   assert.equal(file.meta.selection, "free-run");
   assert.equal(file.meta.trainer, "adam");
+  assert.deepEqual(watch.errors, []);
+  await context.close();
+});
+
+test("a kept RBF centre selection shows as kept after a tab switch and a reload", async () => {
+  const { context, page, watch } = await openPage();
+  await page.getByRole("tab", { name: "NN model" }).click();
+  await page.getByLabel("Network type").selectOption({ label: "Radial basis functions" });
+  await page.getByLabel("Centre selection").selectOption({ label: "Orthogonal least squares" });
+  await page.getByRole("tab", { name: "Simulation" }).click();
+  await page.getByRole("tab", { name: "NN model" }).click();
+  assert.equal(await page.getByLabel("Centre selection").inputValue(), "ols", "after a tab switch");
+  await page.reload();
+  await page.getByRole("button", { name: "Simulate" }).waitFor();
+  await page.getByRole("tab", { name: "NN model" }).click();
+  assert.equal(await page.getByLabel("Centre selection").inputValue(), "ols", "after a reload");
   assert.deepEqual(watch.errors, []);
   await context.close();
 });

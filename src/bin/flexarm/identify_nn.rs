@@ -103,10 +103,15 @@ pub struct NnArgs {
         allow_negative_numbers = true
     )]
     pub centres: usize,
-    /// RBF: centre selection, kmeans or ols (orthogonal least squares).
-    #[arg(long, value_name = "kmeans|ols", default_value = "kmeans")]
+    /// RBF: centre selection, ols (orthogonal least squares) or kmeans.
+    #[arg(long, value_name = "ols|kmeans", default_value = "ols")]
     pub centre_selection: String,
-    /// RBF: Gaussian width σ in normalised units (≥ 0; 0 = auto, three times
+    /// RBF: the pure Gaussian network, without the linear ARX terms beside
+    /// the Gaussian units.
+    #[arg(long)]
+    pub pure_gaussian: bool,
+    /// RBF: Gaussian width σ in normalised units (≥ 0; 0 = auto: chosen on
+    /// the last 30 % of the estimation part among 0.5, 1, 2, 3 and 5 times
     /// the mean nearest-centre distance).
     #[arg(
         long,
@@ -235,6 +240,7 @@ pub fn rbf_config(a: &NnArgs, p: &Problem<'_>) -> Result<RbfConfig, String> {
         selection,
         width: a.width,
         seed: p.seed,
+        linear: !a.pure_gaussian,
     })
 }
 

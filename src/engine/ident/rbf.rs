@@ -41,9 +41,10 @@ const MAX_CANDIDATES: usize = 500;
 #[serde(rename_all = "lowercase")]
 pub enum CentreSelection {
     /// Seeded k-means++ then Lloyd iterations on the estimation regressors.
-    #[default]
     KMeans,
-    /// Forward orthogonal least squares over estimation rows as candidates.
+    /// Forward orthogonal least squares over estimation rows as candidates
+    /// (the default).
+    #[default]
     Ols,
 }
 
@@ -77,10 +78,15 @@ pub struct RbfConfig {
     pub lags: Lags,
     /// Number of Gaussian centres, 1..=500 (default 30).
     pub centres: usize,
-    /// k-means (default) or OLS.
+    /// OLS (default) or k-means.
     pub selection: CentreSelection,
-    /// Gaussian width σ in normalised units, ≥ 0; 0 = auto (default).
+    /// Gaussian width σ in normalised units, ≥ 0; 0 = chosen on validation
+    /// (default).
     pub width: f64,
+    /// Linear ARX terms alongside the Gaussian units (an RBF network with
+    /// linear connections, default true): the network starts from what
+    /// least squares explains and the centres model what it misses.
+    pub linear: bool,
     /// Seed of k-means (default 1).
     pub seed: u64,
 }
@@ -94,9 +100,10 @@ impl Default for RbfConfig {
                 delay: 1,
             },
             centres: 30,
-            selection: CentreSelection::KMeans,
+            selection: CentreSelection::Ols,
             width: 0.0,
             seed: 1,
+            linear: true,
         }
     }
 }
@@ -114,6 +121,10 @@ pub struct RbfModel {
     pub weights: Vec<f64>,
     /// Output bias.
     pub bias: f64,
+    /// Linear weights on the normalised regressor (`ny + nu` of them), or
+    /// none for the pure Gaussian network (and in older files).
+    #[serde(default)]
+    pub linear: Vec<f64>,
     /// z-score normalisation of input and output (from the estimation part).
     pub normalisation: Normalisation,
     /// Where the model came from, free text.
@@ -143,6 +154,15 @@ impl RbfModel {
                 m * w
             ));
         }
+        if !self.linear.is_empty() && self.linear.len() != w {
+            return bad(format!(
+                "rbf has {} linear weights, 0 or ny + nu = {w} expected",
+                self.linear.len()
+            ));
+        }
+        if self.linear.iter().any(|v| !v.is_finite()) {
+            return bad("rbf has a non-finite linear weight".into());
+        }
         if !(self.width.is_finite() && self.width > 0.0) {
             return bad("rbf width must be finite and > 0".into());
         }
@@ -166,6 +186,9 @@ impl RbfModel {
         let w = x.len();
         let k = -0.5 / (self.width * self.width);
         let mut s = self.bias;
+        for (l, xi) in self.linear.iter().zip(x) {
+            s += l * xi;
+        }
         for (c, wj) in self.centres.chunks_exact(w).zip(&self.weights) {
             let d2: f64 = c.iter().zip(x).map(|(a, b)| (a - b) * (a - b)).sum();
             s += wj * libm::exp(k * d2);
@@ -298,9 +321,12 @@ fn auto_width(c: &[f64], w: usize) -> f64 {
     if s.is_finite() && s > 1e-9 { s } else { 1.0 }
 }
 
-/// Forward OLS: picks `m` centres among the candidate rows.
-fn ols_select(reg: &Regressors, m: usize, width: f64) -> Vec<f64> {
-    let n = reg.rows();
+/// Forward OLS: picks `m` centres among the candidate rows `rows`, every
+/// candidate first orthogonalised against the constant and (with `linear`)
+/// the regressor's own columns, so the centres model what the linear part
+/// leaves.
+fn ols_select(reg: &Regressors, rows: usize, m: usize, width: f64, linear: bool) -> Vec<f64> {
+    let n = rows;
     let w = reg.width;
     let n_cand = n.min(MAX_CANDIDATES).max(m);
     let cand: Vec<usize> = (0..n_cand).map(|i| i * n / n_cand).collect();
@@ -314,7 +340,7 @@ fn ols_select(reg: &Regressors, m: usize, width: f64) -> Vec<f64> {
         }
     }
     // The bias is always in the model: orthogonalise against the constant first.
-    let y = &reg.target;
+    let y = &reg.target[..n];
     let ymean = y.iter().sum::<f64>() / n as f64;
     let yy: f64 = y
         .iter()
@@ -328,9 +354,36 @@ fn ols_select(reg: &Regressors, m: usize, width: f64) -> Vec<f64> {
             *v -= mean;
         }
     }
+    let mut wk = vec![0.0; n];
+    if linear {
+        // Orthonormal basis of the (centred) regressor columns, by modified
+        // Gram–Schmidt; every candidate loses its part in their span.
+        let mut basis: Vec<Vec<f64>> = Vec::with_capacity(w);
+        for j in 0..w {
+            for (t, v) in wk.iter_mut().enumerate() {
+                *v = reg.row(t)[j];
+            }
+            let mean = wk.iter().sum::<f64>() / n as f64;
+            wk.iter_mut().for_each(|v| *v -= mean);
+            for q in &basis {
+                let d: f64 = wk.iter().zip(q).map(|(a, b)| a * b).sum();
+                wk.iter_mut().zip(q).for_each(|(v, qi)| *v -= d * qi);
+            }
+            let norm = wk.iter().map(|v| v * v).sum::<f64>().sqrt();
+            if norm > 1e-9 * (n as f64).sqrt() {
+                basis.push(wk.iter().map(|v| v / norm).collect());
+            }
+        }
+        for i in 0..n_cand {
+            let col = &mut cols[i * n..(i + 1) * n];
+            for q in &basis {
+                let d: f64 = col.iter().zip(q).map(|(a, b)| a * b).sum();
+                col.iter_mut().zip(q).for_each(|(v, qi)| *v -= d * qi);
+            }
+        }
+    }
     let mut used = vec![false; n_cand];
     let mut chosen = Vec::with_capacity(m);
-    let mut wk = vec![0.0; n];
     for _ in 0..m {
         let mut best = None;
         let mut best_err = -1.0;
@@ -374,7 +427,80 @@ fn ols_select(reg: &Regressors, m: usize, width: f64) -> Vec<f64> {
     c
 }
 
+/// Solves the output layer (centre weights, linear weights, bias) on the
+/// regressor rows `0..rows` by SVD.
+fn solve_output(
+    reg: &Regressors,
+    rows: usize,
+    centres: Vec<f64>,
+    width: f64,
+    linear: bool,
+    lags: Lags,
+) -> Result<RbfModel, NnError> {
+    let w = reg.width;
+    let m = centres.len() / w;
+    let nl = if linear { w } else { 0 };
+    let k = -0.5 / (width * width);
+    let phi = DMatrix::from_fn(rows, m + nl + 1, |t, j| {
+        if j < m {
+            libm::exp(k * dist2(reg.row(t), &centres[j * w..(j + 1) * w]))
+        } else if j < m + nl {
+            reg.row(t)[j - m]
+        } else {
+            1.0
+        }
+    });
+    let target = DVector::from_column_slice(&reg.target[..rows]);
+    let svd = phi.svd(true, true);
+    let theta = svd
+        .solve(&target, 1e-10)
+        .map_err(|e| NnError::Inconsistent {
+            what: format!("rbf least squares failed: {e}"),
+        })?;
+    Ok(RbfModel {
+        lags,
+        centres,
+        width,
+        weights: theta.iter().take(m).copied().collect(),
+        bias: theta[m + nl],
+        linear: theta.iter().skip(m).take(nl).copied().collect(),
+        normalisation: reg.norm,
+        source: String::new(),
+    })
+}
+
+/// Free-run SSE of `model` over the regressor rows `0..rows`, scored on
+/// `from..rows` (normalised units); `+∞` when it overflows.
+fn free_run_sse(model: &RbfModel, reg: &Regressors, from: usize, rows: usize) -> f64 {
+    let ny = model.lags.ny;
+    let mut yhat = vec![0.0; rows];
+    let mut x = vec![0.0; reg.width];
+    let mut s = 0.0;
+    for r in 0..rows {
+        x.copy_from_slice(reg.row(r));
+        for j in 0..ny.min(r) {
+            x[j] = yhat[r - 1 - j];
+        }
+        let v = model.forward_normalised(&x);
+        yhat[r] = v;
+        if r >= from {
+            s += (v - reg.target[r]).powi(2);
+        }
+    }
+    if s.is_finite() { s } else { f64::INFINITY }
+}
+
+/// Fraction of the estimation rows (the last) that choose the width.
+const WIDTH_VALIDATION: f64 = 0.3;
+/// Auto-width candidates, × the mean nearest-centre distance of k-means centres.
+const WIDTH_FACTORS: [f64; 5] = [0.5, 1.0, 2.0, 3.0, 5.0];
+
 /// Fits an RBF network on the `estimation` samples of `u` → `y`.
+///
+/// Width `0` (auto): each of [`WIDTH_FACTORS`] × the mean nearest-centre
+/// distance is fitted on the first 70 % of the estimation rows and scored
+/// by the free run of the remaining 30 % (run from the first row); the
+/// best is refitted on every estimation row.
 pub fn fit_rbf(
     u: &[f64],
     y: &[f64],
@@ -397,49 +523,47 @@ pub fn fit_rbf(
             max: 1e6,
         });
     }
-    let reg = build_regressors(u, y, cfg.lags, estimation, cfg.centres + 2)?;
+    let extra = if cfg.linear {
+        cfg.lags.ny + cfg.lags.nu
+    } else {
+        0
+    };
+    let reg = build_regressors(u, y, cfg.lags, estimation, cfg.centres + extra + 2)?;
     let w = reg.width;
+    let n = reg.rows();
     let km = kmeans(&reg, cfg.centres, cfg.seed);
+    let centres_for = |rows: usize, width: f64| match cfg.selection {
+        CentreSelection::KMeans => km.clone(),
+        CentreSelection::Ols => ols_select(&reg, rows, cfg.centres, width, cfg.linear),
+    };
+    let n_fit = n - (n as f64 * WIDTH_VALIDATION).floor() as usize;
     let width = if cfg.width > 0.0 {
         cfg.width
+    } else if n_fit < n && n_fit > cfg.centres + extra + 1 {
+        let base = auto_width(&km, w) / AUTO_WIDTH_FACTOR;
+        let mut best = (f64::INFINITY, base * AUTO_WIDTH_FACTOR);
+        for f in WIDTH_FACTORS {
+            let s = base * f;
+            if let Ok(m) = solve_output(&reg, n_fit, centres_for(n_fit, s), s, cfg.linear, cfg.lags)
+            {
+                let score = free_run_sse(&m, &reg, n_fit, n);
+                if score < best.0 {
+                    best = (score, s);
+                }
+            }
+        }
+        best.1
     } else {
         auto_width(&km, w)
     };
-    let centres = match cfg.selection {
-        CentreSelection::KMeans => km,
-        CentreSelection::Ols => ols_select(&reg, cfg.centres, width),
-    };
-    let m = centres.len() / w;
-    let n = reg.rows();
-    let k = -0.5 / (width * width);
-    let phi = DMatrix::from_fn(n, m + 1, |t, j| {
-        if j == m {
-            1.0
-        } else {
-            libm::exp(k * dist2(reg.row(t), &centres[j * w..(j + 1) * w]))
-        }
-    });
-    let target = DVector::from_column_slice(&reg.target);
-    let svd = phi.svd(true, true);
-    let theta = svd
-        .solve(&target, 1e-10)
-        .map_err(|e| NnError::Inconsistent {
-            what: format!("rbf least squares failed: {e}"),
-        })?;
-    let weights: Vec<f64> = theta.iter().take(m).copied().collect();
-    let bias = theta[m];
-    let model = RbfModel {
-        lags: cfg.lags,
-        centres,
-        width,
-        weights,
-        bias,
-        normalisation: reg.norm,
-        source: format!(
-            "rbf {m} centres ({}), width {width:.4}, seed {}",
-            cfg.selection, cfg.seed
-        ),
-    };
+    let mut model = solve_output(&reg, n, centres_for(n, width), width, cfg.linear, cfg.lags)?;
+    model.source = format!(
+        "rbf {} centres ({}){}, width {width:.4}, seed {}",
+        model.weights.len(),
+        cfg.selection,
+        if cfg.linear { " with linear terms" } else { "" },
+        cfg.seed
+    );
     model.validate()?;
     Ok(model)
 }

@@ -332,8 +332,10 @@ pub fn NnPanel() -> impl IntoView {
     let rbf_defaults = RbfConfig::default();
     let centres = NumberSetting::new("Centres", "", rbf_defaults.centres as f64, 1.0, 500.0, true)
         .kept(state, "nn.centres");
-    let selection = RwSignal::new(CentreSelection::KMeans);
+    let selection = RwSignal::new(rbf_defaults.selection);
     keep_choice(state, "nn.centre_selection", selection);
+    let rbf_linear = RwSignal::new(rbf_defaults.linear);
+    keep_choice(state, "nn.rbf_linear", rbf_linear);
     let width = NumberSetting::new(
         "Width (0 = auto)",
         "normalised units",
@@ -383,6 +385,7 @@ pub fn NnPanel() -> impl IntoView {
                 selection: selection.get(),
                 width: width.value()?,
                 seed: seed.value()? as u64,
+                linear: rbf_linear.get(),
             })),
         }
     };
@@ -503,6 +506,13 @@ pub fn NnPanel() -> impl IntoView {
                             <select id="centre-selection" on:change=move |ev| { if let Ok(s) = event_target_value(&ev).parse::<CentreSelection>() { selection.set(s) } }>
                                 <option value="kmeans" selected=move || selection.get() == CentreSelection::KMeans>"k-means"</option>
                                 <option value="ols" selected=move || selection.get() == CentreSelection::Ols>"Orthogonal least squares"</option>
+                            </select>
+                        </div>
+                        <div class="field">
+                            <label for="rbf-terms">"RBF terms"</label>
+                            <select id="rbf-terms" on:change=move |ev| rbf_linear.set(event_target_value(&ev) == "linear")>
+                                <option value="linear" selected=move || rbf_linear.get()>"Gaussian and linear"</option>
+                                <option value="gaussian" selected=move || !rbf_linear.get()>"Gaussian only"</option>
                             </select>
                         </div>
                         <SettingField setting=width id="rbf-width"/>
