@@ -51,7 +51,7 @@ test("train a network on the preset, then validate it", async () => {
   await context.close();
 });
 
-test("the NN choices reach the trained model: trainer, initial weights, selection", async () => {
+test("the NN choices reach the trained model: trainer, initial weights, selection, training", async () => {
   const { context, page, watch } = await openPage();
   await simulate(page);
   await page.getByRole("tab", { name: "NN model" }).click();
@@ -59,9 +59,9 @@ test("the NN choices reach the trained model: trainer, initial weights, selectio
   await page.getByLabel("Initial weights").selectOption({ label: "Random (Nguyen–Widrow)" });
   await page.getByLabel(/^Keep the weights of the best/).selectOption({ label: "Free-run validation error" });
   await page.getByLabel(/^Epochs/).fill("20");
+  await page.getByLabel("Training", { exact: true }).selectOption({ label: "One-step only" });
   await page.getByRole("button", { name: "Train network" }).click();
-  await progressDone(page, "Training progress");
-  await page.getByText(/^Trained /).waitFor();
+  await page.getByText(/^Trained /).waitFor({ timeout: 120000 });
   const [download] = await Promise.all([
     page.waitForEvent("download"),
     page.getByRole("button", { name: "Export model" }).first().click(),
@@ -71,6 +71,8 @@ test("the NN choices reach the trained model: trainer, initial weights, selectio
   assert.equal(file.meta.init, "random");
   assert.equal(file.meta.selection, "free-run");
   assert.equal(file.meta.trainer, "adam");
+  assert.equal(file.meta.training, "one-step");
+  assert.ok(file.meta.winner, "the model file says which start won");
   assert.deepEqual(watch.errors, []);
   await context.close();
 });
