@@ -8,7 +8,7 @@ use std::ops::Range;
 
 use serde::{Deserialize, Serialize};
 
-use crate::engine::ga::{ArxGa, ArxGaConfig};
+use crate::engine::ga::{ArxGa, ArxGaConfig, ArxObjective};
 use crate::engine::ident::arx::fit_least_squares;
 use crate::engine::ident::{
     AnyModel, MlpConfig, MlpFit, ModelFile, ModelMeta, RbfConfig, Training, fit_rbf,
@@ -346,10 +346,20 @@ fn osa_sse(model: &dyn Predictor, req: &JobRequest, range: Range<usize>) -> f64 
         .sum()
 }
 
-/// The least-squares ARX of the same lags: its OSA SSE on the estimation part.
+/// The least-squares ARX of the same lags, scored on the estimation part by
+/// the job's own yardstick: a GA job's fitness (free-run or one-step, the
+/// GA's objective), else the one-step SSE. Comparing a GA's free-run SSE
+/// with the LS one-step SSE would compare two different criteria.
 fn lags_ls(req: &JobRequest, lags: crate::engine::model::Lags, range: Range<usize>) -> Option<f64> {
     let ls = fit_least_squares(&req.u, &req.y, lags, range.clone()).ok()?;
-    Some(osa_sse(&ls, req, range))
+    match &req.kind {
+        JobKind::Ga(cfg) | JobKind::GaOrders { cfg, .. } => {
+            ArxObjective::new(&req.u, &req.y, range, lags, cfg.fitness, cfg.coding)
+                .ok()?
+                .sse_of(&ls)
+        }
+        _ => Some(osa_sse(&ls, req, range)),
+    }
 }
 
 #[cfg(test)]
@@ -415,6 +425,49 @@ mod tests {
         // Order 1 cannot represent a second-order system; 2 or 3 can.
         assert!(order >= 2, "kept order {order} ({note})");
         assert!(note.contains("best of orders 1..=3"), "{note}");
+    }
+
+    #[test]
+    fn least_squares_is_scored_by_the_ga_s_own_criterion() {
+        // A GA job's LS row must use the GA's fitness: the free-run SSE of
+        // the LS model for `mpo`, its one-step SSE for `osa`.
+        let (u, mut y) = second_order(300);
+        // Coloured "noise" so the one-step and free-run SSEs differ.
+        for (t, v) in y.iter_mut().enumerate() {
+            *v += 0.3 * ((t as f64) * 0.7).sin();
+        }
+        let lags = crate::engine::model::Lags {
+            ny: 2,
+            nu: 2,
+            delay: 1,
+        };
+        let ls = fit_least_squares(&u, &y, lags, 0..150).unwrap();
+        let request = |fitness| JobRequest {
+            kind: JobKind::Ga(ArxGaConfig {
+                order: 2,
+                fitness,
+                ..ArxGaConfig::default()
+            }),
+            u: u.clone(),
+            y: y.clone(),
+            estimation: (0, 150),
+            meta: ModelMeta::default(),
+        };
+        let mpo = lags_ls(&request(crate::engine::ga::Fitness::Mpo), lags, 0..150).unwrap();
+        let osa = lags_ls(&request(crate::engine::ga::Fitness::Osa), lags, 0..150).unwrap();
+        let free_run =
+            crate::engine::validation::predict::model_predicted(&ls, &u[..150], &y[..150], 0);
+        let want_mpo: f64 = (2..150).map(|t| (y[t] - free_run[t]).powi(2)).sum();
+        assert!(
+            (mpo - want_mpo).abs() <= 1e-9 * want_mpo,
+            "{mpo} vs {want_mpo}"
+        );
+        let want_osa = osa_sse(&ls, &request(crate::engine::ga::Fitness::Osa), 0..150);
+        assert!(
+            (osa - want_osa).abs() <= 1e-9 * want_osa,
+            "{osa} vs {want_osa}"
+        );
+        assert!(mpo > 1.5 * osa, "the criteria differ here: {mpo} vs {osa}");
     }
 
     #[test]

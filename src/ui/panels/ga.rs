@@ -225,14 +225,14 @@ pub fn GaPanel() -> impl IntoView {
                             <thead><tr><th>{m.name.clone()}</th><th>"Estimation SSE"</th></tr></thead>
                             <tbody>
                                 <tr><td>"GA best"</td><td>{ga_sse.map(|v| format!("{v:.5e}")).unwrap_or_default()}</td></tr>
-                                <tr><td>"Least-squares ARX optimum (one-step-ahead)"</td><td>{m.ls_sse.map(|v| format!("{v:.5e}")).unwrap_or_else(|| "–".into())}</td></tr>
+                                <tr><td>"Least-squares ARX, same criterion"</td><td>{m.ls_sse.map(|v| format!("{v:.5e}")).unwrap_or_else(|| "–".into())}</td></tr>
                                 <tr><td>"GA / LS"</td><td>{match (ga_sse, m.ls_sse) { (Some(g), Some(l)) if l > 0.0 => format!("{:.4}", g / l), _ => "–".into() }}</td></tr>
                                 <tr><td>"max |pole| (GA model)"</td><td>{models::max_pole_text(&m)}</td></tr>
                             </tbody>
                         </table>
                     }
                 })}
-                <Chart label="GA model poles" plot=z_plane file="ga-poles" width=360 height=340/>
+                <div class="z-plane"><Chart label="GA model poles" plot=z_plane file="ga-poles" width=360 height=340/></div>
                 <models::ModelFiles/>
             </div>
         </section>
@@ -280,8 +280,11 @@ fn z_plane_plot(poles: &[(f64, f64)], mode_angles: &[f64]) -> LinePlot {
         x_label: "Re z".into(),
         y_label: "Im z".into(),
         lines,
-        x_range: Some((-1.15, 1.15)),
-        y_range: Some((-1.15, 1.15)),
+        // Square ranges (the circle stays round on the square canvas), with
+        // room above the circle for the legend, which would otherwise hide
+        // poles in the upper right quadrant.
+        x_range: Some((-1.45, 1.45)),
+        y_range: Some((-1.15, 1.75)),
         ..Default::default()
     }
 }
