@@ -60,8 +60,10 @@ test("models name their data set; validation uses each model's own", async () =>
   await chooseFile(page, "Import data", "arm_like.dat", table(600));
   await page.getByText("Imported 600 rows").waitFor();
   await page.getByRole("tab", { name: "NN model" }).click();
-  await page.getByLabel("Input column").selectOption("column1");
-  await page.getByLabel("Model output").selectOption("column2");
+  // The default "torque" is not in the table: the choice follows the data,
+  // and the job uses what the selects show (meta.input below), unpicked.
+  assert.equal(await page.getByLabel("Input column").inputValue(), "column1");
+  assert.equal(await page.getByLabel("Model output").inputValue(), "column2");
   await page.getByLabel(/^Output lags ny/).fill("8");
   await page.getByLabel(/^Input lags nu/).fill("8");
   await trained(page);

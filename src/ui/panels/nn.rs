@@ -171,6 +171,32 @@ pub fn DataChooser(choice: DataChoice) -> impl IntoView {
                 .collect()
         }
     };
+    // A choice the data set lacks (the default "torque" after importing a
+    // headerless table, whose columns are column1, column2, …) follows the
+    // data, so the job uses what the selects show: torque if present, else
+    // the first column other than time; the output likewise.
+    Effect::new(move |_| {
+        let cols = columns.get();
+        if cols.is_empty() {
+            return;
+        }
+        if !cols.contains(&choice.input.get()) {
+            let fallback = cols
+                .iter()
+                .find(|c| *c == "torque")
+                .or_else(|| cols.iter().find(|c| *c != "t"));
+            if let Some(c) = fallback {
+                choice.input.set(c.clone());
+            }
+            return;
+        }
+        let outs = outputs();
+        if let Some(first) = outs.first()
+            && !outs.contains(&choice.output.get())
+        {
+            choice.output.set(first.clone());
+        }
+    });
     let report = move |failed: bool, text: String| message.set(Some((failed, text)));
     let generate = move |_| {
         if let Err(e) = choice
