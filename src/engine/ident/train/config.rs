@@ -321,6 +321,14 @@ impl Default for MlpConfig {
 }
 
 impl MlpConfig {
+    /// `"5,5 (tanh,tanh)"`: the hidden layers and their activations, as
+    /// the models' `source` text names them.
+    pub fn layers_text(&self) -> String {
+        let hidden: Vec<String> = self.hidden.iter().map(|h| h.to_string()).collect();
+        let acts: Vec<&str> = self.activations.iter().map(|a| a.name()).collect();
+        format!("{} ({})", hidden.join(","), acts.join(","))
+    }
+
     /// Epochs [`crate::engine::ident::MlpFit`] runs at most: per start the
     /// one-step budget `epochs` (not for the linear fine-tuning of least
     /// squares) and the free-run budget `free_run_epochs`.

@@ -377,12 +377,9 @@ impl MlpFit {
                 )
             }
         };
-        let hidden: Vec<String> = self.cfg.hidden.iter().map(|h| h.to_string()).collect();
-        let acts: Vec<&str> = self.cfg.activations.iter().map(|a| a.name()).collect();
         let source = format!(
-            "mlp {} ({}), trainer {}, {} training, {} starts, {} epochs; {}",
-            hidden.join(","),
-            acts.join(","),
+            "mlp {}, trainer {}, {} training, {} starts, {} epochs; {}",
+            self.cfg.layers_text(),
             self.cfg.trainer,
             self.cfg.training,
             self.plan.len(),

@@ -658,12 +658,9 @@ impl MlpTrainer {
 
     /// The model with the best weights so far, in raw units.
     pub fn model(&self) -> MlpModel {
-        let hidden: Vec<String> = self.cfg.hidden.iter().map(|h| h.to_string()).collect();
-        let acts: Vec<&str> = self.cfg.activations.iter().map(|a| a.name()).collect();
         let source = format!(
-            "mlp {} ({}), trainer {}, init {}, {} epochs, kept epoch {} ({} selection), seed {}",
-            hidden.join(","),
-            acts.join(","),
+            "mlp {}, trainer {}, init {}, {} epochs, kept epoch {} ({} selection), seed {}",
+            self.cfg.layers_text(),
             self.cfg.trainer,
             self.cfg.init,
             self.epoch,
