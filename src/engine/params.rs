@@ -15,7 +15,7 @@
 //! - `duration`: at most [`MAX_POINT_UPDATES`] FD point updates (segments × steps).
 
 use crate::engine::arm::{self, ArmParams, SimParams};
-use crate::engine::settings::{Setting, SettingError, num};
+use crate::engine::settings::{Setting, SettingError, num, row as spec};
 use crate::engine::signal::excitation::{DEFAULT_AMPLITUDE, DEFAULT_PULSE_WIDTH, DEFAULT_SEED};
 use crate::engine::signal::{Excitation, ExcitationKind};
 use serde::{Deserialize, Serialize};
@@ -28,29 +28,6 @@ pub const MAX_POINT_UPDATES: f64 = 5e9;
 /// One parameter of the form: a [`Setting`] (the one definition every
 /// parser reads).
 pub type FieldSpec = Setting;
-
-#[allow(clippy::too_many_arguments)] // a table row: positional keeps FIELDS readable
-const fn spec(
-    key: &'static str,
-    label: &'static str,
-    unit: &'static str,
-    min: f64,
-    max: f64,
-    integer: bool,
-    default: f64,
-    help: &'static str,
-) -> Setting {
-    Setting {
-        key,
-        label,
-        unit,
-        min,
-        max,
-        integer,
-        default,
-        help,
-    }
-}
 
 /// Every parameter, in form order: arm, simulation, excitation.
 pub const FIELDS: &[FieldSpec] = &[

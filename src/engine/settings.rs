@@ -36,6 +36,31 @@ pub struct Setting {
     pub help: &'static str,
 }
 
+/// A table row, positionally: `row(key, label, unit, min, max, integer,
+/// default, help)` (tables import it under a short name).
+#[allow(clippy::too_many_arguments)] // a table row: positional keeps the tables readable
+pub const fn row(
+    key: &'static str,
+    label: &'static str,
+    unit: &'static str,
+    min: f64,
+    max: f64,
+    integer: bool,
+    default: f64,
+    help: &'static str,
+) -> Setting {
+    Setting {
+        key,
+        label,
+        unit,
+        min,
+        max,
+        integer,
+        default,
+        help,
+    }
+}
+
 /// A setting's text or value is invalid.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SettingError {

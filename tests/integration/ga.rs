@@ -443,15 +443,18 @@ fn config_errors_name_the_field_and_range() {
         generation_gap: 1.5,
         ..GaConfig::default()
     };
-    let e = bad.validate().unwrap_err();
-    assert!(e.to_string().contains("generation_gap"), "{e}");
+    // The one wording of the settings tables (the page's and the CLI's).
+    insta::assert_snapshot!(
+        bad.validate().unwrap_err().to_string(),
+        @"generation gap must be a number in 0.01..=1, got '1.5'"
+    );
     let bad = GaConfig {
         selective_pressure: 2.5,
         ..GaConfig::default()
     };
     insta::assert_snapshot!(
         bad.validate().unwrap_err().to_string(),
-        @"ga parameter 'selective_pressure' is 2.5, not in the allowed range 1 ..= 2 (dimensionless)"
+        @"selective pressure must be a number in 1..=2, got '2.5'"
     );
     let bad = GaConfig {
         population: 1,
@@ -459,10 +462,10 @@ fn config_errors_name_the_field_and_range() {
     };
     assert!(matches!(
         bad.validate(),
-        Err(GaError::OutOfRange {
-            field: "population",
+        Err(GaError::Setting(flexarm::engine::settings::SettingError {
+            key: "population",
             ..
-        })
+        }))
     ));
     let cfg = serde_json::to_string(&ArxGaConfig::default()).unwrap();
     let back: ArxGaConfig = serde_json::from_str(&cfg).unwrap();
@@ -485,6 +488,6 @@ fn config_errors_name_the_field_and_range() {
     };
     insta::assert_snapshot!(
         bad.validate().unwrap_err().to_string(),
-        @"ga parameter 'refine_every' is 0, not in the allowed range 1 ..= 10000 (generations)"
+        @"refine every (generations) must be a whole number in 1..=10000, got '0'"
     );
 }

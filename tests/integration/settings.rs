@@ -4,13 +4,25 @@
 //! parsing (`Setup::from_text`, `Setting::parse`, which the form's fields and
 //! the URL query call) and by the `flexarm` command line, over each
 //! table's edges, with the one wording
-//! `<name> (<unit>) must be a number in <lo>..=<hi>, got '<text>'`.
+//! `<name> (<unit>) must be a number in <lo>..=<hi>, got '<text>'`; so is
+//! every setting of identification (lags: `ident::settings::LAG_FIELDS`;
+//! MLP and RBF: `MLP_FIELDS`, `NEURONS`, `RBF_FIELDS`; GA:
+//! `ga::settings::GA_FIELDS`, `BOUNDS`), by the engine's `*_from_text` (the
+//! one reader of that text) and by `flexarm identify`.
 
 use std::process::Command;
 
 use flexarm::engine::control::CONTROL_FIELDS;
+use flexarm::engine::ga::ArxGaConfig;
+use flexarm::engine::ga::forms::ga_from_text;
+use flexarm::engine::ga::settings::{BOUNDS, GA_FIELDS};
+use flexarm::engine::ident::forms::{mlp_from_text, rbf_from_text};
+use flexarm::engine::ident::settings::{
+    LAG_FIELDS, MLP_FIELDS, NETWORK_SEED, NEURONS, RBF_FIELDS, lags_from_text,
+};
+use flexarm::engine::ident::{MlpConfig, RbfConfig};
 use flexarm::engine::params::{FIELDS, Setup};
-use flexarm::engine::settings::{Setting, num};
+use flexarm::engine::settings::{Setting, SettingError, num};
 use flexarm::engine::signal::ExcitationKind;
 
 /// Texts at and beyond the edges of `s`, with whether they are valid.
@@ -67,6 +79,16 @@ fn flexarm(args: &[String]) -> (bool, String) {
     )
 }
 
+/// What the CLI prints for the page's refusals: one `--key: message` line
+/// each, after the program's name.
+fn cli_stderr(errors: &[SettingError]) -> String {
+    let lines: Vec<String> = errors
+        .iter()
+        .map(|e| format!("--{}: {}", e.key, e.message))
+        .collect();
+    format!("flexarm: {}\n", lines.join("\n"))
+}
+
 #[test]
 fn form_fields_parse_alike_on_the_page_and_the_command_line() {
     let mut cases = 0;
@@ -113,15 +135,7 @@ fn form_fields_parse_alike_on_the_page_and_the_command_line() {
             let (ok, stderr) = flexarm(&args);
             assert_eq!(ok, page.is_ok(), "{args:?}: {stderr}");
             if let Err(errors) = &page {
-                let lines: Vec<String> = errors
-                    .iter()
-                    .map(|e| format!("--{}: {}", e.key, e.message))
-                    .collect();
-                assert_eq!(
-                    stderr,
-                    format!("flexarm: {}\n", lines.join("\n")),
-                    "{args:?}"
-                );
+                assert_eq!(stderr, cli_stderr(errors), "{args:?}");
             }
             cases += 1;
         }
@@ -173,4 +187,121 @@ fn controller_settings_parse_alike_on_the_page_and_the_command_line() {
             }
         }
     }
+}
+
+/// One setting of the identification tables, as the page and the CLI set it.
+struct IdentCase {
+    table: &'static str,
+    row: &'static Setting,
+    /// `flexarm identify --method`.
+    method: &'static str,
+}
+
+/// Every row of the lags, MLP, RBF and GA tables with the method it
+/// configures (the lags and the seed of `ls` too).
+fn ident_cases() -> Vec<IdentCase> {
+    let mut cases = Vec::new();
+    let mut add = |table, rows: &'static [Setting], method| {
+        cases.extend(rows.iter().map(|row| IdentCase { table, row, method }));
+    };
+    add("lags", LAG_FIELDS, "ls");
+    add("lags", LAG_FIELDS, "mlp");
+    add("neurons", &NEURONS, "mlp");
+    add("mlp", MLP_FIELDS, "mlp");
+    add("rbf", RBF_FIELDS, "rbf");
+    add("ga", GA_FIELDS, "ga");
+    add("bounds", &BOUNDS, "ga");
+    cases
+}
+
+/// The option text of `c` for a field text: the neurons of layer i go into
+/// `--hidden` beside 5-neuron layers, a bound into `--bounds` beside the
+/// other end of the range.
+fn option_text(c: &IdentCase, text: &str) -> String {
+    match c.table {
+        "neurons" => {
+            let i = NEURONS.iter().position(|r| std::ptr::eq(r, c.row)).unwrap();
+            let mut layers = vec!["5".to_string(); i];
+            layers.push(text.to_string());
+            layers.join(",")
+        }
+        "bounds" if c.row.label == "Lower bound" => format!("{text},{}", BOUNDS[1].max),
+        "bounds" => format!("{},{text}", BOUNDS[0].min),
+        _ => text.to_string(),
+    }
+}
+
+/// The page's side: the engine's `*_from_text`, the one reader of the NN
+/// and GA fields' text (the only text given here).
+fn page_errors(c: &IdentCase, key: &'static str, text: &str) -> Vec<SettingError> {
+    let t = |k: &str| (k == key).then(|| text.to_string());
+    let errors = match c.method {
+        "mlp" => mlp_from_text(&t, &MlpConfig::default()).err(),
+        "rbf" => rbf_from_text(&t, &RbfConfig::default()).err(),
+        "ga" => ga_from_text(&t, &ArxGaConfig::default()).err(),
+        _ => match key {
+            "seed" => NETWORK_SEED.parse(text).err().map(|e| vec![e]),
+            _ => lags_from_text(&t).err(),
+        },
+    };
+    errors.unwrap_or_default()
+}
+
+#[test]
+fn identification_settings_parse_alike_on_the_page_and_the_command_line() {
+    let missing = std::env::temp_dir().join("flexarm-settings-no-such-file.csv");
+    let mut cases = 0;
+    for c in ident_cases() {
+        let key = c.row.key;
+        assert!(c.row.max.is_finite(), "{}: a bounded range", key);
+        for (text, valid) in edges(c.row) {
+            let option = option_text(&c, &text);
+            let page = page_errors(&c, key, &option);
+            let range = wording(c.row, &text);
+            if valid {
+                // A cross-field limit may still apply (ny = nu = 0, a lower
+                // bound at the top of the range), never the row's own range.
+                assert!(
+                    page.iter().all(|e| e.message != range),
+                    "{key} = {text:?} ({}) refused: {page:?}",
+                    c.method
+                );
+            } else {
+                assert_eq!(page.len(), 1, "{key} = {text:?} ({}): {page:?}", c.method);
+                assert_eq!(
+                    (page[0].key, page[0].message.as_str()),
+                    (key, range.as_str())
+                );
+            }
+            // The CLI checks the options before it reads the data file (here
+            // one that does not exist): a valid value gets as far as that.
+            let (ok, stderr) = flexarm(&[
+                "identify".into(),
+                "--data".into(),
+                missing.to_string_lossy().into_owned(),
+                "--output".into(),
+                "y".into(),
+                "--method".into(),
+                c.method.into(),
+                format!("--{key}={option}"),
+            ]);
+            assert!(!ok);
+            if page.is_empty() {
+                assert!(
+                    stderr.starts_with("flexarm: option '--data': cannot read"),
+                    "--{key}={option:?} ({}): {stderr}",
+                    c.method
+                );
+            } else {
+                assert_eq!(
+                    stderr,
+                    cli_stderr(&page),
+                    "--{key}={option:?} ({})",
+                    c.method
+                );
+            }
+            cases += 1;
+        }
+    }
+    assert!(cases > 30 * 9, "{cases}");
 }

@@ -549,7 +549,8 @@ fn identify_refuses_bad_options_naming_them() {
                 "--nu",
                 "0",
             ],
-            "--ny",
+            // A cross-field limit, reported on the second of the two.
+            "--nu: output lags ny and input lags nu are both 0",
         ),
         (&["--method", "ls"], "--output"),
     ];

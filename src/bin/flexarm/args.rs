@@ -6,11 +6,17 @@
 
 use flexarm::engine::arm::ArmParams;
 use flexarm::engine::params::{self, FieldError, Setup};
+use flexarm::engine::settings::Setting;
 use flexarm::engine::signal::ExcitationKind;
 
 /// "Beam length from the hub axis to the tip [m, 0.05..=5, default 0.96]".
 fn help(key: &str) -> String {
-    let f = params::field(key).expect("known key");
+    help_of(params::field(key).expect("known key"))
+}
+
+/// The help of a table row: its help text capitalised, then unit, valid
+/// range and default in brackets.
+pub fn help_of(f: &Setting) -> String {
     let mut h = String::new();
     let mut chars = f.help.chars();
     if let Some(c) = chars.next() {
@@ -22,7 +28,7 @@ fn help(key: &str) -> String {
     } else {
         format!("{}, ", f.unit)
     };
-    format!("{h} [{unit}{}, default {}]", f.range(), f.default)
+    format!("{h} [{unit}{}, default {}]", f.range(), f.default_text())
 }
 
 /// ARM options.
@@ -121,7 +127,7 @@ impl ExcitationArgs {
 }
 
 /// One line per error: "--length: length (m) must be a number in 0.05..=5, got 'abc'".
-fn report(errors: &[FieldError]) -> String {
+pub fn report(errors: &[FieldError]) -> String {
     errors
         .iter()
         .map(|e| format!("--{}: {}", e.key, e.message))

@@ -56,10 +56,6 @@ mod control;
 #[cfg(not(target_arch = "wasm32"))]
 mod identify;
 #[cfg(not(target_arch = "wasm32"))]
-mod identify_ga;
-#[cfg(not(target_arch = "wasm32"))]
-mod identify_nn;
-#[cfg(not(target_arch = "wasm32"))]
 mod modes;
 #[cfg(not(target_arch = "wasm32"))]
 mod simulate;

@@ -32,16 +32,14 @@ use serde::{Deserialize, Serialize};
 use super::engine::{Ga, GenerationStats};
 use super::objective::{ArxObjective, Coding, Fitness};
 use super::refine::{Lm, Residuals};
+use super::settings::{BOUNDS, ga_field};
 use super::{GaConfig, GaError};
 use crate::engine::ident::arx::ArxModel;
 use crate::engine::model::Lags;
 
-/// Largest ARX order accepted.
-pub const MAX_ORDER: usize = 50;
+pub use super::settings::{MAX_ORDER, MAX_REFINE};
 /// Largest input delay accepted, in samples.
 pub const MAX_DELAY: usize = 1000;
-/// Largest refinement interval / iteration count accepted.
-pub const MAX_REFINE: usize = 10_000;
 
 /// Settings of a GA ARX fit. The defaults are the page's and the CLI's.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -103,14 +101,12 @@ impl ArxGaConfig {
     /// Checks order, delay and the GA settings (the bounds are checked when
     /// the chromosome layout is built).
     pub fn validate(&self) -> Result<(), GaError> {
-        if !(1..=MAX_ORDER).contains(&self.order) {
-            return Err(GaError::OutOfRange {
-                field: "order",
-                value: self.order as f64,
-                min: 1.0,
-                max: MAX_ORDER as f64,
-                unit: "coefficients per polynomial",
-            });
+        for (key, v) in [
+            ("order", self.order as f64),
+            ("refine-every", self.refine_every as f64),
+            ("refine-iterations", self.refine_iterations as f64),
+        ] {
+            ga_field(key).check(v).map_err(GaError::Setting)?;
         }
         if self.delay > MAX_DELAY {
             return Err(GaError::OutOfRange {
@@ -121,26 +117,11 @@ impl ArxGaConfig {
                 unit: "samples",
             });
         }
-        for (field, v) in [
-            ("refine_every", self.refine_every),
-            ("refine_iterations", self.refine_iterations),
-        ] {
-            if !(1..=MAX_REFINE).contains(&v) {
-                return Err(GaError::OutOfRange {
-                    field,
-                    value: v as f64,
-                    min: 1.0,
-                    max: MAX_REFINE as f64,
-                    unit: if field == "refine_every" {
-                        "generations"
-                    } else {
-                        "iterations"
-                    },
-                });
-            }
-        }
         let (lo, hi) = self.bounds;
-        if !(lo.is_finite() && hi.is_finite() && lo < hi) {
+        for (row, v) in BOUNDS.iter().zip([lo, hi]) {
+            row.check(v).map_err(GaError::Setting)?;
+        }
+        if lo >= hi {
             return Err(GaError::InvalidBounds { index: 0, lo, hi });
         }
         self.ga.validate()
@@ -420,7 +401,10 @@ mod tests {
         };
         assert!(matches!(
             ArxGa::new(&u, &u, 0..100, &c),
-            Err(GaError::OutOfRange { field: "order", .. })
+            Err(GaError::Setting(crate::engine::settings::SettingError {
+                key: "order",
+                ..
+            }))
         ));
         let c = ArxGaConfig {
             bounds: (1.0, -1.0),

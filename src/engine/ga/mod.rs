@@ -27,6 +27,8 @@
 //! - [`refine`]: Levenberg–Marquardt refinement of the elite (memetic step)
 //! - [`lsq`]: allocation-free Householder QR and Cholesky solves
 //! - [`arx_fit`]: [`ArxGa`] and [`best_of_orders`]
+//! - [`settings`]: the table of the GA's settings ([`settings::GA_FIELDS`]);
+//!   [`forms`]: their text as an [`ArxGaConfig`] (page and CLI alike)
 //!
 //! Everything is deterministic for a seed (Xoshiro256++), allocation-free per
 //! generation after construction, and wasm-safe (no clock, no threads).
@@ -34,27 +36,27 @@
 pub mod arx_fit;
 pub mod chromosome;
 pub mod engine;
+pub mod forms;
 pub mod lsq;
 pub mod objective;
 pub mod operators;
 pub mod poles;
 pub mod refine;
+pub mod settings;
 
 use std::fmt;
 
 use serde::{Deserialize, Serialize};
+
+use crate::engine::settings::SettingError;
 
 pub use arx_fit::{ArxGa, ArxGaConfig, best_of_orders};
 pub use chromosome::Layout;
 pub use engine::{Ga, GenerationStats, Objective};
 pub use objective::{ArxObjective, Coding, Fitness};
 
-/// Largest population accepted (keeps the chromosome matrix within memory).
-pub const MAX_POPULATION: usize = 100_000;
-/// Largest generation budget accepted.
-pub const MAX_GENERATIONS: usize = 10_000_000;
-/// Largest number of bits per parameter (an f64 mantissa holds 52 exactly).
-pub const MAX_PRECISION: u32 = 52;
+use settings::ga_field;
+pub use settings::{MAX_GENERATIONS, MAX_POPULATION, MAX_PRECISION};
 
 /// Settings of the genetic algorithm. Defaults are the Sheffield toolbox's
 /// (`sga` demo and operator defaults).
@@ -108,65 +110,19 @@ impl Default for GaConfig {
 impl GaConfig {
     /// Checks every field against its allowed range.
     pub fn validate(&self) -> Result<(), GaError> {
-        let range = |field: &'static str, value: f64, min: f64, max: f64, unit: &'static str| {
-            if value.is_finite() && value >= min && value <= max {
-                Ok(())
-            } else {
-                Err(GaError::OutOfRange {
-                    field,
-                    value,
-                    min,
-                    max,
-                    unit,
-                })
-            }
-        };
-        range(
-            "population",
-            self.population as f64,
-            2.0,
-            MAX_POPULATION as f64,
-            "individuals",
-        )?;
-        range(
-            "generations",
-            self.generations as f64,
-            1.0,
-            MAX_GENERATIONS as f64,
-            "generations",
-        )?;
-        if !(self.generation_gap > 0.0 && self.generation_gap <= 1.0) {
-            return Err(GaError::OutOfRange {
-                field: "generation_gap",
-                value: self.generation_gap,
-                min: 0.0,
-                max: 1.0,
-                unit: "fraction of the population, above 0",
-            });
-        }
-        range(
-            "precision",
-            f64::from(self.precision),
-            1.0,
-            f64::from(MAX_PRECISION),
-            "bits per parameter",
-        )?;
-        range(
-            "selective_pressure",
-            self.selective_pressure,
-            1.0,
-            2.0,
-            "dimensionless",
-        )?;
-        range(
-            "crossover_rate",
-            self.crossover_rate,
-            0.0,
-            1.0,
-            "probability",
-        )?;
+        let mut rows = vec![
+            ("population", self.population as f64),
+            ("generations", self.generations as f64),
+            ("generation-gap", self.generation_gap),
+            ("precision", f64::from(self.precision)),
+            ("selective-pressure", self.selective_pressure),
+            ("crossover-rate", self.crossover_rate),
+        ];
         if let Some(pm) = self.mutation_rate {
-            range("mutation_rate", pm, 0.0, 1.0, "probability per bit")?;
+            rows.push(("mutation-rate", pm));
+        }
+        for (key, v) in rows {
+            ga_field(key).check(v).map_err(GaError::Setting)?;
         }
         Ok(())
     }
@@ -241,6 +197,9 @@ pub enum GaError {
         /// The text given.
         given: String,
     },
+    /// A setting of [`settings::GA_FIELDS`] outside its range, in the one
+    /// wording of [`crate::engine::settings::Setting::parse`].
+    Setting(SettingError),
 }
 
 impl fmt::Display for GaError {
@@ -281,6 +240,7 @@ impl fmt::Display for GaError {
                 f,
                 "ga fitness '{given}' is unknown; use 'osa' (one-step-ahead) or 'mpo' (free-run)"
             ),
+            Self::Setting(e) => write!(f, "{e}"),
             Self::UnknownCoding { given } => write!(
                 f,
                 "ga coding '{given}' is unknown; use 'poles' (stable pole coding) or 'coefficients' (the classic ARX coefficients)"

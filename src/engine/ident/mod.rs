@@ -9,12 +9,16 @@
 //!   iRprop−, Adam), one epoch per step
 //! - [`rbf`]: Gaussian RBF networks, centres by k-means or OLS, [`fit_rbf`]
 //! - [`any`]: [`AnyModel`] and the JSON [`ModelFile`]
+//! - [`settings`]: the tables of the lags, MLP and RBF settings; [`forms`]:
+//!   their text as an [`MlpConfig`] or [`RbfConfig`] (page and CLI alike)
 
 pub mod any;
 pub mod arx;
+pub mod forms;
 pub mod mlp;
 pub mod narx;
 pub mod rbf;
+pub mod settings;
 pub mod train;
 
 pub use any::{AnyModel, MODEL_FILE_FORMAT, MODEL_FILE_VERSION, ModelFile, ModelMeta};

@@ -19,6 +19,7 @@ use std::ops::Range;
 use serde::{Deserialize, Serialize};
 
 use crate::engine::model::Lags;
+use crate::engine::settings::SettingError;
 
 /// Widest regressor (`ny + nu`), and widest layer a network may have, so
 /// that prediction runs on stack buffers without allocating.
@@ -78,6 +79,9 @@ pub enum NnError {
         /// What is wrong, lowercase.
         what: String,
     },
+    /// A setting of a table (`ident::settings`) outside its range, in the
+    /// one wording of [`crate::engine::settings::Setting::parse`].
+    Setting(SettingError),
 }
 
 impl fmt::Display for NnError {
@@ -112,6 +116,7 @@ impl fmt::Display for NnError {
                 write!(f, "the {signal} is not finite at sample {index}")
             }
             NnError::Inconsistent { what } => write!(f, "{what}"),
+            NnError::Setting(e) => write!(f, "{e}"),
         }
     }
 }

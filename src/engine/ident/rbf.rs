@@ -29,10 +29,11 @@ use rand_xoshiro::Xoshiro256PlusPlus;
 use serde::{Deserialize, Serialize};
 
 use crate::engine::ident::narx::{MAX_WIDTH, NnError, Normalisation, Regressors, build_regressors};
+use crate::engine::ident::settings::{RBF_FIELDS, field};
 use crate::engine::model::{Lags, Predictor};
 
-/// Largest number of centres.
-pub const MAX_CENTRES: usize = 500;
+/// Largest number of centres (the row "centres" of `RBF_FIELDS`).
+pub use crate::engine::ident::settings::MAX_CENTRES;
 /// Largest number of OLS candidates.
 const MAX_CANDIDATES: usize = 500;
 
@@ -507,21 +508,8 @@ pub fn fit_rbf(
     cfg: &RbfConfig,
     estimation: Range<usize>,
 ) -> Result<RbfModel, NnError> {
-    if cfg.centres == 0 || cfg.centres > MAX_CENTRES {
-        return Err(NnError::OutOfRange {
-            field: "centres",
-            value: cfg.centres as f64,
-            min: 1.0,
-            max: MAX_CENTRES as f64,
-        });
-    }
-    if !(cfg.width.is_finite() && cfg.width >= 0.0 && cfg.width <= 1e6) {
-        return Err(NnError::OutOfRange {
-            field: "width",
-            value: cfg.width,
-            min: 0.0,
-            max: 1e6,
-        });
+    for (key, v) in [("centres", cfg.centres as f64), ("width", cfg.width)] {
+        field(RBF_FIELDS, key).check(v).map_err(NnError::Setting)?;
     }
     let extra = if cfg.linear {
         cfg.lags.ny + cfg.lags.nu
@@ -571,6 +559,7 @@ pub fn fit_rbf(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::engine::settings::SettingError;
 
     /// A target that is exactly an RBF network of the chosen centres is
     /// reproduced by the least-squares output layer.
@@ -620,10 +609,7 @@ mod tests {
         };
         assert!(matches!(
             fit_rbf(&u, &y, &cfg, 0..4),
-            Err(NnError::OutOfRange {
-                field: "centres",
-                ..
-            })
+            Err(NnError::Setting(SettingError { key: "centres", .. }))
         ));
         let cfg = RbfConfig {
             width: -1.0,
@@ -631,7 +617,7 @@ mod tests {
         };
         assert!(matches!(
             fit_rbf(&u, &y, &cfg, 0..4),
-            Err(NnError::OutOfRange { field: "width", .. })
+            Err(NnError::Setting(SettingError { key: "width", .. }))
         ));
     }
 }

@@ -6,6 +6,7 @@ use std::fmt;
 use serde::{Deserialize, Serialize};
 
 use crate::engine::ident::narx::{Activation, NnError};
+use crate::engine::ident::settings::{MLP_FIELDS, field};
 use crate::engine::model::Lags;
 
 /// Which optimiser [`MlpTrainer`] uses.
@@ -339,8 +340,19 @@ impl MlpConfig {
         self.starts * (self.epochs + free) + if linear { free } else { 0 }
     }
 
-    /// Checks every numeric setting against its range.
+    /// Checks every numeric setting against its range: the user's settings
+    /// against their rows of [`MLP_FIELDS`] (the page's and the CLI's
+    /// ranges), the internal ones (μ, goal, gradient) here.
     pub fn validate(&self) -> Result<(), NnError> {
+        for (key, v) in [
+            ("epochs", self.epochs as f64),
+            ("max-fail", self.max_fail as f64),
+            ("learning-rate", self.learning_rate),
+            ("starts", self.starts as f64),
+            ("free-run-epochs", self.free_run_epochs as f64),
+        ] {
+            field(MLP_FIELDS, key).check(v).map_err(NnError::Setting)?;
+        }
         fn range(field: &'static str, value: f64, min: f64, max: f64) -> Result<(), NnError> {
             if value.is_finite() && value >= min && value <= max {
                 Ok(())
@@ -353,18 +365,13 @@ impl MlpConfig {
                 })
             }
         }
-        range("epochs", self.epochs as f64, 1.0, 1e6)?;
         range("goal", self.goal, 0.0, f64::MAX)?;
         range("min_grad", self.min_grad, 0.0, f64::MAX)?;
         range("mu", self.mu, 1e-20, 1e20)?;
         range("mu_inc", self.mu_inc, 1.0 + 1e-9, 1e6)?;
         range("mu_dec", self.mu_dec, 1e-9, 1.0 - 1e-9)?;
         range("mu_max", self.mu_max, self.mu, 1e300)?;
-        range("max_fail", self.max_fail as f64, 0.0, 1e6)?;
         range("val_fraction", self.val_fraction, 0.0, 0.5)?;
-        range("learning_rate", self.learning_rate, 1e-12, 10.0)?;
-        range("starts", self.starts as f64, 1.0, 10.0)?;
-        range("free_run_epochs", self.free_run_epochs as f64, 0.0, 1e6)?;
         Ok(())
     }
 }

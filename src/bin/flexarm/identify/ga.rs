@@ -1,0 +1,136 @@
+//! `flexarm identify --method ga`: the GA options and the fit the identify
+//! command calls (`engine::ga::ArxGa`, Sheffield-toolbox GA on ARX
+//! coefficients, seed eq. 13).
+//!
+//! The model is ARX with ny = nu = --order (the --ny / --nu options are not
+//! used by this method) and the input delay of --delay. The fit runs on the
+//! estimation part; the report's history is the best SSE (data units) after
+//! each generation. Defaults are the engine's (`ArxGaConfig::default`) and
+//! the page's: pole coding, free-run fitness, refinement on.
+
+use flexarm::engine::ga::forms::ga_from_text;
+use flexarm::engine::ga::settings::{BOUNDS, ga_field};
+use flexarm::engine::ga::{ArxGa, ArxGaConfig, Coding, Fitness, GaError};
+use flexarm::engine::ident::AnyModel;
+
+use super::problem::{Fitted, ModelArgs, Problem, method_help, report};
+
+fn help(key: &str) -> String {
+    if key == "mutation-rate" {
+        let f = ga_field(key);
+        return format!("GA: {} [{}]", f.help, f.range());
+    }
+    method_help("GA", ga_field(key))
+}
+
+/// Options of the ga method: choices and switches parsed here, numbers as
+/// raw text read through `ga::settings`.
+#[derive(clap::Args, Clone, Debug)]
+pub struct GaArgs {
+    #[arg(long, value_name = "N", allow_hyphen_values = true, help = help("population"))]
+    pub population: Option<String>,
+    #[arg(long, value_name = "N", allow_hyphen_values = true, help = help("generations"))]
+    pub generations: Option<String>,
+    #[arg(long, value_name = "F", allow_hyphen_values = true, help = help("generation-gap"))]
+    pub generation_gap: Option<String>,
+    #[arg(long, value_name = "N", allow_hyphen_values = true, help = help("precision"))]
+    pub precision: Option<String>,
+    #[arg(long, value_name = "K", allow_hyphen_values = true, help = help("order"))]
+    pub order: Option<String>,
+    /// GA: what the chromosome codes: poles (the poles of A(q), stable by
+    /// construction, with the numerator B solved by least squares for each
+    /// candidate) or coefficients (the Sheffield classic: all ARX
+    /// coefficients, searched in whitened coordinates).
+    #[arg(long, value_name = "poles|coefficients", default_value = "poles")]
+    pub coding: String,
+    /// GA: error minimised: osa (one-step-ahead SSE, seed eq. 13) or mpo
+    /// (free-run / output-error SSE) [default: mpo with --coding poles, osa
+    /// with --coding coefficients].
+    #[arg(long, value_name = "osa|mpo")]
+    pub fitness: Option<String>,
+    #[arg(long, value_name = "LO,HI", allow_hyphen_values = true, help = format!(
+        "GA, --coding coefficients: search interval LO,HI of every whitened coordinate, in units of the RMS-normalised estimation output's norm ‖y‖ [each {}, LO < HI, default -1,1, which contains the least-squares fit]",
+        BOUNDS[0].range()
+    ))]
+    pub bounds: Option<String>,
+    /// GA: memetic refinement: Levenberg–Marquardt iterations on the best
+    /// individual every --refine-every generations (true) or none (false).
+    #[arg(long, value_name = "BOOL", default_value_t = true, action = clap::ArgAction::Set)]
+    pub refine: bool,
+    #[arg(long, value_name = "N", allow_hyphen_values = true, help = help("refine-every"))]
+    pub refine_every: Option<String>,
+    #[arg(long, value_name = "N", allow_hyphen_values = true, help = help("refine-iterations"))]
+    pub refine_iterations: Option<String>,
+    /// GA, --coding poles: start one individual at the poles of the
+    /// least-squares ARX fit of the same order (reflected into the unit
+    /// circle if unstable) (true) or start all at random (false).
+    #[arg(long, value_name = "BOOL", default_value_t = true, action = clap::ArgAction::Set)]
+    pub ls_start: bool,
+    /// GA: Gray-code the chromosomes (true) or plain binary (false).
+    #[arg(long, value_name = "BOOL", default_value_t = true, action = clap::ArgAction::Set)]
+    pub gray: bool,
+    #[arg(long, value_name = "SP", allow_hyphen_values = true, help = help("selective-pressure"))]
+    pub selective_pressure: Option<String>,
+    #[arg(long, value_name = "P", allow_hyphen_values = true, help = help("crossover-rate"))]
+    pub crossover_rate: Option<String>,
+    #[arg(long, value_name = "P", allow_hyphen_values = true, help = help("mutation-rate"))]
+    pub mutation_rate: Option<String>,
+}
+
+impl GaArgs {
+    /// The text of option `key` of the table, if given.
+    fn text(&self, key: &str) -> Option<String> {
+        match key {
+            "population" => self.population.clone(),
+            "generations" => self.generations.clone(),
+            "generation-gap" => self.generation_gap.clone(),
+            "precision" => self.precision.clone(),
+            "order" => self.order.clone(),
+            "bounds" => self.bounds.clone(),
+            "refine-every" => self.refine_every.clone(),
+            "refine-iterations" => self.refine_iterations.clone(),
+            "selective-pressure" => self.selective_pressure.clone(),
+            "crossover-rate" => self.crossover_rate.clone(),
+            "mutation-rate" => self.mutation_rate.clone(),
+            _ => None,
+        }
+    }
+}
+
+/// The validated engine configuration of these options (the input delay
+/// and the seed from `m`); the numbers are read by the engine's
+/// `ga::forms`, as the page's fields are.
+pub fn config(args: &GaArgs, m: &ModelArgs) -> Result<ArxGaConfig, String> {
+    let coding: Coding = args
+        .coding
+        .parse()
+        .map_err(|e: GaError| format!("option '--coding': {e}"))?;
+    let fitness: Fitness = match &args.fitness {
+        Some(text) => text
+            .parse()
+            .map_err(|e: GaError| format!("option '--fitness': {e}"))?,
+        None => coding.default_fitness(),
+    };
+    let mut base = ArxGaConfig {
+        coding,
+        fitness,
+        refine: args.refine,
+        ls_start: args.ls_start,
+        ..ArxGaConfig::default()
+    };
+    base.ga.gray = args.gray;
+    let text = |k: &str| args.text(k).or_else(|| m.text(k));
+    let cfg = ga_from_text(&text, &base).map_err(|e| report(&e))?;
+    cfg.validate().map_err(|e| format!("method 'ga': {e}"))?;
+    Ok(cfg)
+}
+
+/// `ga`: GA-fitted ARX of order --order on the estimation part.
+pub fn fit_ga(p: &Problem<'_>, cfg: &ArxGaConfig) -> Result<Fitted, String> {
+    let mut ga = ArxGa::new(p.u, p.y, 0..p.split, cfg).map_err(|e| format!("method 'ga': {e}"))?;
+    ga.run();
+    let model = ga.model();
+    let history = ga.history();
+    let json = p.model_json("ga", AnyModel::Arx(model.clone()), &history);
+    Ok((Box::new(model), history, json))
+}
