@@ -309,7 +309,9 @@ fn refinement_runs_on_schedule_and_only_helps() {
 
 // ------------------------------------------------------ the measured arm
 
-fn daisy() -> (Vec<f64>, Vec<f64>) {
+/// The DaISy robot arm's torque and acceleration (env `FLEXARM_DAISY`, default
+/// `~/.cache/flexarm-data/robot_arm.csv`).
+pub(crate) fn daisy() -> (Vec<f64>, Vec<f64>) {
     let path = std::env::var("FLEXARM_DAISY").unwrap_or_else(|_| {
         format!(
             "{}/.cache/flexarm-data/robot_arm.csv",

@@ -24,7 +24,8 @@
 use flexarm::engine::data::DataSet;
 use flexarm::engine::ident::arx::{ArxModel, fit_least_squares};
 use flexarm::engine::ident::narx::Activation;
-use flexarm::engine::ident::train::{InitKind, MlpConfig, MlpFit, MlpTrainer, Selection, Training};
+use flexarm::engine::ident::train::{MlpConfig, MlpFit, MlpTrainer, Training};
+use flexarm::engine::ident::{RbfConfig, fit_rbf};
 use flexarm::engine::model::Lags;
 use flexarm::engine::params::Setup;
 use flexarm::engine::signal::resample;
@@ -153,9 +154,15 @@ fn default_mlp(u: &[f64], y: &[f64], cfg: &MlpConfig) -> (Evaluation, String) {
 ///
 /// | output, lags          | LS RRSE  | MLP RRSE | MLP / LS |
 /// |-----------------------|----------|----------|----------|
-/// | end acceleration, 10  | 0.00388  | 0.00295  | 0.760    |
+/// | end acceleration, 10  | 0.00388  | 0.00239  | 0.614    |
 /// | end deflection, 10    | 0.00258  | 0.00054  | 0.210    |
 /// | hub velocity, 12      | 0.00338  | 0.00338  | 1 (LS kept) |
+///
+/// End acceleration: 0.760 while the free-run phase stopped on patience
+/// (6 validation failures, at epoch 8); its validation best is at epoch
+/// 29. The issue's 0.6 is not reached: the linear output-error optimum of
+/// these lags on every estimation row is 0.67× LS (an offline LM fit), so
+/// what is left is regularisation by early stopping, not structure.
 ///
 /// Hub velocity: the fine-tuned model free-ran the validation rows 20×
 /// better but moved the integrator's pole to 1.00997, and the pole check
@@ -166,7 +173,7 @@ fn default_mlp_free_runs_better_than_least_squares() {
     let d = default_data();
     let u = d.column("torque").unwrap();
     for (name, n, most) in [
-        ("end_acceleration", 10, 0.8),
+        ("end_acceleration", 10, 0.65),
         ("end_deflection", 10, 0.3),
         ("hub_velocity", 12, 1.0),
     ] {
@@ -270,42 +277,27 @@ fn mlp_shapes_are_never_worse_than_least_squares() {
     assert!(fit(&ev) >= fit(&reference) - FIT_ROUNDING);
 }
 
-/// Prints the table of the module docs (run with `--ignored --nocapture`).
+/// Issue #13: the default RBF network (OLS centres with the linear ARX
+/// terms) is never worse than least squares of the same lags: where no
+/// Gaussian layer beats the linear terms alone on the validation free run,
+/// the linear terms are the model and its source says so. Its linear
+/// terms carry a constant that `ls` has not, hence a relative allowance of
+/// 1e-3 (measured: 0.99995, 0.9994 and 0.90 × LS, all three floors).
 #[test]
-#[ignore]
-fn mlp_fit_table() {
-    each_output(|name, n, u, y, split, l, reference| {
-        eprintln!("{name} {n}/{n}: LS {:.4} %", fit(reference));
-        for (hidden, act) in [
-            (vec![3], Activation::Tanh),
-            (vec![5], Activation::Tanh),
-            (vec![8], Activation::Tanh),
-            (vec![5, 5], Activation::Tanh),
-            (vec![5], Activation::Logistic),
-        ] {
-            for init in [InitKind::LeastSquares, InitKind::Random] {
-                for selection in [Selection::FreeRun, Selection::OneStep] {
-                    let cfg = MlpConfig {
-                        lags: l,
-                        activations: vec![act; hidden.len()],
-                        hidden: hidden.clone(),
-                        init,
-                        selection,
-                        ..MlpConfig::default()
-                    };
-                    let mut t = MlpTrainer::new(u, y, &cfg, 0..split).expect("training starts");
-                    let reps = t.run();
-                    let ev = evaluate(&t.model(), u, y, split, 20);
-                    eprintln!(
-                        "  {hidden:?} {act} init {init} sel {selection}: {:.4} % (MLP - LS {:+.3e} %, epochs {}, kept {}, {:?})",
-                        fit(&ev),
-                        fit(&ev) - fit(reference),
-                        reps.len(),
-                        t.best_epoch(),
-                        reps.last().unwrap().stop
-                    );
-                }
-            }
+fn default_rbf_is_never_worse_than_least_squares() {
+    each_output(|name, n, u, y, split, _, reference| {
+        let cfg = RbfConfig {
+            lags: lags(n),
+            ..RbfConfig::default()
+        };
+        let m = fit_rbf(u, y, &cfg, 0..split).expect("RBF fits");
+        let ev = evaluate(&m, u, y, split, 20);
+        let ratio = ev.test.mpo.rrse / reference.test.mpo.rrse;
+        eprintln!("{name} {n}/{n}: RBF / LS {ratio:.4}; {}", m.source);
+        assert!(!ev.mpo_diverged);
+        assert!(ratio <= 1.001, "{name}: RBF / LS = {ratio}");
+        if m.weights.is_empty() {
+            assert!(m.source.contains("least squares kept"), "{}", m.source);
         }
     });
 }
@@ -329,42 +321,34 @@ fn each_output(mut f: impl FnMut(&str, usize, &[f64], &[f64], usize, Lags, &Eval
     }
 }
 
+/// Issue #13 on the measured DaISy robot arm (1024 samples, first half
+/// estimates, lags 8; the data are not in the repository, see README):
+/// the default MLP at most 0.85× and the default RBF at most 1× the LS
+/// test free-run RRSE. Measured: MLP 0.775, 0.836, 0.739 (seeds 1–3),
+/// RBF 0.726.
 #[test]
-#[ignore]
-fn mlp_seed_sweep() {
-    each_output(|name, _, u, y, split, l, reference| {
-        for selection in [Selection::FreeRun, Selection::OneStep] {
-            let mut worst = f64::INFINITY;
-            let mut moved = 0;
-            for seed in 1..=8 {
-                for hidden in [vec![3], vec![5], vec![8], vec![5, 5]] {
-                    let cfg = MlpConfig {
-                        lags: l,
-                        activations: vec![Activation::Tanh; hidden.len()],
-                        hidden,
-                        init: InitKind::LeastSquares,
-                        selection,
-                        seed,
-                        ..MlpConfig::default()
-                    };
-                    let mut t = MlpTrainer::new(u, y, &cfg, 0..split).unwrap();
-                    t.run();
-                    let ev = evaluate(&t.model(), u, y, split, 20);
-                    worst = worst.min(fit(&ev) - fit(reference));
-                    if t.best_epoch() > 0 {
-                        moved += 1;
-                        eprintln!(
-                            "  {name} {selection} seed {seed} {:?}: kept {} diff {:+.3e}",
-                            cfg.hidden,
-                            t.best_epoch(),
-                            fit(&ev) - fit(reference)
-                        );
-                    }
-                }
-            }
-            eprintln!(
-                "{name} {selection}: worst MLP - LS {worst:+.3e} %, {moved}/32 kept a trained epoch"
-            );
-        }
-    });
+#[ignore = "needs the DaISy robot arm data (FLEXARM_DAISY)"]
+fn measured_arm_networks_beat_least_squares() {
+    let (u, y) = crate::ga_models::daisy();
+    let split = u.len() / 2;
+    let (_, reference) = ls(&u, &y, lags(8));
+    for seed in [1, 2, 3] {
+        let cfg = MlpConfig {
+            lags: lags(8),
+            seed,
+            ..MlpConfig::default()
+        };
+        let (ev, won) = default_mlp(&u, &y, &cfg);
+        let ratio = ev.test.mpo.rrse / reference.test.mpo.rrse;
+        eprintln!("DaISy MLP seed {seed}: MLP / LS {ratio:.3}; {won}");
+        assert!(ratio <= 0.85, "seed {seed}: {ratio}");
+    }
+    let cfg = RbfConfig {
+        lags: lags(8),
+        ..RbfConfig::default()
+    };
+    let m = fit_rbf(&u, &y, &cfg, 0..split).expect("RBF fits");
+    let ratio = evaluate(&m, &u, &y, split, 20).test.mpo.rrse / reference.test.mpo.rrse;
+    eprintln!("DaISy RBF: RBF / LS {ratio:.3}; {}", m.source);
+    assert!(ratio <= 1.0, "{ratio}");
 }

@@ -143,9 +143,11 @@ impl RbfModel {
                 "rbf regressor width ny + nu = {w} is outside 1..={MAX_WIDTH}"
             ));
         }
-        if m == 0 || m > MAX_CENTRES {
+        // No centre at all is the least-squares floor: linear terms only.
+        let least = if self.linear.is_empty() { 1 } else { 0 };
+        if m < least || m > MAX_CENTRES {
             return bad(format!(
-                "rbf has {m} centres, 1..={MAX_CENTRES} are allowed"
+                "rbf has {m} centres, {least}..={MAX_CENTRES} are allowed"
             ));
         }
         if self.centres.len() != m * w {
@@ -501,7 +503,9 @@ const WIDTH_FACTORS: [f64; 5] = [0.5, 1.0, 2.0, 3.0, 5.0];
 /// Width `0` (auto): each of [`WIDTH_FACTORS`] × the mean nearest-centre
 /// distance is fitted on the first 70 % of the estimation rows and scored
 /// by the free run of the remaining 30 % (run from the first row); the
-/// best is refitted on every estimation row.
+/// best is refitted on every estimation row. With linear terms, the linear
+/// terms alone (least squares) are scored the same way, and kept, without
+/// any centre, when the Gaussian layer does not beat them.
 pub fn fit_rbf(
     u: &[f64],
     y: &[f64],
@@ -525,33 +529,54 @@ pub fn fit_rbf(
         CentreSelection::Ols => ols_select(&reg, rows, cfg.centres, width, cfg.linear),
     };
     let n_fit = n - (n as f64 * WIDTH_VALIDATION).floor() as usize;
-    let width = if cfg.width > 0.0 {
-        cfg.width
-    } else if n_fit < n && n_fit > cfg.centres + extra + 1 {
-        let base = auto_width(&km, w) / AUTO_WIDTH_FACTOR;
-        let mut best = (f64::INFINITY, base * AUTO_WIDTH_FACTOR);
-        for f in WIDTH_FACTORS {
-            let s = base * f;
-            if let Ok(m) = solve_output(&reg, n_fit, centres_for(n_fit, s), s, cfg.linear, cfg.lags)
-            {
-                let score = free_run_sse(&m, &reg, n_fit, n);
-                if score < best.0 {
-                    best = (score, s);
-                }
-            }
-        }
-        best.1
-    } else {
-        auto_width(&km, w)
+    let judged = n_fit < n && n_fit > cfg.centres + extra + 1;
+    // Validation free-run SSE of each width tried, fitted on the first rows.
+    let score_of = |s: f64| {
+        solve_output(&reg, n_fit, centres_for(n_fit, s), s, cfg.linear, cfg.lags)
+            .map_or(f64::INFINITY, |m| free_run_sse(&m, &reg, n_fit, n))
     };
-    let mut model = solve_output(&reg, n, centres_for(n, width), width, cfg.linear, cfg.lags)?;
-    model.source = format!(
-        "rbf {} centres ({}){}, width {width:.4}, seed {}",
-        model.weights.len(),
-        cfg.selection,
-        if cfg.linear { " with linear terms" } else { "" },
-        cfg.seed
-    );
+    let (width, score) = if cfg.width > 0.0 {
+        let score = if judged { score_of(cfg.width) } else { 0.0 };
+        (cfg.width, score)
+    } else if judged {
+        let base = auto_width(&km, w) / AUTO_WIDTH_FACTOR;
+        WIDTH_FACTORS
+            .iter()
+            .map(|f| (base * f, score_of(base * f)))
+            .fold((base * AUTO_WIDTH_FACTOR, f64::INFINITY), |best, c| {
+                if c.1 < best.1 { c } else { best }
+            })
+    } else {
+        (auto_width(&km, w), 0.0)
+    };
+    // The least-squares floor: the linear terms alone (the ARX of the same
+    // lags, with a constant) scored on the same validation rows. When no
+    // Gaussian layer beats them there, they are the model, so the network
+    // with linear terms is never worse than least squares on validation.
+    let linear_wins = cfg.linear
+        && judged
+        && solve_output(&reg, n_fit, Vec::new(), width, true, cfg.lags)
+            .is_ok_and(|m| free_run_sse(&m, &reg, n_fit, n) <= score);
+    let centres = if linear_wins {
+        Vec::new()
+    } else {
+        centres_for(n, width)
+    };
+    let mut model = solve_output(&reg, n, centres, width, cfg.linear, cfg.lags)?;
+    model.source = if linear_wins {
+        format!(
+            "rbf: least squares kept (no {} Gaussian layer of {} centres beat the linear terms alone on the validation free run), seed {}",
+            cfg.selection, cfg.centres, cfg.seed
+        )
+    } else {
+        format!(
+            "rbf {} centres ({}){}, width {width:.4}, seed {}",
+            model.weights.len(),
+            cfg.selection,
+            if cfg.linear { " with linear terms" } else { "" },
+            cfg.seed
+        )
+    };
     model.validate()?;
     Ok(model)
 }

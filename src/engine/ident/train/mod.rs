@@ -30,9 +30,10 @@
 //!
 //! Rows: the estimation part's regressors, of which the last `val_fraction`
 //! (default 30 %) are validation rows, never trained on, that keep the best
-//! weights and stop each phase early (`max_fail` epochs without a new
-//! best): the one-step phase by their one-step SSE (MATLAB's early
-//! stopping), the free-run phase and the choice between starts by
+//! weights: the one-step phase by their one-step SSE, stopped early after
+//! `max_fail` epochs without a new best (MATLAB's early stopping); the
+//! free-run phase, which runs its whole `free_run_epochs` budget because
+//! its validation error is not monotone, and the choice between starts by
 //! [`Selection`] (default their free-run SSE, the run started at the first
 //! estimation row, so it judges the end of a run as long as the
 //! estimation part). The least-squares start is fitted on the training
@@ -46,7 +47,7 @@
 //!
 //! Stopping rules: `epochs` (one-step phase) or `free_run_epochs` reached,
 //! training SSE ≤ `goal`, `‖∇SSE‖ < min_grad`, `μ > mu_max` (LM only),
-//! `max_fail` validation failures.
+//! `max_fail` validation failures (one-step phase only).
 
 pub mod config;
 pub mod fit;

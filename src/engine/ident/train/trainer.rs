@@ -609,7 +609,16 @@ impl MlpTrainer {
         if stop.is_none() {
             if self.sse <= self.cfg.goal {
                 stop = Some(StopReason::Goal);
-            } else if has_val && self.cfg.max_fail > 0 && self.fails >= self.cfg.max_fail {
+            } else if has_val
+                && self.phase == Training::OneStep
+                && self.cfg.max_fail > 0
+                && self.fails >= self.cfg.max_fail
+            {
+                // Only the one-step phase stops on patience. The free-run
+                // validation error is not monotone along the descent (the
+                // default end-acceleration fine-tuning had its best epoch
+                // at 29, after more than 6 failures in a row), so the
+                // free-run phase runs its budget and keeps its best epoch.
                 stop = Some(StopReason::ValidationFailures);
             } else if self.epoch >= self.epoch_limit {
                 stop = Some(StopReason::Epochs);
