@@ -8,6 +8,11 @@
 //! - `nn/mlp/rprop/...` and `nn/mlp/adam/...`: 100 epochs of the others.
 //! - `nn/rbf/{kmeans,ols}/centres=30,n=3000`: one RBF fit.
 //! - `nn/mlp/mpo/n=3000`: a 3000-sample free run of a trained model.
+//! - `nn/fit/{mlp,rbf}/default,...`: the defaults a user gets (`MlpFit`:
+//!   every start, one-step then free-run training, the winner; `fit_rbf`
+//!   with OLS centres, linear terms and the width search) on the default
+//!   simulated data (978 samples, first half estimates), end acceleration,
+//!   ny = nu = 10, the page's default. Target (issue 13) ≤ 1 s.
 //!
 //! Data: a seeded uniform input in [-1, 1] through the nonlinear NARX system
 //! y(t) = 0.5 y(t-1) + u(t-1) - 0.3 u(t-1)² + small noise; built outside the
@@ -17,9 +22,11 @@ use std::hint::black_box;
 
 use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
 use flexarm::engine::ident::{
-    CentreSelection, MlpConfig, MlpTrainer, RbfConfig, TrainerKind, fit_rbf,
+    CentreSelection, MlpConfig, MlpFit, MlpTrainer, RbfConfig, TrainerKind, fit_rbf,
 };
 use flexarm::engine::model::Lags;
+use flexarm::engine::params::Setup;
+use flexarm::engine::simulate::simulate;
 use flexarm::engine::validation::predict::model_predicted;
 use rand::{RngExt, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;
@@ -106,6 +113,40 @@ fn bench(c: &mut Criterion) {
             b.iter(|| black_box(fit_rbf(black_box(&u), &y, &cfg, 0..n).unwrap()))
         });
     }
+    g.finish();
+
+    let d = simulate(&Setup::default())
+        .expect("the preset simulates")
+        .data;
+    let (u, y) = (
+        d.column("torque").unwrap(),
+        d.column("end_acceleration").unwrap(),
+    );
+    let split = u.len() / 2;
+    let lags = Lags {
+        ny: 10,
+        nu: 10,
+        delay: 1,
+    };
+    let mut g = c.benchmark_group("nn/fit");
+    g.sample_size(10);
+    let mlp = MlpConfig {
+        lags,
+        ..MlpConfig::default()
+    };
+    g.bench_function("mlp/default,end_acceleration,ny=nu=10,n=978", |b| {
+        b.iter(|| {
+            let mut f = MlpFit::new(u, y, &mlp, 0..split).unwrap();
+            black_box(f.run().len())
+        })
+    });
+    let rbf = RbfConfig {
+        lags,
+        ..RbfConfig::default()
+    };
+    g.bench_function("rbf/default,end_acceleration,ny=nu=10,n=978", |b| {
+        b.iter(|| black_box(fit_rbf(u, y, &rbf, 0..split).unwrap()))
+    });
     g.finish();
 }
 
