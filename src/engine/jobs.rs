@@ -217,9 +217,15 @@ impl Job {
             Runner::Rbf(cfg) => match fit_rbf(&self.request.u, &self.request.y, cfg, range.clone())
             {
                 Ok(m) => {
+                    // Where the linear terms alone won, the page says so.
+                    let note = if m.weights.is_empty() {
+                        m.source.clone()
+                    } else {
+                        String::new()
+                    };
                     let model = AnyModel::Rbf(m);
                     let sse = osa_sse(&model, &self.request, range.clone());
-                    Err((model, vec![sse], String::new()))
+                    Err((model, vec![sse], note))
                 }
                 Err(e) => Ok(JobEvent::Failed {
                     message: e.to_string(),
@@ -559,5 +565,49 @@ mod tests {
             file.meta.training,
             Some(crate::engine::ident::Training::FreeRun)
         );
+    }
+
+    /// Where the RBF's linear terms alone win (linear data, where the
+    /// Gaussian units only overfit), the finished event says so and the
+    /// model file carries no centre.
+    #[test]
+    fn an_rbf_that_keeps_least_squares_says_so() {
+        let mut y = vec![0.0; 400];
+        use rand::{RngExt, SeedableRng};
+        use rand_xoshiro::Xoshiro256PlusPlus;
+        let mut rng = Xoshiro256PlusPlus::seed_from_u64(2);
+        let u: Vec<f64> = (0..400).map(|_| rng.random_range(-1.0..1.0)).collect();
+        // Equation noise the Gaussian units can only overfit.
+        let mut rng = Xoshiro256PlusPlus::seed_from_u64(3);
+        for t in 2..400 {
+            y[t] = 1.2 * y[t - 1] - 0.5 * y[t - 2] + u[t - 1] + 0.2 * rng.random_range(-1.0..1.0);
+        }
+        let request = JobRequest {
+            kind: JobKind::Rbf(RbfConfig {
+                lags: crate::engine::model::Lags {
+                    ny: 2,
+                    nu: 1,
+                    delay: 1,
+                },
+                ..RbfConfig::default()
+            }),
+            u,
+            y,
+            estimation: (0, 200),
+            meta: ModelMeta::default(),
+        };
+        let finished = Job::new(request).expect("starts").run();
+        let JobEvent::Finished {
+            model_json, note, ..
+        } = finished
+        else {
+            panic!("job failed: {finished:?}");
+        };
+        assert!(note.contains("least squares kept"), "{note}");
+        let file = ModelFile::from_json(&model_json).expect("a valid model file");
+        let AnyModel::Rbf(m) = file.model else {
+            panic!("not an RBF model");
+        };
+        assert!(m.weights.is_empty() && m.linear.len() == 3);
     }
 }
