@@ -11,7 +11,7 @@ use serde::{Deserialize, Serialize};
 use crate::engine::ga::{ArxGa, ArxGaConfig, ArxObjective};
 use crate::engine::ident::arx::fit_least_squares;
 use crate::engine::ident::{
-    AnyModel, MlpConfig, MlpFit, ModelFile, ModelMeta, RbfConfig, Training, fit_rbf,
+    AnyModel, Method, MlpConfig, MlpFit, ModelFile, ModelMeta, RbfConfig, Training, fit_rbf,
 };
 use crate::engine::model::Predictor;
 use crate::engine::validation::one_step_ahead;
@@ -28,6 +28,17 @@ pub enum JobKind {
         cfg: ArxGaConfig,
         lowest: usize,
     },
+}
+
+impl JobKind {
+    /// The identification method of this job.
+    pub fn method(&self) -> Method {
+        match self {
+            JobKind::Mlp(_) => Method::Mlp,
+            JobKind::Rbf(_) => Method::Rbf,
+            JobKind::Ga(_) | JobKind::GaOrders { .. } => Method::Ga,
+        }
+    }
 }
 
 /// A whole job: what to fit, on which data.

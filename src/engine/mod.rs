@@ -1,7 +1,8 @@
 //! The numerical core. Everything here builds and tests natively and in wasm;
 //! nothing here touches the web, a clock, a global RNG or the file system.
 //!
-//! - [`settings`]: one definition of every numeric setting and its parsing
+//! - [`settings`]: one definition of every numeric setting and its parsing;
+//!   [`choice`]: the one convention of the choice enums
 //! - [`params`]: user text → validated arm, simulation and excitation settings
 //! - [`arm`]: the arm model, the FD solver, analytic natural frequencies
 //! - [`signal`]: excitations, anti-alias resampling, spectra, statistics
@@ -17,6 +18,7 @@
 //! - [`sweep`]: parameter sweeps: analytic and FD-measured modes against payload, hub inertia, …
 
 pub mod arm;
+pub mod choice;
 pub mod control;
 pub mod data;
 pub mod ga;

@@ -84,7 +84,7 @@ pub struct TrainedModel {
     pub name: String,
     /// The model file (ident::ModelFile) as JSON.
     pub file_json: String,
-    pub method: String,
+    pub method: crate::engine::ident::Method,
     pub output: String,
     pub history: Vec<f64>,
     /// The data set it was identified on (file name or "simulation (…)").

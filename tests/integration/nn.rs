@@ -460,7 +460,7 @@ fn round_trip(max_ulps: u64) {
         let file = ModelFile::new(
             model,
             ModelMeta {
-                method: "mlp".into(),
+                method: flexarm::engine::ident::Method::Mlp,
                 output: "end_acceleration".into(),
                 input: "torque".into(),
                 source: "test".into(),
@@ -516,7 +516,7 @@ fn model_files_without_init_still_import() {
     let file = ModelFile::new(
         sample_models().remove(0),
         ModelMeta {
-            method: "mlp".into(),
+            method: flexarm::engine::ident::Method::Mlp,
             trainer: Some(TrainerKind::Rprop),
             init: Some(InitKind::Random),
             selection: Some(Selection::FreeRun),

@@ -231,8 +231,9 @@ fn option_text(c: &IdentCase, text: &str) -> String {
     }
 }
 
-/// The page's side: the engine's `*_from_text`, the one reader of the NN
-/// and GA fields' text (the only text given here).
+/// The page's side: the NN and GA fields are `NumberSetting::of(row)`, whose
+/// check is the row's `parse`; read here through the engine's `*_from_text`
+/// (the rows' `parse` plus the cross-field limits), the only text given.
 fn page_errors(c: &IdentCase, key: &'static str, text: &str) -> Vec<SettingError> {
     let t = |k: &str| (k == key).then(|| text.to_string());
     let errors = match c.method {

@@ -256,7 +256,14 @@ fn unstable_model_is_reported_diverged_with_finite_metrics() {
     assert!(ev.mpo_diverged);
     assert!(ev.mpo.iter().all(|v| v.is_finite()));
     assert!(ev.test.mpo.rrse.is_finite() && ev.test.mpo.rrse > 10.0);
-    let r = Report::new("ls", "y", "u", m.lags, &ev, vec![]);
+    let r = Report::new(
+        flexarm::engine::ident::Method::Ls,
+        "y",
+        "u",
+        m.lags,
+        &ev,
+        vec![],
+    );
     let v = serde_json::to_value(&r).unwrap();
     assert_eq!(v["mpo_diverged"], true);
 }

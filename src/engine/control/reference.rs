@@ -29,8 +29,9 @@
 
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
-use std::fmt;
-use std::str::FromStr;
+
+pub use crate::engine::choice::ParseChoiceError;
+use crate::engine::choice::choice;
 
 /// The shape of the reference move.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -56,72 +57,6 @@ pub enum ShaperKind {
     Zv,
     /// Zero vibration and derivative: three impulses.
     Zvd,
-}
-
-/// A name that is none of the choices of an option.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct ParseChoiceError {
-    /// The option, e.g. "reference".
-    pub option: &'static str,
-    /// The allowed keys, e.g. "step, smooth, bang-bang".
-    pub allowed: &'static str,
-    /// What was given.
-    pub got: String,
-}
-
-impl fmt::Display for ParseChoiceError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(
-            f,
-            "{} must be one of {}, got '{}'",
-            self.option, self.allowed, self.got
-        )
-    }
-}
-
-impl std::error::Error for ParseChoiceError {}
-
-macro_rules! choice {
-    ($ty:ident, $option:literal, $allowed:literal, [$(($v:ident, $key:literal, $label:literal)),*]) => {
-        impl $ty {
-            /// Every choice, in the order the page lists them.
-            pub const ALL: &'static [$ty] = &[$($ty::$v),*];
-
-            /// CLI / JSON key.
-            pub fn key(self) -> &'static str {
-                match self { $($ty::$v => $key),* }
-            }
-
-            /// Label on the page.
-            pub fn label(self) -> &'static str {
-                match self { $($ty::$v => $label),* }
-            }
-        }
-
-        impl fmt::Display for $ty {
-            fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-                f.write_str(self.key())
-            }
-        }
-
-        impl FromStr for $ty {
-            type Err = ParseChoiceError;
-
-            /// Accepts the key or the label, case-insensitively.
-            fn from_str(s: &str) -> Result<$ty, ParseChoiceError> {
-                let t = s.trim();
-                $ty::ALL
-                    .iter()
-                    .copied()
-                    .find(|k| t.eq_ignore_ascii_case(k.key()) || t.eq_ignore_ascii_case(k.label()))
-                    .ok_or_else(|| ParseChoiceError {
-                        option: $option,
-                        allowed: $allowed,
-                        got: t.to_string(),
-                    })
-            }
-        }
-    };
 }
 
 choice!(

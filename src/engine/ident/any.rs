@@ -15,6 +15,8 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::engine::choice::choice;
+
 use crate::engine::ident::arx::ArxModel;
 use crate::engine::ident::mlp::MlpModel;
 use crate::engine::ident::narx::{MAX_WIDTH, NnError};
@@ -103,12 +105,62 @@ impl Predictor for AnyModel {
     }
 }
 
+/// The identification method a model came from; in JSON its key ("mlp"),
+/// read through the one parser of the choice (smaller in wasm than a
+/// derived enum visitor).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(try_from = "String", into = "&'static str")]
+pub enum Method {
+    /// Least-squares ARX, the reference (the default only fills a
+    /// hand-written file without `method`: written files always have one).
+    #[default]
+    Ls,
+    /// NARX multilayer perceptron.
+    Mlp,
+    /// NARX radial basis function network.
+    Rbf,
+    /// GA-fitted ARX.
+    Ga,
+}
+
+choice!(
+    Method,
+    "method",
+    "mlp, rbf, ga, ls",
+    [
+        (Mlp, "mlp", "MLP"),
+        (Rbf, "rbf", "RBF"),
+        (Ga, "ga", "GA"),
+        (Ls, "ls", "LS")
+    ]
+);
+
+impl TryFrom<String> for Method {
+    type Error = crate::engine::choice::ParseChoiceError;
+    fn try_from(s: String) -> Result<Method, Self::Error> {
+        s.parse()
+    }
+}
+
+impl From<Method> for &'static str {
+    fn from(m: Method) -> &'static str {
+        m.key()
+    }
+}
+
+impl Method {
+    /// A neural network (MLP or RBF): the NN section's methods.
+    pub fn is_network(self) -> bool {
+        matches!(self, Method::Mlp | Method::Rbf)
+    }
+}
+
 /// Where a model came from.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, Default)]
 #[serde(default)]
 pub struct ModelMeta {
-    /// Identification method ("ls", "ga", "mlp", "rbf").
-    pub method: String,
+    /// Identification method (`"ls"`, `"ga"`, `"mlp"`, `"rbf"` in the file).
+    pub method: Method,
     /// Output column name.
     pub output: String,
     /// Input column name.

@@ -21,7 +21,7 @@ pub mod rbf;
 pub mod settings;
 pub mod train;
 
-pub use any::{AnyModel, MODEL_FILE_FORMAT, MODEL_FILE_VERSION, ModelFile, ModelMeta};
+pub use any::{AnyModel, MODEL_FILE_FORMAT, MODEL_FILE_VERSION, Method, ModelFile, ModelMeta};
 pub use mlp::{DenseLayer, MlpModel, Net, NetBuffers};
 pub use narx::{Activation, NnError, Normalisation, Normaliser, Regressors, build_regressors};
 pub use rbf::{CentreSelection, RbfConfig, RbfModel, fit_rbf};

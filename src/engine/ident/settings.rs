@@ -70,7 +70,7 @@ pub const NETWORK_SEED: Setting = row(
     4_294_967_295.0,
     true,
     1.0,
-    "seed of the method's random generator (initial weights, k-means, GA population)",
+    "seed of the random weights, k-means and GA population",
 );
 
 /// Neurons of hidden layer 1, 2, 3 (`--hidden N[,N…]`, one per layer); as
@@ -90,7 +90,7 @@ const fn neurons(label: &'static str, default: f64) -> Setting {
         MAX_WIDTH as f64,
         true,
         default,
-        "neurons per hidden layer, 1 to 3 comma-separated layers, e.g. 5 or 8,8",
+        "neurons per hidden layer",
     )
 }
 
@@ -105,7 +105,7 @@ pub const MLP_FIELDS: &[Setting] = &[
         10.0,
         true,
         3.0,
-        "number of starts: the --init start, then seeded random ones",
+        "number of starts (--init, then random)",
     ),
     row(
         "epochs",
@@ -115,7 +115,7 @@ pub const MLP_FIELDS: &[Setting] = &[
         1e6,
         true,
         100.0,
-        "maximum number of one-step epochs of each start",
+        "most one-step epochs per start",
     ),
     row(
         "free-run-epochs",
@@ -125,7 +125,7 @@ pub const MLP_FIELDS: &[Setting] = &[
         1e6,
         true,
         30.0,
-        "maximum epochs of the free-run phase of each start",
+        "most free-run epochs per start",
     ),
     row(
         "max-fail",
@@ -135,7 +135,7 @@ pub const MLP_FIELDS: &[Setting] = &[
         1e6,
         true,
         6.0,
-        "consecutive validation failures before early stopping (0 = off)",
+        "validation failures before early stopping",
     ),
     row(
         "learning-rate",
@@ -145,7 +145,7 @@ pub const MLP_FIELDS: &[Setting] = &[
         10.0,
         false,
         0.01,
-        "adam: step size in normalised units; rprop: initial update (× 7)",
+        "adam step size; rprop initial update = 7 × this",
     ),
     NETWORK_SEED,
 ];
@@ -170,7 +170,7 @@ pub const RBF_FIELDS: &[Setting] = &[
         1e6,
         false,
         0.0,
-        "Gaussian width σ; 0 = chosen on the last 30 % of the estimation part among 0.5, 1, 2, 3 and 5 times the mean nearest-centre distance",
+        "width σ of the Gaussians; 0 = chosen on the validation rows",
     ),
     NETWORK_SEED,
 ];

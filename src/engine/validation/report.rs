@@ -31,6 +31,7 @@ use serde::{Deserialize, Deserializer, Serialize};
 use super::metrics::f64_or_nan;
 use super::uncertainty::CoefficientErrors;
 use super::{Correlation, CorrelationTest, Evaluation, Metrics, PartMetrics};
+use crate::engine::ident::Method;
 use crate::engine::model::Lags;
 
 /// Metrics of one part of the record in the report.
@@ -139,7 +140,7 @@ pub struct CorrelationReport {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Report {
     /// "mlp", "rbf", "ga" or "ls".
-    pub method: String,
+    pub method: Method,
     /// Output column name.
     pub output: String,
     /// Input column name.
@@ -196,7 +197,7 @@ impl Report {
     /// Builds the report of `eval` (from [`super::evaluate`]) for a model of
     /// structure `lags`. `model` is left `None`; set it to attach the model.
     pub fn new(
-        method: &str,
+        method: Method,
         output: &str,
         input: &str,
         lags: Lags,
@@ -233,7 +234,7 @@ impl Report {
             .iter()
             .all(|t| t.passed);
         Report {
-            method: method.to_string(),
+            method,
             output: output.to_string(),
             input: input.to_string(),
             ny: lags.ny,
@@ -283,7 +284,7 @@ mod tests {
         let u: Vec<f64> = (0..400).map(|k| ((k * 29 % 13) as f64) - 6.0).collect();
         let y: Vec<f64> = (0..400).map(|k| (k as f64 * 0.1).sin()).collect();
         let ev = evaluate(&m, &u, &y, 200, 20);
-        let r = Report::new("ls", "hub_angle", "torque", lags, &ev, vec![3.0, 2.0]);
+        let r = Report::new(Method::Ls, "hub_angle", "torque", lags, &ev, vec![3.0, 2.0]);
         let v = serde_json::to_value(&r).unwrap();
         for key in [
             "method",

@@ -214,13 +214,17 @@ impl NumberSetting {
     }
 }
 
-/// A labelled number field for a [`NumberSetting`]; `slider` adds a range input.
+/// A labelled number field for a [`NumberSetting`]; `slider` adds a range
+/// input over the setting's range, or over `span` when given (a range of
+/// validity too wide to drag through, e.g. 2..=100000 individuals).
 #[component]
 pub fn SettingField(
     setting: NumberSetting,
     #[prop(default = false)] slider: bool,
+    #[prop(optional)] span: Option<(f64, f64)>,
     #[prop(optional)] id: &'static str,
 ) -> impl IntoView {
+    let (lo, hi) = span.unwrap_or((setting.min, setting.max));
     let id = if id.is_empty() {
         format!("setting-{}", setting.label.to_lowercase().replace(' ', "-"))
     } else {
@@ -237,7 +241,7 @@ pub fn SettingField(
         <div class=if slider { "slider-field" } else { "field" } class:invalid=move || error().is_some()>
             <label for=id.clone()>{setting.full_label()}</label>
             {slider.then(|| view! {
-                <input type="range" min=setting.min max=setting.max step=step.clone() tabindex="-1" aria-hidden="true"
+                <input type="range" min=lo max=hi step=step.clone() tabindex="-1" aria-hidden="true"
                     prop:value=move || setting.text.get()
                     on:input=move |ev| setting.text.set(event_target_value(&ev))/>
             })}

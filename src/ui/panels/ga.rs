@@ -5,7 +5,9 @@
 
 use leptos::prelude::*;
 
+use crate::engine::ga::settings::{BOUNDS, MAX_ORDER, ga_field};
 use crate::engine::ga::{ArxGaConfig, Coding, Fitness, GaConfig};
+use crate::engine::ident::Method;
 use crate::engine::jobs::JobKind;
 use crate::ui::chart::Chart;
 use crate::ui::panels::fields::{NumberSetting, SettingField, keep_choice};
@@ -19,44 +21,16 @@ pub fn GaPanel() -> impl IntoView {
     let state = expect_context::<AppState>();
     let choice = DataChoice::new().kept(state, "ga");
     let d = ArxGaConfig::default();
-    let population = NumberSetting::new(
-        "Number of individuals",
-        "",
-        d.ga.population as f64,
-        4.0,
-        1000.0,
-        true,
-    )
-    .kept(state, "ga.population");
-    let generations = NumberSetting::new(
-        "Maximum number of generations",
-        "",
-        d.ga.generations as f64,
-        1.0,
-        5000.0,
-        true,
-    )
-    .kept(state, "ga.generations");
-    let gap = NumberSetting::new("Generation gap", "", d.ga.generation_gap, 0.05, 1.0, false)
-        .kept(state, "ga.gap");
-    let precision = NumberSetting::new(
-        "Binary precision",
-        "bits",
-        d.ga.precision as f64,
-        4.0,
-        52.0,
-        true,
-    )
-    .kept(state, "ga.precision");
-    let order = NumberSetting::new("Order of GA model", "", d.order as f64, 1.0, 20.0, true)
-        .kept(state, "ga.order");
+    let row = |key: &str| NumberSetting::of(ga_field(key));
+    let population = row("population").kept(state, "ga.population");
+    let generations = row("generations").kept(state, "ga.generations");
+    let gap = row("generation-gap").kept(state, "ga.gap");
+    let precision = row("precision").kept(state, "ga.precision");
+    let order = row("order").kept(state, "ga.order");
     // Coefficient coding only: whitened coordinates in units of ‖y‖.
-    let lo = NumberSetting::new("Lower bound", "× ‖y‖", d.bounds.0, -1000.0, 1000.0, false)
-        .kept(state, "ga.wlo");
-    let hi = NumberSetting::new("Upper bound", "× ‖y‖", d.bounds.1, -1000.0, 1000.0, false)
-        .kept(state, "ga.whi");
-    let seed = NumberSetting::new("GA seed", "", d.ga.seed as f64, 0.0, 4294967295.0, true)
-        .kept(state, "ga.seed");
+    let lo = NumberSetting::of(&BOUNDS[0]).kept(state, "ga.wlo");
+    let hi = NumberSetting::of(&BOUNDS[1]).kept(state, "ga.whi");
+    let seed = row("seed").kept(state, "ga.seed");
     let coding = RwSignal::new(d.coding);
     keep_choice(state, "ga.coding", coding);
     let fitness = RwSignal::new(d.fitness);
@@ -69,8 +43,15 @@ pub fn GaPanel() -> impl IntoView {
     keep_choice(state, "ga.gray", gray);
     let scan = RwSignal::new(false);
     keep_choice(state, "ga.scan", scan);
-    let lowest = NumberSetting::new("Lowest attempted order", "", 1.0, 1.0, 20.0, true)
-        .kept(state, "ga.lowest");
+    let lowest = NumberSetting::new(
+        "Lowest attempted order",
+        "",
+        1.0,
+        1.0,
+        MAX_ORDER as f64,
+        true,
+    )
+    .kept(state, "ga.lowest");
     let problem_error = RwSignal::new(None::<String>);
 
     let config = move || -> Result<ArxGaConfig, String> {
@@ -120,14 +101,14 @@ pub fn GaPanel() -> impl IntoView {
             } else {
                 JobKind::Ga(cfg)
             };
-            models::start_job(state, Slot::Ga, kind, problem, "ga");
+            models::start_job(state, Slot::Ga, kind, problem);
         }
         (Err(e), _) | (_, Err(e)) => problem_error.set(Some(e)),
     };
     let last_ga = move || {
         state
             .models
-            .with(|m| m.iter().rev().find(|m| m.method == "ga").cloned())
+            .with(|m| m.iter().rev().find(|m| m.method == Method::Ga).cloned())
     };
     // The last GA model's poles in the z-plane, the unit circle, and on
     // simulated data the analytic modes' angles ω·T.
@@ -153,11 +134,11 @@ pub fn GaPanel() -> impl IntoView {
                 <DataChooser choice=choice/>
                 <fieldset>
                     <legend>"GA settings"</legend>
-                    <SettingField setting=population slider=true id="ga-population"/>
-                    <SettingField setting=generations slider=true id="ga-generations"/>
-                    <SettingField setting=gap slider=true id="ga-gap"/>
-                    <SettingField setting=precision slider=true id="ga-precision"/>
-                    <SettingField setting=order slider=true id="ga-order"/>
+                    <SettingField setting=population slider=true span=(4.0, 1000.0) id="ga-population"/>
+                    <SettingField setting=generations slider=true span=(1.0, 5000.0) id="ga-generations"/>
+                    <SettingField setting=gap slider=true span=(0.05, 1.0) id="ga-gap"/>
+                    <SettingField setting=precision slider=true span=(4.0, 52.0) id="ga-precision"/>
+                    <SettingField setting=order slider=true span=(1.0, 20.0) id="ga-order"/>
                 </fieldset>
                 <fieldset>
                     <legend>"Fitness and search space"</legend>

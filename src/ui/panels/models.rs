@@ -10,7 +10,7 @@ use std::sync::Arc;
 use leptos::prelude::*;
 
 use crate::engine::data::DataSet;
-use crate::engine::ident::{AnyModel, ModelFile, ModelMeta};
+use crate::engine::ident::{AnyModel, Method, ModelFile, ModelMeta};
 use crate::engine::jobs::{JobEvent, JobKind, JobRequest};
 use crate::engine::validation::evaluate;
 use crate::engine::validation::uncertainty::arx_coefficient_errors;
@@ -35,10 +35,10 @@ pub fn model_name(file: &ModelFile) -> String {
         }
         AnyModel::Rbf(_) => format!("RBF ny={} nu={}", lags.ny, lags.nu),
     };
-    let method = match file.meta.method.as_str() {
-        "ga" => "GA ",
-        "ls" => "LS ",
-        _ => "",
+    let method = match file.meta.method {
+        Method::Ga => "GA ",
+        Method::Ls => "LS ",
+        Method::Mlp | Method::Rbf => "",
     };
     format!("{method}{shape} · {}", file.meta.output)
 }
@@ -82,7 +82,7 @@ pub fn restore_model(
     Ok(TrainedModel {
         id: state.take_model_id(),
         name: model_name(&file),
-        method: file.meta.method.clone(),
+        method: file.meta.method,
         output: file.meta.output.clone(),
         history: file.meta.history.clone(),
         file_json: json.to_string(),
@@ -120,7 +120,7 @@ pub struct Problem {
 }
 
 /// Starts `kind` on `problem` in the worker; progress goes to `slot`.
-pub fn start_job(state: AppState, slot: Slot, kind: JobKind, problem: Problem, method: &str) {
+pub fn start_job(state: AppState, slot: Slot, kind: JobKind, problem: Problem) {
     let progress = slot.progress(state);
     let (Some(u), Some(y)) = (
         problem.data.column(&problem.input),
@@ -146,13 +146,14 @@ pub fn start_job(state: AppState, slot: Slot, kind: JobKind, problem: Problem, m
             p.message = "Cancelled: another job was started.".into();
         });
     }
+    let method = kind.method();
     let request = JobRequest {
         kind,
         u: u.to_vec(),
         y: y.to_vec(),
         estimation: (0, problem.split),
         meta: ModelMeta {
-            method: method.to_string(),
+            method,
             output: problem.output.clone(),
             input: problem.input.clone(),
             source: problem.data.source.clone(),
@@ -297,7 +298,7 @@ fn add_model(
     let model = TrainedModel {
         id: state.take_model_id(),
         name: name.clone(),
-        method: file.meta.method.clone(),
+        method: file.meta.method,
         output: file.meta.output.clone(),
         history: file.meta.history.clone(),
         evaluation: evaluate_on(&file, &problem.data, problem.split),

@@ -7,6 +7,7 @@ use std::sync::Arc;
 
 use leptos::prelude::*;
 
+use crate::engine::ident::settings::{LAG_FIELDS, MLP_FIELDS, NEURONS, RBF_FIELDS, field};
 use crate::engine::ident::{
     Activation, CentreSelection, InitKind, MlpConfig, RbfConfig, Selection, TrainerKind, Training,
 };
@@ -262,24 +263,15 @@ pub fn NnPanel() -> impl IntoView {
     // values, and the new ones whenever the user picks another output (not
     // when a kept or imported choice is restored, which brings its own lags).
     let start = choice.output.with_untracked(|o| recommended_lags(o));
-    let ny = NumberSetting::new(
-        "Output lags ny",
-        "",
-        start.unwrap_or(defaults.lags.ny) as f64,
-        0.0,
-        50.0,
-        true,
-    )
-    .kept(state, "nn.ny");
-    let nu = NumberSetting::new(
-        "Input lags nu",
-        "",
-        start.unwrap_or(defaults.lags.nu) as f64,
-        1.0,
-        50.0,
-        true,
-    )
-    .kept(state, "nn.nu");
+    let lag = |key: &str| NumberSetting::of(field(LAG_FIELDS, key));
+    let recommended = |s: NumberSetting| {
+        if let Some(k) = start {
+            s.text.set(k.to_string());
+        }
+        s
+    };
+    let ny = recommended(lag("ny")).kept(state, "nn.ny");
+    let nu = recommended(lag("nu")).kept(state, "nn.nu");
     Effect::new(move |previous: Option<u32>| {
         let picks = choice.output_picked.get();
         if previous.is_some_and(|p| p != picks)
@@ -290,15 +282,7 @@ pub fn NnPanel() -> impl IntoView {
         }
         picks
     });
-    let delay = NumberSetting::new(
-        "Input delay",
-        "samples",
-        defaults.lags.delay as f64,
-        0.0,
-        50.0,
-        true,
-    )
-    .kept(state, "nn.delay");
+    let delay = lag("delay").kept(state, "nn.delay");
     // The MLP defaults are `MlpConfig::default()`, run by `MlpFit`: 5 tanh
     // neurons, LM, one-step then free-run training of the least-squares
     // start (also fine-tuned as a linear model) and 2 random starts, the
@@ -309,21 +293,8 @@ pub fn NnPanel() -> impl IntoView {
     keep_choice(state, "nn.kind", kind);
     let layers = RwSignal::new(3usize);
     keep_choice(state, "nn.layers", layers);
-    let neurons = [
-        NumberSetting::new(
-            "Neurons in hidden layer 1",
-            "",
-            defaults.hidden[0] as f64,
-            1.0,
-            256.0,
-            true,
-        )
-        .kept(state, "nn.neurons1"),
-        NumberSetting::new("Neurons in hidden layer 2", "", 5.0, 1.0, 256.0, true)
-            .kept(state, "nn.neurons2"),
-        NumberSetting::new("Neurons in hidden layer 3", "", 5.0, 1.0, 256.0, true)
-            .kept(state, "nn.neurons3"),
-    ];
+    let neurons =
+        [1, 2, 3].map(|i| NumberSetting::of(&NEURONS[i - 1]).kept(state, format!("nn.neurons{i}")));
     let activations = [
         RwSignal::new(Activation::Tanh),
         RwSignal::new(Activation::Tanh),
@@ -340,37 +311,18 @@ pub fn NnPanel() -> impl IntoView {
     keep_choice(state, "nn.selection", selection_score);
     let training = RwSignal::new(defaults.training);
     keep_choice(state, "nn.training", training);
-    let starts = NumberSetting::new("Starts", "", defaults.starts as f64, 1.0, 10.0, true)
-        .kept(state, "nn.starts");
-    let epochs = NumberSetting::new("Epochs", "", defaults.epochs as f64, 1.0, 100000.0, true)
-        .kept(state, "nn.epochs");
-    let max_fail = NumberSetting::new(
-        "Max validation failures (0 = off)",
-        "",
-        defaults.max_fail as f64,
-        0.0,
-        1000.0,
-        true,
-    )
-    .kept(state, "nn.max_fail");
-    let seed =
-        NumberSetting::new("Network seed", "", 1.0, 0.0, 4294967295.0, true).kept(state, "nn.seed");
+    let mlp = |key: &str| NumberSetting::of(field(MLP_FIELDS, key));
+    let starts = mlp("starts").kept(state, "nn.starts");
+    let epochs = mlp("epochs").kept(state, "nn.epochs");
+    let max_fail = mlp("max-fail").kept(state, "nn.max_fail");
+    let seed = mlp("seed").kept(state, "nn.seed");
     let rbf_defaults = RbfConfig::default();
-    let centres = NumberSetting::new("Centres", "", rbf_defaults.centres as f64, 1.0, 500.0, true)
-        .kept(state, "nn.centres");
+    let centres = NumberSetting::of(field(RBF_FIELDS, "centres")).kept(state, "nn.centres");
     let selection = RwSignal::new(rbf_defaults.selection);
     keep_choice(state, "nn.centre_selection", selection);
     let rbf_linear = RwSignal::new(rbf_defaults.linear);
     keep_choice(state, "nn.rbf_linear", rbf_linear);
-    let width = NumberSetting::new(
-        "Width (0 = auto)",
-        "normalised units",
-        0.0,
-        0.0,
-        100.0,
-        false,
-    )
-    .kept(state, "nn.width");
+    let width = NumberSetting::of(field(RBF_FIELDS, "width")).kept(state, "nn.width");
     let problem_error = RwSignal::new(None::<String>);
 
     let config = move || -> Result<JobKind, String> {
@@ -381,7 +333,9 @@ pub fn NnPanel() -> impl IntoView {
         };
         match kind.get() {
             NetKind::Mlp => {
-                let hidden_layers = layers.get() - 2;
+                // A kept layer count this build does not offer (a hand-edited
+                // session) is clamped to the layers there are fields for.
+                let hidden_layers = layers.get().saturating_sub(2).clamp(1, NEURONS.len());
                 let mut hidden = Vec::new();
                 let mut acts = Vec::new();
                 for i in 0..hidden_layers {
@@ -428,12 +382,7 @@ pub fn NnPanel() -> impl IntoView {
         match config() {
             Ok(k) => {
                 problem_error.set(None);
-                let method = if matches!(k, JobKind::Rbf(_)) {
-                    "rbf"
-                } else {
-                    "mlp"
-                };
-                models::start_job(state, Slot::Nn, k, problem, method);
+                models::start_job(state, Slot::Nn, k, problem);
             }
             Err(e) => problem_error.set(Some(e)),
         }
@@ -441,7 +390,7 @@ pub fn NnPanel() -> impl IntoView {
     let has_nn_model = move || {
         state
             .models
-            .with(|m| m.iter().any(|m| m.method == "mlp" || m.method == "rbf"))
+            .with(|m| m.iter().any(|m| m.method.is_network()))
     };
     let activation_select = move |i: usize| {
         let id = format!("activation-{}", i + 1);

@@ -7,7 +7,7 @@
 
 use leptos::prelude::*;
 
-use crate::engine::ident::{AnyModel, ModelFile};
+use crate::engine::ident::{AnyModel, Method, ModelFile};
 use crate::engine::signal::stats::stats;
 use crate::engine::validation::{Correlation, LEVEL, RULE, k_step_ahead};
 use crate::ui::chart::Chart;
@@ -159,7 +159,7 @@ pub fn ValidationPanel() -> impl IntoView {
         }
         Some(LinePlot {
             title: "Sum-squared error history".into(),
-            x_label: if m.method == "ga" {
+            x_label: if m.method == Method::Ga {
                 "Generation".into()
             } else {
                 "Epoch".into()

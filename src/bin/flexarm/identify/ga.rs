@@ -11,7 +11,7 @@
 use flexarm::engine::ga::forms::ga_from_text;
 use flexarm::engine::ga::settings::{BOUNDS, ga_field};
 use flexarm::engine::ga::{ArxGa, ArxGaConfig, Coding, Fitness, GaError};
-use flexarm::engine::ident::AnyModel;
+use flexarm::engine::ident::{AnyModel, Method};
 
 use super::problem::{Fitted, ModelArgs, Problem, method_help, report};
 
@@ -131,6 +131,6 @@ pub fn fit_ga(p: &Problem<'_>, cfg: &ArxGaConfig) -> Result<Fitted, String> {
     ga.run();
     let model = ga.model();
     let history = ga.history();
-    let json = p.model_json("ga", AnyModel::Arx(model.clone()), &history);
+    let json = p.model_json(Method::Ga, AnyModel::Arx(model.clone()), &history);
     Ok((Box::new(model), history, json))
 }

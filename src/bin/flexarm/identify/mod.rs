@@ -24,9 +24,9 @@ use std::path::{Path, PathBuf};
 
 use flexarm::engine::data::{DataSet, ImportOptions};
 use flexarm::engine::ga::ArxGaConfig;
-use flexarm::engine::ident::AnyModel;
 use flexarm::engine::ident::arx::fit_least_squares;
 use flexarm::engine::ident::settings::{NETWORK_SEED, lags_from_text};
+use flexarm::engine::ident::{AnyModel, Method};
 use flexarm::engine::model::Lags;
 use flexarm::engine::validation::uncertainty::arx_coefficient_errors;
 use flexarm::engine::validation::{Report, evaluate};
@@ -104,16 +104,16 @@ enum MethodConfig {
 
 /// Checks the method's options (before any data are read: a refused
 /// option is reported at once), the lags among them.
-fn method_config(args: &IdentifyArgs) -> Result<(Lags, MethodConfig), String> {
+fn method_config(args: &IdentifyArgs, method: Method) -> Result<(Lags, MethodConfig), String> {
     let m = &args.model;
-    if let "mlp" | "rbf" = args.method.as_str() {
+    if method.is_network() {
         // The network's configuration holds the lags (and their refusals).
-        let cfg = nn::config(&args.nn, m, &args.method)?;
+        let cfg = nn::config(&args.nn, m, method)?;
         return Ok((cfg.lags(), MethodConfig::Nn(cfg)));
     }
     let lags = lags_from_text(&|k| m.text(k)).map_err(|e| report(&e));
-    let method = match args.method.as_str() {
-        "ga" => ga::config(&args.ga, m).map(MethodConfig::Ga),
+    let method = match method {
+        Method::Ga => ga::config(&args.ga, m).map(MethodConfig::Ga),
         // ls is deterministic: --seed is not used, but still a seed.
         _ => match m.text("seed").map(|t| NETWORK_SEED.parse(&t)) {
             Some(Err(e)) => Err(report(&[e])),
@@ -189,13 +189,17 @@ fn problem<'a>(
 fn fit_ls(p: &Problem<'_>) -> Result<Fitted, String> {
     let model =
         fit_least_squares(p.u, p.y, p.lags, 0..p.split).map_err(|e| format!("method 'ls': {e}"))?;
-    let json = p.model_json("ls", AnyModel::Arx(model.clone()), &[]);
+    let json = p.model_json(Method::Ls, AnyModel::Arx(model.clone()), &[]);
     Ok((Box::new(model), Vec::new(), json))
 }
 
 /// Runs `flexarm identify`.
 pub fn run(args: IdentifyArgs) -> Result<(), String> {
-    let (lags, method) = method_config(&args)?;
+    let kind: Method = args
+        .method
+        .parse()
+        .map_err(|e| format!("option '--method': {e}"))?;
+    let (lags, method) = method_config(&args, kind)?;
     let text = std::fs::read_to_string(&args.data).map_err(|e| {
         format!(
             "option '--data': cannot read '{}': {e}",
@@ -238,16 +242,9 @@ pub fn run(args: IdentifyArgs) -> Result<(), String> {
         problem.split,
         args.max_lag,
     );
-    let mut out = Report::new(
-        &args.method,
-        problem.output,
-        problem.input,
-        lags,
-        &eval,
-        history,
-    );
+    let mut out = Report::new(kind, problem.output, problem.input, lags, &eval, history);
     out.model = model_json.get("model").cloned();
-    if args.method == "ls" {
+    if kind == Method::Ls {
         // Standard errors of the least-squares coefficients (refitted: cheap).
         out.coefficients = fit_least_squares(problem.u, problem.y, lags, 0..problem.split)
             .ok()

@@ -23,7 +23,7 @@
 use flexarm::engine::ident::forms::{mlp_from_text, rbf_from_text};
 use flexarm::engine::ident::settings::{MLP_FIELDS, RBF_FIELDS, field};
 use flexarm::engine::ident::{
-    Activation, AnyModel, CentreSelection, InitKind, MlpConfig, MlpFit, NnError, RbfConfig,
+    Activation, AnyModel, CentreSelection, InitKind, Method, MlpConfig, MlpFit, NnError, RbfConfig,
     Selection, TrainerKind, Training, fit_rbf,
 };
 use flexarm::engine::model::Lags;
@@ -155,12 +155,12 @@ fn choice<T: std::str::FromStr<Err = String>>(option: &str, text: &str) -> Resul
         .map_err(|e| format!("option '--{option}': {e}"))
 }
 
-/// The validated configuration of `method` ("mlp" or "rbf") from these
+/// The validated configuration of `method` (MLP or RBF) from these
 /// options; the numbers are read by the engine's `ident::forms`, as the
 /// page's fields are.
-pub fn config(a: &NnArgs, m: &ModelArgs, method: &str) -> Result<NnConfig, String> {
+pub fn config(a: &NnArgs, m: &ModelArgs, method: Method) -> Result<NnConfig, String> {
     let text = |k: &str| a.text(k).or_else(|| m.text(k));
-    if method == "rbf" {
+    if method == Method::Rbf {
         let base = RbfConfig {
             selection: choice::<CentreSelection>("centre-selection", &a.centre_selection)?,
             linear: !a.pure_gaussian,
@@ -202,7 +202,7 @@ pub fn fit_nn(p: &Problem<'_>, cfg: &NnConfig) -> Result<Fitted, String> {
                 );
             }
             let history = fit.history().to_vec();
-            let mut meta = p.meta("mlp", &history);
+            let mut meta = p.meta(Method::Mlp, &history);
             meta.trainer = Some(cfg.trainer);
             meta.init = Some(cfg.init);
             meta.selection = Some(cfg.selection);
@@ -213,7 +213,7 @@ pub fn fit_nn(p: &Problem<'_>, cfg: &NnConfig) -> Result<Fitted, String> {
         }
         NnConfig::Rbf(cfg) => {
             let model = fit_rbf(p.u, p.y, cfg, 0..p.split).map_err(|e| nn_error("rbf", e))?;
-            let json = p.model_json("rbf", AnyModel::Rbf(model.clone()), &[]);
+            let json = p.model_json(Method::Rbf, AnyModel::Rbf(model.clone()), &[]);
             Ok((Box::new(model), Vec::new(), json))
         }
     }

@@ -6,7 +6,7 @@
 
 use flexarm::engine::data::DataSet;
 use flexarm::engine::ident::settings::{LAG_FIELDS, NETWORK_SEED, field};
-use flexarm::engine::ident::{AnyModel, ModelFile, ModelMeta};
+use flexarm::engine::ident::{AnyModel, Method, ModelFile, ModelMeta};
 use flexarm::engine::model::{Lags, Predictor};
 use flexarm::engine::settings::Setting;
 
@@ -76,9 +76,9 @@ pub type Fitted = (Box<dyn Predictor>, Vec<f64>, serde_json::Value);
 
 impl Problem<'_> {
     /// The model-file metadata of `method` for this problem.
-    pub fn meta(&self, method: &str, history: &[f64]) -> ModelMeta {
+    pub fn meta(&self, method: Method, history: &[f64]) -> ModelMeta {
         ModelMeta {
-            method: method.into(),
+            method,
             output: self.output.into(),
             input: self.input.into(),
             source: self.data.source.clone(),
@@ -95,7 +95,12 @@ impl Problem<'_> {
     }
 
     /// The model file of `model` for this problem, as JSON.
-    pub fn model_json(&self, method: &str, model: AnyModel, history: &[f64]) -> serde_json::Value {
+    pub fn model_json(
+        &self,
+        method: Method,
+        model: AnyModel,
+        history: &[f64],
+    ) -> serde_json::Value {
         self.file_json(model, self.meta(method, history))
     }
 }
