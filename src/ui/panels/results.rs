@@ -439,7 +439,7 @@ fn Motion3d() -> impl IntoView {
                 if let Some(c) = ColourMap::ALL.iter().find(|c| c.label() == v) { colours.set(*c) }
             }>{ColourMap::ALL.iter().map(|c| view! { <option selected=move || colours.get() == *c>{c.label()}</option> }).collect_view()}</select></label>
             <label>"Displacement " <select on:change=move |ev| elastic.set(event_target_value(&ev) == "elastic")>
-                <option value="total">"Total y"</option><option value="elastic">"Elastic w"</option></select></label>
+                <option value="total" selected=move || !elastic.get()>"Total y"</option><option value="elastic" selected=move || elastic.get()>"Elastic w"</option></select></label>
             <label>"From (s) " <input type="text" class="w4" prop:value=move || t_from.get() on:change=move |ev| t_from.set(event_target_value(&ev))/></label>
             <label>"To (s) " <input type="text" class="w4" placeholder="end" prop:value=move || t_to.get() on:change=move |ev| t_to.set(event_target_value(&ev))/></label>
             <button on:click=move |_| { if let Some(el) = canvas.get() { let _ = browser::download_canvas_png(&el, "3d-motion.png"); } }>"PNG" <span class="sr-only">" of 3D motion"</span></button>
