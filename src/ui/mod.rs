@@ -1,5 +1,6 @@
 //! The Leptos page over the engine (wasm32 only). `state` owns the engine
-//! objects the page shows; `panels` are the sections; `plot` and `chart` draw;
+//! objects the page shows; `panels` are the sections, built of the shared
+//! `components`; `plot` and `chart` draw;
 //! `jobs` and `worker` are the two ends of the background worker; `slices`
 //! runs long main-thread work a task at a time; `browser` wraps storage,
 //! downloads, the URL and the clock.
@@ -7,6 +8,7 @@
 mod app;
 mod browser;
 mod chart;
+mod components;
 mod jobs;
 mod panels;
 mod plot;

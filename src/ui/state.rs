@@ -146,7 +146,7 @@ pub struct AppState {
     pub sim_status: RwSignal<String>,
     /// The other sections' settings by `section.name`, raw text: they outlive
     /// the section's view (tab switches), reloads and session files
-    /// (see `panels::fields::keep_text`).
+    /// (see `components::fields::keep_text`).
     pub settings: RwSignal<BTreeMap<String, String>>,
     /// FD steps done and in all while a simulation runs in slices.
     pub sim_progress: RwSignal<Option<(usize, usize)>>,

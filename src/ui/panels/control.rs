@@ -17,7 +17,7 @@ use crate::engine::control::{
 use crate::engine::data::DataSet;
 use crate::ui::browser;
 use crate::ui::chart::Chart;
-use crate::ui::panels::fields::{NumberSetting, SettingField, keep_choice};
+use crate::ui::components::fields::{NumberSetting, SettingField, keep_choice};
 use crate::ui::panels::results::decimated;
 use crate::ui::plot::{Line, LinePlot, PALETTE};
 use crate::ui::slices::run_in_slices;

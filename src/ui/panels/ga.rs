@@ -10,7 +10,7 @@ use crate::engine::ga::{ArxGaConfig, Coding, Fitness, GaConfig};
 use crate::engine::ident::Method;
 use crate::engine::jobs::JobKind;
 use crate::ui::chart::Chart;
-use crate::ui::panels::fields::{NumberSetting, SettingField, keep_choice};
+use crate::ui::components::fields::{NumberSetting, SettingField, keep_choice};
 use crate::ui::panels::models::{self, JobView, Slot};
 use crate::ui::panels::nn::{DataChoice, DataChooser};
 use crate::ui::plot::{Line, LinePlot, PALETTE};

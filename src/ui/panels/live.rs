@@ -12,7 +12,7 @@
 use leptos::prelude::*;
 
 use crate::ui::browser;
-use crate::ui::panels::fields::keep_choice;
+use crate::ui::components::fields::keep_choice;
 use crate::ui::panels::simulation::run_simulation;
 use crate::ui::state::AppState;
 

@@ -3,7 +3,6 @@
 
 pub mod analysis;
 pub mod control;
-pub mod fields;
 pub mod ga;
 pub mod live;
 pub mod models;

@@ -15,7 +15,7 @@ use crate::engine::jobs::JobKind;
 use crate::engine::model::Lags;
 use crate::engine::signal::ExcitationKind;
 use crate::engine::simulate::Simulation;
-use crate::ui::panels::fields::{NumberSetting, SettingField, keep_choice, keep_text};
+use crate::ui::components::fields::{NumberSetting, SettingField, keep_choice, keep_text};
 use crate::ui::panels::models::{self, JobView, Problem, Slot};
 use crate::ui::panels::results::{period_text, signal_label};
 use crate::ui::panels::simulation::run_sliced;

@@ -14,8 +14,8 @@ use crate::engine::signal::stats::{minmax_decimate, stats};
 use crate::engine::simulate::Simulation;
 use crate::ui::browser;
 use crate::ui::chart::Chart;
+use crate::ui::components::fields::{keep_choice, keep_text};
 use crate::ui::panels::analysis::AnalysisCharts;
-use crate::ui::panels::fields::{keep_choice, keep_text};
 use crate::ui::plot::{self, ColourMap, Line, LinePlot, PALETTE, SurfacePlot};
 use crate::ui::state::AppState;
 

@@ -16,7 +16,7 @@ use crate::engine::signal::spectrum::Scale;
 use crate::engine::simulate::{SimError, Simulation, Simulator};
 use crate::ui::browser;
 use crate::ui::chart::Chart;
-use crate::ui::panels::fields::{ParamField, keep_choice};
+use crate::ui::components::fields::{ParamField, keep_choice};
 use crate::ui::panels::live::LiveSwitch;
 use crate::ui::panels::results::{spectrum_plot, time_plot};
 use crate::ui::slices::run_in_slices;

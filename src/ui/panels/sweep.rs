@@ -20,7 +20,7 @@ use crate::engine::sweep::{
 };
 use crate::ui::browser;
 use crate::ui::chart::Chart;
-use crate::ui::panels::fields::{NumberSetting, SettingField, keep_text};
+use crate::ui::components::fields::{NumberSetting, SettingField, keep_text};
 use crate::ui::plot::{Line, LinePlot, PALETTE};
 use crate::ui::state::AppState;
 use crate::ui::sweep_pool::{self, MAX_WORKERS, OnPoint};
