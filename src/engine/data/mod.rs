@@ -73,6 +73,27 @@ pub const SIGNAL_LABELS: [&str; 8] = [
     "End acceleration (m/s²)",
 ];
 
+/// SI units, index-aligned with [`SIGNALS`] (the unit in each label).
+pub const SIGNAL_UNITS: [&str; 8] = ["N·m", "rad", "rad/s", "rad/s²", "m", "m", "m/s", "m/s²"];
+
+/// The label with unit of a column ("Hub angle (rad)"), or the raw name
+/// of a column that is not a simulated signal (`column1`).
+pub fn signal_label(name: &str) -> String {
+    SIGNALS
+        .iter()
+        .position(|s| *s == name)
+        .map_or_else(|| name.to_string(), |i| SIGNAL_LABELS[i].to_string())
+}
+
+/// The SI unit of a simulated signal; `None` for other columns (an
+/// imported file's units are not known).
+pub fn signal_unit(name: &str) -> Option<&'static str> {
+    SIGNALS
+        .iter()
+        .position(|s| *s == name)
+        .map(|i| SIGNAL_UNITS[i])
+}
+
 /// A data set: equally long named columns at `sample_period` seconds.
 /// The time column `t` is not stored; it is `k * sample_period`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -243,6 +264,22 @@ impl DataSet {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn every_label_carries_its_unit() {
+        for (i, name) in SIGNALS.iter().enumerate() {
+            let label = signal_label(name);
+            assert!(
+                label.ends_with(&format!(" ({})", SIGNAL_UNITS[i])),
+                "{label}"
+            );
+            assert_eq!(signal_unit(name), Some(SIGNAL_UNITS[i]));
+        }
+        assert_eq!(
+            (signal_label("column1"), signal_unit("column1")),
+            ("column1".into(), None)
+        );
+    }
 
     #[test]
     fn error_display_and_defaults() {

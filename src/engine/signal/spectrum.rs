@@ -51,6 +51,20 @@ pub enum Scale {
     Decibel,
 }
 
+/// Smallest power (or magnitude) a decibel value is taken of: zero bins
+/// become a finite -3000 dB (-6000 dB for a magnitude) instead of -inf.
+pub const DB_FLOOR: f64 = 1e-300;
+
+/// A power (PSD, level) in decibels, `10·log10(max(p, DB_FLOOR))`.
+pub fn power_db(p: f64) -> f64 {
+    10.0 * p.max(DB_FLOOR).log10()
+}
+
+/// A magnitude (gain) in decibels, `20·log10(max(a, DB_FLOOR))`.
+pub fn magnitude_db(a: f64) -> f64 {
+    20.0 * a.max(DB_FLOOR).log10()
+}
+
 /// Settings of Welch's method.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct WelchConfig {
@@ -236,10 +250,7 @@ impl Spectrum {
     pub fn in_db(&self) -> Vec<f64> {
         let max = self.psd.iter().copied().fold(0.0_f64, f64::max);
         let floor = (max * 1e-30).max(f64::MIN_POSITIVE);
-        self.psd
-            .iter()
-            .map(|&p| 10.0 * p.max(floor).log10())
-            .collect()
+        self.psd.iter().map(|&p| power_db(p.max(floor))).collect()
     }
 
     /// The PSD in the requested scale.

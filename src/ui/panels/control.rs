@@ -17,8 +17,8 @@ use crate::engine::control::{
 use crate::engine::data::DataSet;
 use crate::ui::browser;
 use crate::ui::chart::Chart;
+use crate::ui::components::charts::decimated;
 use crate::ui::components::fields::{NumberSetting, SettingField, keep_choice};
-use crate::ui::panels::results::decimated;
 use crate::ui::plot::{Line, LinePlot, PALETTE};
 use crate::ui::slices::run_in_slices;
 use crate::ui::state::AppState;

@@ -1,7 +1,6 @@
 //! One module per section of the page. Panels call engine functions and
 //! state methods; the numerical work lives in the engine.
 
-pub mod analysis;
 pub mod control;
 pub mod ga;
 pub mod live;

@@ -7,6 +7,7 @@ use std::sync::Arc;
 
 use leptos::prelude::*;
 
+use crate::engine::data::signal_label;
 use crate::engine::ident::settings::{LAG_FIELDS, MLP_FIELDS, NEURONS, RBF_FIELDS, field};
 use crate::engine::ident::{
     Activation, CentreSelection, InitKind, MlpConfig, RbfConfig, Selection, TrainerKind, Training,
@@ -15,9 +16,9 @@ use crate::engine::jobs::JobKind;
 use crate::engine::model::Lags;
 use crate::engine::signal::ExcitationKind;
 use crate::engine::simulate::Simulation;
+use crate::ui::components::charts::period_text;
 use crate::ui::components::fields::{NumberSetting, SettingField, keep_choice, keep_text};
 use crate::ui::panels::models::{self, JobView, Problem, Slot};
-use crate::ui::panels::results::{period_text, signal_label};
 use crate::ui::panels::simulation::run_sliced;
 use crate::ui::state::{AppState, Tab};
 

@@ -16,9 +16,9 @@ use crate::engine::signal::spectrum::Scale;
 use crate::engine::simulate::{SimError, Simulation, Simulator};
 use crate::ui::browser;
 use crate::ui::chart::Chart;
+use crate::ui::components::charts::{spectrum_plot, time_plot};
 use crate::ui::components::fields::{ParamField, keep_choice};
 use crate::ui::panels::live::LiveSwitch;
-use crate::ui::panels::results::{spectrum_plot, time_plot};
 use crate::ui::slices::run_in_slices;
 use crate::ui::state::AppState;
 

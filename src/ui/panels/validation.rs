@@ -7,14 +7,16 @@
 
 use leptos::prelude::*;
 
+use crate::engine::data::signal_label;
 use crate::engine::ident::{AnyModel, Method, ModelFile};
+use crate::engine::signal::spectrum::power_db;
 use crate::engine::signal::stats::stats;
 use crate::engine::validation::{Correlation, LEVEL, RULE, k_step_ahead};
 use crate::ui::chart::Chart;
+use crate::ui::components::analysis::analysis_plots;
+use crate::ui::components::charts::psd;
 use crate::ui::components::fields::{NumberSetting, SettingField, keep_choice};
-use crate::ui::panels::analysis::analysis_plots;
 use crate::ui::panels::nn::MODEL_OUTPUTS;
-use crate::ui::panels::results::{psd, signal_label};
 use crate::ui::plot::{Line, LinePlot, PALETTE};
 use crate::ui::state::{AppState, TrainedModel};
 
@@ -138,7 +140,7 @@ pub fn ValidationPanel() -> impl IntoView {
         let Shown { y, yhat, dt, .. } = series(&m)?;
         let db = |pts: Vec<(f64, f64)>| {
             pts.into_iter()
-                .map(|(f, p)| (f, 10.0 * p.max(1e-300).log10()))
+                .map(|(f, p)| (f, power_db(p)))
                 .collect::<Vec<_>>()
         };
         Some(LinePlot {

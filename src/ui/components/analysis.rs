@@ -4,11 +4,10 @@
 //! and, in Validation, a linear model's response and its 95 % band drawn
 //! over the estimate.
 
-use crate::engine::data::DataSet;
+use crate::engine::data::{DataSet, signal_label};
 use crate::engine::ident::arx::ArxModel;
 use crate::engine::signal::frf::{arx_magnitude_se, arx_response, frequency_response};
-use crate::engine::signal::spectrum::{SpectrumAnalyzer, WelchConfig};
-use crate::ui::panels::results::signal_label;
+use crate::engine::signal::spectrum::{SpectrumAnalyzer, WelchConfig, magnitude_db};
 use crate::ui::plot::{Line, LinePlot, PALETTE};
 
 /// The input column of `data` for `output`: "torque" if present, else the
@@ -21,10 +20,6 @@ pub fn input_of<'a>(data: &'a DataSet, output: &str) -> Option<&'a str> {
         .iter()
         .map(String::as_str)
         .find(|n| *n != output && *n != "t")
-}
-
-fn db(v: f64) -> f64 {
-    20.0 * v.max(1e-300).log10()
 }
 
 /// `(coherence, frequency response)` of `output` against the input of
@@ -84,7 +79,7 @@ pub fn analysis_plots(
         "estimate H = Pyu/Puu",
         f.iter()
             .zip(&est.h[1..])
-            .map(|(f, h)| (*f, db(h.norm())))
+            .map(|(f, h)| (*f, magnitude_db(h.norm())))
             .collect(),
         PALETTE[0],
     )];
@@ -92,7 +87,10 @@ pub fn analysis_plots(
         let h = arx_response(m, f, dt);
         lines.push(Line::new(
             "model",
-            f.iter().zip(&h).map(|(f, h)| (*f, db(h.norm()))).collect(),
+            f.iter()
+                .zip(&h)
+                .map(|(f, h)| (*f, magnitude_db(h.norm())))
+                .collect(),
             PALETTE[1],
         ));
         if let Some(cov) = cov {
@@ -105,7 +103,7 @@ pub fn analysis_plots(
                         .zip(&se)
                         .map(|((f, h), s)| (*f, h.norm() + sign * 1.96 * s))
                         .filter(|(_, v)| *v > 0.0)
-                        .map(|(f, v)| (f, db(v)))
+                        .map(|(f, v)| (f, magnitude_db(v)))
                         .collect(),
                     PALETTE[3],
                 ));
