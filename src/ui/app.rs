@@ -12,6 +12,7 @@ use crate::engine::signal::ExcitationKind;
 
 use super::browser;
 use super::panels;
+use super::runs;
 use super::state::{self, AppState, Tab};
 
 #[component]
@@ -28,7 +29,7 @@ pub fn App() -> impl IntoView {
         // once, a task after mounting so the page paints first.
         wasm_bindgen_futures::spawn_local(async move {
             browser::next_task().await;
-            panels::simulation::run_simulation(state, true, true);
+            runs::run_simulation(state, true, true);
         });
     }
     if state.embed.get_untracked()
@@ -199,14 +200,16 @@ pub fn apply_session(state: AppState, session: Session) {
     let models = session
         .models
         .iter()
-        .filter_map(|m| panels::models::restore_model(state, &m.to_string(), data.clone()).ok())
+        .filter_map(|m| {
+            super::components::models::restore_model(state, &m.to_string(), data.clone()).ok()
+        })
         .map(Arc::new)
         .collect::<Vec<_>>();
     state.models.set(models);
     if !session.data_imported {
         // Re-run the simulation the data came from so every plot is back
         // (the data set itself is the session's).
-        panels::simulation::run_simulation(state, false, data.is_none());
+        runs::run_simulation(state, false, data.is_none());
     }
 }
 

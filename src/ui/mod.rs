@@ -2,7 +2,8 @@
 //! objects the page shows; `panels` are the sections, built of the shared
 //! `components`; `plot` and `chart` draw;
 //! `jobs` and `worker` are the two ends of the background worker; `slices`
-//! runs long main-thread work a task at a time; `browser` wraps storage,
+//! runs long main-thread work a task at a time, `runs` the page's
+//! simulation runs over it; `browser` wraps storage,
 //! downloads, the URL and the clock.
 
 mod app;
@@ -12,6 +13,7 @@ mod components;
 mod jobs;
 mod panels;
 mod plot;
+mod runs;
 mod slices;
 mod state;
 mod sweep_pool;

@@ -59,6 +59,20 @@ pub const LAG_FIELDS: &[Setting] = &[
     ),
 ];
 
+/// The recommended lags ny = nu of each simulated output at the default 5 ms
+/// sample period: adequate to the modes in band (two poles per in-band
+/// mode, two for the rigid body, some for the anti-alias filter; least
+/// squares reaches 99 % free-run fit, tests/integration/identification.rs);
+/// `None` for other columns.
+pub fn recommended_lags(output: &str) -> Option<usize> {
+    match output {
+        "end_acceleration" | "end_deflection" | "end_displacement" => Some(10),
+        "hub_velocity" | "hub_acceleration" | "end_velocity" => Some(12),
+        "hub_angle" => Some(16),
+        _ => None,
+    }
+}
+
 /// The seed of the networks' random weights and of k-means (the page's
 /// "Network seed", the CLI's `--seed`), as the excitation's seed: a 32-bit
 /// whole number.

@@ -10,9 +10,9 @@ use crate::engine::ga::{ArxGaConfig, Coding, Fitness, GaConfig};
 use crate::engine::ident::Method;
 use crate::engine::jobs::JobKind;
 use crate::ui::chart::Chart;
+use crate::ui::components::data_chooser::{DataChoice, DataChooser};
 use crate::ui::components::fields::{NumberSetting, SettingField, keep_choice};
-use crate::ui::panels::models::{self, JobView, Slot};
-use crate::ui::panels::nn::{DataChoice, DataChooser};
+use crate::ui::components::models::{self, JobView, Slot};
 use crate::ui::plot::{Line, LinePlot, PALETTE};
 use crate::ui::state::{AppState, Tab};
 

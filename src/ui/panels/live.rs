@@ -13,7 +13,7 @@ use leptos::prelude::*;
 
 use crate::ui::browser;
 use crate::ui::components::fields::keep_choice;
-use crate::ui::panels::simulation::run_simulation;
+use crate::ui::runs::run_simulation;
 use crate::ui::state::AppState;
 
 /// How long a change waits for the next before its run starts, ms.

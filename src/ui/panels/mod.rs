@@ -4,7 +4,6 @@
 pub mod control;
 pub mod ga;
 pub mod live;
-pub mod models;
 pub mod nn;
 pub mod results;
 pub mod simulation;

@@ -15,8 +15,8 @@ use crate::engine::validation::{Correlation, LEVEL, RULE, k_step_ahead};
 use crate::ui::chart::Chart;
 use crate::ui::components::analysis::analysis_plots;
 use crate::ui::components::charts::psd;
+use crate::ui::components::data_chooser::MODEL_OUTPUTS;
 use crate::ui::components::fields::{NumberSetting, SettingField, keep_choice};
-use crate::ui::panels::nn::MODEL_OUTPUTS;
 use crate::ui::plot::{Line, LinePlot, PALETTE};
 use crate::ui::state::{AppState, TrainedModel};
 
@@ -348,7 +348,7 @@ fn ModelTable() -> impl IntoView {
                         <td>{m.name.clone()}</td><td>{m.data_set.clone()}</td><td>{signal_label(&m.output)}</td>
                         {cells}
                         <td>{if m.train_ms > 0.0 { format!("{:.0}", m.train_ms) } else { "–".into() }}</td>
-                        <td>{crate::ui::panels::models::max_pole_text(&m)}</td>
+                        <td>{crate::ui::components::models::max_pole_text(&m)}</td>
                     </tr> }
                 }).collect_view()}
             </tbody>
