@@ -152,33 +152,13 @@ fn pole_coding_recovers_a_known_stable_system() {
 
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(200))]
-    // Up to order 6 every pole-coded chromosome's f64 coefficients are a
-    // stable polynomial (Schur–Cohn, companion eigenvalues, the engine's
-    // max |pole|). Above, clustered poles near 1 can make the rounded
-    // coefficients' polynomial unstable (measured over 2000 random
-    // chromosomes: 0 at order 8, 2 at 12, 18 at 16; rare from order 7); the
-    // objective refuses exactly those (scored above every bounded run), so
-    // no returned model has one: checked next, for orders 1 to 20.
-    #[test]
-    fn every_pole_coded_chromosome_is_stable(order in 1usize..=6, seed in any::<u64>()) {
-        let layout = Layout::new(poles::bounds(order), 20, true).unwrap();
-        let mut r = Xoshiro256PlusPlus::seed_from_u64(seed);
-        let mut bits = vec![0u8; layout.len()];
-        Layout::random_bits(&mut bits, &mut r);
-        let mut g = vec![0.0; order];
-        layout.decode(&bits, &mut g);
-        let mut a = vec![0.0; order];
-        let mut w = vec![0.0; order + 1];
-        poles::to_arx(&g, &mut a, &mut w);
-        let k = schur_cohn(&a);
-        prop_assert!(k < 1.0, "order {order}: reflection coefficient {k} of genes {g:?}");
-        let e = max_pole(&a);
-        prop_assert!(e < 1.0, "order {order}: eigenvalue {e} of genes {g:?}");
-        let model = ArxModel { lags: lags(order), a, b: vec![0.0; order] };
-        let m = model.max_pole_modulus();
-        prop_assert!(m < 1.0, "order {order}: max |pole| {m} of genes {g:?}");
-    }
-
+    // Every pole-coded chromosome's poles are inside the circle
+    // (|p| ≤ 1 − 10⁻⁸), but its f64 coefficients' polynomial may not be
+    // when poles cluster within ~1e-8 of the circle (rounding moves such
+    // roots by about that much, at any order from 2: a 5th-order case had a
+    // reflection coefficient of 1 + 2e-12). The objective refuses exactly
+    // those (scored above every bounded run), so no returned model has one:
+    // checked here for orders 1 to 20, and on the returned models below.
     #[test]
     fn chromosomes_are_stable_or_refused(order in 1usize..=20, seed in any::<u64>()) {
         let layout = Layout::new(poles::bounds(order), 20, true).unwrap();
@@ -259,6 +239,40 @@ fn free_run_at_order_6_no_longer_diverges() {
         }
     }
     assert!(good >= 4, "only {good}/5 seeds free-run at ≥ 85 %");
+}
+
+/// The GA's defaults (poles, free run, LS start, refinement) against least
+/// squares of the same order on the default data's test half, at the
+/// orders users pick (the NN lags default to 10). Measured test free-run
+/// RRSE, GA / LS:
+///
+/// | output           | 6     | 8     | 10    | 12    |
+/// |------------------|-------|-------|-------|-------|
+/// | end acceleration | 0.093 | 0.023 | 0.420 | 0.115 |
+/// | end deflection   | 0.156 | 0.035 | 0.081 | 0.313 |
+/// | hub velocity     | 0.103 | 0.093 | 0.006 | 0.113 |
+///
+/// Before, order 10 and up came out 8–640× worse than LS: the radii were
+/// capped at 0.9999 (S = 4), where the arm's marginal modes need
+/// 1 − 10⁻⁸, and the grid's rounding of the least-squares start and of
+/// each refinement lost what they had found (now kept off the grid).
+#[test]
+#[cfg_attr(debug_assertions, ignore = "numeric-heavy: cargo test --release")]
+fn default_ga_free_runs_better_than_least_squares_at_orders_6_to_12() {
+    let d = default_data();
+    let u = d.column("torque").unwrap();
+    let split = u.len() / 2;
+    for output in ["end_acceleration", "end_deflection", "hub_velocity"] {
+        let y = d.column(output).unwrap();
+        for order in [6, 8, 10, 12] {
+            let ls = fit_least_squares(u, y, lags(order), 0..split).unwrap();
+            let ls_rrse = evaluate(&ls, u, y, split, 20).test.mpo.rrse;
+            let (_, ev) = ga(u, y, split, &seeded(1, order));
+            let ratio = ev.test.mpo.rrse / ls_rrse;
+            eprintln!("{output} order {order}: GA / LS {ratio:.3}");
+            assert!(ratio < 1.0, "{output} order {order}: GA / LS = {ratio}");
+        }
+    }
 }
 
 #[test]

@@ -83,7 +83,7 @@ impl<F: Objective> Ga<F> {
         initial: &[Vec<f64>],
     ) -> Result<Self, GaError> {
         cfg.validate()?;
-        let layout = Layout::new(bounds, cfg.precision, cfg.gray)?;
+        let layout = Layout::new(bounds.clone(), cfg.precision, cfg.gray)?;
         let n = cfg.population;
         let len = layout.len();
         if n.saturating_mul(len) > 1 << 30 {
@@ -133,6 +133,18 @@ impl<F: Objective> Ga<F> {
             let v = ga.evaluate_row(i, false);
             ga.objv[i] = v;
             ga.consider_best(v);
+        }
+        // The starting points as given, off the grid: the best ever
+        // evaluated is then never worse than a start (the grid's rounding
+        // alone cost a 12th-order least-squares start 20× its free-run SSE).
+        for x in initial.iter().filter(|x| x.len() == p) {
+            for ((v, &xi), &(lo, hi)) in ga.params.iter_mut().zip(x).zip(&bounds) {
+                *v = xi.clamp(lo, hi);
+            }
+            let v = ga.objective.evaluate(&ga.params);
+            if v.is_finite() {
+                ga.consider_best(v);
+            }
         }
         Ok(ga)
     }
@@ -211,9 +223,12 @@ impl<F: Objective> Ga<F> {
     }
 
     /// Lets `improve` move the genes of the `count` best individuals of the
-    /// population (a local optimiser: the memetic step). Each result is
-    /// encoded back onto the chromosome grid, re-evaluated, and kept only if
-    /// it is no worse than before. Returns true if the best value improved.
+    /// population (a local optimiser: the memetic step). The best one
+    /// starts from the best parameters ever evaluated, off the grid, when
+    /// they are better than its row. Each result is evaluated as it is
+    /// (kept as the best ever if it is), then encoded back onto the
+    /// chromosome grid, re-evaluated, and kept in the population only if it
+    /// is no worse than before. Returns true if the best value improved.
     pub fn improve_elite(
         &mut self,
         count: usize,
@@ -226,9 +241,17 @@ impl<F: Objective> Ga<F> {
         for e in 0..count.min(n) {
             let i = self.order[n - 1 - e];
             let row = i * len..(i + 1) * len;
-            self.layout
-                .decode(&self.chrom[row.clone()], &mut self.params);
+            if e == 0 && self.best_value < self.objv[i] {
+                self.params.copy_from_slice(&self.best_params);
+            } else {
+                self.layout
+                    .decode(&self.chrom[row.clone()], &mut self.params);
+            }
             improve(&mut self.objective, &mut self.params);
+            let exact = self.objective.evaluate(&self.params);
+            if exact.is_finite() {
+                self.consider_best(exact);
+            }
             self.saved.copy_from_slice(&self.chrom[row.clone()]);
             self.layout
                 .encode(&self.params, &mut self.chrom[row.clone()]);

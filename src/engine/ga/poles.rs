@@ -20,7 +20,15 @@
 //! so every pole lies strictly inside the unit circle (`|p| ≤ 1 - 10^(-S)`)
 //! whatever the bits, and the radius is resolved on a log scale towards 1,
 //! where lightly damped modes live (a mode of damping ζ at ωT has
-//! `1 - r ≈ ζωT`). `S` is [`MAX_LOG_RADIUS`] (`|p| ≤ 0.9999`: a pole that close to 1 decays by only e^-0.1 over 1000 samples, yet keeps the coefficient polynomial's roots, which f64 rounding moves by ~1e-6 at high order, inside the circle).
+//! `1 - r ≈ ζωT`). `S` is [`MAX_LOG_RADIUS`] = 8 (`|p| ≤ 1 - 10⁻⁸`).
+//! The arm's rigid body and lightly damped modes sit on or next to the
+//! circle, and least squares puts them a hair out (1.000005); with the
+//! former cap 0.9999 (S = 4) a pole decays by e^-0.05 over a 500-sample
+//! free run, and the GA of order 10 and up came out 8–640× worse than LS
+//! on the default data (tests/integration/ga_models.rs). The stability is
+//! checked after rounding (the objective refuses a candidate whose
+//! coefficient polynomial fails the Schur–Cohn test), so the margin left
+//! to f64 rounding costs nothing.
 //!
 //! The polynomial `A(q) = Π (1 - 2 r cos θ q⁻¹ + r² q⁻²) · (1 - p q⁻¹)`
 //! gives the ARX coefficients in this crate's `+` convention:
@@ -32,7 +40,7 @@
 use std::f64::consts::PI;
 
 /// `S`: the largest gene `s`, i.e. `|p| ≤ 1 - 10^(-S)`.
-pub const MAX_LOG_RADIUS: f64 = 4.0;
+pub const MAX_LOG_RADIUS: f64 = 8.0;
 
 /// `W`: the angle gene's extension beyond [0, π] that codes real pairs.
 pub const REAL_PAIR_SPAN: f64 = PI / 2.0;
