@@ -1,6 +1,8 @@
 //! The page shell: header with session tools, the tab list, the active
 //! panel, page-level messages, persistence and the offline service worker.
 
+use std::cell::Cell;
+use std::rc::Rc;
 use std::sync::Arc;
 
 use leptos::prelude::*;
@@ -14,6 +16,9 @@ use super::browser;
 use super::panels;
 use super::runs;
 use super::state::{self, AppState, Tab};
+
+/// How long the state must stay unchanged before it is written to storage, ms.
+const PERSIST_SETTLE_MS: i32 = 300;
 
 #[component]
 pub fn App() -> impl IntoView {
@@ -39,7 +44,31 @@ pub fn App() -> impl IntoView {
     {
         let _ = body.class_list().add_1("embed");
     }
-    // Keep the form, data and models across reloads.
+    // Keep the form, data and models across reloads: written once the
+    // changes settle, not per change. In live mode a dragged slider changes
+    // the form and the data tens of times a second, and each write
+    // serialises the whole session (data set and models included). A write
+    // still pending when the page is hidden or left is made then.
+    let dirty = Rc::new(Cell::new(false));
+    let write = {
+        let dirty = dirty.clone();
+        Closure::<dyn FnMut()>::new(move || {
+            if dirty.replace(false) {
+                state.persist();
+            }
+        })
+    };
+    let timer = Cell::new(None::<i32>);
+    let window = web_sys::window();
+    if let Some(w) = &window {
+        let listen = |target: &web_sys::EventTarget, event| {
+            let _ = target.add_event_listener_with_callback(event, write.as_ref().unchecked_ref());
+        };
+        listen(w, "pagehide");
+        if let Some(d) = w.document() {
+            listen(&d, "visibilitychange");
+        }
+    }
     Effect::new(move |_| {
         state.texts.track();
         state.excitation.track();
@@ -47,7 +76,19 @@ pub fn App() -> impl IntoView {
         state.models.track();
         state.settings.track();
         state.sweep_result.track();
-        state.persist();
+        dirty.set(true);
+        if let Some(w) = &window {
+            if let Some(t) = timer.take() {
+                w.clear_timeout_with_handle(t);
+            }
+            timer.set(
+                w.set_timeout_with_callback_and_timeout_and_arguments_0(
+                    write.as_ref().unchecked_ref(),
+                    PERSIST_SETTLE_MS,
+                )
+                .ok(),
+            );
+        }
     });
     let update_ready = RwSignal::new(false);
     register_service_worker(update_ready);

@@ -1,13 +1,13 @@
 //! The Leptos page over the engine (wasm32 only). `state` owns the engine
 //! objects the page shows; `panels` are the sections, built of the shared
-//! `components`; `plot` and `chart` draw;
-//! `jobs` and `worker` are the two ends of the background worker; `slices`
-//! runs long main-thread work a task at a time, `runs` the page's
-//! simulation runs over it; `browser` wraps storage,
-//! downloads, the URL and the clock.
+//! `components`; `plot` and `chart` draw (on `canvas_backend`); `jobs` and
+//! `worker` are the two ends of the background worker; `slices` runs long
+//! main-thread work a task at a time, `runs` the page's simulation runs over
+//! it; `browser` wraps storage, downloads, the URL and the clock.
 
 mod app;
 mod browser;
+mod canvas_backend;
 mod chart;
 mod components;
 mod jobs;

@@ -7,7 +7,8 @@
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
-use plotters_canvas::CanvasBackend;
+
+use super::canvas_backend::PageCanvas;
 use web_sys::HtmlCanvasElement;
 
 /// Okabe–Ito colours, in the order lines are given them.
@@ -67,9 +68,9 @@ pub struct LinePlot {
 }
 
 /// The drawing area of a canvas, sized from its width/height attributes.
-fn area(canvas: &HtmlCanvasElement) -> Result<DrawingArea<CanvasBackend, Shift>, String> {
-    let backend = CanvasBackend::with_canvas_object(canvas.clone())
-        .ok_or_else(|| "the canvas has no 2D context".to_string())?;
+fn area(canvas: &HtmlCanvasElement) -> Result<DrawingArea<PageCanvas, Shift>, String> {
+    let backend =
+        PageCanvas::new(canvas).ok_or_else(|| "the canvas has no 2D context".to_string())?;
     Ok(backend.into_drawing_area())
 }
 

@@ -1,7 +1,7 @@
 // Issue 16: live mode. With the "Live" switch on, dragging a slider or
 // typing in a field re-simulates and redraws the response and spectrum
 // without pressing Simulate. The drag prints the redraw rate for the README
-// (asserting that redraws happened, never a time).
+// (asserting that redraws happened; the rate only with FLEXARM_RAF_BAR=1).
 import { test, after } from "node:test";
 import assert from "node:assert/strict";
 import { openPage, closeBrowser } from "./helpers.mjs";
@@ -22,7 +22,10 @@ test("live mode: a dragged slider and a typed value re-simulate and redraw", asy
     return c && Number(c.getAttribute("data-drawn")) > 0;
   });
 
-  // Drag the payload slider across, 60 pointer moves over about 3 s.
+  // Drag the payload slider across, back and across again: 180 pointer
+  // moves, one every 16 ms as a mouse sends them (60 Hz) when the page takes
+  // them that fast (each move waits for the page to handle it), every move
+  // a new value (0 … 0.2 kg in 100 steps; 60 moves per crossing).
   const slider = page.locator("#slider-payload");
   const box = await slider.boundingBox();
   const y = box.y + box.height / 2;
@@ -35,9 +38,14 @@ test("live mode: a dragged slider and a typed value re-simulate and redraw", asy
   });
   await page.mouse.move(box.x + 2, y);
   await page.mouse.down();
-  for (let i = 1; i <= 60; i++) {
-    await page.mouse.move(box.x + 2 + (box.width - 4) * i / 60, y);
-    await page.waitForTimeout(50);
+  const moves = 180;
+  const t0 = Date.now();
+  for (let i = 1; i <= moves; i++) {
+    const k = i % 120; // 0 … 60 across, 60 … 120 back
+    const f = k <= 60 ? k / 60 : 2 - k / 60;
+    await page.mouse.move(box.x + 2 + (box.width - 4) * (i === moves ? 1 : f), y);
+    const ahead = t0 + 16 * i - Date.now();
+    if (ahead > 0) await page.waitForTimeout(ahead);
   }
   await page.mouse.up();
   const seconds = await page.evaluate(() => (performance.now() - window.__t0) / 1000);
@@ -46,8 +54,15 @@ test("live mode: a dragged slider and a typed value re-simulate and redraw", asy
   const after = { time: await drawn(page, "Time response"), spectrum: await drawn(page, "Spectrum") };
   const longTasks = await page.evaluate(() => window.__longTasks);
   const redraws = Math.min(after.time - before.time, after.spectrum - before.spectrum);
-  console.log(`LIVE FIGURES ${redraws} redraws of both charts in ${seconds.toFixed(2)} s of dragging: ${(redraws / seconds).toFixed(1)} updates/s; main-thread long tasks ${JSON.stringify(longTasks)}`);
+  const rate = redraws / seconds;
+  console.log(`LIVE FIGURES ${redraws} redraws of both charts in ${seconds.toFixed(2)} s of dragging (${(moves / seconds).toFixed(1)} pointer moves/s): ${rate.toFixed(1)} updates/s; main-thread long tasks ${JSON.stringify(longTasks)}`);
   assert.ok(redraws >= 2, `redraws: ${JSON.stringify({ before, after })}`);
+  // The issue's bar (20 updates/s) is a timing, asserted on request, as the
+  // frame-gap bars (FLEXARM_RAF_BAR=1): other builds on this shared 2-core
+  // machine take the cores from the page.
+  if (process.env.FLEXARM_RAF_BAR === "1") {
+    assert.ok(rate >= 20, `${rate.toFixed(1)} live updates/s while dragging`);
+  }
   // The field follows the slider to its end, and the last run is of that value.
   assert.equal(await page.getByLabel(/^Payload/).inputValue(), "0.2");
   const table = await page.getByRole("table", { name: "Analytic natural frequencies" }).textContent();
