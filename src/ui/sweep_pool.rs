@@ -1,9 +1,13 @@
 //! The page side of parameter sweeps: a pool of job workers (each one an
-//! instance of the page's own module, `www/job_worker.js`), one per core,
-//! each given the next value of the sweep as soon as it answers the last.
-//! The workers stay after a sweep (idle, for the next one: loading the
-//! module costs more than a value at the default settings); Cancel
-//! terminates them all, and the next sweep starts fresh ones.
+//! instance of the page's own module, `www/job_worker.js`), one per core.
+//! Each worker holds [`IN_FLIGHT`] values: the one it measures and the next,
+//! queued in its own message queue, so it starts that one the moment it
+//! posts an answer instead of idling until the page's thread (busy drawing
+//! the last answer, or descheduled on a machine with as many workers as
+//! cores) has read the answer and sent more. The workers stay after a
+//! sweep (idle, for the next one: loading the module costs more than a
+//! value at the default settings); Cancel terminates them all, and the
+//! next sweep starts fresh ones.
 
 use std::cell::RefCell;
 use std::collections::VecDeque;
@@ -17,6 +21,12 @@ use crate::engine::sweep::{SweepPlan, SweepPoint, SweepTask};
 
 /// Most workers a sweep uses, whatever the browser reports.
 pub const MAX_WORKERS: usize = 8;
+
+/// Values sent to a worker ahead of its answers (see the module docs). Two
+/// suffice: a value takes milliseconds, reading an answer far less. More
+/// would unbalance the end of a sweep (a worker still holding queued values
+/// while another has none).
+const IN_FLIGHT: usize = 2;
 
 /// Workers by default: one per logical core (`navigator.hardwareConcurrency`),
 /// at most [`MAX_WORKERS`].
@@ -34,7 +44,8 @@ pub type OnPoint = Rc<dyn Fn(usize, Result<SweepPoint, String>)>;
 struct Member {
     worker: Worker,
     ready: bool,
-    busy: bool,
+    /// Values sent and not yet answered.
+    in_flight: usize,
     _on_message: Closure<dyn FnMut(MessageEvent)>,
     _on_error: Closure<dyn FnMut(web_sys::ErrorEvent)>,
 }
@@ -54,7 +65,7 @@ thread_local! {
 /// every value. A sweep already running is cancelled first.
 pub fn start(plan: &SweepPlan, workers: usize, on_point: OnPoint) -> Result<(), String> {
     let pool = POOL.with(Rc::clone);
-    let busy = pool.borrow().members.iter().any(|m| m.busy);
+    let busy = pool.borrow().members.iter().any(|m| m.in_flight > 0);
     if busy || pool.borrow().members.len() != workers {
         cancel();
     }
@@ -92,30 +103,32 @@ pub fn cancel() {
     });
 }
 
-/// Gives member `i` the next value if it is ready and idle.
+/// Gives member `i` values until it holds [`IN_FLIGHT`] (once it is ready).
 fn feed(pool: &Rc<RefCell<Pool>>, i: usize) {
-    let mut p = pool.borrow_mut();
-    let Some(m) = p.members.get(i) else { return };
-    if !m.ready || m.busy {
-        return;
-    }
-    let Some(task) = p.queue.pop_front() else {
-        return;
-    };
-    let message = js_sys::Float64Array::from(&task.to_numbers()[..]);
-    let m = &mut p.members[i];
-    match m.worker.post_message(&message) {
-        Ok(()) => m.busy = true,
-        Err(_) => {
-            let on_point = p.on_point.clone();
-            drop(p);
-            if let Some(f) = on_point {
-                f(
-                    task.sweep_index,
-                    Err("the sweep task could not be sent".into()),
-                );
-            }
+    loop {
+        let mut p = pool.borrow_mut();
+        let Some(m) = p.members.get(i) else { return };
+        if !m.ready || m.in_flight >= IN_FLIGHT {
+            return;
         }
+        let Some(task) = p.queue.pop_front() else {
+            return;
+        };
+        let message = js_sys::Float64Array::from(&task.to_numbers()[..]);
+        let m = &mut p.members[i];
+        if m.worker.post_message(&message).is_ok() {
+            m.in_flight += 1;
+            continue;
+        }
+        let on_point = p.on_point.clone();
+        drop(p);
+        if let Some(f) = on_point {
+            f(
+                task.sweep_index,
+                Err("the sweep task could not be sent".into()),
+            );
+        }
+        return;
     }
 }
 
@@ -146,16 +159,19 @@ fn spawn(pool: &Rc<RefCell<Pool>>, index: usize) -> Result<Member, String> {
                 None => Some((usize::MAX, Err("unreadable sweep answer".into()))),
             }
         };
+        if outcome.is_some()
+            && let Some(m) = pool.borrow_mut().members.get_mut(index)
+        {
+            m.in_flight = m.in_flight.saturating_sub(1);
+        }
+        // More work first, then the page's share.
+        feed(&pool, index);
         if let Some((i, point)) = outcome {
-            if let Some(m) = pool.borrow_mut().members.get_mut(index) {
-                m.busy = false;
-            }
             let on_point = pool.borrow().on_point.clone();
             if let Some(f) = on_point {
                 f(i, point);
             }
         }
-        feed(&pool, index);
     });
     let weak = Rc::downgrade(pool);
     let on_error =
@@ -175,7 +191,7 @@ fn spawn(pool: &Rc<RefCell<Pool>>, index: usize) -> Result<Member, String> {
     Ok(Member {
         worker,
         ready: false,
-        busy: false,
+        in_flight: 0,
         _on_message: on_message,
         _on_error: on_error,
     })

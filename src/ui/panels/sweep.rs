@@ -9,6 +9,7 @@
 //! settable from the URL as `sweep-param`, `sweep-from`, …), the last
 //! result in the session.
 
+use std::cell::Cell;
 use std::rc::Rc;
 use std::sync::Arc;
 
@@ -61,7 +62,15 @@ pub struct SweepJob {
     pub plan: Option<SweepPlan>,
     pub points: Vec<Option<SweepPoint>>,
     pub workers: usize,
+    /// Counts the redraws of the chart and table asked for (see [`REDRAW_MS`]).
+    pub redraws: u64,
 }
+
+/// Least time between two redraws of a running sweep's chart and table, ms.
+/// Values land every few milliseconds on a multi-core machine; drawing the
+/// chart for each one on the page's thread took a share of a core from the
+/// workers and from the page's frames.
+const REDRAW_MS: i32 = 100;
 
 fn start_sweep(state: AppState, plan: SweepPlan, workers: usize) {
     let total = plan.values.len();
@@ -74,6 +83,7 @@ fn start_sweep(state: AppState, plan: SweepPlan, workers: usize) {
         workers,
         ..Default::default()
     });
+    let redraw_pending = Rc::new(Cell::new(false));
     let on_point: OnPoint = Rc::new(move |i, point| {
         let mut finished = None;
         state.sweep_job.update(|job| {
@@ -113,6 +123,16 @@ fn start_sweep(state: AppState, plan: SweepPlan, workers: usize) {
                 finished = Some(SweepResult::from_points(plan, points));
             }
         });
+        // The progress bar follows every value; the chart and table redraw
+        // at most every REDRAW_MS while values land, and when the sweep ends.
+        if !redraw_pending.replace(true) {
+            let pending = redraw_pending.clone();
+            wasm_bindgen_futures::spawn_local(async move {
+                browser::sleep_ms(REDRAW_MS).await;
+                pending.set(false);
+                state.sweep_job.update(|j| j.redraws += 1);
+            });
+        }
         if let Some(r) = finished {
             state.sweep_result.set(Some(Arc::new(r)));
         }
@@ -286,6 +306,18 @@ fn with_rows<R>(
     Some(f(param, &rows))
 }
 
+/// [`with_rows`], tracking only `redraw` (a running sweep's redraws, its
+/// start and end) and the kept result, not every value that lands.
+fn redrawn_rows<R>(
+    state: AppState,
+    redraw: Memo<(bool, u64, u64)>,
+    f: impl FnOnce(SweepParam, &[(f64, &SweepPoint)]) -> R,
+) -> Option<R> {
+    redraw.track();
+    state.sweep_result.track();
+    untrack(|| with_rows(state, f))
+}
+
 #[component]
 pub fn SweepPanel() -> impl IntoView {
     let state = expect_context::<AppState>();
@@ -341,7 +373,10 @@ pub fn SweepPanel() -> impl IntoView {
         };
         start_sweep(state, plan, w);
     };
-    let chart = Signal::derive(move || with_rows(state, modes_plot));
+    // The chart and table follow the redraws asked for (and the sweep's
+    // start and end), not every value.
+    let redraw = Memo::new(move |_| job.with(|j| (j.running, j.redraws, j.started_ms.to_bits())));
+    let chart = Signal::derive(move || redrawn_rows(state, redraw, modes_plot));
     let export = move |_| {
         if let Some(r) = state.sweep_result.get_untracked()
             && let Err(e) = browser::download("flexarm-sweep.csv", "text/csv", &r.to_csv())
@@ -390,7 +425,7 @@ pub fn SweepPanel() -> impl IntoView {
             <div class="card">
                 <h2>"Modes against parameter"</h2>
                 <Chart label="Modes against parameter" plot=chart file="sweep-modes" zoom=false/>
-                <table class="data" aria-label="Sweep modes" inner_html=move || with_rows(state, table_html).unwrap_or_default()></table>
+                <table class="data" aria-label="Sweep modes" inner_html=move || redrawn_rows(state, redraw, table_html).unwrap_or_default()></table>
             </div>
         </section>
     }
