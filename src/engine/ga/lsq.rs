@@ -43,16 +43,25 @@ pub fn qr_in_place(a: &mut [f64], m: usize, n: usize, tau: &mut [f64]) {
         col[j] = alpha;
         // Apply H_j to the remaining columns.
         for c in rest.chunks_exact_mut(m) {
-            let mut s = c[j];
-            for i in j + 1..m {
-                s += col[i] * c[i];
-            }
-            s *= tau[j];
-            c[j] -= s;
-            for i in j + 1..m {
-                c[i] -= s * col[i];
-            }
+            reflect(col, j, tau[j], c);
         }
+    }
+}
+
+/// `c ← H_j c` for the reflector `H_j = I - τ v vᵀ` with `v = [1, col[j+1..]]`
+/// on rows `j..col.len()` (the same operations, in the same order, for the columns
+/// of the factorisation and for a right-hand side).
+#[inline]
+fn reflect(col: &[f64], j: usize, tau: f64, c: &mut [f64]) {
+    let m = col.len();
+    let mut s = c[j];
+    for i in j + 1..m {
+        s += col[i] * c[i];
+    }
+    s *= tau;
+    c[j] -= s;
+    for i in j + 1..m {
+        c[i] -= s * col[i];
     }
 }
 
@@ -62,16 +71,7 @@ pub fn apply_qt(a: &[f64], m: usize, n: usize, tau: &[f64], v: &mut [f64]) {
         if tau[j] == 0.0 {
             continue;
         }
-        let col = &a[j * m..(j + 1) * m];
-        let mut s = v[j];
-        for i in j + 1..m {
-            s += col[i] * v[i];
-        }
-        s *= tau[j];
-        v[j] -= s;
-        for i in j + 1..m {
-            v[i] -= s * col[i];
-        }
+        reflect(&a[j * m..(j + 1) * m], j, tau[j], v);
     }
 }
 
