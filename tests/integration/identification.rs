@@ -154,15 +154,14 @@ fn default_mlp(u: &[f64], y: &[f64], cfg: &MlpConfig) -> (Evaluation, String) {
 ///
 /// | output, lags          | LS RRSE  | MLP RRSE | MLP / LS |
 /// |-----------------------|----------|----------|----------|
-/// | end acceleration, 10  | 0.00388  | 0.00239  | 0.614    |
-/// | end deflection, 10    | 0.00258  | 0.00054  | 0.210    |
+/// | end acceleration, 10  | 0.00388  | 0.00163  | 0.420    |
+/// | end deflection, 10    | 0.00258  | 0.00025  | 0.096    |
 /// | hub velocity, 12      | 0.00338  | 0.00338  | 1 (LS kept) |
 ///
-/// End acceleration: 0.760 while the free-run phase stopped on patience
-/// (6 validation failures, at epoch 8); its validation best is at epoch
-/// 29. The 0.6 is not reached: the linear output-error optimum of
-/// these lags on every estimation row is 0.67× LS (an offline LM fit), so
-/// what is left is regularisation by early stopping, not structure.
+/// End acceleration: a linear-path start wins the validation free run and
+/// is kept as the output-error ARX of the whole estimation part (0.614
+/// as trained on the training rows; 0.760 while the free-run phase still
+/// stopped on patience; LS-start LM in coefficient space reaches 0.67).
 ///
 /// Hub velocity: the fine-tuned model free-ran the validation rows 20×
 /// better but moved the integrator's pole to 1.00997, and the pole check
@@ -173,8 +172,8 @@ fn default_mlp_free_runs_better_than_least_squares() {
     let d = default_data();
     let u = d.column("torque").unwrap();
     for (name, n, most) in [
-        ("end_acceleration", 10, 0.65),
-        ("end_deflection", 10, 0.3),
+        ("end_acceleration", 10, 0.6),
+        ("end_deflection", 10, 0.15),
         ("hub_velocity", 12, 1.0),
     ] {
         let y = d.column(name).unwrap();

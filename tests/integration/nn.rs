@@ -476,6 +476,8 @@ fn round_trip(max_ulps: u64) {
                     init: InitKind::Random,
                     seed: 3,
                     linear_path: false,
+                    output_error: false,
+                    refit: false,
                     training: Some(Training::FreeRun),
                     selection: Selection::FreeRun,
                     score: 1.0 / 3.0,

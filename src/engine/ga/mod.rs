@@ -50,7 +50,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::engine::settings::SettingError;
 
-pub use arx_fit::{ArxGa, ArxGaConfig, best_of_orders};
+pub use arx_fit::{ArxGa, ArxGaConfig, best_of_orders, output_error_fit};
 pub use chromosome::Layout;
 pub use engine::{Ga, GenerationStats, Objective};
 pub use objective::{ArxObjective, Coding, Fitness};

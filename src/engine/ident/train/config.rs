@@ -419,6 +419,14 @@ pub struct Winner {
     /// The least-squares start fine-tuned on its linear path alone.
     #[serde(default)]
     pub linear_path: bool,
+    /// The linear path started from the output-error ARX of the training
+    /// rows ([`crate::engine::ga::output_error_fit`]) instead of least squares.
+    #[serde(default)]
+    pub output_error: bool,
+    /// A linear-path winner replaced by the output-error ARX of the whole
+    /// estimation part (the model class the validation chose, refitted).
+    #[serde(default)]
+    pub refit: bool,
     /// The phase whose epoch gave the kept weights; `None` for the kept
     /// least squares.
     pub training: Option<Training>,
@@ -435,18 +443,26 @@ impl Winner {
     /// training: validation free-run SSE 0.012 against 0.031 for least squares".
     pub fn describe(&self) -> String {
         match (self.start, self.training) {
-            (Some(s), Some(t)) => format!(
-                "start {} ({}) after {t} training: validation {} SSE {:.3e} against {:.3e} for least squares",
-                s + 1,
-                if self.linear_path {
-                    "least squares, linear path".to_string()
+            (Some(s), Some(t)) => {
+                format!(
+                    "start {} ({}) after {t} training: validation {} SSE {:.3e} against {:.3e} for least squares",
+                    s + 1,
+                    if self.output_error {
+                        "output-error ARX, linear path".to_string()
+                    } else if self.linear_path {
+                        "least squares, linear path".to_string()
+                    } else {
+                        format!("{}, seed {}", self.init, self.seed)
+                    },
+                    self.selection,
+                    self.score,
+                    self.ls_score
+                ) + if self.refit {
+                    "; kept as the output-error ARX of the whole estimation part"
                 } else {
-                    format!("{}, seed {}", self.init, self.seed)
-                },
-                self.selection,
-                self.score,
-                self.ls_score
-            ),
+                    ""
+                }
+            }
             _ => format!(
                 "least-squares ARX kept: no trained start beat it (validation {} SSE {:.3e})",
                 self.selection, self.ls_score

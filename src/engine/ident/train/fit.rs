@@ -3,7 +3,8 @@
 //! the first candidate is the least-squares ARX of the training rows
 //! fine-tuned on the free-run error as a linear model (its linear path
 //! alone; on linear data the nonlinear neurons only overfit the training
-//! run). Then every start (the `init` start, then seeded random ones) is
+//! run), then the same from the output-error ARX of the training rows
+//! (`ga::output_error_fit`: LM in the GA's pole coding). Then every start (the `init` start, then seeded random ones) is
 //! trained on the one-step error with early stopping on the
 //! validation rows' one-step SSE, then fine-tuned on the free-run error
 //! ([`Training::FreeRun`]); the winner is the start whose kept weights have
@@ -11,10 +12,15 @@
 //! against the least-squares ARX of the training rows: when no start beats
 //! it, the model kept is the least-squares ARX of the whole estimation part
 //! (what `ls` fits), carried exactly by the network, so the MLP is never
-//! worse than least squares on the validation rows by construction.
+//! worse than least squares on the validation rows by construction. A
+//! linear-path winner is kept as the output-error ARX of the whole
+//! estimation part when that free-runs the estimation part better
+//! ([`MlpFit::refit_linear`]), as the least-squares floor is refitted.
 
 use std::ops::Range;
 
+use crate::engine::ga::output_error_fit;
+use crate::engine::ident::arx::ArxModel;
 use crate::engine::ident::mlp::MlpModel;
 use crate::engine::ident::narx::NnError;
 use crate::engine::ident::train::config::{
@@ -104,6 +110,7 @@ struct Candidate {
     init: InitKind,
     seed: u64,
     linear_path: bool,
+    output_error: bool,
     training: Training,
 }
 
@@ -128,6 +135,9 @@ pub struct MlpFit {
     phases: Vec<(usize, Training)>,
     winner: Option<Winner>,
     model: Option<MlpModel>,
+    /// The output-error ARX of the training rows, the linear path's second
+    /// start ([`output_error_fit`]).
+    oe: Option<ArxModel>,
 }
 
 impl MlpFit {
@@ -144,6 +154,7 @@ impl MlpFit {
             exact: true,
             all_rows: false,
             linear_only: false,
+            output_error: false,
         };
         // The least-squares ARX of the training rows, scored as every start is.
         let ls = MlpTrainer::with_start(u, y, cfg, estimation.clone(), exact_ls, 0)?;
@@ -160,6 +171,7 @@ impl MlpFit {
         );
         let end = estimation.end.min(u.len()).min(y.len());
         let mut plan = Vec::new();
+        let mut oe = None;
         if cfg.init == InitKind::LeastSquares && cfg.training == Training::FreeRun {
             // The least-squares ARX itself, fine-tuned on the free run as a
             // linear model: the one-step phase has nothing to add to it.
@@ -170,6 +182,20 @@ impl MlpFit {
                 },
                 true,
             ));
+            // The same from the output-error ARX of the training rows (LM in
+            // the GA's pole coding): a better basin of the free-run error
+            // than the one LM in coefficient space finds from least squares.
+            oe = output_error_fit(u, y, estimation.start..val_first, cfg.lags);
+            if oe.is_some() {
+                plan.push((
+                    StartSpec {
+                        linear_only: true,
+                        output_error: true,
+                        ..exact_ls
+                    },
+                    true,
+                ));
+            }
         }
         plan.push((
             StartSpec {
@@ -191,7 +217,7 @@ impl MlpFit {
             ));
         }
         let (spec, skip) = plan[0];
-        let trainer = Self::trainer(u, y, cfg, estimation.clone(), spec, 0, skip)?;
+        let trainer = Self::trainer(u, y, cfg, estimation.clone(), spec, 0, skip, oe.as_ref())?;
         Ok(MlpFit {
             cfg: cfg.clone(),
             u: u[..end].to_vec(),
@@ -209,9 +235,11 @@ impl MlpFit {
             phases: Vec::new(),
             winner: None,
             model: None,
+            oe,
         })
     }
 
+    #[allow(clippy::too_many_arguments)]
     fn trainer(
         u: &[f64],
         y: &[f64],
@@ -220,8 +248,12 @@ impl MlpFit {
         spec: StartSpec,
         start: usize,
         skip_one_step: bool,
+        oe: Option<&ArxModel>,
     ) -> Result<MlpTrainer, NnError> {
-        let mut t = MlpTrainer::with_start(u, y, cfg, estimation, spec, start)?;
+        let mut t = match oe.filter(|_| spec.output_error) {
+            Some(m) => MlpTrainer::with_arx_start(u, y, cfg, estimation, spec, start, m)?,
+            None => MlpTrainer::with_start(u, y, cfg, estimation, spec, start)?,
+        };
         if skip_one_step {
             t.begin_free_run(cfg.selection, cfg.free_run_epochs);
         } else {
@@ -300,6 +332,7 @@ impl MlpFit {
                 init: self.spec.init,
                 seed: self.spec.seed,
                 linear_path: self.spec.linear_only,
+                output_error: self.spec.output_error,
                 training: self.trainer.best_phase(),
             });
         }
@@ -316,6 +349,7 @@ impl MlpFit {
                 spec,
                 next,
                 skip,
+                self.oe.as_ref(),
             ) {
                 self.trainer = t;
                 r.stop = None;
@@ -332,19 +366,24 @@ impl MlpFit {
         let best = self.best.take();
         let trained_wins = best.as_ref().is_some_and(|b| b.score < self.ls_score);
         let (winner, model) = match best {
-            Some(b) if trained_wins => (
-                Winner {
-                    start: Some(b.start),
-                    init: b.init,
-                    seed: b.seed,
-                    linear_path: b.linear_path,
-                    training: Some(b.training),
-                    selection: self.cfg.selection,
-                    score: b.score,
-                    ls_score: self.ls_score,
-                },
-                b.model,
-            ),
+            Some(b) if trained_wins => {
+                let (model, refit) = self.refit_linear(&b);
+                (
+                    Winner {
+                        start: Some(b.start),
+                        init: b.init,
+                        seed: b.seed,
+                        linear_path: b.linear_path,
+                        output_error: b.output_error,
+                        refit,
+                        training: Some(b.training),
+                        selection: self.cfg.selection,
+                        score: b.score,
+                        ls_score: self.ls_score,
+                    },
+                    model,
+                )
+            }
             _ => {
                 let spec = StartSpec {
                     init: InitKind::LeastSquares,
@@ -352,6 +391,7 @@ impl MlpFit {
                     exact: true,
                     all_rows: true,
                     linear_only: false,
+                    output_error: false,
                 };
                 let t = MlpTrainer::with_start(
                     &self.u,
@@ -368,6 +408,8 @@ impl MlpFit {
                         init: InitKind::LeastSquares,
                         seed: self.cfg.seed,
                         linear_path: false,
+                        output_error: false,
+                        refit: false,
                         training: None,
                         selection: self.cfg.selection,
                         score: self.ls_score,
@@ -388,6 +430,54 @@ impl MlpFit {
         );
         self.model = Some(MlpModel { source, ..model });
         self.winner = Some(winner);
+    }
+
+    /// A linear-path winner is a linear output-error model of these lags,
+    /// chosen on the validation rows; like the least-squares floor, the
+    /// model kept is then that class fitted on the whole estimation part:
+    /// the output-error ARX of every estimation row ([`output_error_fit`]),
+    /// if its free run over the estimation part is better than the
+    /// winner's and its linearisation passes the pole check (`true`), else
+    /// the winner as trained. The output-error fit is sensitive to the rows
+    /// it sees (default end acceleration, 10/10: 0.69× LS on the test half
+    /// from the training rows, 0.42× from every estimation row).
+    fn refit_linear(&self, b: &Candidate) -> (MlpModel, bool) {
+        let keep = (b.model.clone(), false);
+        if !b.linear_path {
+            return keep;
+        }
+        let Some(arx) = output_error_fit(&self.u, &self.y, self.estimation.clone(), self.cfg.lags)
+        else {
+            return keep;
+        };
+        let spec = StartSpec {
+            init: InitKind::LeastSquares,
+            seed: self.cfg.seed,
+            exact: true,
+            all_rows: true,
+            linear_only: true,
+            output_error: true,
+        };
+        let Ok(t) = MlpTrainer::with_arx_start(
+            &self.u,
+            &self.y,
+            &self.cfg,
+            self.estimation.clone(),
+            spec,
+            0,
+            &arx,
+        ) else {
+            return keep;
+        };
+        let refit = t.model();
+        let first = self.estimation.start.max(self.cfg.lags.start());
+        let (end, reach) = (self.estimation.end, self.cfg.lags.start());
+        let sse = |m: &MlpModel| fresh_sse(m, &self.u, &self.y, first, end, reach);
+        if sse(&refit) < sse(&b.model) && stable_linearisation(&refit) {
+            (refit, true)
+        } else {
+            keep
+        }
     }
 
     /// Steps until the fit ends; returns every epoch's report.

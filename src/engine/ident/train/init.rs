@@ -9,6 +9,7 @@ use nalgebra::{DMatrix, DVector};
 use rand::{RngExt, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;
 
+use crate::engine::ident::arx::ArxModel;
 use crate::engine::ident::mlp::Net;
 use crate::engine::ident::narx::{Activation, Regressors};
 use crate::engine::ident::train::config::TrainerKind;
@@ -226,8 +227,45 @@ pub(super) fn initialise_least_squares(
     constant: bool,
     seed: u64,
 ) -> Vec<f64> {
-    let mut p = initialise(net, seed);
     let (theta, c) = least_squares_map(reg, ny, rows.clone(), constant);
+    initialise_linear(net, reg, rows, theta, c, delta, seed)
+}
+
+/// An ARX model in raw units (no constant) as the normalised map
+/// `ŷ_n = θᵀx + c` of [`least_squares_map`] (the same algebra):
+/// `θ = [a, b s_u/s_y]`, `c = Σ θ_j o_j − o_y`.
+pub(super) fn arx_map(reg: &Regressors, model: &ArxModel) -> (Vec<f64>, f64) {
+    let n = reg.norm;
+    let (o_y, o_u) = (n.output.mean / n.output.std, n.input.mean / n.input.std);
+    let gain = n.input.std / n.output.std;
+    let theta: Vec<f64> = model
+        .a
+        .iter()
+        .copied()
+        .chain(model.b.iter().map(|b| b * gain))
+        .collect();
+    let ny = model.a.len();
+    let c = theta
+        .iter()
+        .enumerate()
+        .map(|(j, t)| t * if j < ny { o_y } else { o_u })
+        .sum::<f64>()
+        - o_y;
+    (theta, c)
+}
+
+/// [`initialise_least_squares`] with the linear map `v = θᵀx + c` given
+/// (e.g. [`arx_map`] of an output-error fit) instead of fitted.
+pub(super) fn initialise_linear(
+    net: &Net,
+    reg: &Regressors,
+    rows: Range<usize>,
+    theta: Vec<f64>,
+    c: f64,
+    delta: f64,
+    seed: u64,
+) -> Vec<f64> {
+    let mut p = initialise(net, seed);
     let acts = net.activations();
     let eps = if acts.iter().all(|&a| a == Activation::Linear) {
         1.0

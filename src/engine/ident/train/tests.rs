@@ -98,6 +98,7 @@ fn least_squares_start_reproduces_least_squares() {
             exact: true,
             all_rows: true,
             linear_only: false,
+            output_error: false,
         };
         let tr = MlpTrainer::with_start(&u, &y, &cfg, 0..400, exact, 0).unwrap();
         let m = tr.model();

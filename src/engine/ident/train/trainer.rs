@@ -7,14 +7,15 @@ use std::ops::Range;
 
 use nalgebra::{Cholesky, DMatrix, DVector};
 
+use crate::engine::ident::arx::ArxModel;
 use crate::engine::ident::mlp::{MlpModel, Net, NetBuffers};
 use crate::engine::ident::narx::{NnError, Regressors, build_regressors};
 use crate::engine::ident::train::config::{
     EpochReport, InitKind, MlpConfig, Selection, StopReason, TrainerKind, Training,
 };
 use crate::engine::ident::train::init::{
-    EXACT_DELTA, initialise, initialise_least_squares, least_squares_map, linear_path_mask,
-    ls_start_delta,
+    EXACT_DELTA, arx_map, initialise, initialise_least_squares, initialise_linear,
+    least_squares_map, linear_path_mask, ls_start_delta,
 };
 
 /// How one start's first weights are made.
@@ -33,6 +34,9 @@ pub(super) struct StartSpec {
     /// Least-squares start only: train the linear path alone
     /// ([`linear_path_mask`]), a linear output-error fine-tuning.
     pub linear_only: bool,
+    /// Least-squares start only: the linear path carries the ARX given to
+    /// [`MlpTrainer::with_arx_start`] (an output-error fit) instead.
+    pub output_error: bool,
 }
 
 /// An MLP being trained. Owns the normalised regressors and the network.
@@ -162,6 +166,7 @@ impl MlpTrainer {
             exact: false,
             all_rows: false,
             linear_only: false,
+            output_error: false,
         };
         Self::with_start(u, y, cfg, estimation, spec, 0)
     }
@@ -175,6 +180,32 @@ impl MlpTrainer {
         estimation: Range<usize>,
         spec: StartSpec,
         start: usize,
+    ) -> Result<MlpTrainer, NnError> {
+        Self::build(u, y, cfg, estimation, spec, start, None)
+    }
+
+    /// As [`MlpTrainer::with_start`] with `spec.output_error`: the linear
+    /// path carries `arx` exactly (the model's raw-unit coefficients).
+    pub(super) fn with_arx_start(
+        u: &[f64],
+        y: &[f64],
+        cfg: &MlpConfig,
+        estimation: Range<usize>,
+        spec: StartSpec,
+        start: usize,
+        arx: &ArxModel,
+    ) -> Result<MlpTrainer, NnError> {
+        Self::build(u, y, cfg, estimation, spec, start, Some(arx))
+    }
+
+    fn build(
+        u: &[f64],
+        y: &[f64],
+        cfg: &MlpConfig,
+        estimation: Range<usize>,
+        spec: StartSpec,
+        start: usize,
+        arx: Option<&ArxModel>,
     ) -> Result<MlpTrainer, NnError> {
         cfg.validate()?;
         let lags = cfg.lags;
@@ -192,6 +223,10 @@ impl MlpTrainer {
         }
         let params = match spec.init {
             InitKind::Random => initialise(&net, spec.seed),
+            InitKind::LeastSquares if let Some(m) = arx.filter(|m| m.lags == lags) => {
+                let (theta, c) = arx_map(&reg, m);
+                initialise_linear(&net, &reg, 0..n_train, theta, c, EXACT_DELTA, spec.seed)
+            }
             InitKind::LeastSquares => {
                 // Fitted on the training rows only: the validation rows that
                 // judge the training must not have shaped its start.
