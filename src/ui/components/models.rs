@@ -328,7 +328,15 @@ pub fn max_pole_text(m: &TrainedModel) -> String {
         || "–".into(),
         |a| {
             let p = a.max_pole_modulus();
-            format!("{p:.5}{}", if p < 1.0 { "" } else { " (unstable)" })
+            // Enough digits to tell a pole next to the circle from one on
+            // it (the GA's radii reach 1 − 1e-8: "1.00000" read as marginal).
+            let gap = (1.0 - p).abs();
+            let digits = if gap > 0.0 {
+                ((-gap.log10()).ceil() as usize + 1).clamp(5, 12)
+            } else {
+                5
+            };
+            format!("{p:.digits$}{}", if p < 1.0 { "" } else { " (unstable)" })
         },
     )
 }
