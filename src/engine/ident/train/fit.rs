@@ -157,7 +157,7 @@ impl MlpFit {
             output_error: false,
         };
         // The least-squares ARX of the training rows, scored as every start is.
-        let ls = MlpTrainer::with_start(u, y, cfg, estimation.clone(), exact_ls, 0)?;
+        let ls = MlpTrainer::with_start(u, y, cfg, estimation.clone(), exact_ls, 0, None)?;
         let ls_score = ls.best_score();
         let (n_train, _) = ls.rows();
         let val_first = estimation.start.max(cfg.lags.start()) + n_train;
@@ -250,10 +250,7 @@ impl MlpFit {
         skip_one_step: bool,
         oe: Option<&ArxModel>,
     ) -> Result<MlpTrainer, NnError> {
-        let mut t = match oe.filter(|_| spec.output_error) {
-            Some(m) => MlpTrainer::with_arx_start(u, y, cfg, estimation, spec, start, m)?,
-            None => MlpTrainer::with_start(u, y, cfg, estimation, spec, start)?,
-        };
+        let mut t = MlpTrainer::with_start(u, y, cfg, estimation, spec, start, oe)?;
         if skip_one_step {
             t.begin_free_run(cfg.selection, cfg.free_run_epochs);
         } else {
@@ -400,6 +397,7 @@ impl MlpFit {
                     self.estimation.clone(),
                     spec,
                     0,
+                    None,
                 )
                 .expect("accepted by the first start");
                 (
@@ -458,14 +456,14 @@ impl MlpFit {
             linear_only: true,
             output_error: true,
         };
-        let Ok(t) = MlpTrainer::with_arx_start(
+        let Ok(t) = MlpTrainer::with_start(
             &self.u,
             &self.y,
             &self.cfg,
             self.estimation.clone(),
             spec,
             0,
-            &arx,
+            Some(&arx),
         ) else {
             return keep;
         };

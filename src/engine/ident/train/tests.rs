@@ -100,7 +100,7 @@ fn least_squares_start_reproduces_least_squares() {
             linear_only: false,
             output_error: false,
         };
-        let tr = MlpTrainer::with_start(&u, &y, &cfg, 0..400, exact, 0).unwrap();
+        let tr = MlpTrainer::with_start(&u, &y, &cfg, 0..400, exact, 0, None).unwrap();
         let m = tr.model();
         let got = one_step_ahead(&m, &u, &y);
         // Every row, the test part included (the map is the same).

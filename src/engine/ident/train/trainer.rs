@@ -35,7 +35,7 @@ pub(super) struct StartSpec {
     /// ([`linear_path_mask`]), a linear output-error fine-tuning.
     pub linear_only: bool,
     /// Least-squares start only: the linear path carries the ARX given to
-    /// [`MlpTrainer::with_arx_start`] (an output-error fit) instead.
+    /// [`MlpTrainer::with_start`] (an output-error fit) instead.
     pub output_error: bool,
 }
 
@@ -168,37 +168,14 @@ impl MlpTrainer {
             linear_only: false,
             output_error: false,
         };
-        Self::with_start(u, y, cfg, estimation, spec, 0)
+        Self::with_start(u, y, cfg, estimation, spec, 0, None)
     }
 
     /// As [`MlpTrainer::new`], with the first weights of `spec`; `start`
-    /// numbers the start in the reports.
+    /// numbers the start in the reports. With `spec.output_error`, `arx`
+    /// (an output-error fit of the same lags) is what the linear path
+    /// carries exactly, instead of least squares.
     pub(super) fn with_start(
-        u: &[f64],
-        y: &[f64],
-        cfg: &MlpConfig,
-        estimation: Range<usize>,
-        spec: StartSpec,
-        start: usize,
-    ) -> Result<MlpTrainer, NnError> {
-        Self::build(u, y, cfg, estimation, spec, start, None)
-    }
-
-    /// As [`MlpTrainer::with_start`] with `spec.output_error`: the linear
-    /// path carries `arx` exactly (the model's raw-unit coefficients).
-    pub(super) fn with_arx_start(
-        u: &[f64],
-        y: &[f64],
-        cfg: &MlpConfig,
-        estimation: Range<usize>,
-        spec: StartSpec,
-        start: usize,
-        arx: &ArxModel,
-    ) -> Result<MlpTrainer, NnError> {
-        Self::build(u, y, cfg, estimation, spec, start, Some(arx))
-    }
-
-    fn build(
         u: &[f64],
         y: &[f64],
         cfg: &MlpConfig,
@@ -223,7 +200,9 @@ impl MlpTrainer {
         }
         let params = match spec.init {
             InitKind::Random => initialise(&net, spec.seed),
-            InitKind::LeastSquares if let Some(m) = arx.filter(|m| m.lags == lags) => {
+            InitKind::LeastSquares
+                if let Some(m) = arx.filter(|m| spec.output_error && m.lags == lags) =>
+            {
                 let (theta, c) = arx_map(&reg, m);
                 initialise_linear(&net, &reg, 0..n_train, theta, c, EXACT_DELTA, spec.seed)
             }
