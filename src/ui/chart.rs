@@ -30,6 +30,10 @@ pub fn Chart(
     /// Offer zooming along x.
     #[prop(default = true)]
     zoom: bool,
+    /// Called with the x value under a click (a press and release without
+    /// a drag), e.g. to pick an order on the "Order selection" chart.
+    #[prop(optional)]
+    on_pick: Option<Callback<f64>>,
 ) -> impl IntoView {
     let canvas = NodeRef::<leptos::html::Canvas>::new();
     let range = RwSignal::new(None::<(f64, f64)>);
@@ -56,7 +60,8 @@ pub fn Chart(
         let Some(el) = canvas.get() else { return };
         let mut p = plot.get().unwrap_or_default();
         let extent = data_extent(&p);
-        last_extent.set_value(extent);
+        // Clicks and drags map to the x range drawn (a plot may fix it).
+        last_extent.set_value(p.x_range.or(extent));
         if let Some(r) = range.get() {
             p.x_range = Some(r);
         }
@@ -94,7 +99,7 @@ pub fn Chart(
         Some(a + frac.clamp(0.0, 1.0) * (b - a))
     };
     let on_down = move |ev: web_sys::PointerEvent| {
-        if zoom {
+        if zoom || on_pick.is_some() {
             drag_start.set_value(x_at(ev.client_x() as f64));
         }
     };
@@ -105,8 +110,10 @@ pub fn Chart(
         drag_start.set_value(None);
         let (lo, hi) = if a < b { (a, b) } else { (b, a) };
         let full = last_extent.get_value().map_or(1.0, |(x0, x1)| x1 - x0);
-        if hi - lo > full * 1e-3 {
+        if zoom && hi - lo > full * 1e-2 {
             range.set(Some((lo, hi)));
+        } else if let Some(pick) = on_pick {
+            pick.run(b);
         }
     };
     let apply_typed = move || {
@@ -127,7 +134,7 @@ pub fn Chart(
     };
     view! {
         <div class="plot-box">
-            <canvas class="plot" role="img" aria-label=label node_ref=canvas width=width height=height
+            <canvas class="plot" class:pickable=on_pick.is_some() role="img" aria-label=label node_ref=canvas width=width height=height
                 data-drawn=move || drawn.get().to_string()
                 on:pointerdown=on_down on:pointerup=on_up></canvas>
             <div class="plot-tools">

@@ -7,6 +7,7 @@
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use super::canvas_backend::PageCanvas;
 use web_sys::HtmlCanvasElement;
@@ -65,6 +66,9 @@ pub struct LinePlot {
     /// Point series, drawn as "+" marks without a joining line (measured
     /// values over model lines).
     pub dots: Vec<Line>,
+    /// The legend in the lower left corner instead of the upper right (for
+    /// falling curves, whose upper right holds the markers' labels).
+    pub legend_lower_left: bool,
 }
 
 /// The drawing area of a canvas, sized from its width/height attributes.
@@ -222,12 +226,16 @@ impl LinePlot {
                     RGBColor(120, 130, 140).stroke_width(1),
                 ))
                 .map_err(err)?;
+            // A label in the right fifth of the plot ends at its line, so
+            // it is not cut off at the edge.
+            let style = (FONT, 11).into_font().color(&RGBColor(86, 100, 111));
+            let style = if *x > x0 + 0.8 * (x1 - x0) {
+                style.pos(Pos::new(HPos::Right, VPos::Top))
+            } else {
+                style
+            };
             chart
-                .draw_series(std::iter::once(Text::new(
-                    label.clone(),
-                    (*x, y1),
-                    (FONT, 11).into_font().color(&RGBColor(86, 100, 111)),
-                )))
+                .draw_series(std::iter::once(Text::new(label.clone(), (*x, y1), style)))
                 .map_err(err)?;
         }
         let mut labelled = false;
@@ -287,7 +295,11 @@ impl LinePlot {
         if labelled {
             chart
                 .configure_series_labels()
-                .position(SeriesLabelPosition::UpperRight)
+                .position(if self.legend_lower_left {
+                    SeriesLabelPosition::LowerLeft
+                } else {
+                    SeriesLabelPosition::UpperRight
+                })
                 .background_style(WHITE.mix(0.85))
                 .border_style(RGBColor(200, 200, 200))
                 .label_font((FONT, 12))

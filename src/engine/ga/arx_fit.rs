@@ -31,6 +31,7 @@ use serde::{Deserialize, Serialize};
 
 use super::engine::{Ga, GenerationStats};
 use super::objective::{ArxObjective, Coding, Fitness};
+use super::orders::Criterion;
 use super::refine::{Lm, Residuals};
 use super::settings::{BOUNDS, ga_field};
 use super::{GaConfig, GaError};
@@ -253,10 +254,12 @@ impl ArxGa {
     /// Akaike's criterion of the best model: `m·ln(SSE/m) + 2·(ny + nu)`
     /// on the normalised estimation data (m scored samples).
     pub fn aic(&self) -> f64 {
-        let m = self.ga.objective().residual_count() as f64;
-        let sse = self.ga.best().1.max(f64::MIN_POSITIVE);
-        let p = (self.cfg.lags().ny + self.cfg.lags().nu) as f64;
-        m * (sse / m).ln() + 2.0 * p
+        let lags = self.cfg.lags();
+        Criterion::Aic.score(
+            self.ga.objective().residual_count(),
+            self.ga.best().1,
+            lags.ny + lags.nu,
+        )
     }
 }
 

@@ -105,16 +105,26 @@ pub fn least_squares(
     qr_in_place(a, m, n, tau);
     apply_qt(a, m, n, tau, b);
     solve_r(a, m, n, b, x);
-    // Dependent columns contributed nothing to x: their share of Qᵀb stays
-    // in the residual.
+    residual(a, m, n, b).0
+}
+
+/// The residual sum of squares of the fit on the first `n` columns of a QR
+/// from [`qr_in_place`] (more columns may have been reduced after them),
+/// given `qtb = Qᵀb`, and whether one of those columns was dependent.
+/// Dependent columns contributed nothing to x ([`solve_r`]): their share of
+/// `Qᵀb` stays in the residual. Reflectors after column n only rotate rows
+/// ≥ n, so `Σ_{i ≥ n} qtb_i²` is the n-column residual.
+pub fn residual(a: &[f64], m: usize, n: usize, qtb: &[f64]) -> (f64, bool) {
     let big = (0..n).map(|j| a[j * m + j].abs()).fold(0.0, f64::max);
-    let mut rss: f64 = b[n..m].iter().map(|v| v * v).sum();
+    let mut rss: f64 = qtb[n..m].iter().map(|v| v * v).sum();
+    let mut dependent = false;
     for j in 0..n {
         if a[j * m + j].abs() <= RANK_TOL * big || big == 0.0 {
-            rss += b[j] * b[j];
+            rss += qtb[j] * qtb[j];
+            dependent = true;
         }
     }
-    rss
+    (rss, dependent)
 }
 
 /// Solves the symmetric positive definite `p × p` system `h x = g` (row-major

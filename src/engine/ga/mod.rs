@@ -29,6 +29,7 @@
 //! - [`arx_fit`]: [`ArxGa`] and [`best_of_orders`]
 //! - [`settings`]: the table of the GA's settings ([`settings::GA_FIELDS`]);
 //!   [`forms`]: their text as an [`ArxGaConfig`] (page and CLI alike)
+//! - [`orders`]: the least-squares order scan (test loss, AIC / MDL per order)
 //!
 //! Everything is deterministic for a seed (Xoshiro256++), allocation-free per
 //! generation after construction, and wasm-safe (no clock, no threads).
@@ -40,6 +41,7 @@ pub mod forms;
 pub mod lsq;
 pub mod objective;
 pub mod operators;
+pub mod orders;
 pub mod poles;
 pub mod refine;
 pub mod settings;
@@ -54,6 +56,7 @@ pub use arx_fit::{ArxGa, ArxGaConfig, best_of_orders, output_error_fit};
 pub use chromosome::Layout;
 pub use engine::{Ga, GenerationStats, Objective};
 pub use objective::{ArxObjective, Coding, Fitness};
+pub use orders::{Criterion, OrderPoint, OrderScan};
 
 use settings::ga_field;
 pub use settings::{MAX_GENERATIONS, MAX_POPULATION, MAX_PRECISION};

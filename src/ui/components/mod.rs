@@ -2,7 +2,8 @@
 //! ([`fields`]), chart builders ([`charts`]), the coherence and frequency
 //! response charts of Results and Validation ([`analysis`]), the data
 //! chooser of the NN and GA sections ([`data_chooser`]), and trained models
-//! with their job view ([`models`]). A component depends on the state and the engine, never on a
+//! with their job view ([`models`]), the GA section's order selection
+//! chart ([`orders`]). A component depends on the state and the engine, never on a
 //! section (`panels`), so sections do not import each other.
 
 pub mod analysis;
@@ -10,3 +11,4 @@ pub mod charts;
 pub mod data_chooser;
 pub mod fields;
 pub mod models;
+pub mod orders;

@@ -13,6 +13,7 @@ use crate::ui::chart::Chart;
 use crate::ui::components::data_chooser::{DataChoice, DataChooser};
 use crate::ui::components::fields::{NumberSetting, SettingField, keep_choice};
 use crate::ui::components::models::{self, JobView, Slot};
+use crate::ui::components::orders::OrderSelection;
 use crate::ui::plot::{Line, LinePlot, PALETTE};
 use crate::ui::state::{AppState, Tab};
 
@@ -199,6 +200,7 @@ pub fn GaPanel() -> impl IntoView {
             <div class="card">
                 <h2>"Fitness per generation"</h2>
                 <JobView which=Slot::Ga label="GA progress" curve_label="GA fitness"/>
+                <OrderSelection choice=choice order=order/>
                 {move || last_ga().map(|m| {
                     let ga_sse = m.history.last().copied();
                     view! {
