@@ -261,13 +261,32 @@ fn restore(state: AppState) -> bool {
         return false;
     };
     match Session::from_json(&json, state::is_field) {
-        Ok(session) => {
+        Ok(mut session) => {
+            if session.data.is_none() {
+                session.data = saved_data(state);
+            }
             apply_session(state, session);
             true
         }
         Err(e) => {
             state.error(format!("Saved state not restored: {e}"));
             false
+        }
+    }
+}
+
+/// The data set stored apart from the session ([`state::DATA_KEY`]), if any
+/// and readable; a damaged one is reported and not used.
+fn saved_data(state: AppState) -> Option<crate::engine::data::DataSet> {
+    let text = browser::load(state::DATA_KEY)?;
+    let checked = serde_json::from_str::<crate::engine::data::DataSet>(&text)
+        .map_err(|e| e.to_string())
+        .and_then(|d| crate::engine::session::check_data(&d).map(|()| d));
+    match checked {
+        Ok(d) => Some(d),
+        Err(e) => {
+            state.error(format!("Saved data set not restored: {e}"));
+            None
         }
     }
 }

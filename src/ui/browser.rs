@@ -45,6 +45,13 @@ pub fn load(key: &str) -> Option<String> {
     storage().ok()?.get_item(key).ok()?
 }
 
+/// Removes a stored value.
+pub fn remove(key: &str) -> Result<(), String> {
+    storage()?
+        .remove_item(key)
+        .map_err(|_| "could not change browser storage".to_string())
+}
+
 /// Stores a value; a full quota is reported, not swallowed.
 pub fn save(key: &str, value: &str) -> Result<(), String> {
     storage()?.set_item(key, value).map_err(|e| {

@@ -19,6 +19,20 @@ use super::browser;
 
 /// Storage key of the saved state (a session document).
 pub const STORAGE_KEY: &str = "flexarm.session";
+/// Storage key of the saved state's data set, kept apart from the session:
+/// the session is written on every change of a field, setting or model, and
+/// re-serialising and re-storing the unchanged data set (~0.5 MB of JSON for
+/// the default data) each time took 10-60 ms of the main thread, a dropped
+/// frame when a job's result arrived. A session stored with its data inline
+/// (by an older build) still loads.
+pub const DATA_KEY: &str = "flexarm.session.data";
+
+thread_local! {
+    /// The data set last written under [`DATA_KEY`] (`Some(None)`: none, the
+    /// key removed). Held, so that its address is not reused by another.
+    static STORED_DATA: std::cell::RefCell<Option<Option<Arc<DataSet>>>> =
+        const { std::cell::RefCell::new(None) };
+}
 
 /// The sections of the page, in tab order.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -320,6 +334,10 @@ impl AppState {
 
     /// The whole state as a session document.
     pub fn snapshot(&self) -> Session {
+        self.session_with(self.data.get().map(|d| (*d).clone()))
+    }
+
+    fn session_with(&self, data: Option<DataSet>) -> Session {
         let models = self.models.with(|ms| {
             ms.iter()
                 .filter_map(|m| serde_json::from_str(&m.file_json).ok())
@@ -328,7 +346,7 @@ impl AppState {
         let mut session = Session::new(
             self.texts.get(),
             self.excitation.get().key(),
-            self.data.get().map(|d| (*d).clone()),
+            data,
             self.data_imported.get(),
             models,
             self.settings.get(),
@@ -337,10 +355,31 @@ impl AppState {
         session
     }
 
-    /// Writes the state to browser storage, reporting a full quota.
+    /// Writes the state to browser storage, reporting a full quota: the data
+    /// set under [`DATA_KEY`] when it changed, the rest under [`STORAGE_KEY`].
+    /// A failed data write leaves both keys as they were (a consistent older
+    /// state) and is tried again on the next change.
     pub fn persist(&self) {
-        let json = self.snapshot().to_json();
-        if let Err(e) = browser::save(STORAGE_KEY, &json) {
+        let data = self.data.get();
+        let stored = STORED_DATA.with(|s| match &*s.borrow() {
+            Some(Some(d)) => data.as_ref().is_some_and(|n| Arc::ptr_eq(d, n)),
+            Some(None) => data.is_none(),
+            None => false,
+        });
+        if !stored {
+            let written = match &data {
+                Some(d) => {
+                    browser::save(DATA_KEY, &serde_json::to_string(&**d).unwrap_or_default())
+                }
+                None => browser::remove(DATA_KEY),
+            };
+            if let Err(e) = written {
+                self.error(e);
+                return;
+            }
+            STORED_DATA.with(|s| *s.borrow_mut() = Some(data));
+        }
+        if let Err(e) = browser::save(STORAGE_KEY, &self.session_with(None).to_json()) {
             self.error(e);
         }
     }

@@ -233,31 +233,55 @@ pub fn start_job(state: AppState, slot: Slot, kind: JobKind, problem: Problem) {
         } => {
             flush();
             let ms = browser::now_ms() - started;
-            match add_model(state, &model_json, &problem, ls_sse, ms) {
-                Ok(name) => progress.update(|p| {
-                    p.running = false;
-                    // The epochs actually run (training stops early), not the budget.
-                    p.done = match slot {
-                        Slot::Nn if history.len() > 1 => history.len().min(p.total),
-                        _ => p.total,
-                    };
-                    if p.best.len() < history.len() {
-                        p.best = history.clone();
-                    }
-                    let steps = match slot {
-                        Slot::Nn if history.len() > 1 => format!(", {} epochs", history.len()),
-                        Slot::Ga => format!(", {} generations", history.len()),
-                        _ => String::new(),
-                    };
-                    let note = if note.is_empty() { String::new() } else { format!("; {note}") };
-                    p.message = format!("Trained {name} in {ms:.0} ms (in the worker, including its start{steps}{note})");
-                }),
-                Err(e) => progress.update(|p| {
-                    p.running = false;
-                    p.failed = true;
-                    p.message = format!("The result could not be used: {e}");
-                }),
-            }
+            // The result is used in three tasks, so that none is long (a
+            // frame gap): here the model file is read; in the next task the
+            // model is validated (OSA, MPO, correlation tests: 5-20 ms in
+            // wasm); in the one after it joins the models and the page
+            // redraws its tables and charts.
+            let file = ModelFile::from_json(&model_json);
+            let problem = problem.clone();
+            wasm_bindgen_futures::spawn_local(async move {
+                browser::next_task().await;
+                let prepared =
+                    file.map(|f| prepare_model(state, f, &model_json, &problem, ls_sse, ms));
+                browser::next_task().await;
+                let outcome = prepared.map(|model| {
+                    let name = model.name.clone();
+                    let id = model.id;
+                    state.models.update(|m| m.push(Arc::new(model)));
+                    state.selected_model.set(Some(id));
+                    name
+                });
+                // A job started in between owns the progress view now.
+                if progress.with_untracked(|p| p.started_ms != started) {
+                    return;
+                }
+                match outcome {
+                    Ok(name) => progress.update(|p| {
+                        p.running = false;
+                        // The epochs actually run (training stops early), not the budget.
+                        p.done = match slot {
+                            Slot::Nn if history.len() > 1 => history.len().min(p.total),
+                            _ => p.total,
+                        };
+                        if p.best.len() < history.len() {
+                            p.best = history.clone();
+                        }
+                        let steps = match slot {
+                            Slot::Nn if history.len() > 1 => format!(", {} epochs", history.len()),
+                            Slot::Ga => format!(", {} generations", history.len()),
+                            _ => String::new(),
+                        };
+                        let note = if note.is_empty() { String::new() } else { format!("; {note}") };
+                        p.message = format!("Trained {name} in {ms:.0} ms (in the worker, including its start{steps}{note})");
+                    }),
+                    Err(e) => progress.update(|p| {
+                        p.running = false;
+                        p.failed = true;
+                        p.message = format!("The result could not be used: {e}");
+                    }),
+                }
+            });
         }
         JobEvent::Failed { message } => {
             flush();
@@ -286,18 +310,19 @@ pub fn cancel_job(state: AppState, slot: Slot) {
     });
 }
 
-fn add_model(
+/// A finished job's model file (`file`, read from `json`) as a validated
+/// [`TrainedModel`] on the job's data (not yet in the models).
+fn prepare_model(
     state: AppState,
+    file: ModelFile,
     json: &str,
     problem: &Problem,
     ls_sse: Option<f64>,
     ms: f64,
-) -> Result<String, String> {
-    let file = ModelFile::from_json(json)?;
-    let name = model_name(&file);
-    let model = TrainedModel {
+) -> TrainedModel {
+    TrainedModel {
         id: state.take_model_id(),
-        name: name.clone(),
+        name: model_name(&file),
         method: file.meta.method,
         output: file.meta.output.clone(),
         history: file.meta.history.clone(),
@@ -307,11 +332,7 @@ fn add_model(
         file_json: json.to_string(),
         ls_sse,
         train_ms: ms,
-    };
-    let id = model.id;
-    state.models.update(|m| m.push(Arc::new(model)));
-    state.selected_model.set(Some(id));
-    Ok(name)
+    }
 }
 
 /// The ARX model of a trained model, if it is linear.
@@ -341,13 +362,31 @@ pub fn max_pole_text(m: &TrainedModel) -> String {
     )
 }
 
+/// Shortest interval between redraws of a running job's live curve, ms.
+const CURVE_MS: f64 = 100.0;
+
 /// Progress bar, live error curve, and the last outcome of a job slot.
 #[component]
 pub fn JobView(which: Slot, label: &'static str, curve_label: &'static str) -> impl IntoView {
     let state = expect_context::<AppState>();
     let progress = which.progress(state);
+    // While the job runs the live curve is redrawn at most every CURVE_MS (a
+    // chart draw is 3-10 ms of the main thread; the bar and the status
+    // follow every frame); the last draw comes when the job ends.
+    let curve_tick = RwSignal::new(0u32);
+    let drawn_at = StoredValue::new(f64::NEG_INFINITY);
+    Effect::new(move |_| {
+        // At once when the job ends or a new one clears the curve.
+        let at_once = progress.with(|p| !p.running || p.best.is_empty());
+        let now = browser::now_ms();
+        if at_once || now - drawn_at.get_value() >= CURVE_MS {
+            drawn_at.set_value(now);
+            curve_tick.update(|n| *n += 1);
+        }
+    });
     let curve = Signal::derive(move || {
-        progress.with(|p| {
+        curve_tick.track();
+        progress.with_untracked(|p| {
             if p.best.is_empty() {
                 return None;
             }

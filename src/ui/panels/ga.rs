@@ -20,6 +20,8 @@ use crate::ui::state::{AppState, Tab};
 #[component]
 pub fn GaPanel() -> impl IntoView {
     let state = expect_context::<AppState>();
+    // Load the job worker while the user sets up the run (see ui::jobs).
+    crate::ui::jobs::prewarm();
     let choice = DataChoice::new().kept(state, "ga");
     let d = ArxGaConfig::default();
     let row = |key: &str| NumberSetting::of(ga_field(key));

@@ -28,6 +28,8 @@ enum NetKind {
 #[component]
 pub fn NnPanel() -> impl IntoView {
     let state = expect_context::<AppState>();
+    // Load the job worker while the user sets up the training (see ui::jobs).
+    crate::ui::jobs::prewarm();
     let choice = DataChoice::new().kept(state, "nn");
     let defaults = MlpConfig::default();
     // Lags adequate to the modes in band for each simulated output (two poles
