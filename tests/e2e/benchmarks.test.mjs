@@ -72,7 +72,7 @@ test("page timings", async () => {
 // samples, end acceleration, ny = nu = 10, every default) in the worker:
 // its wall time with the worker's start, the main thread's long tasks and
 // the largest gap between animation frames while it runs (no frame dropped:
-// every gap ≤ 50 ms, asserted with FLEXARM_RAF_BAR=1; the time is only printed).
+// every gap ≤ 50 ms, asserted; the time is only printed).
 test("default NN training: no dropped frame", async () => {
   const { context, page, watch } = await openPage();
   await simulate(page);
@@ -92,6 +92,8 @@ test("default NN training: no dropped frame", async () => {
   });
   await page.getByRole("button", { name: "Train network" }).click();
   const trained = await page.getByText(/^Trained /).textContent({ timeout: 120000 });
+  // A few frames after the result, so its redraw is measured too.
+  await page.waitForTimeout(300);
   const gaps = await page.evaluate(() => {
     window.__stopFrames = true;
     return window.__gaps.slice(1);
@@ -104,12 +106,8 @@ test("default NN training: no dropped frame", async () => {
   };
   console.log("NN DEFAULT FIGURES " + JSON.stringify(figures, null, 1));
   assert.ok(gaps.length > 5, "frames were drawn while training");
-  // The 50 ms bar (measured 50.0 ms here with 4 other builds running, 133 ms
-  // before progress was coalesced) is asserted on request, as in
-  // ga.test.mjs: on this shared machine a frame gap is a timing.
-  if (process.env.FLEXARM_RAF_BAR) {
-    assert.ok(Math.max(...gaps) <= 50, `largest rAF gap ${Math.max(...gaps)} ms`);
-  }
+  // The 50 ms bar: 17 ms here at load 2 (2026-12-17), asserted.
+  assert.ok(Math.max(...gaps) <= 50, `largest rAF gap ${Math.max(...gaps)} ms`);
   assert.deepEqual(watch.errors, []);
   await context.close();
 });

@@ -1,11 +1,10 @@
 // Issues 12 and 15 (GA section): the default GA run at order 6 (pole coding,
 // free-run fitness, refinement) draws its poles in the z-plane and reports a
 // stable model (max |pole| < 1) in the GA table and the model tables. The
-// requestAnimationFrame gaps during the run (progress is coalesced to one
-// redraw per frame) are measured and printed as a benchmark; the issue's bar
-// (no gap over 50 ms) is asserted only with FLEXARM_RAF_BAR=1, because on
-// the shared build machine it is not met yet: gaps of 83-117 ms remain at the
-// job's start and finish (load average 9-12 when measured).
+// requestAnimationFrame gaps during the run and just after its result are
+// measured and the issue's bar (no gap over 50 ms) asserted: 17-33 ms on this
+// 2-core machine at load 2 (2026-12-17, after the result was split into
+// tasks, the stored data set kept apart and the job worker started ahead).
 import { test, after } from "node:test";
 import assert from "node:assert/strict";
 import { openPage, closeBrowser, simulate, inkFraction } from "./helpers.mjs";
@@ -50,9 +49,7 @@ test("default GA run at order 6: poles drawn, stable model, rAF gaps measured", 
   const status = await page.getByText(/^Trained GA/).textContent();
   console.log(`GA run: ${gaps.length} frames, largest rAF gap ${worst.toFixed(1)} ms; ${status}`);
   assert.ok(gaps.length > 10, `only ${gaps.length} frames measured`);
-  if (process.env.FLEXARM_RAF_BAR) {
-    assert.ok(worst <= 50, `rAF gap of ${worst.toFixed(1)} ms during the GA run`);
-  }
+  assert.ok(worst <= 50, `rAF gap of ${worst.toFixed(1)} ms during the GA run`);
   assert.match(status, /ny=6 nu=6/);
   assert.ok((await inkFraction(page, "GA fitness")) > 0.01);
   assert.ok((await inkFraction(page, "GA model poles")) > 0.01);
