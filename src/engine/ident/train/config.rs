@@ -331,13 +331,21 @@ impl MlpConfig {
     }
 
     /// Epochs [`crate::engine::ident::MlpFit`] runs at most: per start the
-    /// one-step budget `epochs` (not for the linear fine-tuning of least
-    /// squares) and the free-run budget `free_run_epochs`.
+    /// one-step budget `epochs` (not for the linear fine-tunings of least
+    /// squares and of the output-error ARX) and the free-run budget
+    /// `free_run_epochs`.
     pub fn epoch_budget(&self) -> usize {
         let free_run = self.training == Training::FreeRun;
         let free = if free_run { self.free_run_epochs } else { 0 };
         let linear = self.init == InitKind::LeastSquares && free_run;
-        self.starts * (self.epochs + free) + if linear { free } else { 0 }
+        // The linear-path starts: least squares, and the output-error ARX
+        // where there are output lags (`MlpFit::new`), free-run phase only.
+        let linear_starts = if linear {
+            1 + usize::from(self.lags.ny > 0)
+        } else {
+            0
+        };
+        self.starts * (self.epochs + free) + linear_starts * free
     }
 
     /// Checks every numeric setting against its range: the user's settings
