@@ -67,13 +67,10 @@ test("a 6-value payload sweep completes with progress and its chart, the page pa
   assert.ok(progress.some(([now]) => now > 0 && now < 6), `progress seen: ${JSON.stringify(progress)}`);
   const worst = Math.max(...gaps.slice(1));
   console.log(`SWEEP FRAMES ${gaps.length} frames, longest gap ${worst.toFixed(1)} ms, main-thread long tasks ${JSON.stringify(longTasks)}`);
-  // The issue's bar (no frame gap over 50 ms) is a timing, so it is asserted
-  // only on request (FLEXARM_RAF_BAR=1), as in ga.test.mjs: on this shared
-  // 2-core machine the workers and other builds take the cores from the page
-  // (measured 50–250 ms under load, with no main-thread task over 50 ms).
-  if (process.env.FLEXARM_RAF_BAR === "1") {
-    assert.ok(worst <= 50, `a frame gap of ${worst.toFixed(1)} ms during the sweep`);
-  }
+  // The issue's bar: no frame gap over 50 ms while the workers sweep
+  // (16.7 ms in the CI run of 2026-12-17; 17–50 ms while other builds
+  // loaded both cores). Asserted, as for the GA run and the NN training.
+  assert.ok(worst <= 50, `a frame gap of ${worst.toFixed(1)} ms during the sweep`);
   assert.ok((await inkFraction(page, "Modes against parameter")) > 0.01, "chart drawn");
   assert.ok((await colourCount(page, "Modes against parameter")) > 6, "lines and points in colour");
   const table = page.getByRole("table", { name: "Sweep modes" });
