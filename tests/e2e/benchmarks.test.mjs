@@ -68,8 +68,8 @@ test("page timings", async () => {
   await context.close();
 });
 
-// Issues 13 and 15: the default NN training on the default data (~980
-// samples, end acceleration, ny = nu = 10, every default) in the worker:
+// Issues 13 and 15: the default NN training on the generated data set (15 s,
+// 2933 samples, end acceleration, ny = nu = 10, every default) in the worker:
 // its wall time with the worker's start, the main thread's long tasks and
 // the largest gap between animation frames while it runs (no frame dropped:
 // every gap ≤ 50 ms, asserted; the time is only printed).

@@ -60,8 +60,9 @@ pub fn NnPanel() -> impl IntoView {
     let delay = lag("delay").kept(state, "nn.delay");
     // The MLP defaults are `MlpConfig::default()`, run by `MlpFit`: 5 tanh
     // neurons, LM, one-step then free-run training of the least-squares
-    // start (also fine-tuned as a linear model) and 2 random starts, the
-    // winner on the validation rows' free run, least squares as the floor.
+    // start (also fine-tuned as a linear model, as is the output-error ARX)
+    // and 2 random starts, the winner on the validation rows' free run,
+    // least squares as the floor.
     // With the recommended lags they free-run the default arm data better
     // than least squares (tests/integration/identification.rs).
     let kind = RwSignal::new(NetKind::Mlp);
@@ -191,7 +192,7 @@ pub fn NnPanel() -> impl IntoView {
                     <SettingField setting=nu id="nn-nu"/>
                     <SettingField setting=delay id="nn-delay"/>
                 </fieldset>
-                <p class="muted">"Defaults: 5 tanh neurons trained by Levenberg–Marquardt on the one-step, then the free-run error, from the least-squares start (also fine-tuned as a linear model) and 2 random starts; the best free run on the last 30 % of the estimation part wins, and least squares is kept when none beats it."</p>
+                <p class="muted">"Defaults: 5 tanh neurons trained by Levenberg–Marquardt on the one-step, then the free-run error, from the least-squares start (also fine-tuned as a linear model, as is the output-error ARX) and 2 random starts; the best free run on the last 30 % of the estimation part wins (a linear winner refitted on all of it), and least squares is kept when none beats it."</p>
                 <fieldset>
                     <legend>"Network"</legend>
                     <div class="field">
