@@ -61,8 +61,15 @@ pub fn start() {
                 return;
             }
         };
+        // V8 optimises a wasm function for its next call only (there is no
+        // on-stack replacement), and this closure runs once per job: with
+        // the step inlined into this loop (LLVM and wasm-opt both inline a
+        // function that has one caller) the whole training ran in V8's
+        // baseline code, 5.5× native for the default NN. Called through a
+        // pointer, each step is a call of its own, optimised after a few.
+        let step: fn(&mut Job) -> JobEvent = std::hint::black_box(Job::step);
         loop {
-            let event = job.step();
+            let event = step(&mut job);
             let last = !matches!(event, JobEvent::Progress { .. });
             post(&reply, &event);
             if last {

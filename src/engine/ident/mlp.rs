@@ -390,8 +390,12 @@ impl MlpModel {
             .iter()
             .map(|l| l.outputs)
             .collect();
-        Net::new(self.lags.ny + self.lags.nu, &hidden, &self.activations)
-            .expect("validated mlp shape")
+        // Not `expect`: that would keep `NnError`'s Debug in the wasm for a
+        // panic that validation rules out.
+        let Ok(net) = Net::new(self.lags.ny + self.lags.nu, &hidden, &self.activations) else {
+            unreachable!("validated mlp shape")
+        };
+        net
     }
 
     /// The flat parameter vector (layout in the module docs).

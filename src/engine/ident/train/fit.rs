@@ -390,7 +390,7 @@ impl MlpFit {
                     linear_only: false,
                     output_error: false,
                 };
-                let t = MlpTrainer::with_start(
+                let Ok(t) = MlpTrainer::with_start(
                     &self.u,
                     &self.y,
                     &self.cfg,
@@ -398,8 +398,10 @@ impl MlpFit {
                     spec,
                     0,
                     None,
-                )
-                .expect("accepted by the first start");
+                ) else {
+                    // (not `expect`: no `NnError` Debug in the wasm for it)
+                    unreachable!("accepted by the first start")
+                };
                 (
                     Winner {
                         start: None,
