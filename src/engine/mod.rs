@@ -21,6 +21,7 @@ pub mod arm;
 pub mod choice;
 pub mod control;
 pub mod data;
+pub mod file_header;
 pub mod ga;
 pub mod ident;
 pub mod jobs;

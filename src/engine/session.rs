@@ -17,6 +17,33 @@ use std::fmt;
 use serde::{Deserialize, Serialize};
 
 use crate::engine::data::DataSet;
+use crate::engine::file_header::Header;
+
+/// One trained model of a session: its model file's JSON text, kept as it
+/// is (the page reads it with `ident::ModelFile::from_json` when the session
+/// is restored; a model this build cannot read is left out, not fatal).
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(transparent)]
+pub struct ModelText(Box<serde_json::value::RawValue>);
+
+impl ModelText {
+    /// `json` must be one JSON value (a model file's text).
+    pub fn new(json: String) -> Result<ModelText, String> {
+        serde_json::value::RawValue::from_string(json)
+            .map(ModelText)
+            .map_err(|e| format!("not a JSON value: {e}"))
+    }
+
+    pub fn text(&self) -> &str {
+        self.0.get()
+    }
+}
+
+impl PartialEq for ModelText {
+    fn eq(&self, other: &ModelText) -> bool {
+        self.text() == other.text()
+    }
+}
 
 /// The `format` tag of a session file.
 pub const FORMAT: &str = "flexarm-session";
@@ -47,7 +74,7 @@ pub struct Session {
     pub data_imported: bool,
     /// Trained models as model files (see `ident::ModelFile`).
     #[serde(default)]
-    pub models: Vec<serde_json::Value>,
+    pub models: Vec<ModelText>,
     /// The settings of the other sections (NN, GA, Control…) as raw text,
     /// by `section.name` (`"nn.epochs"` → `"100"`). Unknown keys are kept
     /// and ignored, so a newer build's settings survive an older one.
@@ -122,7 +149,7 @@ impl Session {
         excitation: &str,
         data: Option<DataSet>,
         data_imported: bool,
-        models: Vec<serde_json::Value>,
+        models: Vec<ModelText>,
         settings: BTreeMap<String, String>,
     ) -> Session {
         Session {
@@ -157,18 +184,13 @@ impl Session {
         }
         // Look at the header first so a future version is reported as such,
         // not as whatever its changed layout fails on.
-        #[derive(Deserialize)]
-        struct Header {
-            format: Option<serde_json::Value>,
-            version: Option<serde_json::Value>,
-        }
         let json_error = |e: serde_json::Error| SessionError::Json {
             line: e.line(),
             column: e.column(),
             reason: e.to_string(),
         };
         let header: Header = serde_json::from_str(text).map_err(json_error)?;
-        match header.format.as_ref().and_then(|v| v.as_str()) {
+        match header.format() {
             Some(FORMAT) => {}
             Some(other) => {
                 return Err(SessionError::WrongFormat {
@@ -181,13 +203,9 @@ impl Session {
                 });
             }
         }
-        let version = header
-            .version
-            .as_ref()
-            .and_then(|v| v.as_u64())
-            .ok_or_else(|| SessionError::Invalid {
-                what: "'version' is missing or not a whole number".into(),
-            })?;
+        let version = header.version().ok_or_else(|| SessionError::Invalid {
+            what: "'version' is missing or not a whole number".into(),
+        })?;
         if version > VERSION as u64 {
             return Err(SessionError::FutureVersion {
                 found: version.min(u32::MAX as u64) as u32,

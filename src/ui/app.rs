@@ -242,7 +242,7 @@ pub fn apply_session(state: AppState, session: Session) {
         .models
         .iter()
         .filter_map(|m| {
-            super::components::models::restore_model(state, &m.to_string(), data.clone()).ok()
+            super::components::models::restore_model(state, m.text(), data.clone()).ok()
         })
         .map(Arc::new)
         .collect::<Vec<_>>();

@@ -320,6 +320,12 @@ pub enum ColourMap {
     Grey,
 }
 
+impl super::components::fields::Kept for ColourMap {
+    fn from_kept(json: &str) -> Option<ColourMap> {
+        super::components::fields::kept_option(&ColourMap::ALL, json)
+    }
+}
+
 impl ColourMap {
     pub const ALL: [ColourMap; 3] = [ColourMap::Viridis, ColourMap::Cividis, ColourMap::Grey];
 

@@ -10,7 +10,7 @@ use leptos::prelude::*;
 use crate::engine::control::control_field;
 use crate::engine::data::DataSet;
 use crate::engine::params::{self, FieldError, Setup};
-use crate::engine::session::Session;
+use crate::engine::session::{ModelText, Session};
 use crate::engine::signal::ExcitationKind;
 use crate::engine::simulate::Simulation;
 use crate::engine::validation::Evaluation;
@@ -340,7 +340,7 @@ impl AppState {
     fn session_with(&self, data: Option<DataSet>) -> Session {
         let models = self.models.with(|ms| {
             ms.iter()
-                .filter_map(|m| serde_json::from_str(&m.file_json).ok())
+                .filter_map(|m| ModelText::new(m.file_json.clone()).ok())
                 .collect()
         });
         let mut session = Session::new(

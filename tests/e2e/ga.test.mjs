@@ -7,7 +7,8 @@
 // tasks, the stored data set kept apart and the job worker started ahead).
 import { test, after } from "node:test";
 import assert from "node:assert/strict";
-import { openPage, closeBrowser, simulate, inkFraction } from "./helpers.mjs";
+import fs from "node:fs/promises";
+import { openPage, closeBrowser, simulate, inkFraction, chooseFile } from "./helpers.mjs";
 
 after(closeBrowser);
 
@@ -59,6 +60,45 @@ test("default GA run at order 6: poles drawn, stable model, rAF gaps measured", 
   assert.ok(Number(m[1]) < 1, `max |pole| ${m[1]}`);
   const models = await page.getByRole("table", { name: "Models" }).textContent();
   assert.match(models, /max \|pole\|/);
+  assert.deepEqual(watch.errors, []);
+  await context.close();
+});
+
+// The trained models are part of the kept state and of session files (their
+// model files carried as they are): a model survives a reload, and a session
+// exported with it brings it back after the model was removed.
+test("a trained model survives a reload and a session file round trip", async () => {
+  const { context, page, watch } = await openPage();
+  await simulate(page);
+  await page.getByRole("tab", { name: "GA model" }).click();
+  await page.getByRole("button", { name: "Generate data set" }).click();
+  await page.getByText(/^Generated \d+ samples/).waitFor();
+  await page.getByLabel(/^Order of GA model/).first().fill("2");
+  await page.getByLabel(/^Maximum number of generations/).fill("5");
+  await page.getByRole("button", { name: "Run GA" }).click();
+  await page.getByText(/^Trained GA/).waitFor({ timeout: 120000 });
+  const models = page.getByRole("table", { name: "Models" });
+  const row = (await models.textContent()).match(/GA [^·]*· [a-z_]+/);
+  assert.ok(row, await models.textContent());
+  await page.reload();
+  await page.getByRole("tab", { name: "GA model" }).click();
+  assert.ok((await models.textContent()).includes(row[0]), "the model after a reload");
+  const [download] = await Promise.all([
+    page.waitForEvent("download"),
+    page.getByRole("button", { name: "Export session" }).click(),
+  ]);
+  const text = await fs.readFile(await download.path(), "utf8");
+  const session = JSON.parse(text);
+  assert.equal(session.models.length, 1);
+  assert.equal(session.models[0].format, "flexarm-model");
+  await models.getByRole("button", { name: "Remove" }).click();
+  assert.ok(!(await models.textContent()).includes(row[0]), "the model after Remove");
+  await chooseFile(page, "Import session", "session.json", text);
+  await page.getByRole("tab", { name: "GA model" }).click();
+  await page.waitForFunction(
+    (name) => document.querySelector('[aria-label="Models"]')?.textContent.includes(name),
+    row[0],
+  );
   assert.deepEqual(watch.errors, []);
   await context.close();
 });

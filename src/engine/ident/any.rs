@@ -16,7 +16,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::engine::choice::choice;
-
+use crate::engine::file_header::Header;
 use crate::engine::ident::arx::ArxModel;
 use crate::engine::ident::mlp::MlpModel;
 use crate::engine::ident::narx::{MAX_WIDTH, NnError};
@@ -232,10 +232,9 @@ impl ModelFile {
     pub fn from_json(text: &str) -> Result<ModelFile, String> {
         // Look at format and version first, so a future file is refused for
         // its version rather than for fields this build does not know.
-        let value: serde_json::Value =
+        let header: Header =
             serde_json::from_str(text).map_err(|e| format!("model file is not valid json: {e}"))?;
-        let format = value.get("format").and_then(|v| v.as_str());
-        match format {
+        match header.format() {
             Some(MODEL_FILE_FORMAT) => {}
             Some(other) => {
                 return Err(format!(
@@ -248,9 +247,8 @@ impl ModelFile {
                 ));
             }
         }
-        let version = value
-            .get("version")
-            .and_then(|v| v.as_u64())
+        let version = header
+            .version()
             .ok_or("model file has no unsigned integer 'version' field")?;
         if version == 0 || version > MODEL_FILE_VERSION as u64 {
             return Err(format!(
@@ -258,7 +256,7 @@ impl ModelFile {
             ));
         }
         let file: ModelFile =
-            serde_json::from_value(value).map_err(|e| format!("model file is malformed: {e}"))?;
+            serde_json::from_str(text).map_err(|e| format!("model file is malformed: {e}"))?;
         file.model
             .validate()
             .map_err(|e| format!("model file is inconsistent: {e}"))?;

@@ -4,7 +4,6 @@
 use leptos::prelude::*;
 
 use serde::Serialize;
-use serde::de::DeserializeOwned;
 
 use crate::engine::params;
 use crate::engine::settings::Setting;
@@ -88,7 +87,12 @@ pub struct NumberSetting {
 /// import) and keeps each edit. Two effects keep the pair equal; each writes
 /// only a changed value, so they do not chase each other.
 pub fn keep_text(state: AppState, key: impl Into<String>, text: RwSignal<String>) {
-    let key: String = key.into();
+    keep_text_at(state, key.into(), text);
+}
+
+// Not generic, so that its effects are compiled once, not once per caller's
+// key type (page wasm size).
+fn keep_text_at(state: AppState, key: String, text: RwSignal<String>) {
     if let Some(v) = state.settings.with_untracked(|m| m.get(&key).cloned()) {
         text.set(v);
     }
@@ -110,31 +114,112 @@ pub fn keep_text(state: AppState, key: impl Into<String>, text: RwSignal<String>
     });
 }
 
+/// A value a choice keeps as its JSON text (what `serde_json` writes for it:
+/// `"lm"`, `true`, `3`), read back without a JSON deserializer per type:
+/// each one cost about 1.5 KB of the page's wasm, for ~20 selects.
+pub trait Kept: Serialize + PartialEq + Send + Sync + Sized + 'static {
+    /// The value `json` is the JSON text of, if any.
+    fn from_kept(json: &str) -> Option<Self>;
+}
+
+/// The JSON text of a kept value.
+fn kept_text<T: Serialize>(value: &T) -> String {
+    serde_json::to_string(value).unwrap_or_default()
+}
+
+/// The string a JSON string literal holds.
+fn unquote(json: &str) -> Option<String> {
+    serde_json::from_str::<String>(json).ok()
+}
+
+/// The one of `options` whose JSON text is `json`.
+pub fn kept_option<T: Serialize + Copy>(options: &[T], json: &str) -> Option<T> {
+    options.iter().copied().find(|o| kept_text(o) == json)
+}
+
+impl Kept for String {
+    fn from_kept(json: &str) -> Option<String> {
+        unquote(json)
+    }
+}
+
+macro_rules! kept_by_parse {
+    ($($t:ty),*) => {$(
+        impl Kept for $t {
+            fn from_kept(json: &str) -> Option<$t> {
+                json.parse().ok()
+            }
+        }
+    )*};
+}
+kept_by_parse!(bool, usize, f64);
+
+/// Choices whose `FromStr` reads their JSON name.
+macro_rules! kept_by_name {
+    ($($t:ty),*) => {$(
+        impl Kept for $t {
+            fn from_kept(json: &str) -> Option<$t> {
+                unquote(json)?.parse().ok()
+            }
+        }
+    )*};
+}
+kept_by_name!(
+    crate::engine::ident::narx::Activation,
+    crate::engine::ident::train::TrainerKind,
+    crate::engine::ident::train::InitKind,
+    crate::engine::ident::train::Selection,
+    crate::engine::ident::train::Training,
+    crate::engine::ident::rbf::CentreSelection,
+    crate::engine::ga::objective::Fitness,
+    crate::engine::ga::objective::Coding,
+    crate::engine::control::EndFeedback,
+    crate::engine::control::ReferenceKind,
+    crate::engine::control::ShaperKind
+);
+
+impl Kept for crate::engine::signal::spectrum::Scale {
+    fn from_kept(json: &str) -> Option<Self> {
+        use crate::engine::signal::spectrum::Scale;
+        kept_option(&[Scale::Linear, Scale::Decibel], json)
+    }
+}
+
 /// [`keep_text`] for a choice, kept as its JSON text (`"lm"`, `true`, `3`);
 /// a kept value this build cannot read leaves the choice as it is.
-pub fn keep_choice<T>(state: AppState, key: impl Into<String>, choice: RwSignal<T>)
-where
-    T: Serialize + DeserializeOwned + PartialEq + Send + Sync + 'static,
-{
-    let text =
-        RwSignal::new(choice.with_untracked(|c| serde_json::to_string(c).unwrap_or_default()));
-    keep_text(state, key, text);
-    if let Ok(v) = serde_json::from_str::<T>(&text.get_untracked()) {
+pub fn keep_choice<T: Kept>(state: AppState, key: impl Into<String>, choice: RwSignal<T>) {
+    let text = RwSignal::new(choice.with_untracked(kept_text));
+    keep_text_at(state, key.into(), text);
+    if let Some(v) = T::from_kept(&text.get_untracked()) {
         choice.set(v);
     }
+    link_text(
+        text,
+        Box::new(move || choice.with(kept_text)),
+        Box::new(move |t| {
+            if let Some(v) = T::from_kept(t)
+                && choice.with_untracked(|c| *c != v)
+            {
+                choice.set(v);
+            }
+        }),
+    );
+}
+
+/// Keeps `text` equal to `read()` and hands every new `text` to `write`;
+/// not generic, so its effects are compiled once for every choice type.
+fn link_text(
+    text: RwSignal<String>,
+    read: Box<dyn Fn() -> String + Send + Sync>,
+    write: Box<dyn Fn(&str) + Send + Sync>,
+) {
     Effect::new(move |_| {
-        let t = choice.with(|c| serde_json::to_string(c).unwrap_or_default());
+        let t = read();
         if text.with_untracked(|old| *old != t) {
             text.set(t);
         }
     });
-    Effect::new(move |_| {
-        if let Ok(v) = text.with(|t| serde_json::from_str::<T>(t))
-            && choice.with_untracked(|c| *c != v)
-        {
-            choice.set(v);
-        }
-    });
+    Effect::new(move |_| text.with(|t| write(t)));
 }
 
 impl NumberSetting {

@@ -25,6 +25,12 @@ enum NetKind {
     Rbf,
 }
 
+impl crate::ui::components::fields::Kept for NetKind {
+    fn from_kept(json: &str) -> Option<NetKind> {
+        crate::ui::components::fields::kept_option(&[NetKind::Mlp, NetKind::Rbf], json)
+    }
+}
+
 #[component]
 pub fn NnPanel() -> impl IntoView {
     let state = expect_context::<AppState>();

@@ -37,6 +37,13 @@ enum Prediction {
     KStep,
 }
 
+impl crate::ui::components::fields::Kept for Prediction {
+    fn from_kept(json: &str) -> Option<Prediction> {
+        let all = [Prediction::Osa, Prediction::Mpo, Prediction::KStep];
+        crate::ui::components::fields::kept_option(&all, json)
+    }
+}
+
 /// The model of a trained model's file (for k-step predictions and the
 /// frequency response), with its input column.
 fn model_of(m: &TrainedModel) -> Option<(AnyModel, String)> {
