@@ -26,6 +26,7 @@ pub mod ga;
 pub mod ident;
 pub mod jobs;
 pub mod model;
+pub mod order;
 pub mod params;
 pub mod session;
 pub mod settings;

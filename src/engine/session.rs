@@ -301,8 +301,8 @@ pub fn check_data(data: &DataSet) -> Result<(), String> {
             ));
         }
     }
-    let mut names: Vec<&String> = data.names.iter().collect();
-    names.sort();
+    let names: Vec<&String> = data.names.iter().collect();
+    let names = crate::engine::order::sorted_by(&names, |a, b| a.cmp(b));
     if let Some(w) = names.windows(2).find(|w| w[0] == w[1]) {
         return Err(format!("column '{}' appears twice", w[0]));
     }

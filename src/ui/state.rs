@@ -400,10 +400,12 @@ fn field_text(v: &str) -> String {
 
 /// The preset's raw text for every field.
 pub fn default_texts() -> BTreeMap<String, String> {
-    params::FIELDS
-        .iter()
-        .map(|f| (f.key.to_string(), format_default(f.default, f.integer)))
-        .collect()
+    // Inserted one by one: `collect` into a map compiles a sort of its own.
+    let mut texts = BTreeMap::new();
+    for f in params::FIELDS {
+        texts.insert(f.key.to_string(), format_default(f.default, f.integer));
+    }
+    texts
 }
 
 fn format_default(v: f64, integer: bool) -> String {

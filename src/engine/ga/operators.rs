@@ -21,6 +21,8 @@
 
 use rand::RngExt;
 
+use crate::engine::order::sort_indices;
+
 /// Linear-ranking fitness of `objv` (minimised) into `fitness`; `order` is
 /// scratch of the same length (left holding the indices worst first).
 ///
@@ -53,7 +55,7 @@ pub fn worst_first(objv: &[f64], order: &mut [usize]) {
     for (k, o) in order.iter_mut().enumerate() {
         *o = k;
     }
-    order.sort_by(|&a, &b| objv[b].total_cmp(&objv[a]).then(a.cmp(&b)));
+    sort_indices(order, &|a, b| objv[b].total_cmp(&objv[a]).then(a.cmp(&b)));
 }
 
 /// Stochastic universal sampling of `selected.len()` indices by `fitness`

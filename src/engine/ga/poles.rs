@@ -184,7 +184,7 @@ pub fn genes_of(p: &[(f64, f64)]) -> Option<Vec<f64>> {
     if 2 * complex.len() + real.len() != k || complex.len() > k / 2 {
         return None;
     }
-    real.sort_by(|a, b| b.abs().total_cmp(&a.abs()));
+    let real = crate::engine::order::sorted_by(&real, |a, b| b.abs().total_cmp(&a.abs()));
     let mut g = Vec::with_capacity(k);
     for (re, im) in complex {
         let r = (re * re + im * im).sqrt();

@@ -41,6 +41,8 @@ use rustfft::num_complex::Complex;
 use rustfft::{Fft, FftDirection};
 use serde::{Deserialize, Serialize};
 
+use crate::engine::order;
+
 /// How a spectrum is shown: linear density or decibels (`10 log10 P`).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub enum Scale {
@@ -292,11 +294,11 @@ impl Spectrum {
         if count == 0 || n < 3 {
             return Vec::new();
         }
-        let mut candidates: Vec<Peak> = (1..n - 1)
+        let candidates: Vec<Peak> = (1..n - 1)
             .filter(|&k| self.psd[k] > self.psd[k - 1] && self.psd[k] >= self.psd[k + 1])
             .map(|k| self.refined_peak(k))
             .collect();
-        candidates.sort_by(|x, y| y.level.total_cmp(&x.level));
+        let candidates = order::sorted_by(&candidates, |x, y| y.level.total_cmp(&x.level));
         let sep = if min_separation_hz.is_finite() {
             min_separation_hz.max(0.0)
         } else {
@@ -311,8 +313,7 @@ impl Spectrum {
                 chosen.push(c);
             }
         }
-        chosen.sort_by(|x, y| x.freq.total_cmp(&y.freq));
-        chosen
+        order::sorted_by(&chosen, |x, y| x.freq.total_cmp(&y.freq))
     }
 }
 

@@ -220,12 +220,12 @@ pub(super) fn p_value(q: f64, dof: usize) -> f64 {
 /// is rejected. `None` entries (void tests) take no part and pass; a NaN
 /// p-value counts as 0 (rejected first).
 pub fn holm(p_values: &[Option<f64>], level: f64) -> Vec<bool> {
-    let mut order: Vec<(usize, f64)> = p_values
+    let tested: Vec<(usize, f64)> = p_values
         .iter()
         .enumerate()
         .filter_map(|(i, p)| p.map(|p| (i, if p.is_nan() { 0.0 } else { p })))
         .collect();
-    order.sort_by(|x, y| x.1.total_cmp(&y.1));
+    let order = crate::engine::order::sorted_by(&tested, |x, y| x.1.total_cmp(&y.1));
     let k = order.len();
     let mut passed = vec![true; p_values.len()];
     for (rank, (i, p)) in order.into_iter().enumerate() {

@@ -53,10 +53,10 @@ fn measure_fd_speed(state: AppState) -> Result<String, String> {
     while browser::now_ms() - warm_up < WARM_UP_MS {
         block_ms(&mut solver)?;
     }
-    let mut times = (0..BLOCKS)
+    let times = (0..BLOCKS)
         .map(|_| block_ms(&mut solver))
         .collect::<Result<Vec<f64>, String>>()?;
-    times.sort_by(f64::total_cmp);
+    let times = crate::engine::order::sorted_by(&times, f64::total_cmp);
     let ms = times[BLOCKS / 2];
     let rate = (n * torque.len()) as f64 / (ms / 1e3) / 1e6;
     Ok(format!(
