@@ -11,7 +11,7 @@ use crate::engine::data::signal_label;
 use crate::engine::signal::ExcitationKind;
 use crate::engine::simulate::Simulation;
 use crate::ui::components::charts::period_text;
-use crate::ui::components::fields::{NumberSetting, SettingField, keep_choice, keep_text};
+use crate::ui::components::fields::{NumberSetting, field_of, keep_choice, keep_text};
 use crate::ui::components::models::Problem;
 use crate::ui::runs::run_sliced;
 use crate::ui::state::AppState;
@@ -198,7 +198,7 @@ pub fn DataChooser(choice: DataChoice) -> impl IntoView {
             <p class="muted">{move || state.data.with(|d| d.as_ref().map_or_else(
                 || "No data yet.".to_string(),
                 |d| format!("{} · {} samples at {} s", d.source, d.len(), period_text(d.sample_period))))}</p>
-            <SettingField setting=choice.duration id="data-duration"/>
+            {field_of(choice.duration, "data-duration")}
             <div class="actions">
                 <button on:click=generate disabled=move || state.setup.with(|s| s.is_err())>"Generate data set"</button>
             </div>
@@ -224,7 +224,7 @@ pub fn DataChooser(choice: DataChoice) -> impl IntoView {
                     }).collect_view()}
                 </select>
             </div>
-            <SettingField setting=choice.fraction id="estimation-fraction"/>
+            {field_of(choice.fraction, "estimation-fraction")}
         </fieldset>
     }
 }

@@ -339,3 +339,10 @@ pub fn SettingField(
         </div>
     }
 }
+
+/// A [`SettingField`] without slider: a plain call, so that each of the
+/// page's ~25 plain fields costs a call, not a component's props builder
+/// in its section's view (page wasm size).
+pub fn field_of(setting: NumberSetting, id: &'static str) -> AnyView {
+    view! { <SettingField setting=setting id=id/> }.into_any()
+}

@@ -18,7 +18,7 @@ use crate::engine::data::DataSet;
 use crate::ui::browser;
 use crate::ui::chart::Chart;
 use crate::ui::components::charts::decimated;
-use crate::ui::components::fields::{NumberSetting, SettingField, keep_choice};
+use crate::ui::components::fields::{NumberSetting, field_of, keep_choice};
 use crate::ui::plot::{Line, LinePlot, PALETTE};
 use crate::ui::slices::run_in_slices;
 use crate::ui::state::AppState;
@@ -362,10 +362,10 @@ pub fn ControlPanel() -> impl IntoView {
                 <form on:submit=move |ev| { ev.prevent_default(); }>
                     <fieldset>
                         <legend>"PD controller"</legend>
-                        <SettingField setting=kp id="control-kp"/>
-                        <SettingField setting=kd id="control-kd"/>
-                        <SettingField setting=period id="control-period"/>
-                        <SettingField setting=limit id="control-torque-limit"/>
+                        {field_of(kp, "control-kp")}
+                        {field_of(kd, "control-kd")}
+                        {field_of(period, "control-period")}
+                        {field_of(limit, "control-torque-limit")}
                     </fieldset>
                     <fieldset>
                         <legend>"Reference move"</legend>
@@ -379,8 +379,8 @@ pub fn ControlPanel() -> impl IntoView {
                                 }).collect_view()}
                             </select>
                         </div>
-                        <SettingField setting=target id="control-target"/>
-                        <SettingField setting=move_time id="control-move-time"/>
+                        {field_of(target, "control-target")}
+                        {field_of(move_time, "control-move-time")}
                     </fieldset>
                     <fieldset>
                         <legend>"Input shaping"</legend>
@@ -394,8 +394,8 @@ pub fn ControlPanel() -> impl IntoView {
                                 }).collect_view()}
                             </select>
                         </div>
-                        <SettingField setting=shaper_freq id="control-shaper-frequency"/>
-                        <SettingField setting=shaper_damping id="control-shaper-damping"/>
+                        {field_of(shaper_freq, "control-shaper-frequency")}
+                        {field_of(shaper_damping, "control-shaper-damping")}
                         <p class="muted">"Empty frequency: the analytic mode 1 of the arm with the hub held by the spring Kp. \"Tune to residual\" takes the frequency and damping of the last run's residual vibration."</p>
                     </fieldset>
                     <fieldset>
@@ -410,8 +410,8 @@ pub fn ControlPanel() -> impl IntoView {
                                 }).collect_view()}
                             </select>
                         </div>
-                        <SettingField setting=end_gain id="control-end-gain"/>
-                        <SettingField setting=settle id="control-settle-window"/>
+                        {field_of(end_gain, "control-end-gain")}
+                        {field_of(settle, "control-settle-window")}
                     </fieldset>
                     <div class="actions">
                         <button type="button" class="primary" on:click=run disabled=move || !ready()>"Run controller"</button>

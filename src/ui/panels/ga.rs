@@ -11,7 +11,7 @@ use crate::engine::ident::Method;
 use crate::engine::jobs::JobKind;
 use crate::ui::chart::Chart;
 use crate::ui::components::data_chooser::{DataChoice, DataChooser};
-use crate::ui::components::fields::{NumberSetting, SettingField, keep_choice};
+use crate::ui::components::fields::{NumberSetting, SettingField, field_of, keep_choice};
 use crate::ui::components::models::{self, JobView, Slot};
 use crate::ui::components::orders::OrderSelection;
 use crate::ui::plot::{Line, LinePlot, PALETTE};
@@ -174,20 +174,20 @@ pub fn GaPanel() -> impl IntoView {
                         </div>
                     </Show>
                     <Show when=move || coding.get() == Coding::Coefficients>
-                        <SettingField setting=lo id="ga-lo"/>
-                        <SettingField setting=hi id="ga-hi"/>
+                        {field_of(lo, "ga-lo")}
+                        {field_of(hi, "ga-hi")}
                     </Show>
                     <div class="field">
                         <label for="ga-gray">"Gray code"</label>
                         <input type="checkbox" id="ga-gray" prop:checked=move || gray.get() on:change=move |ev| gray.set(event_target_checked(&ev))/>
                     </div>
-                    <SettingField setting=seed id="ga-seed"/>
+                    {field_of(seed, "ga-seed")}
                     <div class="field">
                         <label for="ga-scan">"Best of attempted orders"</label>
                         <input type="checkbox" id="ga-scan" prop:checked=move || scan.get() on:change=move |ev| scan.set(event_target_checked(&ev))/>
                     </div>
                     <Show when=move || scan.get()>
-                        <SettingField setting=lowest id="ga-lowest"/>
+                        {field_of(lowest, "ga-lowest")}
                         <p class="muted">"Fits every order from the lowest to the Order of GA model and keeps the lowest Akaike criterion (AIC = m ln(SSE/m) + 2·2k), not the lowest SSE."</p>
                     </Show>
                     <p class="muted">"Poles: the GA searches the poles of A(q) (radius on a log scale towards 1, angle), always stable; B is solved by least squares for each candidate. Coefficients: the Sheffield classic, all ARX coefficients in whitened coordinates. Refinement: Levenberg–Marquardt on the best individual every 10 generations."</p>

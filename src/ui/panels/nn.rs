@@ -14,7 +14,7 @@ use crate::engine::ident::{
 use crate::engine::jobs::JobKind;
 use crate::engine::model::Lags;
 use crate::ui::components::data_chooser::{DataChoice, DataChooser};
-use crate::ui::components::fields::{NumberSetting, SettingField, keep_choice};
+use crate::ui::components::fields::{NumberSetting, SettingField, field_of, keep_choice};
 use crate::ui::components::models::{self, JobView, Slot};
 use crate::ui::state::{AppState, Tab};
 
@@ -194,9 +194,9 @@ pub fn NnPanel() -> impl IntoView {
                 <DataChooser choice=choice/>
                 <fieldset>
                     <legend>"NARX structure"</legend>
-                    <SettingField setting=ny id="nn-ny"/>
-                    <SettingField setting=nu id="nn-nu"/>
-                    <SettingField setting=delay id="nn-delay"/>
+                    {field_of(ny, "nn-ny")}
+                    {field_of(nu, "nn-nu")}
+                    {field_of(delay, "nn-delay")}
                 </fieldset>
                 <p class="muted">"Defaults: 5 tanh neurons trained by Levenberg–Marquardt on the one-step, then the free-run error, from the least-squares start (also fine-tuned as a linear model, as is the output-error ARX) and 2 random starts; the best free run on the last 30 % of the estimation part wins (a linear winner refitted on all of it), and least squares is kept when none beats it."</p>
                 <fieldset>
@@ -245,9 +245,9 @@ pub fn NnPanel() -> impl IntoView {
                                 <option value=Training::OneStep.name() selected=move || training.get() == Training::OneStep>"One-step only"</option>
                             </select>
                         </div>
-                        <SettingField setting=starts id="nn-starts"/>
-                        <SettingField setting=epochs id="epochs"/>
-                        <SettingField setting=max_fail id="max-fail"/>
+                        {field_of(starts, "nn-starts")}
+                        {field_of(epochs, "epochs")}
+                        {field_of(max_fail, "max-fail")}
                         <div class="field">
                             <label for="selection">"Keep the weights of the best"</label>
                             <select id="selection" on:change=move |ev| { if let Ok(k) = event_target_value(&ev).parse::<Selection>() { selection_score.set(k) } }>
@@ -257,7 +257,7 @@ pub fn NnPanel() -> impl IntoView {
                         </div>
                     </Show>
                     <Show when=move || kind.get() == NetKind::Rbf>
-                        <SettingField setting=centres id="centres"/>
+                        {field_of(centres, "centres")}
                         <div class="field">
                             <label for="centre-selection">"Centre selection"</label>
                             <select id="centre-selection" on:change=move |ev| { if let Ok(s) = event_target_value(&ev).parse::<CentreSelection>() { selection.set(s) } }>
@@ -272,9 +272,9 @@ pub fn NnPanel() -> impl IntoView {
                                 <option value="gaussian" selected=move || !rbf_linear.get()>"Gaussian only"</option>
                             </select>
                         </div>
-                        <SettingField setting=width id="rbf-width"/>
+                        {field_of(width, "rbf-width")}
                     </Show>
-                    <SettingField setting=seed id="nn-seed"/>
+                    {field_of(seed, "nn-seed")}
                 </fieldset>
                 <div class="actions">
                     <button class="primary" on:click=train disabled=move || !ready() || running()>"Train network"</button>

@@ -21,7 +21,7 @@ use crate::engine::sweep::{
 };
 use crate::ui::browser;
 use crate::ui::chart::Chart;
-use crate::ui::components::fields::{NumberSetting, SettingField, keep_text};
+use crate::ui::components::fields::{NumberSetting, field_of, keep_text};
 use crate::ui::plot::{Line, LinePlot, PALETTE};
 use crate::ui::state::AppState;
 use crate::ui::sweep_pool::{self, MAX_WORKERS, OnPoint};
@@ -402,7 +402,7 @@ pub fn SweepPanel() -> impl IntoView {
                     <SweepField key="to" name="To" unit=true text=to plan=plan param=param_text/>
                     <SweepField key="steps" name="Steps" text=steps plan=plan param=param_text/>
                     <SweepField key="modes" name="Modes (empty: 3)" text=modes plan=plan param=param_text/>
-                    <SettingField setting=workers id="sweep-workers"/>
+                    {field_of(workers, "sweep-workers")}
                     <p class="muted">{format!("Workers empty: {auto} (one per core, at most {MAX_WORKERS}).")}</p>
                     <p class="error">{move || problem(plan, "form")}</p>
                     <div class="actions">

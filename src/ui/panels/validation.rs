@@ -16,7 +16,7 @@ use crate::ui::chart::Chart;
 use crate::ui::components::analysis::analysis_plots;
 use crate::ui::components::charts::psd;
 use crate::ui::components::data_chooser::MODEL_OUTPUTS;
-use crate::ui::components::fields::{NumberSetting, SettingField, keep_choice};
+use crate::ui::components::fields::{NumberSetting, field_of, keep_choice};
 use crate::ui::plot::{Line, LinePlot, PALETTE};
 use crate::ui::state::{AppState, TrainedModel};
 
@@ -242,7 +242,7 @@ pub fn ValidationPanel() -> impl IntoView {
                         <option value="osa" selected=move || prediction.get() == Prediction::Osa>"One-step-ahead (OSA)"</option>
                         <option value="k" selected=move || prediction.get() == Prediction::KStep>"k steps ahead"</option>
                     </select>
-                    {move || (prediction.get() == Prediction::KStep).then(|| view! { <SettingField setting=horizon id="validation-horizon"/> })}
+                    {move || (prediction.get() == Prediction::KStep).then(|| view! { {field_of(horizon, "validation-horizon")} })}
                 </div>
                 {move || if state.models.with(|m| m.is_empty()) {
                     Some(view! { <p class="muted">"No model yet: train a network (NN model) or run the GA (GA model)."</p> })
