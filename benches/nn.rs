@@ -12,7 +12,9 @@
 //!   every start, one-step then free-run training, the winner; `fit_rbf`
 //!   with OLS centres, linear terms and the width search) on the default
 //!   simulated data (978 samples, first half estimates), end acceleration,
-//!   ny = nu = 10, the page's default. Target (issue 13) ≤ 1 s.
+//!   ny = nu = 10, the page's default. Target (issue 13) ≤ 1 s. The page
+//!   runs the same code in its job worker at 1.7–2.1× native on the
+//!   generated 15 s data set (README, NN section).
 //!
 //! Data: a seeded uniform input in [-1, 1] through the nonlinear NARX system
 //! y(t) = 0.5 y(t-1) + u(t-1) - 0.3 u(t-1)² + small noise; built outside the

@@ -106,7 +106,9 @@ test("default NN training: no dropped frame", async () => {
   };
   console.log("NN DEFAULT FIGURES " + JSON.stringify(figures, null, 1));
   assert.ok(gaps.length > 5, "frames were drawn while training");
-  // The 50 ms bar: 17 ms here at load 2 (2026-12-17), asserted.
+  // The 50 ms bar: 17 ms here at load 2 (2026-12-17), asserted. The
+  // worker's time (in `trained`): 3.4-4.0 s at load 5-6, 1.7-2.1x native
+  // `flexarm identify` on the same data (README, NN section); not asserted.
   assert.ok(Math.max(...gaps) <= 50, `largest rAF gap ${Math.max(...gaps)} ms`);
   assert.deepEqual(watch.errors, []);
   await context.close();
