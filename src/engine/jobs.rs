@@ -11,7 +11,8 @@ use serde::{Deserialize, Serialize};
 use crate::engine::ga::{ArxGa, ArxGaConfig, ArxObjective};
 use crate::engine::ident::arx::fit_least_squares;
 use crate::engine::ident::{
-    AnyModel, Method, MlpConfig, MlpFit, ModelFile, ModelMeta, RbfConfig, Training, fit_rbf,
+    AnyModel, IdentInput, Method, MlpConfig, MlpFit, ModelFile, ModelMeta, RbfConfig, Training,
+    fit_rbf,
 };
 use crate::engine::model::Predictor;
 use crate::engine::validation::one_step_ahead;
@@ -119,22 +120,17 @@ pub struct Job {
 }
 
 impl Job {
-    /// Validates the request and prepares the first step.
+    /// Validates the request (the one identification input check,
+    /// [`IdentInput::new`], with the lags of the kind: the highest order of
+    /// an order scan) and prepares the first step.
     pub fn new(request: JobRequest) -> Result<Job, String> {
         let (s, e) = request.estimation;
-        if request.u.len() != request.y.len() {
-            return Err(format!(
-                "input has {} samples but output {}",
-                request.u.len(),
-                request.y.len()
-            ));
-        }
-        if !(s < e && e <= request.y.len()) {
-            return Err(format!(
-                "estimation rows {s}..{e} are not inside the {} samples",
-                request.y.len()
-            ));
-        }
+        let lags = match &request.kind {
+            JobKind::Mlp(cfg) => cfg.lags,
+            JobKind::Rbf(cfg) => cfg.lags,
+            JobKind::Ga(cfg) | JobKind::GaOrders { cfg, .. } => cfg.lags(),
+        };
+        IdentInput::new(&request.u, &request.y, s..e, lags).map_err(|e| e.to_string())?;
         let range = s..e;
         let (runner, total) = match &request.kind {
             JobKind::Mlp(cfg) => {

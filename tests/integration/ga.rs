@@ -5,8 +5,9 @@
 use flexarm::engine::ga::chromosome::{Layout, from_gray, gene_value, to_gray};
 use flexarm::engine::ga::operators::{crossover_single_point, mutate, ranking, sus};
 use flexarm::engine::ga::{
-    ArxGa, ArxGaConfig, ArxObjective, Coding, Fitness, Ga, GaConfig, GaError, best_of_orders,
+    ArxGa, ArxGaConfig, ArxObjective, Coding, Fitness, Ga, GaConfig, best_of_orders,
 };
+use flexarm::engine::ident::IdentError;
 use flexarm::engine::ident::arx::{ArxModel, fit_least_squares};
 use flexarm::engine::model::Lags;
 use flexarm::engine::validation::predict::model_predicted;
@@ -433,7 +434,7 @@ fn best_of_orders_rejects_too_low_and_too_high_orders() {
     let empty = std::ops::RangeInclusive::new(3, 2);
     assert_eq!(
         best_of_orders(&u, &y, 0..500, &cfg, empty).unwrap_err(),
-        GaError::NoOrders
+        IdentError::NoOrders
     );
 }
 
@@ -462,10 +463,12 @@ fn config_errors_name_the_field_and_range() {
     };
     assert!(matches!(
         bad.validate(),
-        Err(GaError::Setting(flexarm::engine::settings::SettingError {
-            key: "population",
-            ..
-        }))
+        Err(IdentError::Setting(
+            flexarm::engine::settings::SettingError {
+                key: "population",
+                ..
+            }
+        ))
     ));
     let cfg = serde_json::to_string(&ArxGaConfig::default()).unwrap();
     let back: ArxGaConfig = serde_json::from_str(&cfg).unwrap();

@@ -6,7 +6,8 @@
 //! (seed eq. 16), least squares recovering a known ARX system, and the
 //! `flexarm identify` command end to end.
 
-use flexarm::engine::ident::arx::{ArxModel, IdentError, fit_least_squares};
+use flexarm::engine::ident::IdentError;
+use flexarm::engine::ident::arx::{ArxModel, fit_least_squares};
 use flexarm::engine::model::{Lags, Predictor};
 use flexarm::engine::validation::{
     CorrelationTest, Report, correlation_tests, evaluate, metrics, model_predicted, one_step_ahead,

@@ -29,12 +29,13 @@ use std::ops::{Range, RangeInclusive};
 
 use serde::{Deserialize, Serialize};
 
+use super::GaConfig;
 use super::engine::{Ga, GenerationStats};
 use super::objective::{ArxObjective, Coding, Fitness};
 use super::orders::Criterion;
 use super::refine::{Lm, Residuals};
 use super::settings::{BOUNDS, ga_field};
-use super::{GaConfig, GaError};
+use crate::engine::ident::IdentError;
 use crate::engine::ident::arx::ArxModel;
 use crate::engine::model::Lags;
 
@@ -101,16 +102,16 @@ impl ArxGaConfig {
 
     /// Checks order, delay and the GA settings (the bounds are checked when
     /// the chromosome layout is built).
-    pub fn validate(&self) -> Result<(), GaError> {
+    pub fn validate(&self) -> Result<(), IdentError> {
         for (key, v) in [
             ("order", self.order as f64),
             ("refine-every", self.refine_every as f64),
             ("refine-iterations", self.refine_iterations as f64),
         ] {
-            ga_field(key).check(v).map_err(GaError::Setting)?;
+            ga_field(key).check(v).map_err(IdentError::Setting)?;
         }
         if self.delay > MAX_DELAY {
-            return Err(GaError::OutOfRange {
+            return Err(IdentError::OutOfRange {
                 field: "delay",
                 value: self.delay as f64,
                 min: 0.0,
@@ -120,10 +121,10 @@ impl ArxGaConfig {
         }
         let (lo, hi) = self.bounds;
         for (row, v) in BOUNDS.iter().zip([lo, hi]) {
-            row.check(v).map_err(GaError::Setting)?;
+            row.check(v).map_err(IdentError::Setting)?;
         }
         if lo >= hi {
-            return Err(GaError::InvalidBounds { index: 0, lo, hi });
+            return Err(IdentError::InvalidBounds { index: 0, lo, hi });
         }
         self.ga.validate()
     }
@@ -146,7 +147,7 @@ impl ArxGa {
         y: &[f64],
         estimation: Range<usize>,
         cfg: &ArxGaConfig,
-    ) -> Result<ArxGa, GaError> {
+    ) -> Result<ArxGa, IdentError> {
         cfg.validate()?;
         let objective = ArxObjective::new(u, y, estimation, cfg.lags(), cfg.fitness, cfg.coding)?;
         let bounds = objective.bounds(cfg.bounds);
@@ -273,7 +274,7 @@ pub fn best_of_orders(
     estimation: Range<usize>,
     cfg: &ArxGaConfig,
     orders: RangeInclusive<usize>,
-) -> Result<(usize, ArxModel, Vec<f64>), GaError> {
+) -> Result<(usize, ArxModel, Vec<f64>), IdentError> {
     let mut best: Option<(f64, usize, ArxModel, Vec<f64>)> = None;
     for order in orders {
         let c = ArxGaConfig {
@@ -287,7 +288,8 @@ pub fn best_of_orders(
             best = Some((aic, order, g.model(), g.history()));
         }
     }
-    best.map(|(_, k, m, h)| (k, m, h)).ok_or(GaError::NoOrders)
+    best.map(|(_, k, m, h)| (k, m, h))
+        .ok_or(IdentError::NoOrders)
 }
 
 /// Levenberg–Marquardt iterations of [`output_error_fit`].
@@ -406,21 +408,21 @@ mod tests {
         let u = vec![0.0; 100];
         assert!(matches!(
             ArxGa::new(&u, &u[..50], 0..50, &cfg),
-            Err(GaError::LengthMismatch { .. })
+            Err(IdentError::LengthMismatch { .. })
         ));
         assert!(matches!(
             ArxGa::new(&u, &u, 0..101, &cfg),
-            Err(GaError::BadRange { .. })
+            Err(IdentError::BadRange { .. })
         ));
         assert!(matches!(
             ArxGa::new(&u, &u, 0..10, &cfg),
-            Err(GaError::TooFewSamples { .. })
+            Err(IdentError::TooFewSamples { .. })
         ));
         let mut y = u.clone();
         y[7] = f64::NAN;
         assert!(matches!(
             ArxGa::new(&u, &y, 0..100, &cfg),
-            Err(GaError::NonFinite {
+            Err(IdentError::NonFinite {
                 signal: "output",
                 index: 7
             })
@@ -431,7 +433,7 @@ mod tests {
         };
         assert!(matches!(
             ArxGa::new(&u, &u, 0..100, &c),
-            Err(GaError::Setting(crate::engine::settings::SettingError {
+            Err(IdentError::Setting(crate::engine::settings::SettingError {
                 key: "order",
                 ..
             }))
@@ -442,7 +444,7 @@ mod tests {
         };
         assert!(matches!(
             ArxGa::new(&u, &u, 0..100, &c),
-            Err(GaError::InvalidBounds { .. })
+            Err(IdentError::InvalidBounds { .. })
         ));
     }
 }

@@ -15,7 +15,8 @@
 
 use rand::RngExt;
 
-use super::{GaError, MAX_PRECISION};
+use super::MAX_PRECISION;
+use crate::engine::ident::IdentError;
 
 /// How a chromosome maps onto parameters: bounds per parameter, bits each,
 /// binary or Gray code.
@@ -30,12 +31,12 @@ pub struct Layout {
 
 impl Layout {
     /// A layout for `bounds.len()` parameters of `precision` bits.
-    pub fn new(bounds: Vec<(f64, f64)>, precision: u32, gray: bool) -> Result<Self, GaError> {
+    pub fn new(bounds: Vec<(f64, f64)>, precision: u32, gray: bool) -> Result<Self, IdentError> {
         if bounds.is_empty() {
-            return Err(GaError::NoParameters);
+            return Err(IdentError::NoParameters);
         }
         if !(1..=MAX_PRECISION).contains(&precision) {
-            return Err(GaError::OutOfRange {
+            return Err(IdentError::OutOfRange {
                 field: "precision",
                 value: f64::from(precision),
                 min: 1.0,
@@ -45,7 +46,7 @@ impl Layout {
         }
         for (index, &(lo, hi)) in bounds.iter().enumerate() {
             if !(lo.is_finite() && hi.is_finite() && lo < hi) {
-                return Err(GaError::InvalidBounds { index, lo, hi });
+                return Err(IdentError::InvalidBounds { index, lo, hi });
             }
         }
         let top = ((1u64 << precision) - 1) as f64;
@@ -222,18 +223,18 @@ mod tests {
 
     #[test]
     fn bad_layouts_are_refused() {
-        assert_eq!(Layout::new(vec![], 8, false), Err(GaError::NoParameters));
+        assert_eq!(Layout::new(vec![], 8, false), Err(IdentError::NoParameters));
         assert!(matches!(
             Layout::new(vec![(1.0, 1.0)], 8, false),
-            Err(GaError::InvalidBounds { index: 0, .. })
+            Err(IdentError::InvalidBounds { index: 0, .. })
         ));
         assert!(matches!(
             Layout::new(vec![(0.0, f64::NAN)], 8, false),
-            Err(GaError::InvalidBounds { .. })
+            Err(IdentError::InvalidBounds { .. })
         ));
         assert!(matches!(
             Layout::new(vec![(0.0, 1.0)], 53, false),
-            Err(GaError::OutOfRange {
+            Err(IdentError::OutOfRange {
                 field: "precision",
                 ..
             })

@@ -14,9 +14,10 @@ use rand::SeedableRng;
 use rand_xoshiro::Xoshiro256PlusPlus;
 use serde::{Deserialize, Serialize};
 
+use super::GaConfig;
 use super::chromosome::Layout;
 use super::operators::{crossover_single_point, mutate, ranking, reinsert, sus, worst_first};
-use super::{GaConfig, GaError};
+use crate::engine::ident::IdentError;
 
 /// The function the GA minimises. `&mut self` lets it keep scratch buffers,
 /// so an evaluation need not allocate.
@@ -70,7 +71,7 @@ pub struct Ga<F: Objective> {
 
 impl<F: Objective> Ga<F> {
     /// Validates the settings, draws and evaluates the initial population.
-    pub fn new(cfg: GaConfig, bounds: Vec<(f64, f64)>, objective: F) -> Result<Self, GaError> {
+    pub fn new(cfg: GaConfig, bounds: Vec<(f64, f64)>, objective: F) -> Result<Self, IdentError> {
         Self::with_initial(cfg, bounds, objective, &[])
     }
 
@@ -81,13 +82,13 @@ impl<F: Objective> Ga<F> {
         bounds: Vec<(f64, f64)>,
         objective: F,
         initial: &[Vec<f64>],
-    ) -> Result<Self, GaError> {
+    ) -> Result<Self, IdentError> {
         cfg.validate()?;
         let layout = Layout::new(bounds.clone(), cfg.precision, cfg.gray)?;
         let n = cfg.population;
         let len = layout.len();
         if n.saturating_mul(len) > 1 << 30 {
-            return Err(GaError::OutOfRange {
+            return Err(IdentError::OutOfRange {
                 field: "population",
                 value: n as f64,
                 min: 2.0,

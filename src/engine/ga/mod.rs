@@ -46,11 +46,9 @@ pub mod poles;
 pub mod refine;
 pub mod settings;
 
-use std::fmt;
-
 use serde::{Deserialize, Serialize};
 
-use crate::engine::settings::SettingError;
+use crate::engine::ident::IdentError;
 
 pub use arx_fit::{ArxGa, ArxGaConfig, best_of_orders, output_error_fit};
 pub use chromosome::Layout;
@@ -112,7 +110,7 @@ impl Default for GaConfig {
 
 impl GaConfig {
     /// Checks every field against its allowed range.
-    pub fn validate(&self) -> Result<(), GaError> {
+    pub fn validate(&self) -> Result<(), IdentError> {
         let mut rows = vec![
             ("population", self.population as f64),
             ("generations", self.generations as f64),
@@ -125,131 +123,8 @@ impl GaConfig {
             rows.push(("mutation-rate", pm));
         }
         for (key, v) in rows {
-            ga_field(key).check(v).map_err(GaError::Setting)?;
+            ga_field(key).check(v).map_err(IdentError::Setting)?;
         }
         Ok(())
     }
 }
-
-/// Everything that can be wrong with a GA run's inputs.
-#[derive(Clone, Debug, PartialEq)]
-pub enum GaError {
-    /// A setting outside its allowed range.
-    OutOfRange {
-        /// Field name (as in the config and, with dashes, the CLI).
-        field: &'static str,
-        /// The value given.
-        value: f64,
-        /// Smallest allowed value.
-        min: f64,
-        /// Largest allowed value.
-        max: f64,
-        /// Unit or meaning of the value.
-        unit: &'static str,
-    },
-    /// No parameter to search.
-    NoParameters,
-    /// The bounds of parameter `index` are not finite with `lo < hi`.
-    InvalidBounds {
-        /// Parameter index.
-        index: usize,
-        /// Lower bound given.
-        lo: f64,
-        /// Upper bound given.
-        hi: f64,
-    },
-    /// Input and output have different lengths.
-    LengthMismatch {
-        /// Samples of the input.
-        input: usize,
-        /// Samples of the output.
-        output: usize,
-    },
-    /// The estimation range does not lie inside the data.
-    BadRange {
-        /// Range start (sample index).
-        start: usize,
-        /// Range end (exclusive).
-        end: usize,
-        /// Samples available.
-        len: usize,
-    },
-    /// Too few samples in the estimation range for the model's lags.
-    TooFewSamples {
-        /// Samples needed (lags + coefficients).
-        needed: usize,
-        /// Samples in the estimation range.
-        available: usize,
-    },
-    /// A NaN or infinite sample in the data.
-    NonFinite {
-        /// "input" or "output".
-        signal: &'static str,
-        /// Sample index.
-        index: usize,
-    },
-    /// An empty range of model orders.
-    NoOrders,
-    /// A fitness name other than "osa" or "mpo".
-    UnknownFitness {
-        /// The text given.
-        given: String,
-    },
-    /// A coding name other than "poles" or "coefficients".
-    UnknownCoding {
-        /// The text given.
-        given: String,
-    },
-    /// A setting of [`settings::GA_FIELDS`] outside its range, in the one
-    /// wording of [`crate::engine::settings::Setting::parse`].
-    Setting(SettingError),
-}
-
-impl fmt::Display for GaError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            Self::OutOfRange {
-                field,
-                value,
-                min,
-                max,
-                unit,
-            } => write!(
-                f,
-                "ga parameter '{field}' is {value}, not in the allowed range {min} ..= {max} ({unit})"
-            ),
-            Self::NoParameters => write!(f, "ga needs at least one parameter to search"),
-            Self::InvalidBounds { index, lo, hi } => write!(
-                f,
-                "ga bounds of parameter {index} are [{lo}, {hi}]; they must be finite with lower < upper"
-            ),
-            Self::LengthMismatch { input, output } => write!(
-                f,
-                "input has {input} samples but output has {output}; they must be equally long"
-            ),
-            Self::BadRange { start, end, len } => write!(
-                f,
-                "estimation range {start}..{end} is not inside the data's 0..{len} samples"
-            ),
-            Self::TooFewSamples { needed, available } => write!(
-                f,
-                "estimation range has {available} samples; this model order needs at least {needed}"
-            ),
-            Self::NonFinite { signal, index } => {
-                write!(f, "{signal} sample {index} is not a finite number")
-            }
-            Self::NoOrders => write!(f, "the range of model orders to attempt is empty"),
-            Self::UnknownFitness { given } => write!(
-                f,
-                "ga fitness '{given}' is unknown; use 'osa' (one-step-ahead) or 'mpo' (free-run)"
-            ),
-            Self::Setting(e) => write!(f, "{e}"),
-            Self::UnknownCoding { given } => write!(
-                f,
-                "ga coding '{given}' is unknown; use 'poles' (stable pole coding) or 'coefficients' (the classic ARX coefficients)"
-            ),
-        }
-    }
-}
-
-impl std::error::Error for GaError {}

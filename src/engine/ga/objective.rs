@@ -40,12 +40,12 @@ use std::str::FromStr;
 
 use serde::{Deserialize, Serialize};
 
-use super::GaError;
 use super::engine::Objective;
 use super::lsq::{apply_qt, least_squares, qr_in_place, solve_r};
 use super::poles;
 use super::refine::Residuals;
 use crate::engine::ident::arx::ArxModel;
+use crate::engine::ident::{IdentError, IdentInput};
 use crate::engine::model::Lags;
 
 /// A free run beyond this many times the output's range counts as unstable.
@@ -63,12 +63,12 @@ pub enum Fitness {
 }
 
 impl FromStr for Fitness {
-    type Err = GaError;
-    fn from_str(s: &str) -> Result<Self, GaError> {
+    type Err = IdentError;
+    fn from_str(s: &str) -> Result<Self, IdentError> {
         match s.trim().to_ascii_lowercase().as_str() {
             "osa" => Ok(Self::Osa),
             "mpo" => Ok(Self::Mpo),
-            _ => Err(GaError::UnknownFitness {
+            _ => Err(IdentError::UnknownFitness {
                 given: s.to_string(),
             }),
         }
@@ -107,12 +107,12 @@ impl Coding {
 }
 
 impl FromStr for Coding {
-    type Err = GaError;
-    fn from_str(s: &str) -> Result<Self, GaError> {
+    type Err = IdentError;
+    fn from_str(s: &str) -> Result<Self, IdentError> {
         match s.trim().to_ascii_lowercase().as_str() {
             "poles" => Ok(Self::Poles),
             "coefficients" => Ok(Self::Coefficients),
-            _ => Err(GaError::UnknownCoding {
+            _ => Err(IdentError::UnknownCoding {
                 given: s.to_string(),
             }),
         }
@@ -203,38 +203,14 @@ impl ArxObjective {
         lags: Lags,
         fitness: Fitness,
         coding: Coding,
-    ) -> Result<Self, GaError> {
-        if u.len() != y.len() {
-            return Err(GaError::LengthMismatch {
-                input: u.len(),
-                output: y.len(),
-            });
-        }
+    ) -> Result<Self, IdentError> {
+        // The GA sees the estimation part alone (its copy below): its lags
+        // start inside it, so its rows are counted there.
         let (s, e) = (estimation.start, estimation.end);
-        if s >= e || e > y.len() {
-            return Err(GaError::BadRange {
-                start: s,
-                end: e,
-                len: y.len(),
-            });
-        }
-        let needed = lags.start() + lags.ny + lags.nu + 1;
-        if e - s < needed {
-            return Err(GaError::TooFewSamples {
-                needed,
-                available: e - s,
-            });
-        }
+        let part = IdentInput::new(u, y, estimation, lags)?.estimation_part();
+        part.require_rows(lags.ny + lags.nu + 1)?;
         if coding == Coding::Poles && (lags.nu == 0 || lags.ny == 0) {
-            return Err(GaError::NoParameters);
-        }
-        for (signal, v) in [("input", u), ("output", y)] {
-            if let Some(k) = v[s..e].iter().position(|x| !x.is_finite()) {
-                return Err(GaError::NonFinite {
-                    signal,
-                    index: s + k,
-                });
-            }
+            return Err(IdentError::NoParameters);
         }
         let rms = |v: &[f64]| {
             let r = (v.iter().map(|x| x * x).sum::<f64>() / v.len() as f64).sqrt();

@@ -32,7 +32,8 @@
 use serde::{Deserialize, Serialize};
 
 use super::lsq;
-use crate::engine::ident::arx::{ArxModel, IdentError};
+use crate::engine::ident::arx::ArxModel;
+use crate::engine::ident::{IdentError, IdentInput};
 use crate::engine::model::Lags;
 
 /// ny = nu = k with input delay `delay`.
@@ -143,41 +144,27 @@ impl OrderScan {
         delay: usize,
         max_order: usize,
     ) -> Result<OrderScan, IdentError> {
-        if u.len() != y.len() {
-            return Err(IdentError::LengthMismatch {
-                inputs: u.len(),
-                outputs: y.len(),
+        // Order 1 on the estimation part, then the test part's samples too
+        // (the test loss reads them).
+        let input = IdentInput::new(u, y, 0..split, lags(1, delay))?;
+        if split >= y.len() {
+            return Err(IdentError::OutOfRange {
+                field: "split",
+                value: split as f64,
+                min: 1.0,
+                max: y.len().saturating_sub(1) as f64,
+                unit: "samples: the test part must not be empty",
             });
         }
-        if split == 0 || split >= y.len() {
-            return Err(IdentError::BadRange {
-                start: 0,
-                end: split,
-                len: y.len(),
-            });
-        }
+        input.check_finite(0..y.len())?;
+        // Order 1 needs twice its 2 parameters in rows.
+        input.require_rows(4)?;
         let start = |k: usize| lags(k, delay).start();
         let fits = |k: usize| split.saturating_sub(start(k)) >= 4 * k;
-        let k_max = (1..=max_order).rev().find(|&k| fits(k));
-        let Some(k_max) = k_max else {
-            return Err(IdentError::TooFewSamples {
-                rows: split.saturating_sub(start(1)),
-                params: 4,
-                first: start(1),
-            });
-        };
-        if let Some(i) = y.iter().position(|v| !v.is_finite()) {
-            return Err(IdentError::NonFinite {
-                column: "output",
-                index: i,
-            });
-        }
-        if let Some(i) = u.iter().position(|v| !v.is_finite()) {
-            return Err(IdentError::NonFinite {
-                column: "input",
-                index: i,
-            });
-        }
+        let k_max = (1..=max_order)
+            .rev()
+            .find(|&k| fits(k))
+            .ok_or(IdentError::NoOrders)?;
         let first = start(k_max);
         let rows = split - first;
         let target = y[first..split].to_vec();
@@ -456,8 +443,13 @@ mod tests {
             Err(IdentError::LengthMismatch { .. })
         ));
         assert!(matches!(
-            OrderScan::new(&u, &y, 120, 1, 20),
+            OrderScan::new(&u, &y, 121, 1, 20),
             Err(IdentError::BadRange { .. })
+        ));
+        // No test part.
+        assert!(matches!(
+            OrderScan::new(&u, &y, 120, 1, 20),
+            Err(IdentError::OutOfRange { field: "split", .. })
         ));
         assert!(matches!(
             OrderScan::new(&u, &y, 4, 1, 20),
@@ -468,7 +460,7 @@ mod tests {
         assert!(matches!(
             OrderScan::new(&u, &bad, 60, 1, 20),
             Err(IdentError::NonFinite {
-                column: "output",
+                signal: "output",
                 index: 90
             })
         ));

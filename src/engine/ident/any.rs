@@ -18,8 +18,9 @@ use serde::{Deserialize, Serialize};
 use crate::engine::choice::choice;
 use crate::engine::file_header::Header;
 use crate::engine::ident::arx::ArxModel;
+use crate::engine::ident::input::IdentError;
 use crate::engine::ident::mlp::MlpModel;
-use crate::engine::ident::narx::{MAX_WIDTH, NnError};
+use crate::engine::ident::narx::MAX_WIDTH;
 use crate::engine::ident::rbf::RbfModel;
 use crate::engine::ident::train::{InitKind, Selection, TrainerKind, Training, Winner};
 use crate::engine::model::{Lags, Predictor};
@@ -52,19 +53,19 @@ impl AnyModel {
     }
 
     /// Checks that sizes fit the lags (and layers) and that all numbers are finite.
-    pub fn validate(&self) -> Result<(), NnError> {
+    pub fn validate(&self) -> Result<(), IdentError> {
         match self {
             AnyModel::Arx(m) => {
                 let w = m.lags.ny + m.lags.nu;
                 if w == 0 || w > MAX_WIDTH {
-                    return Err(NnError::Inconsistent {
+                    return Err(IdentError::Inconsistent {
                         what: format!(
                             "arx regressor width ny + nu = {w} is outside 1..={MAX_WIDTH}"
                         ),
                     });
                 }
                 if m.a.len() != m.lags.ny || m.b.len() != m.lags.nu {
-                    return Err(NnError::Inconsistent {
+                    return Err(IdentError::Inconsistent {
                         what: format!(
                             "arx has {} a and {} b coefficients, ny = {} and nu = {} expected",
                             m.a.len(),
@@ -75,7 +76,7 @@ impl AnyModel {
                     });
                 }
                 if m.a.iter().chain(&m.b).any(|v| !v.is_finite()) {
-                    return Err(NnError::Inconsistent {
+                    return Err(IdentError::Inconsistent {
                         what: "arx has a non-finite coefficient".into(),
                     });
                 }

@@ -17,6 +17,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::engine::ident::input::{IdentError, IdentInput};
 use crate::engine::model::{Lags, Predictor};
 
 /// An ARX model: `a[k]` multiplies `y(t-1-k)`, `b[k]` multiplies `u(t-d-k)`.
@@ -67,95 +68,6 @@ impl Predictor for ArxModel {
     }
 }
 
-/// Why a least-squares ARX fit could not be made.
-#[derive(Clone, Debug, PartialEq)]
-pub enum IdentError {
-    /// The input and output columns differ in length.
-    LengthMismatch {
-        /// Samples in the input.
-        inputs: usize,
-        /// Samples in the output.
-        outputs: usize,
-    },
-    /// The estimation range does not lie inside the data.
-    BadRange {
-        /// First estimation sample.
-        start: usize,
-        /// One past the last estimation sample.
-        end: usize,
-        /// Samples in the data.
-        len: usize,
-    },
-    /// Fewer usable regressor rows than parameters.
-    TooFewSamples {
-        /// Rows available (estimation samples at or after `lags.start()`).
-        rows: usize,
-        /// Parameters to estimate (`ny + nu`).
-        params: usize,
-        /// The first sample at which every regressor exists.
-        first: usize,
-    },
-    /// A sample in the estimation range is NaN or infinite.
-    NonFinite {
-        /// `"input"` or `"output"`.
-        column: &'static str,
-        /// Sample index.
-        index: usize,
-    },
-    /// The regressor matrix is rank deficient (e.g. a column of zeros, an
-    /// input that does not excite the system, or an order far too high for
-    /// noise-free data).
-    Singular {
-        /// Name of the offending regressor when one column is identically
-        /// zero, else `None`.
-        regressor: Option<String>,
-        /// `σ_min / σ_max` of the column-scaled regressor matrix.
-        reciprocal_condition: f64,
-    },
-}
-
-impl std::fmt::Display for IdentError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            IdentError::LengthMismatch { inputs, outputs } => write!(
-                f,
-                "input and output must have the same number of samples (input has {inputs}, output has {outputs})"
-            ),
-            IdentError::BadRange { start, end, len } => write!(
-                f,
-                "estimation range {start}..{end} is not inside the data (0..{len} samples)"
-            ),
-            IdentError::TooFewSamples {
-                rows,
-                params,
-                first,
-            } => write!(
-                f,
-                "too few estimation samples: {rows} usable rows (from sample {first} on) for {params} parameters (ny + nu); need at least {params}"
-            ),
-            IdentError::NonFinite { column, index } => {
-                write!(f, "{column} sample {index} is not a finite number")
-            }
-            IdentError::Singular {
-                regressor: Some(name),
-                ..
-            } => write!(
-                f,
-                "singular regressors: {name} is zero over the estimation range (no excitation); reduce ny/nu or use other data"
-            ),
-            IdentError::Singular {
-                regressor: None,
-                reciprocal_condition,
-            } => write!(
-                f,
-                "singular regressors: the lagged inputs and outputs are linearly dependent (reciprocal condition {reciprocal_condition:.1e}); reduce ny/nu or use a richer input"
-            ),
-        }
-    }
-}
-
-impl std::error::Error for IdentError {}
-
 /// Least-squares ARX fit of structure `lags` on the estimation samples
 /// `range` (indices of `ŷ(t)`; rows with `t < lags.start()` are skipped
 /// because their regressors do not exist).
@@ -165,60 +77,18 @@ impl std::error::Error for IdentError {}
 /// judged numpy-style: `σ_min < σ_max · max(rows, params) · ε` is singular.
 ///
 /// # Errors
-/// [`IdentError`] for mismatched lengths, a range outside the data, non-finite
-/// samples, fewer rows than `ny + nu`, or rank-deficient regressors.
+/// [`IdentError`]: the checks of [`IdentInput::new`], fewer rows than
+/// `ny + nu`, or rank-deficient regressors.
 pub fn fit_least_squares(
     u: &[f64],
     y: &[f64],
     lags: Lags,
     range: std::ops::Range<usize>,
 ) -> Result<ArxModel, IdentError> {
-    if u.len() != y.len() {
-        return Err(IdentError::LengthMismatch {
-            inputs: u.len(),
-            outputs: y.len(),
-        });
-    }
-    if range.start > range.end || range.end > y.len() {
-        return Err(IdentError::BadRange {
-            start: range.start,
-            end: range.end,
-            len: y.len(),
-        });
-    }
-    let first = range.start.max(lags.start());
-    let rows = range.end.saturating_sub(first);
+    let input = IdentInput::new(u, y, range.clone(), lags)?;
     let params = lags.ny + lags.nu;
-    if params == 0 {
-        return Ok(ArxModel {
-            lags,
-            a: Vec::new(),
-            b: Vec::new(),
-        });
-    }
-    if rows < params {
-        return Err(IdentError::TooFewSamples {
-            rows,
-            params,
-            first,
-        });
-    }
-    // Every sample a regressor or target touches: first - start(lags) .. end.
-    let touched = first - lags.start()..range.end;
-    for i in touched {
-        if !y[i].is_finite() {
-            return Err(IdentError::NonFinite {
-                column: "output",
-                index: i,
-            });
-        }
-        if !u[i].is_finite() {
-            return Err(IdentError::NonFinite {
-                column: "input",
-                index: i,
-            });
-        }
-    }
+    let rows = input.require_rows(params)?;
+    let first = input.first();
 
     let mut phi = nalgebra::DMatrix::<f64>::zeros(rows, params);
     let mut target = nalgebra::DVector::<f64>::zeros(rows);
@@ -383,7 +253,7 @@ mod tests {
             err,
             IdentError::TooFewSamples {
                 rows: 2,
-                params: 4,
+                needed: 4,
                 first: 2
             }
         );
@@ -439,7 +309,7 @@ mod tests {
         assert_eq!(
             fit_least_squares(&u, &y2, lags(1, 1, 1), 0..10),
             Err(IdentError::NonFinite {
-                column: "output",
+                signal: "output",
                 index: 4
             })
         );

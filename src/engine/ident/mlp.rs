@@ -27,7 +27,8 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::engine::ident::narx::{Activation, MAX_WIDTH, NnError, Normalisation};
+use crate::engine::ident::input::IdentError;
+use crate::engine::ident::narx::{Activation, MAX_WIDTH, Normalisation};
 use crate::engine::model::{Lags, Predictor};
 
 /// Largest number of hidden layers (3 hidden + the output = 5 layers with the input).
@@ -85,35 +86,38 @@ impl Net {
     /// A network with `inputs` inputs, the given hidden layers and one linear
     /// output. Checks 1..=3 hidden layers, widths 1..=MAX_WIDTH and one
     /// activation per hidden layer.
-    pub fn new(inputs: usize, hidden: &[usize], acts: &[Activation]) -> Result<Net, NnError> {
+    pub fn new(inputs: usize, hidden: &[usize], acts: &[Activation]) -> Result<Net, IdentError> {
         if hidden.is_empty() || hidden.len() > MAX_HIDDEN_LAYERS {
-            return Err(NnError::OutOfRange {
+            return Err(IdentError::OutOfRange {
                 field: "hidden layers",
                 value: hidden.len() as f64,
                 min: 1.0,
                 max: MAX_HIDDEN_LAYERS as f64,
+                unit: "layers",
             });
         }
         if inputs == 0 || inputs > MAX_WIDTH {
-            return Err(NnError::OutOfRange {
+            return Err(IdentError::OutOfRange {
                 field: "ny + nu",
                 value: inputs as f64,
                 min: 1.0,
                 max: MAX_WIDTH as f64,
+                unit: "lagged outputs and inputs",
             });
         }
         for &h in hidden {
             if h == 0 || h > MAX_WIDTH {
-                return Err(NnError::OutOfRange {
+                return Err(IdentError::OutOfRange {
                     field: "hidden",
                     value: h as f64,
                     min: 1.0,
                     max: MAX_WIDTH as f64,
+                    unit: "neurons",
                 });
             }
         }
         if acts.len() != hidden.len() {
-            return Err(NnError::Inconsistent {
+            return Err(IdentError::Inconsistent {
                 what: format!(
                     "{} activations given for {} hidden layers: give one per hidden layer",
                     acts.len(),
@@ -318,8 +322,8 @@ impl MlpModel {
 
     /// Checks sizes (against the lags and from layer to layer), the number of
     /// activations, and that every number is finite.
-    pub fn validate(&self) -> Result<(), NnError> {
-        let bad = |what: String| Err(NnError::Inconsistent { what });
+    pub fn validate(&self) -> Result<(), IdentError> {
+        let bad = |what: String| Err(IdentError::Inconsistent { what });
         let k = self.layers.len();
         if !(2..=MAX_HIDDEN_LAYERS + 1).contains(&k) {
             return bad(format!(

@@ -1,8 +1,10 @@
 //! System identification: least-squares ARX (the reference), NARX MLP and
 //! RBF networks and their trainers.
 //!
+//! - [`input`]: the one validated input of every method ([`IdentInput`]:
+//!   data, estimation rows, lags) and the one error type [`IdentError`]
 //! - [`arx`]: linear ARX models and their least-squares fit
-//! - [`narx`]: normalised NARX regressors, activations, [`NnError`]
+//! - [`narx`]: normalised NARX regressors, activations
 //! - [`mlp`]: the MLP network, its backpropagated Jacobian, [`MlpModel`]
 //! - [`train`]: [`MlpFit`] (several starts, one-step then free-run training,
 //!   least squares as the floor) over [`MlpTrainer`] (Levenberg–Marquardt,
@@ -15,6 +17,7 @@
 pub mod any;
 pub mod arx;
 pub mod forms;
+pub mod input;
 pub mod mlp;
 pub mod narx;
 pub mod rbf;
@@ -22,8 +25,9 @@ pub mod settings;
 pub mod train;
 
 pub use any::{AnyModel, MODEL_FILE_FORMAT, MODEL_FILE_VERSION, Method, ModelFile, ModelMeta};
+pub use input::{IdentError, IdentInput, split_index};
 pub use mlp::{DenseLayer, MlpModel, Net, NetBuffers};
-pub use narx::{Activation, NnError, Normalisation, Normaliser, Regressors, build_regressors};
+pub use narx::{Activation, Normalisation, Normaliser, Regressors, build_regressors};
 pub use rbf::{CentreSelection, RbfConfig, RbfModel, fit_rbf};
 pub use train::{
     EpochReport, InitKind, MlpConfig, MlpFit, MlpTrainer, Selection, StopReason, TrainerKind,

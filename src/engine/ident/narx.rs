@@ -1,5 +1,4 @@
-//! NARX regressors for the neural models, their z-score normalisation, and
-//! the error type of the neural-network area ([`NnError`]).
+//! NARX regressors for the neural models and their z-score normalisation.
 //!
 //! A regressor row at sample `t` (seed eq. 12) is
 //!
@@ -18,110 +17,12 @@ use std::ops::Range;
 
 use serde::{Deserialize, Serialize};
 
+use crate::engine::ident::input::{IdentError, IdentInput};
 use crate::engine::model::Lags;
-use crate::engine::settings::SettingError;
 
 /// Widest regressor (`ny + nu`), and widest layer a network may have, so
 /// that prediction runs on stack buffers without allocating.
 pub const MAX_WIDTH: usize = 256;
-
-/// Errors of the neural identification area (MLP, RBF, trainers, model files).
-#[derive(Clone, Debug, PartialEq)]
-pub enum NnError {
-    /// A numeric setting outside its allowed range.
-    OutOfRange {
-        /// Setting name, as the user sees it (e.g. "hidden").
-        field: &'static str,
-        /// The value given.
-        value: f64,
-        /// Smallest allowed value.
-        min: f64,
-        /// Largest allowed value.
-        max: f64,
-    },
-    /// Input and output columns of different lengths.
-    LengthMismatch {
-        /// Samples in `u`.
-        input: usize,
-        /// Samples in `y`.
-        output: usize,
-    },
-    /// The estimation range is not inside the data.
-    BadRange {
-        /// Range start (sample index).
-        start: usize,
-        /// Range end (exclusive).
-        end: usize,
-        /// Samples available.
-        len: usize,
-    },
-    /// Too few regressor rows for the number of parameters.
-    TooFewSamples {
-        /// Rows needed.
-        needed: usize,
-        /// Rows available in the estimation range.
-        got: usize,
-    },
-    /// A signal is constant over the estimation part (cannot be normalised).
-    ConstantSignal {
-        /// "input" or "output".
-        signal: &'static str,
-    },
-    /// A NaN or infinite sample.
-    NonFinite {
-        /// "input" or "output".
-        signal: &'static str,
-        /// Sample index.
-        index: usize,
-    },
-    /// Two settings that do not fit together (e.g. activations vs layers).
-    Inconsistent {
-        /// What is wrong, lowercase.
-        what: String,
-    },
-    /// A setting of a table (`ident::settings`) outside its range, in the
-    /// one wording of [`crate::engine::settings::Setting::parse`].
-    Setting(SettingError),
-}
-
-impl fmt::Display for NnError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            NnError::OutOfRange {
-                field,
-                value,
-                min,
-                max,
-            } => write!(
-                f,
-                "parameter '{field}' is {value}, not in the required range of {min}..={max}"
-            ),
-            NnError::LengthMismatch { input, output } => write!(
-                f,
-                "input has {input} samples but output has {output}: they must be equally long"
-            ),
-            NnError::BadRange { start, end, len } => write!(
-                f,
-                "estimation range {start}..{end} is not inside the {len} samples of the data"
-            ),
-            NnError::TooFewSamples { needed, got } => write!(
-                f,
-                "too few samples: the estimation part gives {got} regressor rows, at least {needed} are needed"
-            ),
-            NnError::ConstantSignal { signal } => write!(
-                f,
-                "the {signal} is constant over the estimation part and cannot be normalised"
-            ),
-            NnError::NonFinite { signal, index } => {
-                write!(f, "the {signal} is not finite at sample {index}")
-            }
-            NnError::Inconsistent { what } => write!(f, "{what}"),
-            NnError::Setting(e) => write!(f, "{e}"),
-        }
-    }
-}
-
-impl std::error::Error for NnError {}
 
 /// Hidden-layer activation functions (the output layer is always linear).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
@@ -317,67 +218,26 @@ pub fn build_regressors(
     lags: Lags,
     estimation: Range<usize>,
     min_rows: usize,
-) -> Result<Regressors, NnError> {
-    if u.len() != y.len() {
-        return Err(NnError::LengthMismatch {
-            input: u.len(),
-            output: y.len(),
-        });
-    }
-    if estimation.start >= estimation.end || estimation.end > y.len() {
-        return Err(NnError::BadRange {
-            start: estimation.start,
-            end: estimation.end,
-            len: y.len(),
-        });
-    }
-    if lags.ny + lags.nu == 0 {
-        return Err(NnError::OutOfRange {
-            field: "ny + nu",
-            value: 0.0,
-            min: 1.0,
-            max: MAX_WIDTH as f64,
-        });
-    }
+) -> Result<Regressors, IdentError> {
+    let input = IdentInput::new(u, y, estimation.clone(), lags)?;
     if lags.ny + lags.nu > MAX_WIDTH {
-        return Err(NnError::OutOfRange {
+        return Err(IdentError::OutOfRange {
             field: "ny + nu",
             value: (lags.ny + lags.nu) as f64,
             min: 1.0,
             max: MAX_WIDTH as f64,
+            unit: "lagged outputs and inputs",
         });
     }
-    for (i, &v) in u[estimation.clone()].iter().enumerate() {
-        if !v.is_finite() {
-            return Err(NnError::NonFinite {
-                signal: "input",
-                index: estimation.start + i,
-            });
-        }
-    }
-    for (i, &v) in y[estimation.clone()].iter().enumerate() {
-        if !v.is_finite() {
-            return Err(NnError::NonFinite {
-                signal: "output",
-                index: estimation.start + i,
-            });
-        }
-    }
-    let first = estimation.start.max(lags.start());
-    let rows = estimation.end.saturating_sub(first);
-    if rows < min_rows.max(1) {
-        return Err(NnError::TooFewSamples {
-            needed: min_rows.max(1),
-            got: rows,
-        });
-    }
+    let rows = input.require_rows(min_rows.max(1))?;
+    let first = input.first();
     let output = Normaliser::fit(&y[estimation.clone()])
-        .ok_or(NnError::ConstantSignal { signal: "output" })?;
+        .ok_or(IdentError::ConstantSignal { signal: "output" })?;
     let input = if lags.nu == 0 {
         Normaliser::default()
     } else {
         Normaliser::fit(&u[estimation.clone()])
-            .ok_or(NnError::ConstantSignal { signal: "input" })?
+            .ok_or(IdentError::ConstantSignal { signal: "input" })?
     };
     let norm = Normalisation { input, output };
     let width = lags.ny + lags.nu;
@@ -437,25 +297,25 @@ mod tests {
         let y = vec![0.0, 1.0, 2.0, 3.0, 4.0];
         assert_eq!(
             build_regressors(&u, &y, lags, 0..5, 1).unwrap_err(),
-            NnError::ConstantSignal { signal: "input" }
+            IdentError::ConstantSignal { signal: "input" }
         );
         assert!(matches!(
             build_regressors(&u[..4], &y, lags, 0..4, 1),
-            Err(NnError::LengthMismatch { .. })
+            Err(IdentError::LengthMismatch { .. })
         ));
         let mut y2 = y.clone();
         y2[2] = f64::NAN;
         let u2: Vec<f64> = (0..5).map(|k| k as f64).collect();
         assert_eq!(
             build_regressors(&u2, &y2, lags, 0..5, 1).unwrap_err(),
-            NnError::NonFinite {
+            IdentError::NonFinite {
                 signal: "output",
                 index: 2
             }
         );
         assert!(matches!(
             build_regressors(&u2, &y, lags, 0..9, 1),
-            Err(NnError::BadRange { .. })
+            Err(IdentError::BadRange { .. })
         ));
     }
 

@@ -28,7 +28,8 @@ use rand::{RngExt, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;
 use serde::{Deserialize, Serialize};
 
-use crate::engine::ident::narx::{MAX_WIDTH, NnError, Normalisation, Regressors, build_regressors};
+use crate::engine::ident::input::IdentError;
+use crate::engine::ident::narx::{MAX_WIDTH, Normalisation, Regressors, build_regressors};
 use crate::engine::ident::settings::{RBF_FIELDS, field};
 use crate::engine::model::{Lags, Predictor};
 
@@ -134,8 +135,8 @@ pub struct RbfModel {
 
 impl RbfModel {
     /// Checks sizes against the lags and that every number is finite.
-    pub fn validate(&self) -> Result<(), NnError> {
-        let bad = |what: String| Err(NnError::Inconsistent { what });
+    pub fn validate(&self) -> Result<(), IdentError> {
+        let bad = |what: String| Err(IdentError::Inconsistent { what });
         let w = self.lags.ny + self.lags.nu;
         let m = self.weights.len();
         if w == 0 || w > MAX_WIDTH {
@@ -439,7 +440,7 @@ fn solve_output(
     width: f64,
     linear: bool,
     lags: Lags,
-) -> Result<RbfModel, NnError> {
+) -> Result<RbfModel, IdentError> {
     let w = reg.width;
     let m = centres.len() / w;
     let nl = if linear { w } else { 0 };
@@ -457,7 +458,7 @@ fn solve_output(
     let svd = phi.svd(true, true);
     let theta = svd
         .solve(&target, 1e-10)
-        .map_err(|e| NnError::Inconsistent {
+        .map_err(|e| IdentError::Inconsistent {
             what: format!("rbf least squares failed: {e}"),
         })?;
     Ok(RbfModel {
@@ -511,9 +512,11 @@ pub fn fit_rbf(
     y: &[f64],
     cfg: &RbfConfig,
     estimation: Range<usize>,
-) -> Result<RbfModel, NnError> {
+) -> Result<RbfModel, IdentError> {
     for (key, v) in [("centres", cfg.centres as f64), ("width", cfg.width)] {
-        field(RBF_FIELDS, key).check(v).map_err(NnError::Setting)?;
+        field(RBF_FIELDS, key)
+            .check(v)
+            .map_err(IdentError::Setting)?;
     }
     let extra = if cfg.linear {
         cfg.lags.ny + cfg.lags.nu
@@ -634,7 +637,7 @@ mod tests {
         };
         assert!(matches!(
             fit_rbf(&u, &y, &cfg, 0..4),
-            Err(NnError::Setting(SettingError { key: "centres", .. }))
+            Err(IdentError::Setting(SettingError { key: "centres", .. }))
         ));
         let cfg = RbfConfig {
             width: -1.0,
@@ -642,7 +645,7 @@ mod tests {
         };
         assert!(matches!(
             fit_rbf(&u, &y, &cfg, 0..4),
-            Err(NnError::Setting(SettingError { key: "width", .. }))
+            Err(IdentError::Setting(SettingError { key: "width", .. }))
         ));
     }
 }

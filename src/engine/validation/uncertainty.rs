@@ -13,7 +13,8 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::engine::ident::arx::{ArxModel, IdentError};
+use crate::engine::ident::arx::ArxModel;
+use crate::engine::ident::{IdentError, IdentInput};
 
 /// Standard errors of an ARX model's coefficients.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -48,24 +49,16 @@ pub fn arx_coefficient_errors(
     range: std::ops::Range<usize>,
 ) -> Result<CoefficientErrors, IdentError> {
     let lags = model.lags;
-    let n = u.len().min(y.len());
-    if range.start > range.end || range.end > n {
-        return Err(IdentError::BadRange {
-            start: range.start,
-            end: range.end,
-            len: n,
-        });
-    }
     let p = lags.ny + lags.nu;
-    let first = range.start.max(lags.start());
-    let rows = range.end.saturating_sub(first);
-    if rows <= p || model.a.len() != lags.ny || model.b.len() != lags.nu {
-        return Err(IdentError::TooFewSamples {
-            rows,
-            params: p + 1,
-            first,
+    if model.a.len() != lags.ny || model.b.len() != lags.nu {
+        return Err(IdentError::Inconsistent {
+            what: "the model's coefficients do not match its lags ny, nu".into(),
         });
     }
+    // More rows than parameters: the residual variance needs a degree of freedom.
+    let input = IdentInput::new(u, y, range.clone(), lags)?;
+    let rows = input.require_rows(p + 1)?;
+    let first = input.first();
     let theta: Vec<f64> = model.a.iter().chain(&model.b).copied().collect();
     let mut phi = nalgebra::DMatrix::<f64>::zeros(rows, p);
     let (mut yp, mut up) = (vec![0.0; lags.ny], vec![0.0; lags.nu]);
@@ -80,7 +73,7 @@ pub fn arx_coefficient_errors(
         let e = y[t] - pred;
         if !e.is_finite() {
             return Err(IdentError::NonFinite {
-                column: "output",
+                signal: "output",
                 index: t,
             });
         }

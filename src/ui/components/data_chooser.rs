@@ -8,6 +8,7 @@ use std::sync::Arc;
 use leptos::prelude::*;
 
 use crate::engine::data::signal_label;
+use crate::engine::ident::input::split_index;
 use crate::engine::signal::ExcitationKind;
 use crate::engine::simulate::Simulation;
 use crate::ui::components::charts::period_text;
@@ -76,7 +77,7 @@ impl DataChoice {
         if input == output {
             return Err("the input and output columns must differ".into());
         }
-        let split = (data.len() as f64 * fraction).round() as usize;
+        let split = split_index(data.len(), fraction);
         Ok(Problem {
             data,
             input,

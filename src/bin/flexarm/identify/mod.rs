@@ -25,8 +25,9 @@ use std::path::{Path, PathBuf};
 use flexarm::engine::data::{DataSet, ImportOptions};
 use flexarm::engine::ga::ArxGaConfig;
 use flexarm::engine::ident::arx::fit_least_squares;
+use flexarm::engine::ident::input::Columns;
 use flexarm::engine::ident::settings::{NETWORK_SEED, lags_from_text};
-use flexarm::engine::ident::{AnyModel, Method};
+use flexarm::engine::ident::{AnyModel, IdentError, Method};
 use flexarm::engine::model::Lags;
 use flexarm::engine::validation::uncertainty::arx_coefficient_errors;
 use flexarm::engine::validation::{Report, evaluate};
@@ -145,43 +146,27 @@ fn problem<'a>(
             args.max_lag
         ));
     }
-    let column = |option: &str, name: &str| -> Result<&'a [f64], String> {
-        data.column(name).ok_or_else(|| {
-            format!(
-                "option '{option}': column '{name}' is not in {}; its columns are {}",
-                args.data.display(),
-                data.names.join(", ")
-            )
-        })
+    let option = |e: IdentError| {
+        let options = match &e {
+            IdentError::NoColumn { name, .. } if *name == args.input => "option '--input'",
+            IdentError::NoColumn { .. } => "option '--output'",
+            IdentError::SameColumn { .. } => "options '--input' and '--output'",
+            IdentError::BadSplit { .. } => "option '--split'",
+            _ => "option '--data'",
+        };
+        format!("{options}: '{}': {e}", args.data.display())
     };
-    let u = column("--input", &args.input)?;
-    let y = column("--output", &args.output)?;
-    if args.input == args.output {
-        return Err(format!(
-            "options '--input' and '--output' both name column '{}'; they must differ",
-            args.input
-        ));
-    }
-    let n = data.len();
-    let split = (args.split * n as f64).round() as usize;
-    if split <= lags.start() || split >= n {
-        return Err(format!(
-            "option '--split' {} leaves no usable estimation or test samples: {n} samples split at {split}, and the model's regressors start at sample {} (ny = {}, nu = {}, delay = {})",
-            args.split,
-            lags.start(),
-            lags.ny,
-            lags.nu,
-            lags.delay
-        ));
-    }
+    let ident = Columns::choose(data, &args.input, &args.output, args.split)
+        .and_then(|c| c.with_lags(lags))
+        .map_err(option)?;
     Ok(Problem {
         data,
         input: &args.input,
         output: &args.output,
-        u,
-        y,
+        u: ident.u,
+        y: ident.y,
         lags,
-        split,
+        split: ident.estimation.1,
     })
 }
 

@@ -23,8 +23,8 @@
 use flexarm::engine::ident::forms::{mlp_from_text, rbf_from_text};
 use flexarm::engine::ident::settings::{MLP_FIELDS, RBF_FIELDS, field};
 use flexarm::engine::ident::{
-    Activation, AnyModel, CentreSelection, InitKind, Method, MlpConfig, MlpFit, NnError, RbfConfig,
-    Selection, TrainerKind, Training, fit_rbf,
+    Activation, AnyModel, CentreSelection, IdentError, InitKind, Method, MlpConfig, MlpFit,
+    RbfConfig, Selection, TrainerKind, Training, fit_rbf,
 };
 use flexarm::engine::model::Lags;
 
@@ -128,7 +128,7 @@ impl NnConfig {
     }
 }
 
-fn nn_error(method: &str, e: NnError) -> String {
+fn nn_error(method: &str, e: IdentError) -> String {
     format!("method '{method}': {e}")
 }
 

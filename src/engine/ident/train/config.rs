@@ -5,7 +5,8 @@ use std::fmt;
 
 use serde::{Deserialize, Serialize};
 
-use crate::engine::ident::narx::{Activation, NnError};
+use crate::engine::ident::input::IdentError;
+use crate::engine::ident::narx::Activation;
 use crate::engine::ident::settings::{MLP_FIELDS, field};
 use crate::engine::model::Lags;
 
@@ -351,7 +352,7 @@ impl MlpConfig {
     /// Checks every numeric setting against its range: the user's settings
     /// against their rows of [`MLP_FIELDS`] (the page's and the CLI's
     /// ranges), the internal ones (μ, goal, gradient) here.
-    pub fn validate(&self) -> Result<(), NnError> {
+    pub fn validate(&self) -> Result<(), IdentError> {
         for (key, v) in [
             ("epochs", self.epochs as f64),
             ("max-fail", self.max_fail as f64),
@@ -359,17 +360,20 @@ impl MlpConfig {
             ("starts", self.starts as f64),
             ("free-run-epochs", self.free_run_epochs as f64),
         ] {
-            field(MLP_FIELDS, key).check(v).map_err(NnError::Setting)?;
+            field(MLP_FIELDS, key)
+                .check(v)
+                .map_err(IdentError::Setting)?;
         }
-        fn range(field: &'static str, value: f64, min: f64, max: f64) -> Result<(), NnError> {
+        fn range(field: &'static str, value: f64, min: f64, max: f64) -> Result<(), IdentError> {
             if value.is_finite() && value >= min && value <= max {
                 Ok(())
             } else {
-                Err(NnError::OutOfRange {
+                Err(IdentError::OutOfRange {
                     field,
                     value,
                     min,
                     max,
+                    unit: "",
                 })
             }
         }

@@ -21,8 +21,8 @@ use std::ops::Range;
 
 use crate::engine::ga::output_error_fit;
 use crate::engine::ident::arx::ArxModel;
+use crate::engine::ident::input::IdentError;
 use crate::engine::ident::mlp::MlpModel;
-use crate::engine::ident::narx::NnError;
 use crate::engine::ident::train::config::{
     EpochReport, InitKind, MlpConfig, Selection, Training, Winner,
 };
@@ -147,7 +147,7 @@ impl MlpFit {
         y: &[f64],
         cfg: &MlpConfig,
         estimation: Range<usize>,
-    ) -> Result<MlpFit, NnError> {
+    ) -> Result<MlpFit, IdentError> {
         let exact_ls = StartSpec {
             init: InitKind::LeastSquares,
             seed: cfg.seed,
@@ -249,7 +249,7 @@ impl MlpFit {
         start: usize,
         skip_one_step: bool,
         oe: Option<&ArxModel>,
-    ) -> Result<MlpTrainer, NnError> {
+    ) -> Result<MlpTrainer, IdentError> {
         let mut t = MlpTrainer::with_start(u, y, cfg, estimation, spec, start, oe)?;
         if skip_one_step {
             t.begin_free_run(cfg.selection, cfg.free_run_epochs);

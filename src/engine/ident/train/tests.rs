@@ -7,7 +7,8 @@ use rand_xoshiro::Xoshiro256PlusPlus;
 
 use super::trainer::StartSpec;
 use super::*;
-use crate::engine::ident::narx::{Activation, NnError};
+use crate::engine::ident::input::IdentError;
+use crate::engine::ident::narx::Activation;
 use crate::engine::model::Lags;
 
 fn data(n: usize, seed: u64) -> (Vec<f64>, Vec<f64>) {
@@ -145,7 +146,7 @@ fn refuses_bad_settings() {
     };
     assert!(matches!(
         MlpTrainer::new(&u, &y, &cfg, 0..100),
-        Err(NnError::OutOfRange {
+        Err(IdentError::OutOfRange {
             field: "mu_dec",
             ..
         })
@@ -156,7 +157,7 @@ fn refuses_bad_settings() {
     };
     assert!(matches!(
         MlpTrainer::new(&u, &y, &cfg, 0..100),
-        Err(NnError::TooFewSamples { .. })
+        Err(IdentError::TooFewSamples { .. })
     ));
 }
 

@@ -8,8 +8,9 @@ use std::ops::Range;
 use nalgebra::{Cholesky, DMatrix, DVector};
 
 use crate::engine::ident::arx::ArxModel;
+use crate::engine::ident::input::IdentError;
 use crate::engine::ident::mlp::{MlpModel, Net, NetBuffers};
-use crate::engine::ident::narx::{NnError, Regressors, build_regressors};
+use crate::engine::ident::narx::{Regressors, build_regressors};
 use crate::engine::ident::train::config::{
     EpochReport, InitKind, MlpConfig, Selection, StopReason, TrainerKind, Training,
 };
@@ -159,7 +160,7 @@ impl MlpTrainer {
         y: &[f64],
         cfg: &MlpConfig,
         estimation: Range<usize>,
-    ) -> Result<MlpTrainer, NnError> {
+    ) -> Result<MlpTrainer, IdentError> {
         let spec = StartSpec {
             init: cfg.init,
             seed: cfg.seed,
@@ -183,19 +184,21 @@ impl MlpTrainer {
         spec: StartSpec,
         start: usize,
         arx: Option<&ArxModel>,
-    ) -> Result<MlpTrainer, NnError> {
+    ) -> Result<MlpTrainer, IdentError> {
         cfg.validate()?;
         let lags = cfg.lags;
         let net = Net::new(lags.ny + lags.nu, &cfg.hidden, &cfg.activations)?;
         let np = net.n_params();
+        let first = estimation.start.max(lags.start());
         let reg = build_regressors(u, y, lags, estimation, 1)?;
         let rows = reg.rows();
         let n_val = (rows as f64 * cfg.val_fraction).floor() as usize;
         let n_train = rows - n_val;
         if n_train < np.max(2) || (cfg.val_fraction > 0.0 && n_val == 0) {
-            return Err(NnError::TooFewSamples {
+            return Err(IdentError::TooFewSamples {
+                rows,
                 needed: ((np.max(2) as f64) / (1.0 - cfg.val_fraction)).ceil() as usize + 1,
-                got: rows,
+                first,
             });
         }
         let params = match spec.init {
