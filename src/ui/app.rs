@@ -13,6 +13,7 @@ use crate::engine::session::Session;
 use crate::engine::signal::ExcitationKind;
 
 use super::browser;
+use super::components::file_import::{FileImport, Imported};
 use super::panels;
 use super::runs;
 use super::state::{self, AppState, Tab};
@@ -172,34 +173,22 @@ fn Tabs() -> impl IntoView {
 #[component]
 fn SessionTools() -> impl IntoView {
     let state = expect_context::<AppState>();
-    let file_input = NodeRef::<leptos::html::Input>::new();
     let export = move |_| {
         let json = state.snapshot().to_json();
         if let Err(e) = browser::download("flexarm-session.json", "application/json", &json) {
             state.error(e);
         }
     };
-    let on_file = move |_| {
-        let Some(file) = file_input
-            .get()
-            .and_then(|input| browser::take_file(&input))
-        else {
-            return;
-        };
-        browser::read_file(
-            file,
-            crate::engine::session::MAX_BYTES as f64,
-            move |text| match text
-                .and_then(|t| Session::from_json(&t, state::is_field).map_err(|e| e.to_string()))
-            {
-                Ok(session) => {
-                    apply_session(state, session);
-                    state.info("Session imported.");
-                }
-                Err(e) => state.error(format!("Session not imported: {e}")),
-            },
-        );
-    };
+    let on_import = Callback::new(move |(_, text): Imported| {
+        match text.and_then(|t| Session::from_json(&t, state::is_field).map_err(|e| e.to_string()))
+        {
+            Ok(session) => {
+                apply_session(state, session);
+                state.info("Session imported.");
+            }
+            Err(e) => state.error(format!("Session not imported: {e}")),
+        }
+    });
     let copy_link = move |_| {
         let q = browser::encode_query(&state.share_query());
         let url = if q.is_empty() {
@@ -214,9 +203,8 @@ fn SessionTools() -> impl IntoView {
         <nav class="session-tools actions" aria-label="Session">
             <button on:click=copy_link>"Copy link"</button>
             <button on:click=export>"Export session"</button>
-            <button on:click=move |_| { if let Some(i) = file_input.get() { i.click(); } }>"Import session"</button>
-            <input type="file" class="hidden-file" accept=".json,application/json" node_ref=file_input
-                aria-label="Session file" tabindex="-1" on:change=on_file/>
+            <FileImport label="Import session" input_label="Session file" accept=".json,application/json"
+                max_bytes=crate::engine::session::MAX_BYTES as f64 on_import=on_import/>
             <button on:click=move |_| { state.reset_to_preset(); state.info("Form reset to the Sheffield preset."); }>"Reset to preset"</button>
         </nav>
     }

@@ -1,7 +1,8 @@
 //! Building blocks the sections share: form fields bound to kept settings
 //! ([`fields`]), chart builders ([`charts`]), the coherence and frequency
 //! response charts of Results and Validation ([`analysis`]), the data
-//! chooser of the NN and GA sections ([`data_chooser`]), and trained models
+//! chooser of the NN and GA sections ([`data_chooser`]), the file-import
+//! button of data, sessions and model files ([`file_import`]), trained models
 //! with their job view ([`models`]), the GA section's order selection
 //! chart ([`orders`]). A component depends on the state and the engine, never on a
 //! section (`panels`), so sections do not import each other.
@@ -10,5 +11,6 @@ pub mod analysis;
 pub mod charts;
 pub mod data_chooser;
 pub mod fields;
+pub mod file_import;
 pub mod models;
 pub mod orders;

@@ -16,6 +16,7 @@ use crate::engine::validation::evaluate;
 use crate::engine::validation::uncertainty::arx_coefficient_errors;
 use crate::ui::browser;
 use crate::ui::chart::Chart;
+use crate::ui::components::file_import::{FileImport, Imported};
 use crate::ui::jobs;
 use crate::ui::plot::{Line, LinePlot, PALETTE};
 use crate::ui::state::{AppState, JobProgress, TrainedModel};
@@ -454,29 +455,19 @@ pub fn JobView(which: Slot, label: &'static str, curve_label: &'static str) -> i
 #[component]
 pub fn ModelFiles() -> impl IntoView {
     let state = expect_context::<AppState>();
-    let file_input = NodeRef::<leptos::html::Input>::new();
     let message = RwSignal::new(None::<(bool, String)>);
-    let on_file = move |_| {
-        let Some(file) = file_input
-            .get()
-            .and_then(|input| browser::take_file(&input))
-        else {
-            return;
-        };
-        let name = file.name();
-        browser::read_file(file, 16e6, move |text| {
-            let data = state.data.get_untracked();
-            match text.and_then(|t| restore_model(state, &t, data)) {
-                Ok(m) => {
-                    let id = m.id;
-                    message.set(Some((false, format!("Imported {} from {name}.", m.name))));
-                    state.models.update(|ms| ms.push(Arc::new(m)));
-                    state.selected_model.set(Some(id));
-                }
-                Err(e) => message.set(Some((true, format!("Model not imported: {name}: {e}")))),
+    let on_import = Callback::new(move |(name, text): Imported| {
+        let data = state.data.get_untracked();
+        match text.and_then(|t| restore_model(state, &t, data)) {
+            Ok(m) => {
+                let id = m.id;
+                message.set(Some((false, format!("Imported {} from {name}.", m.name))));
+                state.models.update(|ms| ms.push(Arc::new(m)));
+                state.selected_model.set(Some(id));
             }
-        });
-    };
+            Err(e) => message.set(Some((true, format!("Model not imported: {name}: {e}")))),
+        }
+    });
     let export = move |json: String, name: String| {
         let file = format!(
             "{}.json",
@@ -508,8 +499,7 @@ pub fn ModelFiles() -> impl IntoView {
             </tbody>
         </table>
         <div class="actions">
-            <button on:click=move |_| { if let Some(i) = file_input.get() { i.click(); } }>"Import model"</button>
-            <input type="file" class="hidden-file" accept=".json,application/json" node_ref=file_input aria-label="Model file" tabindex="-1" on:change=on_file/>
+            <FileImport label="Import model" input_label="Model file" accept=".json,application/json" max_bytes=16e6 on_import=on_import/>
         </div>
         {move || message.get().map(|(err, m)| view! { <p role="alert" class:error-text=err>{m}</p> })}
     }

@@ -15,6 +15,7 @@ use crate::ui::chart::Chart;
 use crate::ui::components::analysis::AnalysisCharts;
 use crate::ui::components::charts::{period_text, spectrum_plot, time_plot};
 use crate::ui::components::fields::{keep_choice, keep_text};
+use crate::ui::components::file_import::{FileImport, Imported};
 use crate::ui::plot::{self, ColourMap, LinePlot, SurfacePlot};
 use crate::ui::state::AppState;
 
@@ -27,7 +28,6 @@ pub fn ResultsPanel() -> impl IntoView {
     keep_choice(state, "results.scale", scale);
     let import_period = RwSignal::new(String::new());
     let import_message = RwSignal::new(None::<(bool, String)>);
-    let file_input = NodeRef::<leptos::html::Input>::new();
 
     let names = Memo::new(move |_| {
         state
@@ -83,14 +83,7 @@ pub fn ResultsPanel() -> impl IntoView {
             state.error(e);
         }
     };
-    let on_file = move |_| {
-        let Some(file) = file_input
-            .get()
-            .and_then(|input| browser::take_file(&input))
-        else {
-            return;
-        };
-        let name = file.name();
+    let on_import = Callback::new(move |(name, text): Imported| {
         let period_text = import_period.get_untracked();
         let period = if period_text.trim().is_empty() {
             None
@@ -113,27 +106,25 @@ pub fn ResultsPanel() -> impl IntoView {
             sample_period: period,
             ..ImportOptions::default()
         };
-        browser::read_file(file, opts.max_bytes as f64, move |text| {
-            let result = text.and_then(|t| DataSet::from_csv(&t, &opts).map_err(|e| e.to_string()));
-            match result {
-                Ok(mut data) => {
-                    data.source = format!("imported from {name}");
-                    data.name = name.clone();
-                    let msg = format!(
-                        "Imported {} rows × {} columns from {name} (sample period {} s).",
-                        data.len(),
-                        data.names.len(),
-                        data.sample_period
-                    );
-                    state.data.set(Some(Arc::new(data)));
-                    state.data_imported.set(true);
-                    state.reference.set(None);
-                    import_message.set(Some((false, msg)));
-                }
-                Err(e) => import_message.set(Some((true, format!("Not imported: {name}: {e}")))),
+        let result = text.and_then(|t| DataSet::from_csv(&t, &opts).map_err(|e| e.to_string()));
+        match result {
+            Ok(mut data) => {
+                data.source = format!("imported from {name}");
+                data.name = name.clone();
+                let msg = format!(
+                    "Imported {} rows × {} columns from {name} (sample period {} s).",
+                    data.len(),
+                    data.names.len(),
+                    data.sample_period
+                );
+                state.data.set(Some(Arc::new(data)));
+                state.data_imported.set(true);
+                state.reference.set(None);
+                import_message.set(Some((false, msg)));
             }
-        });
-    };
+            Err(e) => import_message.set(Some((true, format!("Not imported: {name}: {e}")))),
+        }
+    });
 
     view! {
         <section class="panel wide" aria-label="Results">
@@ -156,8 +147,8 @@ pub fn ResultsPanel() -> impl IntoView {
                     <button on:click=move |_| state.reference.set(None) disabled=move || state.reference.with(|r| r.is_none())>"Clear reference"</button>
                     <span class="spacer"></span>
                     <button on:click=export_csv disabled=move || state.data.with(|d| d.is_none())>"Export CSV"</button>
-                    <button on:click=move |_| { if let Some(i) = file_input.get() { i.click(); } }>"Import data"</button>
-                    <input type="file" class="hidden-file" accept=".csv,.dat,.txt,.asc,text/csv,text/plain" node_ref=file_input aria-label="Data file" tabindex="-1" on:change=on_file/>
+                    <FileImport label="Import data" input_label="Data file" accept=".csv,.dat,.txt,.asc,text/csv,text/plain"
+                        max_bytes=ImportOptions::default().max_bytes as f64 on_import=on_import/>
                     <label for="import-period">"Import sample period (s)"</label>
                     <input id="import-period" type="text" class="w10" placeholder="from t; needed if no header" prop:value=move || import_period.get()
                         on:input=move |ev| import_period.set(event_target_value(&ev))/>
