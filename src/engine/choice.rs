@@ -2,7 +2,9 @@
 //! option on the command line): [`choice!`] gives an enum its `ALL` list,
 //! `key()` (CLI, JSON, URL), `label()` (the page's option text), `Display`
 //! (the key) and `FromStr` (key or label, case-insensitive, or a
-//! [`ParseChoiceError`] naming the option and the allowed keys).
+//! [`ParseChoiceError`] naming the option and the allowed keys). A trailing
+//! `aliases [("sigmoid", Logistic), …]` accepts further names (older or
+//! MATLAB spellings) without listing them.
 
 use std::fmt;
 
@@ -29,8 +31,34 @@ impl fmt::Display for ParseChoiceError {
 
 impl std::error::Error for ParseChoiceError {}
 
+/// The index of the choice `text` names among `names` (each choice's key
+/// and label, in `ALL`'s order), case-insensitively; an alias names a key.
+/// One function for every choice enum: the macro's `FromStr` only calls it.
+pub fn parse_choice(
+    text: &str,
+    option: &'static str,
+    allowed: &'static str,
+    names: &[(&'static str, &'static str)],
+    aliases: &[(&'static str, &'static str)],
+) -> Result<usize, ParseChoiceError> {
+    let t = text.trim();
+    let key = aliases
+        .iter()
+        .find(|(a, _)| t.eq_ignore_ascii_case(a))
+        .map_or(t, |(_, k)| *k);
+    names
+        .iter()
+        .position(|(k, l)| key.eq_ignore_ascii_case(k) || key.eq_ignore_ascii_case(l))
+        .ok_or_else(|| ParseChoiceError {
+            option,
+            allowed,
+            got: t.to_string(),
+        })
+}
+
 macro_rules! choice {
-    ($ty:ident, $option:literal, $allowed:literal, [$(($v:ident, $key:literal, $label:literal)),*]) => {
+    ($ty:ident, $option:literal, $allowed:literal, [$(($v:ident, $key:literal, $label:literal)),*]
+     $(, aliases [$(($alias:literal, $av:ident)),*])?) => {
         impl $ty {
             /// Every choice, in the order the page lists them.
             pub const ALL: &'static [$ty] = &[$($ty::$v),*];
@@ -57,16 +85,14 @@ macro_rules! choice {
 
             /// Accepts the key or the label, case-insensitively.
             fn from_str(s: &str) -> Result<$ty, $crate::engine::choice::ParseChoiceError> {
-                let t = s.trim();
-                $ty::ALL
-                    .iter()
-                    .copied()
-                    .find(|k| t.eq_ignore_ascii_case(k.key()) || t.eq_ignore_ascii_case(k.label()))
-                    .ok_or_else(|| $crate::engine::choice::ParseChoiceError {
-                        option: $option,
-                        allowed: $allowed,
-                        got: t.to_string(),
-                    })
+                $crate::engine::choice::parse_choice(
+                    s,
+                    $option,
+                    $allowed,
+                    &[$(($key, $label)),*],
+                    &[$($(($alias, $ty::$av.key())),*)?],
+                )
+                .map(|i| $ty::ALL[i])
             }
         }
     };

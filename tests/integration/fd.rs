@@ -327,7 +327,7 @@ fn long_runs_at_the_bound_stay_bounded() {
 
 #[test]
 fn excitations_are_deterministic_per_seed() {
-    for kind in ExcitationKind::ALL {
+    for &kind in ExcitationKind::ALL {
         let e = Excitation {
             kind,
             amplitude: 0.2,

@@ -34,9 +34,7 @@
 //! range, 1 if zero); `a` is unchanged and `b = b'·σ_y/σ_u`. SSEs are
 //! returned normalised; [`super::ArxGa`] reports them in data units.
 
-use std::fmt;
 use std::ops::Range;
-use std::str::FromStr;
 
 use serde::{Deserialize, Serialize};
 
@@ -44,6 +42,7 @@ use super::engine::Objective;
 use super::lsq::{apply_qt, least_squares, qr_in_place, solve_r};
 use super::poles;
 use super::refine::Residuals;
+use crate::engine::choice::choice;
 use crate::engine::ident::arx::ArxModel;
 use crate::engine::ident::{IdentError, IdentInput};
 use crate::engine::model::Lags;
@@ -62,27 +61,15 @@ pub enum Fitness {
     Mpo,
 }
 
-impl FromStr for Fitness {
-    type Err = IdentError;
-    fn from_str(s: &str) -> Result<Self, IdentError> {
-        match s.trim().to_ascii_lowercase().as_str() {
-            "osa" => Ok(Self::Osa),
-            "mpo" => Ok(Self::Mpo),
-            _ => Err(IdentError::UnknownFitness {
-                given: s.to_string(),
-            }),
-        }
-    }
-}
-
-impl fmt::Display for Fitness {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(match self {
-            Self::Osa => "osa",
-            Self::Mpo => "mpo",
-        })
-    }
-}
+choice!(
+    Fitness,
+    "ga fitness",
+    "mpo (free-run), osa (one-step-ahead)",
+    [
+        (Mpo, "mpo", "Free-run (model predicted) SSE (mpo)"),
+        (Osa, "osa", "One-step-ahead SSE (osa)")
+    ]
+);
 
 /// What the chromosome codes.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
@@ -106,27 +93,19 @@ impl Coding {
     }
 }
 
-impl FromStr for Coding {
-    type Err = IdentError;
-    fn from_str(s: &str) -> Result<Self, IdentError> {
-        match s.trim().to_ascii_lowercase().as_str() {
-            "poles" => Ok(Self::Poles),
-            "coefficients" => Ok(Self::Coefficients),
-            _ => Err(IdentError::UnknownCoding {
-                given: s.to_string(),
-            }),
-        }
-    }
-}
-
-impl fmt::Display for Coding {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(match self {
-            Self::Poles => "poles",
-            Self::Coefficients => "coefficients",
-        })
-    }
-}
+choice!(
+    Coding,
+    "ga coding",
+    "poles (stable pole coding), coefficients (the classic ARX coefficients)",
+    [
+        (Poles, "poles", "Poles (stable; B by least squares)"),
+        (
+            Coefficients,
+            "coefficients",
+            "Coefficients (classic, whitened)"
+        )
+    ]
+);
 
 /// The fixed, normalised problem.
 #[derive(Clone, Debug)]

@@ -12,11 +12,11 @@
 //! held-out part leaks into the model. Units: whatever the data carry; the
 //! normalised values are dimensionless.
 
-use std::fmt;
 use std::ops::Range;
 
 use serde::{Deserialize, Serialize};
 
+use crate::engine::choice::choice;
 use crate::engine::ident::input::{IdentError, IdentInput};
 use crate::engine::model::Lags;
 
@@ -57,36 +57,19 @@ impl Activation {
             Activation::Linear => 1.0,
         }
     }
-
-    /// Lowercase name, as parsed by `FromStr`.
-    pub fn name(self) -> &'static str {
-        match self {
-            Activation::Tanh => "tanh",
-            Activation::Logistic => "logistic",
-            Activation::Linear => "linear",
-        }
-    }
 }
 
-impl fmt::Display for Activation {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.name())
-    }
-}
-
-impl std::str::FromStr for Activation {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, String> {
-        match s.trim().to_ascii_lowercase().as_str() {
-            "tanh" => Ok(Activation::Tanh),
-            "logistic" | "sigmoid" | "logsig" => Ok(Activation::Logistic),
-            "linear" | "purelin" => Ok(Activation::Linear),
-            other => Err(format!(
-                "activation '{other}' is unknown: use tanh, logistic or linear"
-            )),
-        }
-    }
-}
+choice!(
+    Activation,
+    "activation",
+    "tanh, logistic, linear",
+    [
+        (Tanh, "tanh", "tanh"),
+        (Logistic, "logistic", "logistic"),
+        (Linear, "linear", "linear")
+    ],
+    aliases [("sigmoid", Logistic), ("logsig", Logistic), ("purelin", Linear)]
+);
 
 /// z-score normalisation of one signal: `v_n = (v - mean) / std`.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -321,9 +304,16 @@ mod tests {
 
     #[test]
     fn activation_parses_and_displays() {
-        for a in [Activation::Tanh, Activation::Logistic, Activation::Linear] {
-            assert_eq!(a.name().parse::<Activation>().unwrap(), a);
+        for a in Activation::ALL {
+            assert_eq!(a.key().parse::<Activation>().unwrap(), *a);
         }
-        assert!("relu".parse::<Activation>().is_err());
+        // The MATLAB names, as before the one convention.
+        assert_eq!(" LogSig ".parse::<Activation>(), Ok(Activation::Logistic));
+        assert_eq!("sigmoid".parse::<Activation>(), Ok(Activation::Logistic));
+        assert_eq!("purelin".parse::<Activation>(), Ok(Activation::Linear));
+        assert_eq!(
+            "relu".parse::<Activation>().unwrap_err().to_string(),
+            "activation must be one of tanh, logistic, linear, got 'relu'"
+        );
     }
 }

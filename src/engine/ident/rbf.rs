@@ -28,6 +28,7 @@ use rand::{RngExt, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;
 use serde::{Deserialize, Serialize};
 
+use crate::engine::choice::choice;
 use crate::engine::ident::input::IdentError;
 use crate::engine::ident::narx::{MAX_WIDTH, Normalisation, Regressors, build_regressors};
 use crate::engine::ident::settings::{RBF_FIELDS, field};
@@ -50,27 +51,15 @@ pub enum CentreSelection {
     Ols,
 }
 
-impl std::str::FromStr for CentreSelection {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, String> {
-        match s.trim().to_ascii_lowercase().as_str() {
-            "kmeans" | "k-means" => Ok(CentreSelection::KMeans),
-            "ols" => Ok(CentreSelection::Ols),
-            other => Err(format!(
-                "centre selection '{other}' is unknown: use kmeans or ols"
-            )),
-        }
-    }
-}
-
-impl std::fmt::Display for CentreSelection {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(match self {
-            CentreSelection::KMeans => "kmeans",
-            CentreSelection::Ols => "ols",
-        })
-    }
-}
+choice!(
+    CentreSelection,
+    "centre selection",
+    "kmeans, ols",
+    [
+        (KMeans, "kmeans", "k-means"),
+        (Ols, "ols", "Orthogonal least squares")
+    ]
+);
 
 /// Settings of an RBF network. All fields default (`#[serde(default)]`).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

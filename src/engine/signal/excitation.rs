@@ -25,8 +25,8 @@
 use rand::{RngExt, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;
 use serde::{Deserialize, Serialize};
-use std::fmt;
-use std::str::FromStr;
+
+use crate::engine::choice::choice;
 
 /// Which excitation drives the hub.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -41,67 +41,16 @@ pub enum ExcitationKind {
     BangBang,
 }
 
-impl ExcitationKind {
-    /// All kinds, in the order the page lists them.
-    pub const ALL: [ExcitationKind; 3] = [
-        ExcitationKind::Prbs,
-        ExcitationKind::Random,
-        ExcitationKind::BangBang,
-    ];
-
-    /// Human label: "Composite PRBS", "Random", "Bang-bang".
-    pub fn label(self) -> &'static str {
-        match self {
-            ExcitationKind::Prbs => "Composite PRBS",
-            ExcitationKind::Random => "Random",
-            ExcitationKind::BangBang => "Bang-bang",
-        }
-    }
-
-    /// CLI / URL key: "prbs", "random", "bang-bang".
-    pub fn key(self) -> &'static str {
-        match self {
-            ExcitationKind::Prbs => "prbs",
-            ExcitationKind::Random => "random",
-            ExcitationKind::BangBang => "bang-bang",
-        }
-    }
-}
-
-impl fmt::Display for ExcitationKind {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.key())
-    }
-}
-
-/// An excitation name that is none of the known ones.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct ParseExcitationError(pub String);
-
-impl fmt::Display for ParseExcitationError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(
-            f,
-            "excitation must be one of prbs, random, bang-bang, got '{}'",
-            self.0
-        )
-    }
-}
-
-impl std::error::Error for ParseExcitationError {}
-
-impl FromStr for ExcitationKind {
-    type Err = ParseExcitationError;
-
-    /// Accepts the key or the label, case-insensitively.
-    fn from_str(s: &str) -> Result<ExcitationKind, ParseExcitationError> {
-        let t = s.trim();
-        ExcitationKind::ALL
-            .into_iter()
-            .find(|k| t.eq_ignore_ascii_case(k.key()) || t.eq_ignore_ascii_case(k.label()))
-            .ok_or_else(|| ParseExcitationError(s.to_string()))
-    }
-}
+choice!(
+    ExcitationKind,
+    "excitation",
+    "prbs, random, bang-bang",
+    [
+        (Prbs, "prbs", "Composite PRBS"),
+        (Random, "random", "Random"),
+        (BangBang, "bang-bang", "Bang-bang")
+    ]
+);
 
 /// Default torque amplitude, N·m. On the undamped Sheffield arm the default
 /// composite PRBS then turns the hub by at most about 0.2–0.6 rad over 5 s
@@ -306,7 +255,7 @@ mod tests {
 
     #[test]
     fn kinds_parse_from_key_and_label() {
-        for k in ExcitationKind::ALL {
+        for &k in ExcitationKind::ALL {
             assert_eq!(k.key().parse::<ExcitationKind>().unwrap(), k);
             assert_eq!(k.label().parse::<ExcitationKind>().unwrap(), k);
             assert_eq!(

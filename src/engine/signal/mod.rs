@@ -5,7 +5,7 @@
 pub mod excitation;
 pub mod resample;
 
-pub use excitation::{Excitation, ExcitationKind, ParseExcitationError};
+pub use excitation::{Excitation, ExcitationKind};
 pub use resample::{AntiAlias, resample};
 pub mod frf;
 pub mod spectrum;

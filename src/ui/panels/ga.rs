@@ -148,19 +148,18 @@ pub fn GaPanel() -> impl IntoView {
                     <div class="field">
                         <label for="ga-coding">"Coding"</label>
                         <select id="ga-coding" prop:value=move || coding.get().to_string() on:change=move |ev| {
-                            let c = if event_target_value(&ev) == "coefficients" { Coding::Coefficients } else { Coding::Poles };
-                            coding.set(c);
-                            fitness.set(c.default_fitness());
+                            if let Ok(c) = event_target_value(&ev).parse::<Coding>() {
+                                coding.set(c);
+                                fitness.set(c.default_fitness());
+                            }
                         }>
-                            <option value="poles">"Poles (stable; B by least squares)"</option>
-                            <option value="coefficients">"Coefficients (classic, whitened)"</option>
+                            {Coding::ALL.iter().map(|c| view! { <option value=c.key()>{c.label()}</option> }).collect_view()}
                         </select>
                     </div>
                     <div class="field">
                         <label for="ga-fitness">"Fitness"</label>
-                        <select id="ga-fitness" prop:value=move || fitness.get().to_string() on:change=move |ev| fitness.set(if event_target_value(&ev) == "osa" { Fitness::Osa } else { Fitness::Mpo })>
-                            <option value="mpo">"Free-run (model predicted) SSE (mpo)"</option>
-                            <option value="osa">"One-step-ahead SSE (osa)"</option>
+                        <select id="ga-fitness" prop:value=move || fitness.get().to_string() on:change=move |ev| { if let Ok(f) = event_target_value(&ev).parse::<Fitness>() { fitness.set(f) } }>
+                            {Fitness::ALL.iter().map(|f| view! { <option value=f.key()>{f.label()}</option> }).collect_view()}
                         </select>
                     </div>
                     <div class="field">

@@ -180,8 +180,8 @@ pub fn NnPanel() -> impl IntoView {
             <div class="field">
                 <label for=id.clone()>{format!("Activation of hidden layer {}", i + 1)}</label>
                 <select id=id on:change=move |ev| { if let Ok(a) = event_target_value(&ev).parse::<Activation>() { activations[i].set(a) } }>
-                    {[Activation::Tanh, Activation::Logistic, Activation::Linear].into_iter().map(|a| view! {
-                        <option value=a.name() selected=move || activations[i].get() == a>{a.name()}</option>
+                    {Activation::ALL.iter().map(|&a| view! {
+                        <option value=a.key() selected=move || activations[i].get() == a>{a.label()}</option>
                     }).collect_view()}
                 </select>
             </div>
@@ -226,23 +226,25 @@ pub fn NnPanel() -> impl IntoView {
                         <div class="field">
                             <label for="trainer">"Training algorithm"</label>
                             <select id="trainer" on:change=move |ev| { if let Ok(t) = event_target_value(&ev).parse::<TrainerKind>() { trainer.set(t) } }>
-                                {[TrainerKind::LevenbergMarquardt, TrainerKind::Rprop, TrainerKind::Adam].into_iter().map(|t| view! {
-                                    <option value=t.name() selected=move || trainer.get() == t>{t.label()}</option>
+                                {TrainerKind::ALL.iter().map(|&t| view! {
+                                    <option value=t.key() selected=move || trainer.get() == t>{t.label()}</option>
                                 }).collect_view()}
                             </select>
                         </div>
                         <div class="field">
                             <label for="init">"Initial weights"</label>
                             <select id="init" on:change=move |ev| { if let Ok(k) = event_target_value(&ev).parse::<InitKind>() { init.set(k) } }>
-                                <option value=InitKind::LeastSquares.name() selected=move || init.get() == InitKind::LeastSquares>"Least-squares start"</option>
-                                <option value=InitKind::Random.name() selected=move || init.get() == InitKind::Random>"Random (Nguyen–Widrow)"</option>
+                                {InitKind::ALL.iter().map(|&k| view! {
+                                    <option value=k.key() selected=move || init.get() == k>{k.label()}</option>
+                                }).collect_view()}
                             </select>
                         </div>
                         <div class="field">
                             <label for="training">"Training"</label>
                             <select id="training" on:change=move |ev| { if let Ok(k) = event_target_value(&ev).parse::<Training>() { training.set(k) } }>
-                                <option value=Training::FreeRun.name() selected=move || training.get() == Training::FreeRun>"One-step, then free-run"</option>
-                                <option value=Training::OneStep.name() selected=move || training.get() == Training::OneStep>"One-step only"</option>
+                                {Training::ALL.iter().map(|&k| view! {
+                                    <option value=k.key() selected=move || training.get() == k>{k.label()}</option>
+                                }).collect_view()}
                             </select>
                         </div>
                         {field_of(starts, "nn-starts")}
@@ -251,8 +253,9 @@ pub fn NnPanel() -> impl IntoView {
                         <div class="field">
                             <label for="selection">"Keep the weights of the best"</label>
                             <select id="selection" on:change=move |ev| { if let Ok(k) = event_target_value(&ev).parse::<Selection>() { selection_score.set(k) } }>
-                                <option value=Selection::OneStep.name() selected=move || selection_score.get() == Selection::OneStep>"One-step validation error"</option>
-                                <option value=Selection::FreeRun.name() selected=move || selection_score.get() == Selection::FreeRun>"Free-run validation error"</option>
+                                {Selection::ALL.iter().map(|&k| view! {
+                                    <option value=k.key() selected=move || selection_score.get() == k>{k.label()}</option>
+                                }).collect_view()}
                             </select>
                         </div>
                     </Show>
@@ -261,8 +264,9 @@ pub fn NnPanel() -> impl IntoView {
                         <div class="field">
                             <label for="centre-selection">"Centre selection"</label>
                             <select id="centre-selection" on:change=move |ev| { if let Ok(s) = event_target_value(&ev).parse::<CentreSelection>() { selection.set(s) } }>
-                                <option value="kmeans" selected=move || selection.get() == CentreSelection::KMeans>"k-means"</option>
-                                <option value="ols" selected=move || selection.get() == CentreSelection::Ols>"Orthogonal least squares"</option>
+                                {CentreSelection::ALL.iter().map(|&c| view! {
+                                    <option value=c.key() selected=move || selection.get() == c>{c.label()}</option>
+                                }).collect_view()}
                             </select>
                         </div>
                         <div class="field">

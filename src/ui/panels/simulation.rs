@@ -122,7 +122,7 @@ pub fn SimulationPanel() -> impl IntoView {
                             <select id="excitation" on:change=move |ev| {
                                 if let Ok(k) = event_target_value(&ev).parse::<ExcitationKind>() { state.excitation.set(k); }
                             }>
-                                {[ExcitationKind::Prbs, ExcitationKind::Random, ExcitationKind::BangBang].into_iter().map(|k| view! {
+                                {ExcitationKind::ALL.iter().map(|&k| view! {
                                     <option value=k.key() selected=move || state.excitation.get() == k>{k.label()}</option>
                                 }).collect_view()}
                             </select>

@@ -8,10 +8,10 @@
 //! each generation. Defaults are the engine's (`ArxGaConfig::default`) and
 //! the page's: pole coding, free-run fitness, refinement on.
 
+use flexarm::engine::choice::ParseChoiceError;
 use flexarm::engine::ga::forms::ga_from_text;
 use flexarm::engine::ga::settings::{BOUNDS, ga_field};
 use flexarm::engine::ga::{ArxGa, ArxGaConfig, Coding, Fitness};
-use flexarm::engine::ident::IdentError;
 use flexarm::engine::ident::{AnyModel, Method};
 
 use super::problem::{Fitted, ModelArgs, Problem, method_help, report};
@@ -105,11 +105,11 @@ pub fn config(args: &GaArgs, m: &ModelArgs) -> Result<ArxGaConfig, String> {
     let coding: Coding = args
         .coding
         .parse()
-        .map_err(|e: IdentError| format!("option '--coding': {e}"))?;
+        .map_err(|e: ParseChoiceError| format!("option '--coding': {e}"))?;
     let fitness: Fitness = match &args.fitness {
         Some(text) => text
             .parse()
-            .map_err(|e: IdentError| format!("option '--fitness': {e}"))?,
+            .map_err(|e: ParseChoiceError| format!("option '--fitness': {e}"))?,
         None => coding.default_fitness(),
     };
     let mut base = ArxGaConfig {

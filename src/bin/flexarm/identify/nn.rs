@@ -150,7 +150,10 @@ fn parse_activations(text: &str, layers: usize) -> Result<Vec<Activation>, Strin
     }
 }
 
-fn choice<T: std::str::FromStr<Err = String>>(option: &str, text: &str) -> Result<T, String> {
+fn choice<T: std::str::FromStr<Err: std::fmt::Display>>(
+    option: &str,
+    text: &str,
+) -> Result<T, String> {
     text.parse()
         .map_err(|e| format!("option '--{option}': {e}"))
 }

@@ -5,6 +5,7 @@ use std::fmt;
 
 use serde::{Deserialize, Serialize};
 
+use crate::engine::choice::choice;
 use crate::engine::ident::input::IdentError;
 use crate::engine::ident::narx::Activation;
 use crate::engine::ident::settings::{MLP_FIELDS, field};
@@ -25,47 +26,23 @@ pub enum TrainerKind {
     Adam,
 }
 
-impl TrainerKind {
-    /// Short name ("lm", "rprop", "adam").
-    pub fn name(self) -> &'static str {
-        match self {
-            TrainerKind::LevenbergMarquardt => "lm",
-            TrainerKind::Rprop => "rprop",
-            TrainerKind::Adam => "adam",
-        }
-    }
-
-    /// The name shown to people ("Levenberg–Marquardt", "iRprop−", "Adam").
-    pub fn label(self) -> &'static str {
-        match self {
-            TrainerKind::LevenbergMarquardt => "Levenberg–Marquardt",
-            TrainerKind::Rprop => "iRprop−",
-            TrainerKind::Adam => "Adam",
-        }
-    }
-}
-
-impl fmt::Display for TrainerKind {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.name())
-    }
-}
-
-impl std::str::FromStr for TrainerKind {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, String> {
-        match s.trim().to_ascii_lowercase().as_str() {
-            "lm" | "levenberg-marquardt" | "levenbergmarquardt" | "trainlm" => {
-                Ok(TrainerKind::LevenbergMarquardt)
-            }
-            "rprop" | "irprop" | "trainrp" => Ok(TrainerKind::Rprop),
-            "adam" => Ok(TrainerKind::Adam),
-            other => Err(format!(
-                "trainer '{other}' is unknown: use lm, rprop or adam"
-            )),
-        }
-    }
-}
+choice!(
+    TrainerKind,
+    "trainer",
+    "lm, rprop, adam",
+    [
+        (LevenbergMarquardt, "lm", "Levenberg–Marquardt"),
+        (Rprop, "rprop", "iRprop−"),
+        (Adam, "adam", "Adam")
+    ],
+    aliases [
+        ("levenberg-marquardt", LevenbergMarquardt),
+        ("levenbergmarquardt", LevenbergMarquardt),
+        ("trainlm", LevenbergMarquardt),
+        ("irprop", Rprop),
+        ("trainrp", Rprop)
+    ]
+);
 
 /// How [`MlpTrainer`] sets the first weights.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
@@ -83,34 +60,21 @@ pub enum InitKind {
     Random,
 }
 
-impl InitKind {
-    /// Short name ("ls", "random").
-    pub fn name(self) -> &'static str {
-        match self {
-            InitKind::LeastSquares => "ls",
-            InitKind::Random => "random",
-        }
-    }
-}
-
-impl fmt::Display for InitKind {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.name())
-    }
-}
-
-impl std::str::FromStr for InitKind {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, String> {
-        match s.trim().to_ascii_lowercase().as_str() {
-            "ls" | "least-squares" | "leastsquares" => Ok(InitKind::LeastSquares),
-            "random" | "nguyen-widrow" | "initnw" => Ok(InitKind::Random),
-            other => Err(format!(
-                "initial weights '{other}' are unknown: use ls or random"
-            )),
-        }
-    }
-}
+choice!(
+    InitKind,
+    "initial weights",
+    "ls, random",
+    [
+        (LeastSquares, "ls", "Least-squares start"),
+        (Random, "random", "Random (Nguyen–Widrow)")
+    ],
+    aliases [
+        ("least-squares", LeastSquares),
+        ("leastsquares", LeastSquares),
+        ("nguyen-widrow", Random),
+        ("initnw", Random)
+    ]
+);
 
 /// Which validation error chooses the kept weights: within the free-run
 /// phase (best epoch, early stopping) and between the starts (the winner,
@@ -147,63 +111,39 @@ pub enum Training {
     FreeRun,
 }
 
-impl Training {
-    /// Short name ("one-step", "free-run").
-    pub fn name(self) -> &'static str {
-        match self {
-            Training::OneStep => "one-step",
-            Training::FreeRun => "free-run",
-        }
-    }
-}
+choice!(
+    Training,
+    "training",
+    "free-run, one-step",
+    [
+        (FreeRun, "free-run", "One-step, then free-run"),
+        (OneStep, "one-step", "One-step only")
+    ],
+    aliases [
+        ("freerun", FreeRun),
+        ("output-error", FreeRun),
+        ("oe", FreeRun),
+        ("parallel", FreeRun),
+        ("onestep", OneStep),
+        ("series-parallel", OneStep)
+    ]
+);
 
-impl fmt::Display for Training {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.name())
-    }
-}
-
-impl std::str::FromStr for Training {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, String> {
-        match s.trim().to_ascii_lowercase().as_str() {
-            "free-run" | "freerun" | "output-error" | "oe" | "parallel" => Ok(Training::FreeRun),
-            "one-step" | "onestep" | "series-parallel" => Ok(Training::OneStep),
-            other => Err(format!(
-                "training '{other}' is unknown: use free-run or one-step"
-            )),
-        }
-    }
-}
-
-impl Selection {
-    /// Short name ("free-run", "one-step").
-    pub fn name(self) -> &'static str {
-        match self {
-            Selection::FreeRun => "free-run",
-            Selection::OneStep => "one-step",
-        }
-    }
-}
-
-impl fmt::Display for Selection {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.name())
-    }
-}
-
-impl std::str::FromStr for Selection {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, String> {
-        match s.trim().to_ascii_lowercase().as_str() {
-            "free-run" | "freerun" | "mpo" => Ok(Selection::FreeRun),
-            "one-step" | "onestep" | "osa" => Ok(Selection::OneStep),
-            other => Err(format!(
-                "selection '{other}' is unknown: use free-run or one-step"
-            )),
-        }
-    }
-}
+choice!(
+    Selection,
+    "selection",
+    "free-run, one-step",
+    [
+        (OneStep, "one-step", "One-step validation error"),
+        (FreeRun, "free-run", "Free-run validation error")
+    ],
+    aliases [
+        ("freerun", FreeRun),
+        ("mpo", FreeRun),
+        ("onestep", OneStep),
+        ("osa", OneStep)
+    ]
+);
 
 /// Why training stopped.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -327,7 +267,7 @@ impl MlpConfig {
     /// the models' `source` text names them.
     pub fn layers_text(&self) -> String {
         let hidden: Vec<String> = self.hidden.iter().map(|h| h.to_string()).collect();
-        let acts: Vec<&str> = self.activations.iter().map(|a| a.name()).collect();
+        let acts: Vec<&str> = self.activations.iter().map(|a| a.key()).collect();
         format!("{} ({})", hidden.join(","), acts.join(","))
     }
 

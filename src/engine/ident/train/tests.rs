@@ -119,15 +119,28 @@ fn least_squares_start_reproduces_least_squares() {
 
 #[test]
 fn init_and_selection_parse() {
-    for k in [InitKind::LeastSquares, InitKind::Random] {
-        assert_eq!(k.name().parse::<InitKind>().unwrap(), k);
+    for &k in InitKind::ALL {
+        assert_eq!(k.key().parse::<InitKind>().unwrap(), k);
     }
-    for s in [Selection::OneStep, Selection::FreeRun] {
-        assert_eq!(s.name().parse::<Selection>().unwrap(), s);
+    for &s in Selection::ALL {
+        assert_eq!(s.key().parse::<Selection>().unwrap(), s);
+    }
+    // The older and MATLAB names are still read.
+    for (text, k) in [
+        ("initnw", InitKind::Random),
+        ("Least-Squares", InitKind::LeastSquares),
+    ] {
+        assert_eq!(text.parse::<InitKind>(), Ok(k));
     }
     assert_eq!(
-        "zero".parse::<InitKind>().unwrap_err(),
-        "initial weights 'zero' are unknown: use ls or random"
+        "trainlm".parse::<TrainerKind>(),
+        Ok(TrainerKind::LevenbergMarquardt)
+    );
+    assert_eq!("oe".parse::<Training>(), Ok(Training::FreeRun));
+    assert_eq!("osa".parse::<Selection>(), Ok(Selection::OneStep));
+    assert_eq!(
+        "zero".parse::<InitKind>().unwrap_err().to_string(),
+        "initial weights must be one of ls, random, got 'zero'"
     );
     // Settings without the new fields (older JSON) get the defaults.
     let cfg: MlpConfig = serde_json::from_str(r#"{"epochs": 5}"#).unwrap();
