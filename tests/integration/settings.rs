@@ -7,8 +7,9 @@
 //! `<name> (<unit>) must be a number in <lo>..=<hi>, got '<text>'`; so is
 //! every setting of identification (lags: `ident::settings::LAG_FIELDS`;
 //! MLP and RBF: `MLP_FIELDS`, `NEURONS`, `RBF_FIELDS`; GA:
-//! `ga::settings::GA_FIELDS`, `BOUNDS`), by the engine's `*_from_text` (the
-//! one reader of that text) and by `flexarm identify`.
+//! `ga::settings::GA_FIELDS`, `BOUNDS`; the data options: `DATA_FIELDS`), by
+//! the engine's `*_from_text` (the one reader of that text) and by
+//! `flexarm identify`.
 
 use std::process::Command;
 
@@ -18,7 +19,7 @@ use flexarm::engine::ga::forms::ga_from_text;
 use flexarm::engine::ga::settings::{BOUNDS, GA_FIELDS};
 use flexarm::engine::ident::forms::{mlp_from_text, rbf_from_text};
 use flexarm::engine::ident::settings::{
-    LAG_FIELDS, MLP_FIELDS, NETWORK_SEED, NEURONS, RBF_FIELDS, lags_from_text,
+    DATA_FIELDS, LAG_FIELDS, MLP_FIELDS, NETWORK_SEED, NEURONS, RBF_FIELDS, lags_from_text,
 };
 use flexarm::engine::ident::{MlpConfig, RbfConfig};
 use flexarm::engine::params::{FIELDS, Setup};
@@ -211,6 +212,8 @@ fn ident_cases() -> Vec<IdentCase> {
     add("rbf", RBF_FIELDS, "rbf");
     add("ga", GA_FIELDS, "ga");
     add("bounds", &BOUNDS, "ga");
+    add("data", DATA_FIELDS, "ls");
+    add("data", DATA_FIELDS, "mlp");
     cases
 }
 
@@ -237,6 +240,9 @@ fn option_text(c: &IdentCase, text: &str) -> String {
 fn page_errors(c: &IdentCase, key: &'static str, text: &str) -> Vec<SettingError> {
     let t = |k: &str| (k == key).then(|| text.to_string());
     let errors = match c.method {
+        // The page's "Estimation fraction" is NumberSetting::of its row and
+        // "Import sample period (s)" its row's parse: both Setting::parse.
+        _ if c.table == "data" => c.row.parse(text).err().map(|e| vec![e]),
         "mlp" => mlp_from_text(&t, &MlpConfig::default()).err(),
         "rbf" => rbf_from_text(&t, &RbfConfig::default()).err(),
         "ga" => ga_from_text(&t, &ArxGaConfig::default()).err(),

@@ -1,6 +1,7 @@
 //! The settings tables of identification ([`Setting`] rows: key = the
 //! `flexarm identify` option, label = the page's field): the NARX lags
-//! ([`LAG_FIELDS`]), the MLP and its training ([`MLP_FIELDS`], the neurons
+//! ([`LAG_FIELDS`]), the data options ([`DATA_FIELDS`]: estimation
+//! fraction, correlation lags, an imported file's sample period), the MLP and its training ([`MLP_FIELDS`], the neurons
 //! per hidden layer [`NEURONS`]) and the RBF network ([`RBF_FIELDS`]), and
 //! the text of the lags and of the hidden layers as values
 //! ([`lags_from_text`], [`hidden_from_text`]); `ident::forms` builds whole
@@ -56,6 +57,44 @@ pub const LAG_FIELDS: &[Setting] = &[
         true,
         1.0,
         "input delay d (1 is the seed's form)",
+    ),
+];
+
+/// The data options of an identification, the CLI's `--split`,
+/// `--max-lag` and `--sample-period` and the page's "Estimation fraction"
+/// (NN and GA sections), the validation's correlation lags and "Import
+/// sample period (s)" (Results). The sample period has no default (`NaN`):
+/// a file without a `t` column needs it given, nothing is guessed.
+pub const DATA_FIELDS: &[Setting] = &[
+    row(
+        "split",
+        "Estimation fraction",
+        "",
+        0.1,
+        0.9,
+        false,
+        0.5,
+        "fraction of the samples that estimate; the rest is the test part",
+    ),
+    row(
+        "max-lag",
+        "Largest correlation lag",
+        "samples",
+        1.0,
+        10_000.0,
+        true,
+        20.0,
+        "largest lag of the correlation tests",
+    ),
+    row(
+        "sample-period",
+        "Import sample period",
+        "s",
+        1e-9,
+        1e6,
+        false,
+        f64::NAN,
+        "sample period of a file without a t column (a headerless table needs it)",
     ),
 ];
 

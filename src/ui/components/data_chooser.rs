@@ -9,6 +9,7 @@ use leptos::prelude::*;
 
 use crate::engine::data::signal_label;
 use crate::engine::ident::input::split_index;
+use crate::engine::ident::settings::{DATA_FIELDS, field};
 use crate::engine::signal::ExcitationKind;
 use crate::engine::simulate::Simulation;
 use crate::ui::components::charts::period_text;
@@ -37,7 +38,7 @@ impl DataChoice {
             input: RwSignal::new("torque".into()),
             output: RwSignal::new("end_acceleration".into()),
             output_picked: RwSignal::new(0),
-            fraction: NumberSetting::new("Estimation fraction", "", 0.5, 0.1, 0.9, false),
+            fraction: NumberSetting::of(field(DATA_FIELDS, "split")),
             duration: NumberSetting::new("Data duration", "s", 15.0, 0.5, 120.0, false),
         }
     }

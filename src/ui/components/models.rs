@@ -21,8 +21,12 @@ use crate::ui::jobs;
 use crate::ui::plot::{Line, LinePlot, PALETTE};
 use crate::ui::state::{AppState, JobProgress, TrainedModel};
 
-/// Default maximum lag of the correlation tests.
-pub const MAX_LAG: usize = 20;
+/// Maximum lag of the correlation tests: the default of its row, as the
+/// CLI's `--max-lag`.
+fn max_lag() -> usize {
+    crate::engine::ident::settings::field(crate::engine::ident::settings::DATA_FIELDS, "max-lag")
+        .default as usize
+}
 
 /// A short human name of a model.
 pub fn model_name(file: &ModelFile) -> String {
@@ -52,7 +56,7 @@ fn evaluate_on(
 ) -> Option<Arc<crate::engine::validation::Evaluation>> {
     let u = data.column(&file.meta.input)?;
     let y = data.column(&file.meta.output)?;
-    let mut ev = evaluate(&file.model, u, y, split, MAX_LAG);
+    let mut ev = evaluate(&file.model, u, y, split, max_lag());
     if let AnyModel::Arx(m) = &file.model {
         ev.coefficients = arx_coefficient_errors(m, u, y, 0..split).ok();
     }

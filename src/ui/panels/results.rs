@@ -7,6 +7,7 @@ use std::sync::Arc;
 use leptos::prelude::*;
 
 use crate::engine::data::{DataSet, ImportOptions, signal_label};
+use crate::engine::ident::settings::{DATA_FIELDS, field};
 use crate::engine::signal::spectrum::{MODE_MATCH_REL, Scale, matching_mode, power_db};
 use crate::engine::signal::stats::stats;
 use crate::engine::simulate::Simulation;
@@ -84,20 +85,15 @@ pub fn ResultsPanel() -> impl IntoView {
         }
     };
     let on_import = Callback::new(move |(name, text): Imported| {
+        // Empty: the file's `t` column gives it (nothing is guessed).
         let period_text = import_period.get_untracked();
         let period = if period_text.trim().is_empty() {
             None
         } else {
-            match period_text.trim().parse::<f64>() {
-                Ok(p) if p.is_finite() && p > 0.0 => Some(p),
-                _ => {
-                    import_message.set(Some((
-                        true,
-                        format!(
-                            "Not imported: sample period (s) must be a positive number, got '{}'",
-                            period_text.trim()
-                        ),
-                    )));
+            match field(DATA_FIELDS, "sample-period").parse(&period_text) {
+                Ok(p) => Some(p),
+                Err(e) => {
+                    import_message.set(Some((true, format!("Not imported: {e}"))));
                     return;
                 }
             }

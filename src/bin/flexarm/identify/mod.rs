@@ -26,18 +26,18 @@ use flexarm::engine::data::{DataSet, ImportOptions};
 use flexarm::engine::ga::ArxGaConfig;
 use flexarm::engine::ident::arx::fit_least_squares;
 use flexarm::engine::ident::input::Columns;
-use flexarm::engine::ident::settings::{NETWORK_SEED, lags_from_text};
+use flexarm::engine::ident::settings::{
+    DATA_FIELDS, NETWORK_SEED, collect, field, lags_from_text, value,
+};
 use flexarm::engine::ident::{AnyModel, IdentError, Method};
 use flexarm::engine::model::Lags;
 use flexarm::engine::validation::uncertainty::arx_coefficient_errors;
 use flexarm::engine::validation::{Report, evaluate};
 
+use crate::args::help_of;
 use ga::GaArgs;
 use nn::{NnArgs, NnConfig};
 use problem::{Fitted, ModelArgs, Problem, report};
-
-/// Largest accepted `--max-lag` (samples).
-const MAX_CORRELATION_LAG: usize = 10_000;
 
 /// Options of `flexarm identify`.
 #[derive(clap::Args)]
@@ -61,27 +61,12 @@ pub struct IdentifyArgs {
     /// Model structure.
     #[command(flatten)]
     pub model: ModelArgs,
-    /// Fraction of the samples used for estimation (0 < F < 1); the rest
-    /// is the test part.
-    #[arg(
-        long,
-        value_name = "F",
-        default_value_t = 0.5,
-        allow_negative_numbers = true
-    )]
-    pub split: f64,
-    /// Largest lag of the correlation tests, samples (1..=10000).
-    #[arg(
-        long,
-        value_name = "N",
-        default_value_t = 20,
-        allow_negative_numbers = true
-    )]
-    pub max_lag: usize,
-    /// Sample period in seconds, for a file without a `t` column (always
-    /// needed for a headerless table; nothing is guessed).
-    #[arg(long, value_name = "S", allow_negative_numbers = true)]
-    pub sample_period: Option<f64>,
+    #[arg(long, value_name = "F", allow_hyphen_values = true, help = help_of(field(DATA_FIELDS, "split")))]
+    pub split: Option<String>,
+    #[arg(long, value_name = "N", allow_hyphen_values = true, help = help_of(field(DATA_FIELDS, "max-lag")))]
+    pub max_lag: Option<String>,
+    #[arg(long, value_name = "S", allow_hyphen_values = true, help = period_help())]
+    pub sample_period: Option<String>,
     /// Write the JSON report here instead of stdout.
     #[arg(long, value_name = "FILE")]
     pub report: Option<PathBuf>,
@@ -128,24 +113,54 @@ fn method_config(args: &IdentifyArgs, method: Method) -> Result<(Lags, MethodCon
     }
 }
 
+/// `--sample-period`'s help: its row's, without a default (there is none).
+fn period_help() -> String {
+    let row = field(DATA_FIELDS, "sample-period");
+    format!(
+        "The {}; nothing is guessed [{}, {}]",
+        row.help,
+        row.unit,
+        row.range()
+    )
+}
+
+/// The data options, read by their rows of [`DATA_FIELDS`] (as the page's
+/// fields are): split fraction, correlation lags, sample period if given.
+struct DataOptions {
+    split: f64,
+    max_lag: usize,
+    sample_period: Option<f64>,
+}
+
+fn data_options(args: &IdentifyArgs) -> Result<DataOptions, String> {
+    let text = |k: &str| match k {
+        "split" => args.split.clone(),
+        "max-lag" => args.max_lag.clone(),
+        _ => args.sample_period.clone(),
+    };
+    let mut errors = Vec::new();
+    let mut get = |k| value(DATA_FIELDS, k, &text, &mut errors);
+    let split = get("split");
+    let max_lag = get("max-lag") as usize;
+    let sample_period = args.sample_period.as_ref().map(|_| get("sample-period"));
+    collect(
+        DataOptions {
+            split,
+            max_lag,
+            sample_period,
+        },
+        errors,
+    )
+    .map_err(|e| report(&e))
+}
+
 /// Checks the options against the data; every error names the option.
 fn problem<'a>(
     args: &'a IdentifyArgs,
     data: &'a DataSet,
     lags: Lags,
+    split: f64,
 ) -> Result<Problem<'a>, String> {
-    if !(args.split > 0.0 && args.split < 1.0) {
-        return Err(format!(
-            "option '--split' is {}, outside the range 0 < F < 1 (fraction of samples used for estimation)",
-            args.split
-        ));
-    }
-    if args.max_lag == 0 || args.max_lag > MAX_CORRELATION_LAG {
-        return Err(format!(
-            "option '--max-lag' is {} samples, outside the range 1..={MAX_CORRELATION_LAG}",
-            args.max_lag
-        ));
-    }
     let option = |e: IdentError| {
         let options = match &e {
             IdentError::NoColumn { name, .. } if *name == args.input => "option '--input'",
@@ -156,7 +171,7 @@ fn problem<'a>(
         };
         format!("{options}: '{}': {e}", args.data.display())
     };
-    let ident = Columns::choose(data, &args.input, &args.output, args.split)
+    let ident = Columns::choose(data, &args.input, &args.output, split)
         .and_then(|c| c.with_lags(lags))
         .map_err(option)?;
     Ok(Problem {
@@ -184,32 +199,32 @@ pub fn run(args: IdentifyArgs) -> Result<(), String> {
         .method
         .parse()
         .map_err(|e| format!("option '--method': {e}"))?;
-    let (lags, method) = method_config(&args, kind)?;
+    // Every option is checked before the data are read, each refusal on
+    // its own line.
+    let (config, options) = (method_config(&args, kind), data_options(&args));
+    let ((lags, method), options) = match (config, options) {
+        (Ok(c), Ok(o)) => (c, o),
+        (Err(a), Err(b)) => return Err(format!("{a}\n{b}")),
+        (Err(e), _) | (_, Err(e)) => return Err(e),
+    };
     let text = std::fs::read_to_string(&args.data).map_err(|e| {
         format!(
             "option '--data': cannot read '{}': {e}",
             args.data.display()
         )
     })?;
-    if let Some(dt) = args.sample_period
-        && !(dt.is_finite() && dt > 0.0)
-    {
-        return Err(format!(
-            "option '--sample-period' is {dt} s, outside the range > 0 s"
-        ));
-    }
-    let options = ImportOptions {
-        sample_period: args.sample_period,
+    let import = ImportOptions {
+        sample_period: options.sample_period,
         ..ImportOptions::default()
     };
-    let mut data = DataSet::from_csv(&text, &options)
+    let mut data = DataSet::from_csv(&text, &import)
         .map_err(|e| format!("option '--data': '{}': {e}", args.data.display()))?;
     data.source = format!("{} ({})", args.data.display(), data.source);
     data.name = args.data.file_name().map_or_else(
         || args.data.display().to_string(),
         |n| n.to_string_lossy().into_owned(),
     );
-    let problem = problem(&args, &data, lags)?;
+    let problem = problem(&args, &data, lags, options.split)?;
 
     let (model, history, model_json) = match &method {
         MethodConfig::Ls => fit_ls(&problem)?,
@@ -225,7 +240,7 @@ pub fn run(args: IdentifyArgs) -> Result<(), String> {
         problem.u,
         problem.y,
         problem.split,
-        args.max_lag,
+        options.max_lag,
     );
     let mut out = Report::new(kind, problem.output, problem.input, lags, &eval, history);
     out.model = model_json.get("model").cloned();
