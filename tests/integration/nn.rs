@@ -587,6 +587,19 @@ fn malformed_or_future_model_files_are_refused() {
     let mut w = v.clone();
     w["model"]["normalisation"]["output"]["std"] = 0.0.into();
     refuse(&w, "std > 0");
+    // A damaged number inside the model is placed in the whole file, as
+    // serde_json places it (the model is read apart from the file).
+    let line = text.lines().position(|l| l.contains("\"biases\"")).unwrap() + 1;
+    let t = text.replacen("\"biases\": [", "\"biases\": [\"x\", ", 1);
+    let e = ModelFile::from_json(&t).unwrap_err();
+    let column = text.lines().nth(line - 1).unwrap().find('[').unwrap() + 4;
+    assert!(
+        e.contains(&format!("at line {line} column {column}")),
+        "{e}: line {line}, column {column} expected"
+    );
+    let whole =
+        serde_json::from_str::<serde_json::Value>(&t.replacen("\"x\"", "x", 1)).unwrap_err();
+    assert!(whole.line() == line, "{whole}");
     // A huge (overflowing) number is not finite once parsed.
     let t = text.replacen("\"biases\": [", "\"biases\": [1e999, ", 1);
     assert!(ModelFile::from_json(&t).is_err());

@@ -30,8 +30,10 @@ pub const MODEL_FILE_FORMAT: &str = "flexarm-model";
 /// The newest model-file version this build reads and the one it writes.
 pub const MODEL_FILE_VERSION: u32 = 1;
 
-/// One identified model of any kind.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+/// One identified model of any kind, written as `{"kind": "mlp", ...}`
+/// (the fields of that kind beside the tag) and read by
+/// [`AnyModel::from_json`].
+#[derive(Clone, Debug, PartialEq, Serialize)]
 #[serde(tag = "kind", rename_all = "lowercase")]
 pub enum AnyModel {
     /// Linear ARX (least squares or GA).
@@ -42,7 +44,37 @@ pub enum AnyModel {
     Rbf(RbfModel),
 }
 
+/// The `kind` tag of a model object, read on its own.
+#[derive(Deserialize)]
+struct KindTag {
+    kind: ModelKind,
+}
+
+#[derive(Deserialize)]
+#[serde(rename_all = "lowercase")]
+enum ModelKind {
+    Arx,
+    Mlp,
+    Rbf,
+}
+
 impl AnyModel {
+    /// Reads a model object as `Serialize` writes it.
+    ///
+    /// Why not a derived `Deserialize` (serde's internally tagged enum): it
+    /// buffers the whole object in serde's `Content` and reads every kind
+    /// through that buffer, about 27 KB of the page's wasm. Reading the tag
+    /// first and then the object as that kind costs a second pass over a
+    /// few KB of text.
+    pub fn from_json(text: &str) -> Result<AnyModel, serde_json::Error> {
+        let tag: KindTag = serde_json::from_str(text)?;
+        Ok(match tag.kind {
+            ModelKind::Arx => AnyModel::Arx(serde_json::from_str(text)?),
+            ModelKind::Mlp => AnyModel::Mlp(serde_json::from_str(text)?),
+            ModelKind::Rbf => AnyModel::Rbf(serde_json::from_str(text)?),
+        })
+    }
+
     /// "arx", "mlp" or "rbf".
     pub fn kind(&self) -> &'static str {
         match self {
@@ -200,7 +232,7 @@ pub struct ModelMeta {
 }
 
 /// A model file: format tag, version, the model, metadata.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct ModelFile {
     /// Always [`MODEL_FILE_FORMAT`].
     pub format: String,
@@ -256,11 +288,52 @@ impl ModelFile {
                 "model file version {version} is not supported: this build reads versions 1..={MODEL_FILE_VERSION}"
             ));
         }
-        let file: ModelFile =
-            serde_json::from_str(text).map_err(|e| format!("model file is malformed: {e}"))?;
+        // The model is kept as raw text and read by `AnyModel::from_json`;
+        // its errors are placed in the whole file.
+        #[derive(Deserialize)]
+        struct Body<'a> {
+            format: String,
+            version: u32,
+            #[serde(borrow)]
+            model: &'a serde_json::value::RawValue,
+            #[serde(default)]
+            meta: ModelMeta,
+        }
+        let malformed = |e: serde_json::Error| format!("model file is malformed: {e}");
+        let body: Body = serde_json::from_str(text).map_err(malformed)?;
+        let model_text = body.model.get();
+        let model = AnyModel::from_json(model_text)
+            .map_err(|e| format!("model file is malformed: {}", placed(&e, text, model_text)))?;
+        let file = ModelFile {
+            format: body.format,
+            version: body.version,
+            model,
+            meta: body.meta,
+        };
         file.model
             .validate()
             .map_err(|e| format!("model file is inconsistent: {e}"))?;
         Ok(file)
     }
+}
+
+/// `e`, an error in `part` (a slice of `whole`), with its line and column
+/// counted in `whole`, worded as serde_json words them.
+fn placed(e: &serde_json::Error, whole: &str, part: &str) -> String {
+    let message = e.to_string();
+    if e.line() == 0 {
+        return message;
+    }
+    let offset = (part.as_ptr() as usize).saturating_sub(whole.as_ptr() as usize);
+    let before = &whole[..offset.min(whole.len())];
+    let line = e.line() + before.matches('\n').count();
+    let column = if e.line() == 1 {
+        e.column() + offset - before.rfind('\n').map_or(0, |i| i + 1)
+    } else {
+        e.column()
+    };
+    let reason = message
+        .rsplit_once(" at line ")
+        .map_or(message.as_str(), |(r, _)| r);
+    format!("{reason} at line {line} column {column}")
 }

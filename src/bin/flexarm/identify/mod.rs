@@ -254,7 +254,7 @@ pub fn run(args: IdentifyArgs) -> Result<(), String> {
     if let Some(AnyModel::Arx(arx)) = out
         .model
         .clone()
-        .and_then(|v| serde_json::from_value::<AnyModel>(v).ok())
+        .and_then(|v| AnyModel::from_json(&v.to_string()).ok())
     {
         out.max_pole_modulus = Some(arx.max_pole_modulus());
     }
