@@ -63,6 +63,9 @@ macro_rules! choice {
             /// Every choice, in the order the page lists them.
             pub const ALL: &'static [$ty] = &[$($ty::$v),*];
 
+            /// `(key, label)` of each choice, in `ALL`'s order.
+            pub const NAMES: &'static [(&'static str, &'static str)] = &[$(($key, $label)),*];
+
             /// CLI / JSON key.
             pub fn key(self) -> &'static str {
                 match self { $($ty::$v => $key),* }
@@ -89,7 +92,7 @@ macro_rules! choice {
                     s,
                     $option,
                     $allowed,
-                    &[$(($key, $label)),*],
+                    $ty::NAMES,
                     &[$($(($alias, $ty::$av.key())),*)?],
                 )
                 .map(|i| $ty::ALL[i])

@@ -54,12 +54,12 @@ pub use modes::held_hub_mode1;
 pub use reference::{Impulses, ParseChoiceError, ReferenceKind, ShaperKind, trajectory};
 
 use crate::engine::arm::FdError;
+use crate::engine::choice::choice;
 use crate::engine::data::{DataSet, SIGNALS};
 use crate::engine::params::Setup;
 use crate::engine::settings::Setting;
 use serde::{Deserialize, Serialize};
 use std::fmt;
-use std::str::FromStr;
 
 /// Name of the reference column appended to [`SIGNALS`] in [`ControlRun::data`].
 pub const REFERENCE_COLUMN: &str = "reference";
@@ -77,32 +77,18 @@ pub enum EndFeedback {
     Acceleration,
 }
 
+choice!(
+    EndFeedback,
+    "end-feedback",
+    "none, deflection, acceleration",
+    [
+        (None, "none", "None"),
+        (Deflection, "deflection", "End deflection"),
+        (Acceleration, "acceleration", "End acceleration")
+    ]
+);
+
 impl EndFeedback {
-    /// Every choice, in page order.
-    pub const ALL: &'static [EndFeedback] = &[
-        EndFeedback::None,
-        EndFeedback::Deflection,
-        EndFeedback::Acceleration,
-    ];
-
-    /// CLI / JSON key.
-    pub fn key(self) -> &'static str {
-        match self {
-            EndFeedback::None => "none",
-            EndFeedback::Deflection => "deflection",
-            EndFeedback::Acceleration => "acceleration",
-        }
-    }
-
-    /// Label on the page.
-    pub fn label(self) -> &'static str {
-        match self {
-            EndFeedback::None => "None",
-            EndFeedback::Deflection => "End deflection",
-            EndFeedback::Acceleration => "End acceleration",
-        }
-    }
-
     /// Unit of the end gain.
     pub fn gain_unit(self) -> &'static str {
         match self {
@@ -110,29 +96,6 @@ impl EndFeedback {
             EndFeedback::Deflection => "N·m/m",
             EndFeedback::Acceleration => "N·m·s²/m",
         }
-    }
-}
-
-impl fmt::Display for EndFeedback {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.key())
-    }
-}
-
-impl FromStr for EndFeedback {
-    type Err = ParseChoiceError;
-
-    fn from_str(s: &str) -> Result<EndFeedback, ParseChoiceError> {
-        let t = s.trim();
-        EndFeedback::ALL
-            .iter()
-            .copied()
-            .find(|k| t.eq_ignore_ascii_case(k.key()) || t.eq_ignore_ascii_case(k.label()))
-            .ok_or_else(|| ParseChoiceError {
-                option: "end-feedback",
-                allowed: "none, deflection, acceleration",
-                got: t.to_string(),
-            })
     }
 }
 

@@ -153,13 +153,15 @@ pub fn GaPanel() -> impl IntoView {
                                 fitness.set(c.default_fitness());
                             }
                         }>
-                            {Coding::ALL.iter().map(|c| view! { <option value=c.key()>{c.label()}</option> }).collect_view()}
+                            <option value=Coding::Poles.key()>{Coding::Poles.label()}</option>
+                            <option value=Coding::Coefficients.key()>{Coding::Coefficients.label()}</option>
                         </select>
                     </div>
                     <div class="field">
                         <label for="ga-fitness">"Fitness"</label>
                         <select id="ga-fitness" prop:value=move || fitness.get().to_string() on:change=move |ev| { if let Ok(f) = event_target_value(&ev).parse::<Fitness>() { fitness.set(f) } }>
-                            {Fitness::ALL.iter().map(|f| view! { <option value=f.key()>{f.label()}</option> }).collect_view()}
+                            <option value=Fitness::Mpo.key()>{Fitness::Mpo.label()}</option>
+                            <option value=Fitness::Osa.key()>{Fitness::Osa.label()}</option>
                         </select>
                     </div>
                     <div class="field">

@@ -234,17 +234,15 @@ pub fn NnPanel() -> impl IntoView {
                         <div class="field">
                             <label for="init">"Initial weights"</label>
                             <select id="init" on:change=move |ev| { if let Ok(k) = event_target_value(&ev).parse::<InitKind>() { init.set(k) } }>
-                                {InitKind::ALL.iter().map(|&k| view! {
-                                    <option value=k.key() selected=move || init.get() == k>{k.label()}</option>
-                                }).collect_view()}
+                                <option value=InitKind::LeastSquares.key() selected=move || init.get() == InitKind::LeastSquares>{InitKind::LeastSquares.label()}</option>
+                                <option value=InitKind::Random.key() selected=move || init.get() == InitKind::Random>{InitKind::Random.label()}</option>
                             </select>
                         </div>
                         <div class="field">
                             <label for="training">"Training"</label>
                             <select id="training" on:change=move |ev| { if let Ok(k) = event_target_value(&ev).parse::<Training>() { training.set(k) } }>
-                                {Training::ALL.iter().map(|&k| view! {
-                                    <option value=k.key() selected=move || training.get() == k>{k.label()}</option>
-                                }).collect_view()}
+                                <option value=Training::FreeRun.key() selected=move || training.get() == Training::FreeRun>{Training::FreeRun.label()}</option>
+                                <option value=Training::OneStep.key() selected=move || training.get() == Training::OneStep>{Training::OneStep.label()}</option>
                             </select>
                         </div>
                         {field_of(starts, "nn-starts")}
@@ -253,9 +251,8 @@ pub fn NnPanel() -> impl IntoView {
                         <div class="field">
                             <label for="selection">"Keep the weights of the best"</label>
                             <select id="selection" on:change=move |ev| { if let Ok(k) = event_target_value(&ev).parse::<Selection>() { selection_score.set(k) } }>
-                                {Selection::ALL.iter().map(|&k| view! {
-                                    <option value=k.key() selected=move || selection_score.get() == k>{k.label()}</option>
-                                }).collect_view()}
+                                <option value=Selection::OneStep.key() selected=move || selection_score.get() == Selection::OneStep>{Selection::OneStep.label()}</option>
+                                <option value=Selection::FreeRun.key() selected=move || selection_score.get() == Selection::FreeRun>{Selection::FreeRun.label()}</option>
                             </select>
                         </div>
                     </Show>
@@ -264,9 +261,8 @@ pub fn NnPanel() -> impl IntoView {
                         <div class="field">
                             <label for="centre-selection">"Centre selection"</label>
                             <select id="centre-selection" on:change=move |ev| { if let Ok(s) = event_target_value(&ev).parse::<CentreSelection>() { selection.set(s) } }>
-                                {CentreSelection::ALL.iter().map(|&c| view! {
-                                    <option value=c.key() selected=move || selection.get() == c>{c.label()}</option>
-                                }).collect_view()}
+                                <option value=CentreSelection::KMeans.key() selected=move || selection.get() == CentreSelection::KMeans>{CentreSelection::KMeans.label()}</option>
+                                <option value=CentreSelection::Ols.key() selected=move || selection.get() == CentreSelection::Ols>{CentreSelection::Ols.label()}</option>
                             </select>
                         </div>
                         <div class="field">
