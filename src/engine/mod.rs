@@ -25,6 +25,7 @@ pub mod file_header;
 pub mod ga;
 pub mod ident;
 pub mod jobs;
+pub mod maths;
 pub mod model;
 pub mod order;
 pub mod params;

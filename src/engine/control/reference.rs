@@ -91,7 +91,9 @@ pub fn trajectory(kind: ReferenceKind, target: f64, move_time: f64, t: f64) -> f
     let s = t / move_time;
     match kind {
         ReferenceKind::Step => target,
-        ReferenceKind::Smooth => target * (s - libm::sin(2.0 * PI * s) / (2.0 * PI)),
+        ReferenceKind::Smooth => {
+            target * (s - crate::engine::maths::sin(2.0 * PI * s) / (2.0 * PI))
+        }
         ReferenceKind::BangBang => {
             // In units of the move: θ/target = 2 s² for s < 1/2, 1 - 2(1-s)².
             if s < 0.5 {
@@ -119,7 +121,7 @@ impl Impulses {
     /// frequency) and damping ratio `damping` (0 ≤ ζ < 1; checked by the caller).
     pub fn new(kind: ShaperKind, frequency: f64, damping: f64) -> Impulses {
         let root = (1.0 - damping * damping).sqrt();
-        let k = libm::exp(-damping * PI / root);
+        let k = crate::engine::maths::exp(-damping * PI / root);
         let half = 1.0 / (2.0 * frequency * root);
         match kind {
             ShaperKind::None => Impulses {

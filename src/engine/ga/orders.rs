@@ -61,11 +61,11 @@ impl Criterion {
     /// errors sum to `sse` (a zero SSE counts as the smallest positive).
     pub fn score(self, residuals: usize, sse: f64, params: usize) -> f64 {
         let m = residuals.max(1) as f64;
-        let fit = m * libm::log(sse.max(f64::MIN_POSITIVE) / m);
+        let fit = m * crate::engine::maths::log(sse.max(f64::MIN_POSITIVE) / m);
         let p = params as f64;
         match self {
             Criterion::Aic => fit + 2.0 * p,
-            Criterion::Mdl => fit + p * libm::log(m),
+            Criterion::Mdl => fit + p * crate::engine::maths::log(m),
         }
     }
 

@@ -42,8 +42,8 @@ impl Activation {
     #[inline]
     pub fn apply(self, z: f64) -> f64 {
         match self {
-            Activation::Tanh => libm::tanh(z),
-            Activation::Logistic => 1.0 / (1.0 + libm::exp(-z)),
+            Activation::Tanh => crate::engine::maths::tanh(z),
+            Activation::Logistic => 1.0 / (1.0 + crate::engine::maths::exp(-z)),
             Activation::Linear => z,
         }
     }

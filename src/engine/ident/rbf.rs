@@ -184,7 +184,7 @@ impl RbfModel {
         }
         for (c, wj) in self.centres.chunks_exact(w).zip(&self.weights) {
             let d2: f64 = c.iter().zip(x).map(|(a, b)| (a - b) * (a - b)).sum();
-            s += wj * libm::exp(k * d2);
+            s += wj * crate::engine::maths::exp(k * d2);
         }
         s
     }
@@ -329,7 +329,7 @@ fn ols_select(reg: &Regressors, rows: usize, m: usize, width: f64, linear: bool)
     for (i, &ci) in cand.iter().enumerate() {
         let c = reg.row(ci);
         for t in 0..n {
-            cols[i * n + t] = libm::exp(k * dist2(reg.row(t), c));
+            cols[i * n + t] = crate::engine::maths::exp(k * dist2(reg.row(t), c));
         }
     }
     // The bias is always in the model: orthogonalise against the constant first.
@@ -436,7 +436,7 @@ fn solve_output(
     let k = -0.5 / (width * width);
     let phi = DMatrix::from_fn(rows, m + nl + 1, |t, j| {
         if j < m {
-            libm::exp(k * dist2(reg.row(t), &centres[j * w..(j + 1) * w]))
+            crate::engine::maths::exp(k * dist2(reg.row(t), &centres[j * w..(j + 1) * w]))
         } else if j < m + nl {
             reg.row(t)[j - m]
         } else {

@@ -36,6 +36,7 @@
 use std::fmt;
 use std::sync::Arc;
 
+use rustfft::algorithm::butterflies::{Butterfly1, Butterfly2, Butterfly4, Butterfly8};
 use rustfft::algorithm::{BluesteinsAlgorithm, Radix4};
 use rustfft::num_complex::Complex;
 use rustfft::{Fft, FftDirection};
@@ -333,11 +334,27 @@ enum Window {
 /// a speed-up that the few periodograms of odd lengths do not need.
 fn plan_forward(l: usize) -> Arc<dyn Fft<f64>> {
     if l.is_power_of_two() {
-        Arc::new(Radix4::new(l, FftDirection::Forward))
+        Arc::new(radix4(l))
     } else {
-        let inner = Radix4::new((2 * l - 1).next_power_of_two(), FftDirection::Forward);
+        let inner = radix4((2 * l - 1).next_power_of_two());
         Arc::new(BluesteinsAlgorithm::new(l, Arc::new(inner)))
     }
+}
+
+/// A forward radix-4 FFT of `len` (a power of two) over a base of 1, 2, 4
+/// or 8 points. `Radix4::new` would pick 16 or 32 points for long lengths,
+/// one radix-4 layer less, but links both of those butterflies: 15 KB of
+/// the page's wasm, for FFTs of a few thousand points at most.
+fn radix4(len: usize) -> Radix4<f64> {
+    let e = len.trailing_zeros();
+    let d = FftDirection::Forward;
+    let (base, base_e): (Arc<dyn Fft<f64>>, u32) = match e {
+        0 => (Arc::new(Butterfly1::new(d)), 0),
+        1 => (Arc::new(Butterfly2::new(d)), 1),
+        _ if e.is_multiple_of(2) => (Arc::new(Butterfly4::new(d)), 2),
+        _ => (Arc::new(Butterfly8::new(d)), 3),
+    };
+    Radix4::new_with_base((e - base_e) / 2, base)
 }
 
 /// Reusable spectrum estimator: caches the FFT plan, window and buffers.
@@ -430,11 +447,10 @@ impl SpectrumAnalyzer {
         let fft = plan_forward(l);
         self.window.clear();
         match kind {
-            Window::Hann => {
-                self.window.extend((0..l).map(|i| {
-                    0.5 - 0.5 * libm::cos(2.0 * std::f64::consts::PI * i as f64 / l as f64)
-                }))
-            }
+            Window::Hann => self.window.extend((0..l).map(|i| {
+                0.5 - 0.5
+                    * crate::engine::maths::cos(2.0 * std::f64::consts::PI * i as f64 / l as f64)
+            })),
             Window::Boxcar => self.window.resize(l, 1.0),
         }
         self.window_power = self.window.iter().map(|w| w * w).sum();
