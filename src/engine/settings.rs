@@ -78,6 +78,16 @@ impl fmt::Display for SettingError {
 
 impl std::error::Error for SettingError {}
 
+/// The refusals of a form in one line, as the page shows them under its
+/// Run button (each also stands beside its field).
+pub fn refusal(errors: &[SettingError]) -> String {
+    errors
+        .iter()
+        .map(|e| e.message.as_str())
+        .collect::<Vec<_>>()
+        .join("; ")
+}
+
 /// A number as people read it in a range: plain for integers and moderate
 /// magnitudes, exponent form for very large or small ones (1e12, 1e-4).
 pub fn num(v: f64) -> String {

@@ -5,10 +5,12 @@
 
 use leptos::prelude::*;
 
+use crate::engine::ga::forms::ga_from_text;
 use crate::engine::ga::settings::{BOUNDS, MAX_ORDER, ga_field};
 use crate::engine::ga::{ArxGaConfig, Coding, Fitness, GaConfig};
 use crate::engine::ident::Method;
 use crate::engine::jobs::JobKind;
+use crate::engine::settings::refusal;
 use crate::ui::chart::Chart;
 use crate::ui::components::data_chooser::{DataChoice, DataChooser};
 use crate::ui::components::fields::{NumberSetting, SettingField, field_of, keep_choice};
@@ -57,31 +59,38 @@ pub fn GaPanel() -> impl IntoView {
     .kept(state, "ga.lowest");
     let problem_error = RwSignal::new(None::<String>);
 
+    // The fields' text goes through the engine's form, as `flexarm identify
+    // --method ga`'s options do: one parser, one wording, one set of limits.
     let config = move || -> Result<ArxGaConfig, String> {
-        let (lo, hi) = (lo.value()?, hi.value()?);
-        if lo >= hi {
-            return Err(format!(
-                "lower bound must be below the upper bound ({lo} ≥ {hi})"
-            ));
-        }
-        let cfg = ArxGaConfig {
+        // Each bound's own refusal first (it stands beside its field); then
+        // the pair, as the CLI's `--bounds LO,HI`.
+        lo.value()?;
+        hi.value()?;
+        let text = |key: &str| -> Option<String> {
+            let setting = match key {
+                "population" => population,
+                "generations" => generations,
+                "generation-gap" => gap,
+                "precision" => precision,
+                "order" => order,
+                "seed" => seed,
+                "bounds" => return Some(format!("{},{}", lo.text.get(), hi.text.get())),
+                _ => return None,
+            };
+            Some(setting.text.get())
+        };
+        let base = ArxGaConfig {
             ga: GaConfig {
-                population: population.value()? as usize,
-                generations: generations.value()? as usize,
-                generation_gap: gap.value()?,
-                precision: precision.value()? as u32,
                 gray: gray.get(),
-                seed: seed.value()? as u64,
                 ..GaConfig::default()
             },
-            order: order.value()? as usize,
             coding: coding.get(),
             fitness: fitness.get(),
-            bounds: (lo, hi),
             refine: refine.get(),
             ls_start: ls_start.get(),
             ..ArxGaConfig::default()
         };
+        let cfg = ga_from_text(&text, &base).map_err(|e| refusal(&e))?;
         cfg.validate().map_err(|e| e.to_string())?;
         Ok(cfg)
     };

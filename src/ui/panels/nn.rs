@@ -5,6 +5,7 @@
 
 use leptos::prelude::*;
 
+use crate::engine::ident::forms::{mlp_from_text, rbf_from_text};
 use crate::engine::ident::settings::{
     LAG_FIELDS, MLP_FIELDS, NEURONS, RBF_FIELDS, field, recommended_lags,
 };
@@ -12,7 +13,7 @@ use crate::engine::ident::{
     Activation, CentreSelection, InitKind, MlpConfig, RbfConfig, Selection, TrainerKind, Training,
 };
 use crate::engine::jobs::JobKind;
-use crate::engine::model::Lags;
+use crate::engine::settings::refusal;
 use crate::ui::components::data_chooser::{DataChoice, DataChooser};
 use crate::ui::components::fields::{NumberSetting, SettingField, field_of, keep_choice};
 use crate::ui::components::models::{self, JobView, Slot};
@@ -107,48 +108,61 @@ pub fn NnPanel() -> impl IntoView {
     let width = NumberSetting::of(field(RBF_FIELDS, "width")).kept(state, "nn.width");
     let problem_error = RwSignal::new(None::<String>);
 
+    // The fields' text goes through the engine's forms, as `flexarm
+    // identify`'s options do: one parser, one wording, one set of limits.
     let config = move || -> Result<JobKind, String> {
-        let lags = Lags {
-            ny: ny.value()? as usize,
-            nu: nu.value()? as usize,
-            delay: delay.value()? as usize,
+        // A kept layer count this build does not offer (a hand-edited
+        // session) is clamped to the layers there are fields for.
+        let hidden_layers = layers.get().saturating_sub(2).clamp(1, NEURONS.len());
+        let text = |key: &str| -> Option<String> {
+            let setting = match key {
+                "ny" => ny,
+                "nu" => nu,
+                "delay" => delay,
+                "starts" => starts,
+                "epochs" => epochs,
+                "max-fail" => max_fail,
+                "seed" => seed,
+                "centres" => centres,
+                "width" => width,
+                "hidden" => {
+                    let sizes: Vec<String> = neurons[..hidden_layers]
+                        .iter()
+                        .map(|n| n.text.get())
+                        .collect();
+                    return Some(sizes.join(","));
+                }
+                _ => return None,
+            };
+            Some(setting.text.get())
         };
         match kind.get() {
             NetKind::Mlp => {
-                // A kept layer count this build does not offer (a hand-edited
-                // session) is clamped to the layers there are fields for.
-                let hidden_layers = layers.get().saturating_sub(2).clamp(1, NEURONS.len());
-                let mut hidden = Vec::new();
-                let mut acts = Vec::new();
-                for i in 0..hidden_layers {
-                    hidden.push(neurons[i].value()? as usize);
-                    acts.push(activations[i].get());
-                }
-                let cfg = MlpConfig {
-                    lags,
-                    hidden,
-                    activations: acts,
+                let base = MlpConfig {
+                    activations: activations[..hidden_layers]
+                        .iter()
+                        .map(|a| a.get())
+                        .collect(),
                     trainer: trainer.get(),
                     init: init.get(),
                     selection: selection_score.get(),
                     training: training.get(),
-                    starts: starts.value()? as usize,
-                    epochs: epochs.value()? as usize,
-                    max_fail: max_fail.value()? as usize,
-                    seed: seed.value()? as u64,
                     ..MlpConfig::default()
                 };
+                let cfg = mlp_from_text(&text, &base).map_err(|e| refusal(&e))?;
                 cfg.validate().map_err(|e| e.to_string())?;
                 Ok(JobKind::Mlp(cfg))
             }
-            NetKind::Rbf => Ok(JobKind::Rbf(RbfConfig {
-                lags,
-                centres: centres.value()? as usize,
-                selection: selection.get(),
-                width: width.value()?,
-                seed: seed.value()? as u64,
-                linear: rbf_linear.get(),
-            })),
+            NetKind::Rbf => {
+                let base = RbfConfig {
+                    selection: selection.get(),
+                    linear: rbf_linear.get(),
+                    ..RbfConfig::default()
+                };
+                Ok(JobKind::Rbf(
+                    rbf_from_text(&text, &base).map_err(|e| refusal(&e))?,
+                ))
+            }
         }
     };
     let running = move || state.nn_job.with(|p| p.running);
