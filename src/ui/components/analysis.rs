@@ -7,7 +7,8 @@
 use crate::engine::data::{DataSet, signal_label};
 use crate::engine::ident::arx::ArxModel;
 use crate::engine::signal::frf::{arx_magnitude_se, arx_response, frequency_response};
-use crate::engine::signal::spectrum::{SpectrumAnalyzer, WelchConfig, magnitude_db};
+use crate::engine::signal::spectrum::{WelchConfig, magnitude_db};
+use crate::ui::components::charts::with_analyzer;
 use crate::ui::plot::{Line, LinePlot, PALETTE};
 
 /// The input column of `data` for `output`: "torque" if present, else the
@@ -38,8 +39,7 @@ pub fn analysis_plots(
     }
     let (u, y) = (data.column(input)?, data.column(output)?);
     let dt = data.sample_period;
-    let mut an = SpectrumAnalyzer::new();
-    let est = frequency_response(&mut an, u, y, dt, &WelchConfig::default());
+    let est = with_analyzer(|an| frequency_response(an, u, y, dt, &WelchConfig::default()));
     if est.freqs.len() < 3 {
         return None;
     }

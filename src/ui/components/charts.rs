@@ -4,6 +4,8 @@
 //! the engine (`engine::data::signal_label`, `signal_unit`), decibels from
 //! `engine::signal::spectrum::power_db`.
 
+use std::cell::RefCell;
+
 use crate::engine::data::{DataSet, signal_label, signal_unit};
 use crate::engine::signal::spectrum::{Peak, Scale, SpectrumAnalyzer, WelchConfig, power_db};
 use crate::engine::signal::stats::minmax_decimate;
@@ -58,10 +60,21 @@ pub fn period_text(seconds: f64) -> String {
     format!("{}", (seconds * 1e9).round() / 1e9)
 }
 
+thread_local! {
+    /// The page's one spectrum analyser: its FFT plan, window and buffers are
+    /// kept from one spectrum to the next (a redraw asks for the same
+    /// segment length again), as `SpectrumAnalyzer` is meant to be used.
+    static ANALYZER: RefCell<SpectrumAnalyzer> = RefCell::new(SpectrumAnalyzer::new());
+}
+
+/// Runs `f` with the page's spectrum analyser.
+pub fn with_analyzer<R>(f: impl FnOnce(&mut SpectrumAnalyzer) -> R) -> R {
+    ANALYZER.with(|a| f(&mut a.borrow_mut()))
+}
+
 /// Welch PSD of a column and its peaks.
 pub fn psd(column: &[f64], sample_period: f64) -> (Vec<(f64, f64)>, Vec<Peak>) {
-    let mut analyzer = SpectrumAnalyzer::new();
-    let s = analyzer.welch(column, sample_period, &WelchConfig::default());
+    let s = with_analyzer(|a| a.welch(column, sample_period, &WelchConfig::default()));
     let peaks = s.peaks(6, 2.0 * s.bin_width());
     (
         s.freqs.iter().copied().zip(s.psd.iter().copied()).collect(),
