@@ -1,10 +1,13 @@
 //! The one convention for choice enums (a select on the page, a `--kind`
-//! option on the command line): [`choice!`] gives an enum its `ALL` list,
-//! `key()` (CLI, JSON, URL), `label()` (the page's option text), `Display`
-//! (the key) and `FromStr` (key or label, case-insensitive, or a
-//! [`ParseChoiceError`] naming the option and the allowed keys). A trailing
-//! `aliases [("sigmoid", Logistic), …]` accepts further names (older or
-//! MATLAB spellings) without listing them.
+//! option on the command line): one [`choice!`] invocation declares the
+//! enum (its attributes, doc comments, `#[default]`) together with each
+//! variant's key, label and aliases, and gives it `ALL`, `NAMES`, `key()`
+//! (CLI, JSON, URL), `label()` (the page's option text), `Display` (the
+//! key), `FromStr` (key, label or alias, case-insensitive, or a
+//! [`ParseChoiceError`] naming the option and the allowed keys, a text the
+//! macro writes from the keys) and serde as the key (written as the key,
+//! read through `FromStr`: one string parser for every choice, smaller in
+//! wasm than a derived enum visitor each).
 
 use std::fmt;
 
@@ -56,24 +59,99 @@ pub fn parse_choice(
         })
 }
 
+/// What every [`choice!`] enum is: the page keeps any of them by its key
+/// (`ui::components::fields::Kept`) through this trait alone.
+pub trait Choice:
+    Copy
+    + PartialEq
+    + Send
+    + Sync
+    + serde::Serialize
+    + std::str::FromStr<Err = ParseChoiceError>
+    + 'static
+{
+    /// Every choice, in the order the page lists them.
+    const ALL: &'static [Self];
+    /// CLI / JSON key.
+    fn key(self) -> &'static str;
+}
+
+/// A choice read from its serde string (key, label or alias), refused in
+/// the choice's own words.
+pub fn deserialize<'de, D, T>(deserializer: D) -> Result<T, D::Error>
+where
+    D: serde::Deserializer<'de>,
+    T: std::str::FromStr<Err = ParseChoiceError>,
+{
+    let text = <String as serde::Deserialize>::deserialize(deserializer)?;
+    text.parse().map_err(serde::de::Error::custom)
+}
+
+/// Declares a choice enum, one line a variant:
+///
+/// ```ignore
+/// choice! {
+///     /// Which error the GA minimises.
+///     #[derive(Default)]
+///     pub enum Fitness: "ga fitness" {
+///         /// Model-predicted SSE: the default.
+///         #[default]
+///         Mpo = "mpo" ("free-run") => "Free-run (model predicted) SSE (mpo)",
+///         /// One-step-ahead prediction SSE.
+///         Osa = "osa" | "one-step" => "One-step-ahead SSE (osa)",
+///     }
+/// }
+/// ```
+///
+/// `Variant = "key" | "alias"… ("note") => "Label"`: the aliases and the
+/// note (shown after the key in the allowed list of a refusal) are
+/// optional. The enum derives `Clone, Copy, Debug, PartialEq, Eq, Hash`;
+/// further attributes (`#[derive(Default)]`) pass through.
 macro_rules! choice {
-    ($ty:ident, $option:literal, $allowed:literal, [$(($v:ident, $key:literal, $label:literal)),*]
-     $(, aliases [$(($alias:literal, $av:ident)),*])?) => {
+    (@allowed $k:literal $(($n:literal))? $(, $ks:literal $(($ns:literal))?)*) => {
+        concat!($k $(, " (", $n, ")")? $(, ", ", $ks $(, " (", $ns, ")")?)*)
+    };
+    (
+        $(#[$meta:meta])*
+        $vis:vis enum $ty:ident: $option:literal {
+            $(
+                $(#[$vmeta:meta])*
+                $v:ident = $key:literal $(| $alias:literal)* $(($note:literal))? => $label:literal
+            ),+ $(,)?
+        }
+    ) => {
+        $(#[$meta])*
+        #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+        $vis enum $ty {
+            $($(#[$vmeta])* $v,)+
+        }
+
         impl $ty {
             /// Every choice, in the order the page lists them.
-            pub const ALL: &'static [$ty] = &[$($ty::$v),*];
+            pub const ALL: &'static [$ty] = &[$($ty::$v),+];
 
             /// `(key, label)` of each choice, in `ALL`'s order.
-            pub const NAMES: &'static [(&'static str, &'static str)] = &[$(($key, $label)),*];
+            pub const NAMES: &'static [(&'static str, &'static str)] = &[$(($key, $label)),+];
+
+            /// The keys a refusal lists as allowed.
+            pub const ALLOWED: &'static str =
+                $crate::engine::choice::choice!(@allowed $($key $(($note))?),+);
 
             /// CLI / JSON key.
             pub fn key(self) -> &'static str {
-                match self { $($ty::$v => $key),* }
+                match self { $($ty::$v => $key),+ }
             }
 
             /// Label on the page.
             pub fn label(self) -> &'static str {
-                match self { $($ty::$v => $label),* }
+                match self { $($ty::$v => $label),+ }
+            }
+        }
+
+        impl $crate::engine::choice::Choice for $ty {
+            const ALL: &'static [$ty] = $ty::ALL;
+            fn key(self) -> &'static str {
+                $ty::key(self)
             }
         }
 
@@ -86,19 +164,155 @@ macro_rules! choice {
         impl std::str::FromStr for $ty {
             type Err = $crate::engine::choice::ParseChoiceError;
 
-            /// Accepts the key or the label, case-insensitively.
+            /// Accepts the key, the label or an alias, case-insensitively.
             fn from_str(s: &str) -> Result<$ty, $crate::engine::choice::ParseChoiceError> {
                 $crate::engine::choice::parse_choice(
                     s,
                     $option,
-                    $allowed,
+                    $ty::ALLOWED,
                     $ty::NAMES,
-                    &[$($(($alias, $ty::$av.key())),*)?],
+                    &[$($(($alias, $key),)*)+],
                 )
                 .map(|i| $ty::ALL[i])
+            }
+        }
+
+        impl ::serde::Serialize for $ty {
+            fn serialize<S: ::serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+                s.serialize_str(self.key())
+            }
+        }
+
+        impl<'de> ::serde::Deserialize<'de> for $ty {
+            fn deserialize<D: ::serde::Deserializer<'de>>(d: D) -> Result<$ty, D::Error> {
+                $crate::engine::choice::deserialize(d)
             }
         }
     };
 }
 
 pub(crate) use choice;
+
+#[cfg(test)]
+mod tests {
+    use super::Choice;
+    use crate::engine::control::{EndFeedback, ReferenceKind, ShaperKind};
+    use crate::engine::ga::objective::{Coding, Fitness};
+    use crate::engine::ident::Method;
+    use crate::engine::ident::narx::Activation;
+    use crate::engine::ident::rbf::CentreSelection;
+    use crate::engine::ident::train::{InitKind, Selection, TrainerKind, Training};
+    use crate::engine::signal::ExcitationKind;
+    use crate::engine::signal::spectrum::Scale;
+    use crate::engine::validation::CorrelationTest;
+
+    /// The refusals list the keys in the words of the texts once written
+    /// by hand beside each table.
+    #[test]
+    fn allowed_texts_are_written_from_the_keys() {
+        for (allowed, written) in [
+            (ExcitationKind::ALLOWED, "prbs, random, bang-bang"),
+            (Fitness::ALLOWED, "mpo (free-run), osa (one-step-ahead)"),
+            (
+                Coding::ALLOWED,
+                "poles (stable pole coding), coefficients (the classic ARX coefficients)",
+            ),
+            (CentreSelection::ALLOWED, "kmeans, ols"),
+            (Method::ALLOWED, "mlp, rbf, ga, ls"),
+            (Activation::ALLOWED, "tanh, logistic, linear"),
+            (TrainerKind::ALLOWED, "lm, rprop, adam"),
+            (InitKind::ALLOWED, "ls, random"),
+            (Training::ALLOWED, "free-run, one-step"),
+            (Selection::ALLOWED, "free-run, one-step"),
+            (ReferenceKind::ALLOWED, "step, smooth, bang-bang"),
+            (ShaperKind::ALLOWED, "none, zv, zvd"),
+            (EndFeedback::ALLOWED, "none, deflection, acceleration"),
+        ] {
+            assert_eq!(allowed, written);
+        }
+        assert_eq!(
+            "fast".parse::<Fitness>().unwrap_err().to_string(),
+            "ga fitness must be one of mpo (free-run), osa (one-step-ahead), got 'fast'"
+        );
+    }
+
+    /// Every choice is its key in JSON, read back as itself; a key that
+    /// is none of them is refused in the choice's words.
+    fn json_is_the_key<T: Choice + std::fmt::Debug + serde::de::DeserializeOwned>() {
+        for &c in T::ALL {
+            let json = serde_json::to_string(&c).unwrap();
+            assert_eq!(json, format!("\"{}\"", c.key()));
+            assert_eq!(serde_json::from_str::<T>(&json).unwrap(), c);
+        }
+        let refusal = serde_json::from_str::<T>("\"no-such-choice\"")
+            .unwrap_err()
+            .to_string();
+        let parse = "no-such-choice".parse::<T>().err().unwrap().to_string();
+        assert!(refusal.starts_with(&parse), "{refusal}");
+        assert!(serde_json::from_str::<T>("3").is_err());
+    }
+
+    #[test]
+    fn every_choice_is_its_key_in_json() {
+        json_is_the_key::<ExcitationKind>();
+        json_is_the_key::<Fitness>();
+        json_is_the_key::<Coding>();
+        json_is_the_key::<CentreSelection>();
+        json_is_the_key::<Method>();
+        json_is_the_key::<Activation>();
+        json_is_the_key::<TrainerKind>();
+        json_is_the_key::<InitKind>();
+        json_is_the_key::<Training>();
+        json_is_the_key::<Selection>();
+        json_is_the_key::<ReferenceKind>();
+        json_is_the_key::<ShaperKind>();
+        json_is_the_key::<EndFeedback>();
+        json_is_the_key::<Scale>();
+        json_is_the_key::<CorrelationTest>();
+    }
+
+    /// The names serde derived before the keys wrote them, which files and
+    /// kept sessions hold.
+    #[test]
+    fn keys_are_the_names_files_hold() {
+        for (written, expected) in [
+            (
+                serde_json::to_string(&TrainerKind::LevenbergMarquardt),
+                "\"lm\"",
+            ),
+            (serde_json::to_string(&InitKind::LeastSquares), "\"ls\""),
+            (serde_json::to_string(&Selection::OneStep), "\"one-step\""),
+            (serde_json::to_string(&Training::FreeRun), "\"free-run\""),
+            (
+                serde_json::to_string(&ExcitationKind::BangBang),
+                "\"bang-bang\"",
+            ),
+            (
+                serde_json::to_string(&CentreSelection::KMeans),
+                "\"kmeans\"",
+            ),
+            (serde_json::to_string(&CorrelationTest::EEu), "\"e_eu\""),
+            (serde_json::to_string(&Scale::Decibel), "\"Decibel\""),
+            (serde_json::to_string(&Scale::Linear), "\"Linear\""),
+        ] {
+            assert_eq!(written.unwrap(), expected);
+        }
+    }
+
+    #[test]
+    fn aliases_and_labels_name_a_choice() {
+        for (text, t) in [
+            ("trainlm", TrainerKind::LevenbergMarquardt),
+            ("Levenberg–Marquardt", TrainerKind::LevenbergMarquardt),
+            (" LM ", TrainerKind::LevenbergMarquardt),
+            ("irprop", TrainerKind::Rprop),
+        ] {
+            assert_eq!(text.parse::<TrainerKind>().unwrap(), t);
+        }
+        assert_eq!(
+            "SIGMOID".parse::<Activation>().unwrap(),
+            Activation::Logistic
+        );
+        assert_eq!("dB".parse::<Scale>().unwrap(), Scale::Decibel);
+    }
+}

@@ -311,32 +311,18 @@ impl LinePlot {
     }
 }
 
-/// Colour maps for the 3D surface.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
-pub enum ColourMap {
-    #[default]
-    Viridis,
-    Cividis,
-    Grey,
-}
-
-impl super::components::fields::Kept for ColourMap {
-    fn from_kept(json: &str) -> Option<ColourMap> {
-        super::components::fields::kept_option(&ColourMap::ALL, json)
+crate::engine::choice::choice! {
+    /// Colour maps for the 3D surface.
+    #[derive(Default)]
+    pub enum ColourMap: "colour map" {
+        #[default]
+        Viridis = "Viridis" => "Viridis",
+        Cividis = "Cividis" => "Cividis",
+        Grey = "Grey" => "Grey",
     }
 }
 
 impl ColourMap {
-    pub const ALL: [ColourMap; 3] = [ColourMap::Viridis, ColourMap::Cividis, ColourMap::Grey];
-
-    pub fn label(self) -> &'static str {
-        match self {
-            ColourMap::Viridis => "Viridis",
-            ColourMap::Cividis => "Cividis",
-            ColourMap::Grey => "Grey",
-        }
-    }
-
     /// Colour of `v` in 0..=1 (piecewise-linear through a few anchors).
     pub fn colour(self, v: f64) -> RGBColor {
         const VIRIDIS: [(u8, u8, u8); 5] = [

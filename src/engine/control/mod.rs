@@ -64,29 +64,19 @@ use std::fmt;
 /// Name of the reference column appended to [`SIGNALS`] in [`ControlRun::data`].
 pub const REFERENCE_COLUMN: &str = "reference";
 
-/// Non-collocated end-point feedback.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum EndFeedback {
-    /// Hub PD only.
-    #[default]
-    None,
-    /// `-G_e · w(L)`, gain in N·m/m.
-    Deflection,
-    /// `-G_e · ÿ(L)`, gain in N·m·s²/m.
-    Acceleration,
+choice! {
+    /// Non-collocated end-point feedback.
+    #[derive(Default)]
+    pub enum EndFeedback: "end-feedback" {
+        /// Hub PD only.
+        #[default]
+        None = "none" => "None",
+        /// `-G_e · w(L)`, gain in N·m/m.
+        Deflection = "deflection" => "End deflection",
+        /// `-G_e · ÿ(L)`, gain in N·m·s²/m.
+        Acceleration = "acceleration" => "End acceleration",
+    }
 }
-
-choice!(
-    EndFeedback,
-    "end-feedback",
-    "none, deflection, acceleration",
-    [
-        (None, "none", "None"),
-        (Deflection, "deflection", "End deflection"),
-        (Acceleration, "acceleration", "End acceleration")
-    ]
-);
 
 impl EndFeedback {
     /// Unit of the end gain.

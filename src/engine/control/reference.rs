@@ -33,52 +33,33 @@ use std::f64::consts::PI;
 pub use crate::engine::choice::ParseChoiceError;
 use crate::engine::choice::choice;
 
-/// The shape of the reference move.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum ReferenceKind {
-    /// A jump to the target at t = 0 (the move time is not used).
-    Step,
-    /// Cycloidal move over the move time (zero velocity and acceleration at both ends).
-    #[default]
-    Smooth,
-    /// Rest-to-rest move with constant ±a acceleration, switching at half the move time.
-    BangBang,
+choice! {
+    /// The shape of the reference move.
+    #[derive(Default)]
+    pub enum ReferenceKind: "reference" {
+        /// A jump to the target at t = 0 (the move time is not used).
+        Step = "step" => "Step",
+        /// Cycloidal move over the move time (zero velocity and acceleration at both ends).
+        #[default]
+        Smooth = "smooth" => "Smooth (cycloidal)",
+        /// Rest-to-rest move with constant ±a acceleration, switching at half the move time.
+        BangBang = "bang-bang" => "Bang-bang acceleration",
+    }
 }
 
-/// Feedforward input shaper applied to the reference.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum ShaperKind {
-    /// The reference as it is.
-    #[default]
-    None,
-    /// Zero vibration: two impulses.
-    Zv,
-    /// Zero vibration and derivative: three impulses.
-    Zvd,
+choice! {
+    /// Feedforward input shaper applied to the reference.
+    #[derive(Default)]
+    pub enum ShaperKind: "shaper" {
+        /// The reference as it is.
+        #[default]
+        None = "none" => "None",
+        /// Zero vibration: two impulses.
+        Zv = "zv" => "ZV",
+        /// Zero vibration and derivative: three impulses.
+        Zvd = "zvd" => "ZVD",
+    }
 }
-
-choice!(
-    ReferenceKind,
-    "reference",
-    "step, smooth, bang-bang",
-    [
-        (Step, "step", "Step"),
-        (Smooth, "smooth", "Smooth (cycloidal)"),
-        (BangBang, "bang-bang", "Bang-bang acceleration")
-    ]
-);
-choice!(
-    ShaperKind,
-    "shaper",
-    "none, zv, zvd",
-    [
-        (None, "none", "None"),
-        (Zv, "zv", "ZV"),
-        (Zvd, "zvd", "ZVD")
-    ]
-);
 
 /// The unshaped reference of a move, rad, at time `t` s.
 pub fn trajectory(kind: ReferenceKind, target: f64, move_time: f64, t: f64) -> f64 {

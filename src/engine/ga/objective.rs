@@ -36,8 +36,6 @@
 
 use std::ops::Range;
 
-use serde::{Deserialize, Serialize};
-
 use super::engine::Objective;
 use super::lsq::{apply_qt, least_squares, qr_in_place, solve_r};
 use super::poles;
@@ -50,36 +48,29 @@ use crate::engine::model::Lags;
 /// A free run beyond this many times the output's range counts as unstable.
 pub const BLOW_UP_FACTOR: f64 = 1e3;
 
-/// Which error the GA minimises.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Fitness {
-    /// One-step-ahead prediction SSE (seed eq. 13).
-    Osa,
-    /// Model-predicted (free-run, output-error) SSE: the default.
-    #[default]
-    Mpo,
+choice! {
+    /// Which error the GA minimises.
+    #[derive(Default)]
+    pub enum Fitness: "ga fitness" {
+        /// Model-predicted (free-run, output-error) SSE: the default.
+        #[default]
+        Mpo = "mpo" ("free-run") => "Free-run (model predicted) SSE (mpo)",
+        /// One-step-ahead prediction SSE (seed eq. 13).
+        Osa = "osa" ("one-step-ahead") => "One-step-ahead SSE (osa)",
+    }
 }
 
-choice!(
-    Fitness,
-    "ga fitness",
-    "mpo (free-run), osa (one-step-ahead)",
-    [
-        (Mpo, "mpo", "Free-run (model predicted) SSE (mpo)"),
-        (Osa, "osa", "One-step-ahead SSE (osa)")
-    ]
-);
-
-/// What the chromosome codes.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Coding {
-    /// Poles of A(q) (stable by construction), B by least squares: the default.
-    #[default]
-    Poles,
-    /// All ARX coefficients (the Sheffield classic), in whitened coordinates.
-    Coefficients,
+choice! {
+    /// What the chromosome codes.
+    #[derive(Default)]
+    pub enum Coding: "ga coding" {
+        /// Poles of A(q) (stable by construction), B by least squares: the default.
+        #[default]
+        Poles = "poles" ("stable pole coding") => "Poles (stable; B by least squares)",
+        /// All ARX coefficients (the Sheffield classic), in whitened coordinates.
+        Coefficients = "coefficients" ("the classic ARX coefficients")
+            => "Coefficients (classic, whitened)",
+    }
 }
 
 impl Coding {
@@ -92,20 +83,6 @@ impl Coding {
         }
     }
 }
-
-choice!(
-    Coding,
-    "ga coding",
-    "poles (stable pole coding), coefficients (the classic ARX coefficients)",
-    [
-        (Poles, "poles", "Poles (stable; B by least squares)"),
-        (
-            Coefficients,
-            "coefficients",
-            "Coefficients (classic, whitened)"
-        )
-    ]
-);
 
 /// The fixed, normalised problem.
 #[derive(Clone, Debug)]

@@ -138,46 +138,20 @@ impl Predictor for AnyModel {
     }
 }
 
-/// The identification method a model came from; in JSON its key ("mlp"),
-/// read through the one parser of the choice (smaller in wasm than a
-/// derived enum visitor).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(try_from = "String", into = "&'static str")]
-pub enum Method {
-    /// Least-squares ARX, the reference (the default only fills a
-    /// hand-written file without `method`: written files always have one).
-    #[default]
-    Ls,
-    /// NARX multilayer perceptron.
-    Mlp,
-    /// NARX radial basis function network.
-    Rbf,
-    /// GA-fitted ARX.
-    Ga,
-}
-
-choice!(
-    Method,
-    "method",
-    "mlp, rbf, ga, ls",
-    [
-        (Mlp, "mlp", "MLP"),
-        (Rbf, "rbf", "RBF"),
-        (Ga, "ga", "GA"),
-        (Ls, "ls", "LS")
-    ]
-);
-
-impl TryFrom<String> for Method {
-    type Error = crate::engine::choice::ParseChoiceError;
-    fn try_from(s: String) -> Result<Method, Self::Error> {
-        s.parse()
-    }
-}
-
-impl From<Method> for &'static str {
-    fn from(m: Method) -> &'static str {
-        m.key()
+choice! {
+    /// The identification method a model came from; in JSON its key ("mlp").
+    #[derive(Default)]
+    pub enum Method: "method" {
+        /// NARX multilayer perceptron.
+        Mlp = "mlp" => "MLP",
+        /// NARX radial basis function network.
+        Rbf = "rbf" => "RBF",
+        /// GA-fitted ARX.
+        Ga = "ga" => "GA",
+        /// Least-squares ARX, the reference (the default only fills a
+        /// hand-written file without `method`: written files always have one).
+        #[default]
+        Ls = "ls" => "LS",
     }
 }
 

@@ -24,17 +24,18 @@ use crate::engine::model::Lags;
 /// that prediction runs on stack buffers without allocating.
 pub const MAX_WIDTH: usize = 256;
 
-/// Hidden-layer activation functions (the output layer is always linear).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "lowercase")]
-pub enum Activation {
-    /// `tanh(z)`, derivative `1 - a²`.
-    #[default]
-    Tanh,
-    /// `1 / (1 + e^-z)`, derivative `a (1 - a)`.
-    Logistic,
-    /// `z`, derivative 1.
-    Linear,
+choice! {
+    /// Hidden-layer activation functions (the output layer is always linear).
+    #[derive(Default)]
+    pub enum Activation: "activation" {
+        /// `tanh(z)`, derivative `1 - a²`.
+        #[default]
+        Tanh = "tanh" => "tanh",
+        /// `1 / (1 + e^-z)`, derivative `a (1 - a)`.
+        Logistic = "logistic" | "sigmoid" | "logsig" => "logistic",
+        /// `z`, derivative 1.
+        Linear = "linear" | "purelin" => "linear",
+    }
 }
 
 impl Activation {
@@ -58,18 +59,6 @@ impl Activation {
         }
     }
 }
-
-choice!(
-    Activation,
-    "activation",
-    "tanh, logistic, linear",
-    [
-        (Tanh, "tanh", "tanh"),
-        (Logistic, "logistic", "logistic"),
-        (Linear, "linear", "linear")
-    ],
-    aliases [("sigmoid", Logistic), ("logsig", Logistic), ("purelin", Linear)]
-);
 
 /// z-score normalisation of one signal: `v_n = (v - mean) / std`.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]

@@ -39,27 +39,18 @@ pub use crate::engine::ident::settings::MAX_CENTRES;
 /// Largest number of OLS candidates.
 const MAX_CANDIDATES: usize = 500;
 
-/// How the centres are chosen.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "lowercase")]
-pub enum CentreSelection {
-    /// Seeded k-means++ then Lloyd iterations on the estimation regressors.
-    KMeans,
-    /// Forward orthogonal least squares over estimation rows as candidates
-    /// (the default).
-    #[default]
-    Ols,
+choice! {
+    /// How the centres are chosen.
+    #[derive(Default)]
+    pub enum CentreSelection: "centre selection" {
+        /// Seeded k-means++ then Lloyd iterations on the estimation regressors.
+        KMeans = "kmeans" => "k-means",
+        /// Forward orthogonal least squares over estimation rows as candidates
+        /// (the default).
+        #[default]
+        Ols = "ols" => "Orthogonal least squares",
+    }
 }
-
-choice!(
-    CentreSelection,
-    "centre selection",
-    "kmeans, ols",
-    [
-        (KMeans, "kmeans", "k-means"),
-        (Ols, "ols", "Orthogonal least squares")
-    ]
-);
 
 /// Settings of an RBF network. All fields default (`#[serde(default)]`).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

@@ -28,29 +28,19 @@ use serde::{Deserialize, Serialize};
 
 use crate::engine::choice::choice;
 
-/// Which excitation drives the hub.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum ExcitationKind {
-    /// Composite pseudo-random binary sequence (the seed's default).
-    #[default]
-    Prbs,
-    /// Uniform random torque held over a pulse width.
-    Random,
-    /// One positive then one negative pulse, then zero.
-    BangBang,
+choice! {
+    /// Which excitation drives the hub.
+    #[derive(Default)]
+    pub enum ExcitationKind: "excitation" {
+        /// Composite pseudo-random binary sequence (the seed's default).
+        #[default]
+        Prbs = "prbs" => "Composite PRBS",
+        /// Uniform random torque held over a pulse width.
+        Random = "random" => "Random",
+        /// One positive then one negative pulse, then zero.
+        BangBang = "bang-bang" => "Bang-bang",
+    }
 }
-
-choice!(
-    ExcitationKind,
-    "excitation",
-    "prbs, random, bang-bang",
-    [
-        (Prbs, "prbs", "Composite PRBS"),
-        (Random, "random", "Random"),
-        (BangBang, "bang-bang", "Bang-bang")
-    ]
-);
 
 /// Default torque amplitude, N·m. On the undamped Sheffield arm the default
 /// composite PRBS then turns the hub by at most about 0.2–0.6 rad over 5 s

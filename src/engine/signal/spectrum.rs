@@ -42,16 +42,20 @@ use rustfft::num_complex::Complex;
 use rustfft::{Fft, FftDirection};
 use serde::{Deserialize, Serialize};
 
+use crate::engine::choice::choice;
 use crate::engine::order;
 
-/// How a spectrum is shown: linear density or decibels (`10 log10 P`).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
-pub enum Scale {
-    /// Power spectral density in units²/Hz.
-    Linear,
-    /// `10·log10(PSD)`, in dB relative to 1 unit²/Hz.
-    #[default]
-    Decibel,
+choice! {
+    /// How a spectrum is shown: linear density or decibels (`10 log10 P`).
+    /// The keys are the names the page's sessions have always kept.
+    #[derive(Default)]
+    pub enum Scale: "spectrum scale" {
+        /// Power spectral density in units²/Hz.
+        Linear = "Linear" => "Linear",
+        /// `10·log10(PSD)`, in dB relative to 1 unit²/Hz.
+        #[default]
+        Decibel = "Decibel" => "dB",
+    }
 }
 
 /// Smallest power (or magnitude) a decibel value is taken of: zero bins

@@ -43,58 +43,26 @@
 
 use serde::{Deserialize, Serialize};
 
-/// One of the five tests of seed eq. 17.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
-pub enum CorrelationTest {
-    /// Residual autocorrelation `φ_εε`.
-    #[serde(rename = "ee")]
-    Ee,
-    /// Input–residual cross-correlation `φ_uε`.
-    #[serde(rename = "ue")]
-    Ue,
-    /// `φ_u²ε`.
-    #[serde(rename = "u2e")]
-    U2e,
-    /// `φ_u²ε²`.
-    #[serde(rename = "u2e2")]
-    U2e2,
-    /// `φ_ε(εu)`.
-    #[serde(rename = "e_eu")]
-    EEu,
+use crate::engine::choice::choice;
+
+choice! {
+    /// One of the five tests of seed eq. 17, in its order; the label is the
+    /// plot's (`"φu²e"`), the key the JSON's (`"u2e"`).
+    pub enum CorrelationTest: "correlation test" {
+        /// Residual autocorrelation `φ_εε`.
+        Ee = "ee" => "φee",
+        /// Input–residual cross-correlation `φ_uε`.
+        Ue = "ue" => "φue",
+        /// `φ_u²ε`.
+        U2e = "u2e" => "φu²e",
+        /// `φ_u²ε²`.
+        U2e2 = "u2e2" => "φu²e²",
+        /// `φ_ε(εu)`.
+        EEu = "e_eu" => "φe(eu)",
+    }
 }
 
 impl CorrelationTest {
-    /// All five, in the order of seed eq. 17.
-    pub const ALL: [CorrelationTest; 5] = [
-        CorrelationTest::Ee,
-        CorrelationTest::Ue,
-        CorrelationTest::U2e,
-        CorrelationTest::U2e2,
-        CorrelationTest::EEu,
-    ];
-
-    /// The JSON key: `"ee"`, `"ue"`, `"u2e"`, `"u2e2"`, `"e_eu"`.
-    pub fn key(self) -> &'static str {
-        match self {
-            CorrelationTest::Ee => "ee",
-            CorrelationTest::Ue => "ue",
-            CorrelationTest::U2e => "u2e",
-            CorrelationTest::U2e2 => "u2e2",
-            CorrelationTest::EEu => "e_eu",
-        }
-    }
-
-    /// The plot label: `"φee"`, `"φue"`, `"φu²e"`, `"φu²e²"`, `"φe(eu)"`.
-    pub fn label(self) -> &'static str {
-        match self {
-            CorrelationTest::Ee => "φee",
-            CorrelationTest::Ue => "φue",
-            CorrelationTest::U2e => "φu²e",
-            CorrelationTest::U2e2 => "φu²e²",
-            CorrelationTest::EEu => "φe(eu)",
-        }
-    }
-
     /// Whether the test is defined for negative lags too (`∀τ`).
     fn two_sided(self) -> bool {
         matches!(

@@ -5,6 +5,7 @@ use leptos::prelude::*;
 
 use serde::Serialize;
 
+use crate::engine::choice::Choice;
 use crate::engine::params;
 use crate::engine::settings::Setting;
 use crate::engine::signal::ExcitationKind;
@@ -132,11 +133,6 @@ fn unquote(json: &str) -> Option<String> {
     serde_json::from_str::<String>(json).ok()
 }
 
-/// The one of `options` whose JSON text is `json`.
-pub fn kept_option<T: Serialize + Copy>(options: &[T], json: &str) -> Option<T> {
-    options.iter().copied().find(|o| kept_text(o) == json)
-}
-
 impl Kept for String {
     fn from_kept(json: &str) -> Option<String> {
         unquote(json)
@@ -154,34 +150,10 @@ macro_rules! kept_by_parse {
 }
 kept_by_parse!(bool, usize, f64);
 
-/// Choices whose `FromStr` reads their JSON name.
-macro_rules! kept_by_name {
-    ($($t:ty),*) => {$(
-        impl Kept for $t {
-            fn from_kept(json: &str) -> Option<$t> {
-                unquote(json)?.parse().ok()
-            }
-        }
-    )*};
-}
-kept_by_name!(
-    crate::engine::ident::narx::Activation,
-    crate::engine::ident::train::TrainerKind,
-    crate::engine::ident::train::InitKind,
-    crate::engine::ident::train::Selection,
-    crate::engine::ident::train::Training,
-    crate::engine::ident::rbf::CentreSelection,
-    crate::engine::ga::objective::Fitness,
-    crate::engine::ga::objective::Coding,
-    crate::engine::control::EndFeedback,
-    crate::engine::control::ReferenceKind,
-    crate::engine::control::ShaperKind
-);
-
-impl Kept for crate::engine::signal::spectrum::Scale {
-    fn from_kept(json: &str) -> Option<Self> {
-        use crate::engine::signal::spectrum::Scale;
-        kept_option(&[Scale::Linear, Scale::Decibel], json)
+/// Every choice enum is kept by its key (its JSON text).
+impl<T: Choice> Kept for T {
+    fn from_kept(json: &str) -> Option<T> {
+        unquote(json)?.parse().ok()
     }
 }
 

@@ -19,16 +19,11 @@ use crate::ui::components::fields::{NumberSetting, SettingField, field_of, keep_
 use crate::ui::components::models::{self, JobView, Slot};
 use crate::ui::state::{AppState, Tab};
 
-#[derive(Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
-#[serde(rename_all = "lowercase")]
-enum NetKind {
-    Mlp,
-    Rbf,
-}
-
-impl crate::ui::components::fields::Kept for NetKind {
-    fn from_kept(json: &str) -> Option<NetKind> {
-        crate::ui::components::fields::kept_option(&[NetKind::Mlp, NetKind::Rbf], json)
+crate::engine::choice::choice! {
+    /// The network the section trains.
+    enum NetKind: "network type" {
+        Mlp = "mlp" => "Multilayer perceptron",
+        Rbf = "rbf" => "Radial basis functions",
     }
 }
 
@@ -217,9 +212,9 @@ pub fn NnPanel() -> impl IntoView {
                     <legend>"Network"</legend>
                     <div class="field">
                         <label for="net-kind">"Network type"</label>
-                        <select id="net-kind" on:change=move |ev| kind.set(if event_target_value(&ev) == "rbf" { NetKind::Rbf } else { NetKind::Mlp })>
-                            <option value="mlp" selected=move || kind.get() == NetKind::Mlp>"Multilayer perceptron"</option>
-                            <option value="rbf" selected=move || kind.get() == NetKind::Rbf>"Radial basis functions"</option>
+                        <select id="net-kind" on:change=move |ev| if let Ok(k) = event_target_value(&ev).parse() { kind.set(k) }>
+                            <option value=NetKind::Mlp.key() selected=move || kind.get() == NetKind::Mlp>{NetKind::Mlp.label()}</option>
+                            <option value=NetKind::Rbf.key() selected=move || kind.get() == NetKind::Rbf>{NetKind::Rbf.label()}</option>
                         </select>
                     </div>
                     <Show when=move || kind.get() == NetKind::Mlp>

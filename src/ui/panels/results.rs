@@ -135,8 +135,8 @@ pub fn ResultsPanel() -> impl IntoView {
                     </select>
                     <label for="results-scale">"Spectrum scale"</label>
                     <select id="results-scale" on:change=move |ev| scale.set(if event_target_value(&ev) == "linear" { Scale::Linear } else { Scale::Decibel })>
-                        <option value="db" selected=move || scale.get() == Scale::Decibel>"dB"</option>
-                        <option value="linear" selected=move || scale.get() == Scale::Linear>"Linear"</option>
+                        <option value="db" selected=move || scale.get() == Scale::Decibel>{Scale::Decibel.label()}</option>
+                        <option value="linear" selected=move || scale.get() == Scale::Linear>{Scale::Linear.label()}</option>
                     </select>
                     <button on:click=move |_| state.reference.set(state.simulation.get()) disabled=move || state.simulation.with(|s| s.is_none()) || state.data_imported.get()
                         title="Keep this run to overlay it on the next one (say payload 0 against 0.05)">"Keep as reference"</button>

@@ -29,18 +29,14 @@ struct Shown {
     split: usize,
 }
 
-#[derive(Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
-enum Prediction {
-    Osa,
-    Mpo,
-    /// k steps ahead, k = the "Horizon (samples)" field.
-    KStep,
-}
-
-impl crate::ui::components::fields::Kept for Prediction {
-    fn from_kept(json: &str) -> Option<Prediction> {
-        let all = [Prediction::Osa, Prediction::Mpo, Prediction::KStep];
-        crate::ui::components::fields::kept_option(&all, json)
+crate::engine::choice::choice! {
+    /// What the plots predict; the keys are the names the page's sessions
+    /// have always kept.
+    enum Prediction: "prediction" {
+        Mpo = "Mpo" => "Model predicted output (MPO)",
+        Osa = "Osa" => "One-step-ahead (OSA)",
+        /// k steps ahead, k = the "Horizon (samples)" field.
+        KStep = "KStep" => "k steps ahead",
     }
 }
 
@@ -237,10 +233,10 @@ pub fn ValidationPanel() -> impl IntoView {
                         </button>
                     }).collect_view()}
                     <label for="prediction-kind">"Prediction"</label>
-                    <select id="prediction-kind" on:change=move |ev| prediction.set(match event_target_value(&ev).as_str() { "osa" => Prediction::Osa, "k" => Prediction::KStep, _ => Prediction::Mpo })>
-                        <option value="mpo" selected=move || prediction.get() == Prediction::Mpo>"Model predicted output (MPO)"</option>
-                        <option value="osa" selected=move || prediction.get() == Prediction::Osa>"One-step-ahead (OSA)"</option>
-                        <option value="k" selected=move || prediction.get() == Prediction::KStep>"k steps ahead"</option>
+                    <select id="prediction-kind" on:change=move |ev| if let Ok(p) = event_target_value(&ev).parse() { prediction.set(p) }>
+                        <option value=Prediction::Mpo.key() selected=move || prediction.get() == Prediction::Mpo>{Prediction::Mpo.label()}</option>
+                        <option value=Prediction::Osa.key() selected=move || prediction.get() == Prediction::Osa>{Prediction::Osa.label()}</option>
+                        <option value=Prediction::KStep.key() selected=move || prediction.get() == Prediction::KStep>{Prediction::KStep.label()}</option>
                     </select>
                     {move || (prediction.get() == Prediction::KStep).then(|| view! { {field_of(horizon, "validation-horizon")} })}
                 </div>

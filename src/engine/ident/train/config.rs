@@ -11,139 +11,72 @@ use crate::engine::ident::narx::Activation;
 use crate::engine::ident::settings::{MLP_FIELDS, field};
 use crate::engine::model::Lags;
 
-/// Which optimiser [`MlpTrainer`] uses.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
-pub enum TrainerKind {
-    /// Levenberg–Marquardt with adaptive μ (the default; best for small nets).
-    #[default]
-    #[serde(rename = "lm")]
-    LevenbergMarquardt,
-    /// iRprop− (resilient backpropagation, full batch).
-    #[serde(rename = "rprop")]
-    Rprop,
-    /// Adam (full batch) with step `learning_rate`.
-    #[serde(rename = "adam")]
-    Adam,
+choice! {
+    /// Which optimiser [`MlpTrainer`] uses.
+    #[derive(Default)]
+    pub enum TrainerKind: "trainer" {
+        /// Levenberg–Marquardt with adaptive μ (the default; best for small nets).
+        #[default]
+        LevenbergMarquardt = "lm" | "levenberg-marquardt" | "levenbergmarquardt" | "trainlm"
+            => "Levenberg–Marquardt",
+        /// iRprop− (resilient backpropagation, full batch).
+        Rprop = "rprop" | "irprop" | "trainrp" => "iRprop−",
+        /// Adam (full batch) with step `learning_rate`.
+        Adam = "adam" => "Adam",
+    }
 }
 
-choice!(
-    TrainerKind,
-    "trainer",
-    "lm, rprop, adam",
-    [
-        (LevenbergMarquardt, "lm", "Levenberg–Marquardt"),
-        (Rprop, "rprop", "iRprop−"),
-        (Adam, "adam", "Adam")
-    ],
-    aliases [
-        ("levenberg-marquardt", LevenbergMarquardt),
-        ("levenbergmarquardt", LevenbergMarquardt),
-        ("trainlm", LevenbergMarquardt),
-        ("irprop", Rprop),
-        ("trainrp", Rprop)
-    ]
-);
-
-/// How [`MlpTrainer`] sets the first weights.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
-pub enum InitKind {
-    /// "Least-squares start" (the default): the network begins as the
-    /// least-squares ARX of the same lags, carried by hidden neuron 1 of each
-    /// layer in the near-linear region of its activation; the other neurons
-    /// start with seeded Nguyen–Widrow input weights and zero output weights,
-    /// free to learn what the linear model misses.
-    #[default]
-    #[serde(rename = "ls")]
-    LeastSquares,
-    /// Seeded Nguyen–Widrow weights for every neuron (MATLAB's `initnw`).
-    #[serde(rename = "random")]
-    Random,
+choice! {
+    /// How [`MlpTrainer`] sets the first weights.
+    #[derive(Default)]
+    pub enum InitKind: "initial weights" {
+        /// "Least-squares start" (the default): the network begins as the
+        /// least-squares ARX of the same lags, carried by hidden neuron 1 of each
+        /// layer in the near-linear region of its activation; the other neurons
+        /// start with seeded Nguyen–Widrow input weights and zero output weights,
+        /// free to learn what the linear model misses.
+        #[default]
+        LeastSquares = "ls" | "least-squares" | "leastsquares" => "Least-squares start",
+        /// Seeded Nguyen–Widrow weights for every neuron (MATLAB's `initnw`).
+        Random = "random" | "nguyen-widrow" | "initnw" => "Random (Nguyen–Widrow)",
+    }
 }
 
-choice!(
-    InitKind,
-    "initial weights",
-    "ls, random",
-    [
-        (LeastSquares, "ls", "Least-squares start"),
-        (Random, "random", "Random (Nguyen–Widrow)")
-    ],
-    aliases [
-        ("least-squares", LeastSquares),
-        ("leastsquares", LeastSquares),
-        ("nguyen-widrow", Random),
-        ("initnw", Random)
-    ]
-);
-
-/// Which validation error chooses the kept weights: within the free-run
-/// phase (best epoch, early stopping) and between the starts (the winner,
-/// the least-squares ARX of the training rows among them). The validation
-/// rows are the last `val_fraction` of the estimation part (the training
-/// rows when there are none); the test part is never seen.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
-pub enum Selection {
-    /// The one-step-ahead SSE of the validation rows.
-    #[serde(rename = "one-step")]
-    OneStep,
-    /// The free-run (model predicted output) SSE of the validation rows,
-    /// the network fed its own past outputs from the first estimation row
-    /// on, so the validation rows judge the end of a free run as long as
-    /// the estimation part (the default).
-    #[default]
-    #[serde(rename = "free-run")]
-    FreeRun,
+choice! {
+    /// Which validation error chooses the kept weights: within the free-run
+    /// phase (best epoch, early stopping) and between the starts (the winner,
+    /// the least-squares ARX of the training rows among them). The validation
+    /// rows are the last `val_fraction` of the estimation part (the training
+    /// rows when there are none); the test part is never seen.
+    #[derive(Default)]
+    pub enum Selection: "selection" {
+        /// The free-run (model predicted output) SSE of the validation rows,
+        /// the network fed its own past outputs from the first estimation row
+        /// on, so the validation rows judge the end of a free run as long as
+        /// the estimation part (the default).
+        #[default]
+        FreeRun = "free-run" | "freerun" | "mpo" => "Free-run validation error",
+        /// The one-step-ahead SSE of the validation rows.
+        OneStep = "one-step" | "onestep" | "osa" => "One-step validation error",
+    }
 }
 
-/// What the training minimises.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
-pub enum Training {
-    /// One-step-ahead (series-parallel) training only: the regressor holds
-    /// the measured past outputs (MATLAB's open-loop `narxnet`).
-    #[serde(rename = "one-step")]
-    OneStep,
-    /// One-step training, then fine-tuning on the free-run (output-error,
-    /// parallel) SSE of the training rows, with the recurrent Jacobian
-    /// (NNSYSID's `nnoe`; MATLAB's closed-loop `narxnet` retrained). The
-    /// default.
-    #[default]
-    #[serde(rename = "free-run")]
-    FreeRun,
+choice! {
+    /// What the training minimises.
+    #[derive(Default)]
+    pub enum Training: "training" {
+        /// One-step training, then fine-tuning on the free-run (output-error,
+        /// parallel) SSE of the training rows, with the recurrent Jacobian
+        /// (NNSYSID's `nnoe`; MATLAB's closed-loop `narxnet` retrained). The
+        /// default.
+        #[default]
+        FreeRun = "free-run" | "freerun" | "output-error" | "oe" | "parallel"
+            => "One-step, then free-run",
+        /// One-step-ahead (series-parallel) training only: the regressor holds
+        /// the measured past outputs (MATLAB's open-loop `narxnet`).
+        OneStep = "one-step" | "onestep" | "series-parallel" => "One-step only",
+    }
 }
-
-choice!(
-    Training,
-    "training",
-    "free-run, one-step",
-    [
-        (FreeRun, "free-run", "One-step, then free-run"),
-        (OneStep, "one-step", "One-step only")
-    ],
-    aliases [
-        ("freerun", FreeRun),
-        ("output-error", FreeRun),
-        ("oe", FreeRun),
-        ("parallel", FreeRun),
-        ("onestep", OneStep),
-        ("series-parallel", OneStep)
-    ]
-);
-
-choice!(
-    Selection,
-    "selection",
-    "free-run, one-step",
-    [
-        (OneStep, "one-step", "One-step validation error"),
-        (FreeRun, "free-run", "Free-run validation error")
-    ],
-    aliases [
-        ("freerun", FreeRun),
-        ("mpo", FreeRun),
-        ("onestep", OneStep),
-        ("osa", OneStep)
-    ]
-);
 
 /// Why training stopped.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
