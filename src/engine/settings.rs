@@ -191,6 +191,41 @@ pub fn find(table: &'static [Setting], key: &str) -> Option<&'static Setting> {
     table.iter().find(|s| s.key == key)
 }
 
+/// The row `key` of `table`, for code that names a known key.
+///
+/// # Panics
+/// If `key` is not in `table` (a typo in the engine, not user input).
+pub fn field(table: &'static [Setting], key: &str) -> &'static Setting {
+    find(table, key).unwrap_or_else(|| panic!("no setting '{key}'"))
+}
+
+/// The text of `key` parsed by its row of `table`, or the row's default
+/// when `text(key)` is `None`; an error is pushed onto `errors`.
+pub fn value(
+    table: &'static [Setting],
+    key: &str,
+    text: &dyn Fn(&str) -> Option<String>,
+    errors: &mut Vec<SettingError>,
+) -> f64 {
+    let s = field(table, key);
+    match text(key) {
+        None => s.default,
+        Some(t) => s.parse(&t).unwrap_or_else(|e| {
+            errors.push(e);
+            s.default
+        }),
+    }
+}
+
+/// `errors` empty: `Ok(v)`; else every refusal.
+pub fn collect<T>(v: T, errors: Vec<SettingError>) -> Result<T, Vec<SettingError>> {
+    if errors.is_empty() {
+        Ok(v)
+    } else {
+        Err(errors)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -13,7 +13,8 @@
 
 use std::process::Command;
 
-use flexarm::engine::control::CONTROL_FIELDS;
+use flexarm::engine::control::forms::control_from_text;
+use flexarm::engine::control::{CONTROL_FIELDS, ControlConfig};
 use flexarm::engine::ga::ArxGaConfig;
 use flexarm::engine::ga::forms::ga_from_text;
 use flexarm::engine::ga::settings::{BOUNDS, GA_FIELDS};
@@ -155,12 +156,18 @@ fn controller_settings_parse_alike_on_the_page_and_the_command_line() {
             continue;
         }
         for (text, valid) in edges(s) {
-            // Page side: the Control section's fields are NumberSetting::of
-            // this row, whose check is Setting::parse.
-            let page = s.parse(&text);
+            // Blank is the optional shaper frequency's analytic default on
+            // both sides (the page's empty field, the CLI's empty option).
+            let valid = valid || (s.key == "shaper-frequency" && text.trim().is_empty());
+            // Page side: the Control section reads its fields (each
+            // NumberSetting::of this row) through the engine's form.
+            let given = |k: &str| (k == s.key).then(|| text.clone());
+            let page = control_from_text(&given, &ControlConfig::default());
             assert_eq!(page.is_ok(), valid, "{} = {text:?}: {page:?}", s.key);
             if let Err(e) = &page {
-                assert_eq!(e.message, wording(s, &text));
+                assert_eq!(e.len(), 1, "{} = {text:?}", s.key);
+                assert_eq!(e[0].message, wording(s, &text));
+                assert_eq!(s.parse(&text).unwrap_err().message, e[0].message);
             }
             let args = vec![
                 "control".to_string(),

@@ -15,9 +15,9 @@
 //! A diverging loop is an error (exit 2) naming the gains.
 
 use crate::args::{ArmArgs, ExcitationArgs, SimArgs};
+use flexarm::engine::control::forms::control_from_text;
 use flexarm::engine::control::{
-    ControlConfig, ControlField, EndFeedback, ReferenceKind, ShaperKind, control_field,
-    run_closed_loop,
+    ControlConfig, EndFeedback, ReferenceKind, ShaperKind, control_field, run_closed_loop,
 };
 use std::io::Write;
 
@@ -118,14 +118,6 @@ pub struct ControllerArgs {
     pub settle_window: Option<String>,
 }
 
-/// A number option in its field's range, in the one wording of
-/// `engine::settings`: "--kd: kd (N·m·s/rad) must be a number in -1000..=1000, got 'abc'".
-fn number(key: &str, text: &Option<String>) -> Result<Option<f64>, String> {
-    let Some(t) = text else { return Ok(None) };
-    let f: &ControlField = control_field(key).expect("known key");
-    f.parse(t).map(Some).map_err(|e| format!("--{key}: {e}"))
-}
-
 fn choice<T: std::str::FromStr>(key: &str, text: &Option<String>) -> Result<Option<T>, String>
 where
     T::Err: std::fmt::Display,
@@ -136,7 +128,28 @@ where
 }
 
 impl ControllerArgs {
-    /// The controller configuration (range checks per option).
+    /// The option called `key`, one of the form's keys
+    /// ([`flexarm::engine::control::forms::FORM_KEYS`]).
+    fn text(&self, key: &str) -> Option<String> {
+        match key {
+            "kp" => &self.kp,
+            "kd" => &self.kd,
+            "target" => &self.target,
+            "move-time" => &self.move_time,
+            "control-period" => &self.control_period,
+            "torque-limit" => &self.torque_limit,
+            "shaper-frequency" => &self.shaper_frequency,
+            "shaper-damping" => &self.shaper_damping,
+            "end-gain" => &self.end_gain,
+            "settle-window" => &self.settle_window,
+            _ => unreachable!("no controller option --{key}"),
+        }
+        .clone()
+    }
+
+    /// The controller configuration, read by the engine's form (as the
+    /// page's Control section reads its fields), every refusal in the
+    /// one wording with its `--key: ` prefix.
     pub fn config(&self) -> Result<ControlConfig, String> {
         if let Some(c) = &self.controller
             && !c.trim().eq_ignore_ascii_case("pd")
@@ -146,48 +159,32 @@ impl ControllerArgs {
                 c.trim()
             ));
         }
-        let d = ControlConfig::default();
         let mut errors = Vec::new();
-        let mut num = |key: &str, text: &Option<String>, default: f64| {
-            number(key, text)
-                .unwrap_or_else(|e| {
-                    errors.push(e);
-                    None
-                })
-                .unwrap_or(default)
-        };
-        let mut cfg = ControlConfig {
-            kp: num("kp", &self.kp, d.kp),
-            kd: num("kd", &self.kd, d.kd),
-            target: num("target", &self.target, d.target),
-            move_time: num("move-time", &self.move_time, d.move_time),
-            control_period: num("control-period", &self.control_period, d.control_period),
-            torque_limit: num("torque-limit", &self.torque_limit, d.torque_limit),
-            shaper_damping: num("shaper-damping", &self.shaper_damping, d.shaper_damping),
-            end_gain: num("end-gain", &self.end_gain, d.end_gain),
-            settle_window: num("settle-window", &self.settle_window, d.settle_window),
-            ..d
-        };
-        match number("shaper-frequency", &self.shaper_frequency) {
-            Ok(f) => cfg.shaper_frequency = f,
-            Err(e) => errors.push(e),
-        }
+        let mut base = ControlConfig::default();
         match choice::<ReferenceKind>("reference", &self.reference) {
-            Ok(v) => cfg.reference = v.unwrap_or(cfg.reference),
+            Ok(v) => base.reference = v.unwrap_or(base.reference),
             Err(e) => errors.push(e),
         }
         match choice::<ShaperKind>("shaper", &self.shaper) {
-            Ok(v) => cfg.shaper = v.unwrap_or(cfg.shaper),
+            Ok(v) => base.shaper = v.unwrap_or(base.shaper),
             Err(e) => errors.push(e),
         }
         match choice::<EndFeedback>("end-feedback", &self.end_feedback) {
-            Ok(v) => cfg.end_feedback = v.unwrap_or(cfg.end_feedback),
+            Ok(v) => base.end_feedback = v.unwrap_or(base.end_feedback),
             Err(e) => errors.push(e),
         }
-        if errors.is_empty() {
-            Ok(cfg)
-        } else {
-            Err(errors.join("\n"))
+        // The numbers' refusals first, in form order, then the choices'.
+        match control_from_text(&|k| self.text(k), &base) {
+            Ok(cfg) if errors.is_empty() => Ok(cfg),
+            Ok(_) => Err(errors.join("\n")),
+            Err(numbers) => {
+                let mut lines: Vec<String> = numbers
+                    .iter()
+                    .map(|e| format!("--{}: {}", e.key, e.message))
+                    .collect();
+                lines.extend(errors);
+                Err(lines.join("\n"))
+            }
         }
     }
 }

@@ -45,6 +45,7 @@
 
 mod closed_loop;
 mod figures;
+pub mod forms;
 mod modes;
 mod reference;
 

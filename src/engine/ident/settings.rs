@@ -17,7 +17,8 @@
 use crate::engine::ident::mlp::MAX_HIDDEN_LAYERS;
 use crate::engine::ident::narx::MAX_WIDTH;
 use crate::engine::model::Lags;
-use crate::engine::settings::{Setting, SettingError, find, row};
+use crate::engine::settings::{Setting, SettingError, row};
+pub use crate::engine::settings::{collect, field, value};
 
 /// Largest `ny`, `nu` and `delay`, samples.
 pub const MAX_LAG: usize = 100;
@@ -227,41 +228,6 @@ pub const RBF_FIELDS: &[Setting] = &[
     ),
     NETWORK_SEED,
 ];
-
-/// The row `key` of `table`, for code that names a known key.
-///
-/// # Panics
-/// If `key` is not in `table` (a typo in the engine, not user input).
-pub fn field(table: &'static [Setting], key: &str) -> &'static Setting {
-    find(table, key).unwrap_or_else(|| panic!("no setting '{key}'"))
-}
-
-/// The text of `key` parsed by its row of `table`, or the row's default
-/// when `text(key)` is `None`; an error is pushed onto `errors`.
-pub fn value(
-    table: &'static [Setting],
-    key: &str,
-    text: &dyn Fn(&str) -> Option<String>,
-    errors: &mut Vec<SettingError>,
-) -> f64 {
-    let s = field(table, key);
-    match text(key) {
-        None => s.default,
-        Some(t) => s.parse(&t).unwrap_or_else(|e| {
-            errors.push(e);
-            s.default
-        }),
-    }
-}
-
-/// `errors` empty: `Ok(v)`; else every refusal.
-pub fn collect<T>(v: T, errors: Vec<SettingError>) -> Result<T, Vec<SettingError>> {
-    if errors.is_empty() {
-        Ok(v)
-    } else {
-        Err(errors)
-    }
-}
 
 /// The lags of `ny`, `nu`, `delay` (a missing one its default), with the
 /// cross-field limit `ny + nu ≥ 1` reported on `nu`.

@@ -10,11 +10,13 @@ use std::sync::Arc;
 
 use leptos::prelude::*;
 
+use crate::engine::control::forms::{FORM_KEYS, control_from_text};
 use crate::engine::control::{
     ClosedLoop, ControlConfig, ControlError, ControlRun, EndFeedback, Figures, ReferenceKind,
     ShaperKind, control_field,
 };
 use crate::engine::data::DataSet;
+use crate::engine::settings::refusal;
 use crate::ui::browser;
 use crate::ui::chart::Chart;
 use crate::ui::components::charts::decimated;
@@ -22,17 +24,6 @@ use crate::ui::components::fields::{NumberSetting, field_of, keep_choice};
 use crate::ui::plot::{Line, LinePlot, PALETTE};
 use crate::ui::slices::run_in_slices;
 use crate::ui::state::AppState;
-
-/// A setting of [`crate::engine::control::CONTROL_FIELDS`] with its default,
-/// kept as `control.<key>`.
-fn setting(state: AppState, key: &str) -> NumberSetting {
-    unkept_setting(key).kept(state, format!("control.{key}"))
-}
-
-fn unkept_setting(key: &str) -> NumberSetting {
-    let f = control_field(key).expect("known key");
-    NumberSetting::of(f)
-}
 
 /// One run with the label it is shown under.
 #[derive(Clone, Debug)]
@@ -141,19 +132,28 @@ fn figure_rows() -> Vec<(&'static str, FigureCell)> {
 #[component]
 pub fn ControlPanel() -> impl IntoView {
     let state = expect_context::<AppState>();
-    let kp = setting(state, "kp");
-    let kd = setting(state, "kd");
-    let target = setting(state, "target");
-    let move_time = setting(state, "move-time");
-    let period = setting(state, "control-period");
-    let limit = setting(state, "torque-limit");
-    let mut shaper_freq = unkept_setting("shaper-frequency");
-    shaper_freq.optional = true;
-    shaper_freq.text.set(String::new()); // empty = analytic default
-    let shaper_freq = shaper_freq.kept(state, "control.shaper-frequency");
-    let shaper_damping = setting(state, "shaper-damping");
-    let end_gain = setting(state, "end-gain");
-    let settle = setting(state, "settle-window");
+    // The form's numbers, in the engine form's order (FORM_KEYS); the
+    // shaper frequency is optional: empty = the analytic default.
+    let fields = FORM_KEYS.map(|key| {
+        let mut s = NumberSetting::of(control_field(key).expect("a row of CONTROL_FIELDS"));
+        if key == "shaper-frequency" {
+            s.optional = true;
+            s.text.set(String::new());
+        }
+        s.kept(state, format!("control.{key}"))
+    });
+    let [
+        kp,
+        kd,
+        target,
+        move_time,
+        period,
+        limit,
+        shaper_freq,
+        shaper_damping,
+        end_gain,
+        settle,
+    ] = fields;
     let reference = RwSignal::new(ReferenceKind::Smooth);
     keep_choice(state, "control.reference", reference);
     let shaper = RwSignal::new(ShaperKind::None);
@@ -169,31 +169,19 @@ pub fn ControlPanel() -> impl IntoView {
     let running = RwSignal::new(false);
     let run_generation = StoredValue::new(0u64);
 
+    // The configuration as `flexarm control` reads its options: one form.
     let config = move || -> Result<ControlConfig, String> {
-        let freq_text = shaper_freq.text.get();
-        let shaper_frequency = if freq_text.trim().is_empty() {
-            None
-        } else {
-            Some(shaper_freq.value()?)
-        };
-        let cfg = ControlConfig {
-            kp: kp.value()?,
-            kd: kd.value()?,
+        let base = ControlConfig {
             reference: reference.get(),
-            target: target.value()?,
-            move_time: move_time.value()?,
-            control_period: period.value()?,
-            torque_limit: limit.value()?,
             shaper: shaper.get(),
-            shaper_frequency,
-            shaper_damping: shaper_damping.value()?,
             end_feedback: end_feedback.get(),
-            end_gain: end_gain.value()?,
-            sample_period: None,
-            settle_window: settle.value()?,
+            ..ControlConfig::default()
         };
-        cfg.validate().map_err(|e| e.to_string())?;
-        Ok(cfg)
+        let text = |key: &str| {
+            let i = FORM_KEYS.iter().position(|k| *k == key)?;
+            Some(fields[i].text.get())
+        };
+        control_from_text(&text, &base).map_err(|e| refusal(&e))
     };
     let setup_ok = move || state.setup.with(|s| s.is_ok());
     let ready = move || config().is_ok() && setup_ok();
