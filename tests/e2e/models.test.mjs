@@ -163,6 +163,25 @@ test("Run GA: the progress bar reaches its maximum and the curve is drawn", asyn
   await context.close();
 });
 
+test("the Control section runs with the typed gains and refuses one out of range beside its field", async () => {
+  const { context, page, watch } = await openPage();
+  await page.getByRole("tab", { name: "Control" }).click();
+  const run = page.getByRole("button", { name: "Run controller" });
+  const kp = page.getByLabel(/^Kp/);
+  await kp.fill("-1");
+  const field = kp.locator("xpath=ancestor::div[contains(@class,'field')][1]");
+  assert.match(await field.textContent(), /kp \(N·m\/rad\) must be a number in 0\.\.=10000, got '-1'/);
+  assert.equal(await run.isDisabled(), true, "a refused Kp blocks the run");
+  await kp.fill("12");
+  await page.getByLabel(/^Kd/).fill("0.5");
+  await run.click();
+  await page.getByText(/^Ran .* in \d+ ms/).waitFor();
+  // The design is labelled with the gains it ran with.
+  assert.match(await page.getByRole("table", { name: "Controller figures" }).textContent(), /PD 12\/0\.5/);
+  assert.deepEqual(watch.errors, []);
+  await context.close();
+});
+
 test("the Control section runs a PD move, draws it and overlays a shaped design", async () => {
   const { context, page, watch } = await openPage();
   await page.getByRole("tab", { name: "Control" }).click();

@@ -411,24 +411,6 @@ fn sample_models() -> Vec<AnyModel> {
     ]
 }
 
-/// Bit-exact JSON round trip. serde_json parses floats exactly only with its
-/// `float_roundtrip` feature (without it, about one 17-digit weight in ten
-/// comes back 1 ULP off: measured). Ignored until Cargo.toml enables it;
-/// [`model_file_round_trip_is_within_one_ulp`] holds meanwhile.
-#[test]
-fn model_file_round_trip_is_exact() {
-    round_trip(0);
-}
-
-#[test]
-fn model_file_round_trip_is_within_one_ulp() {
-    round_trip(1);
-}
-
-fn ulps(a: f64, b: f64) -> u64 {
-    (a.to_bits() as i64).abs_diff(b.to_bits() as i64)
-}
-
 fn all_numbers(m: &AnyModel) -> Vec<f64> {
     match m {
         AnyModel::Mlp(m) => {
@@ -454,8 +436,12 @@ fn all_numbers(m: &AnyModel) -> Vec<f64> {
     }
 }
 
-/// Round trip with every number within `max_ulps`; with 0 the files must be equal.
-fn round_trip(max_ulps: u64) {
+/// Bit-exact JSON round trip of every kind of model file: every number
+/// comes back with its bits (serde_json's `float_roundtrip` feature, which
+/// Cargo.toml enables: without it about one 17-digit weight in ten came back
+/// 1 ULP off), the files are equal and so are their predictions.
+#[test]
+fn model_file_round_trip_is_exact() {
     for model in sample_models() {
         let file = ModelFile::new(
             model,
@@ -491,8 +477,9 @@ fn round_trip(max_ulps: u64) {
         let (a, b) = (all_numbers(&file.model), all_numbers(&back.model));
         assert_eq!(a.len(), b.len());
         for (x, y) in a.iter().zip(&b) {
-            assert!(
-                ulps(*x, *y) <= max_ulps,
+            assert_eq!(
+                x.to_bits(),
+                y.to_bits(),
                 "{}: {x} came back as {y}",
                 file.model.kind()
             );
@@ -500,14 +487,12 @@ fn round_trip(max_ulps: u64) {
         assert_eq!(back.meta, file.meta);
         assert_eq!(back.model.lags(), file.model.lags());
         assert_eq!(back.model.kind(), file.model.kind());
-        if max_ulps == 0 {
-            assert_eq!(back, file, "{}", file.model.kind());
-            let (yp, up) = ([0.1, -0.2, 0.3], [0.4, -0.5, 0.6]);
-            assert_eq!(
-                back.model.predict(&yp, &up).to_bits(),
-                file.model.predict(&yp, &up).to_bits()
-            );
-        }
+        assert_eq!(back, file, "{}", file.model.kind());
+        let (yp, up) = ([0.1, -0.2, 0.3], [0.4, -0.5, 0.6]);
+        assert_eq!(
+            back.model.predict(&yp, &up).to_bits(),
+            file.model.predict(&yp, &up).to_bits()
+        );
     }
 }
 
