@@ -90,3 +90,33 @@ for (const [pass, pick] of [
     await context.close();
   });
 }
+
+// Every option of every select fits its select: a clipped option text
+// ("Coefficients (classic, whi") hides what the choice is. Measured with
+// the select's own font, less its padding and the arrow's room.
+test("every select is wide enough for the text of each of its options", async () => {
+  const { context, page, watch } = await openPage();
+  const clipped = [];
+  let options = 0;
+  for (const tab of TABS) {
+    await page.getByRole("tab", { name: tab }).click();
+    const found = await page.evaluate(() => {
+      const ctx = document.createElement("canvas").getContext("2d");
+      const shown = [...document.querySelectorAll("section.panel select")].filter((s) => s.offsetParent !== null);
+      return shown.flatMap((s) => {
+        const cs = getComputedStyle(s);
+        ctx.font = `${cs.fontWeight} ${cs.fontSize} ${cs.fontFamily}`;
+        const room = s.clientWidth - parseFloat(cs.paddingLeft) - parseFloat(cs.paddingRight) - 20;
+        return [...s.options].map((o) => ({ id: s.id, text: o.text, width: ctx.measureText(o.text).width, room }));
+      });
+    });
+    options += found.length;
+    for (const o of found.filter((o) => o.width > o.room)) {
+      clipped.push(`${tab} ${o.id}: "${o.text}" needs ${o.width.toFixed(0)} px, has ${o.room.toFixed(0)}`);
+    }
+  }
+  assert.ok(options > 40, `${options} options measured`);
+  assert.deepEqual(clipped, []);
+  assert.deepEqual(watch.errors, []);
+  await context.close();
+});

@@ -154,7 +154,7 @@ pub fn GaPanel() -> impl IntoView {
                 </fieldset>
                 <fieldset>
                     <legend>"Fitness and search space"</legend>
-                    <div class="field">
+                    <div class="field stacked">
                         <label for="ga-coding">"Coding"</label>
                         <select id="ga-coding" prop:value=move || coding.get().to_string() on:change=move |ev| {
                             if let Ok(c) = event_target_value(&ev).parse::<Coding>() {
@@ -166,7 +166,7 @@ pub fn GaPanel() -> impl IntoView {
                             <option value=Coding::Coefficients.key()>{Coding::Coefficients.label()}</option>
                         </select>
                     </div>
-                    <div class="field">
+                    <div class="field stacked">
                         <label for="ga-fitness">"Fitness"</label>
                         <select id="ga-fitness" prop:value=move || fitness.get().to_string() on:change=move |ev| { if let Ok(f) = event_target_value(&ev).parse::<Fitness>() { fitness.set(f) } }>
                             <option value=Fitness::Mpo.key()>{Fitness::Mpo.label()}</option>

@@ -240,7 +240,7 @@ pub fn NnPanel() -> impl IntoView {
                                 }).collect_view()}
                             </select>
                         </div>
-                        <div class="field">
+                        <div class="field stacked">
                             <label for="init">"Initial weights"</label>
                             <select id="init" on:change=move |ev| { if let Ok(k) = event_target_value(&ev).parse::<InitKind>() { init.set(k) } }>
                                 <option value=InitKind::LeastSquares.key() selected=move || init.get() == InitKind::LeastSquares>{InitKind::LeastSquares.label()}</option>
