@@ -7,6 +7,7 @@
 //! - ga: operators, convergence, ARX fitting against least squares
 //! - ga_models: pole coding oracles, stability, default-data and measured-arm figures
 //! - inputs: no panic from any user, URL or file text (property tests)
+//! - choices: every choice enum: its keys, JSON form, aliases and labels
 //! - control: closed-loop PD, input shaping, saturation
 //! - settings: every setting's edges parse alike on the page and the CLI, in one wording
 //! - identification: LS ARX and MLP free runs on the default FD data
@@ -14,6 +15,8 @@
 //! - calibration: Monte Carlo of the validation verdict's false-rejection rate and power, LS coefficient standard errors
 #[path = "integration/calibration.rs"]
 mod calibration;
+#[path = "integration/choices.rs"]
+mod choices;
 #[path = "integration/control.rs"]
 mod control;
 #[path = "integration/fd.rs"]
