@@ -9,7 +9,8 @@
 //! MLP and RBF: `MLP_FIELDS`, `NEURONS`, `RBF_FIELDS`; GA:
 //! `ga::settings::GA_FIELDS`, `BOUNDS`; the data options: `DATA_FIELDS`), by
 //! the engine's `*_from_text` (the one reader of that text) and by
-//! `flexarm identify`.
+//! `flexarm identify`; and the sweep's counts (`sweep::SWEEP_FIELDS`), by
+//! `SweepPlan::new` and `flexarm sweep`.
 
 use std::process::Command;
 
@@ -26,6 +27,7 @@ use flexarm::engine::ident::{MlpConfig, RbfConfig};
 use flexarm::engine::params::{FIELDS, Setup};
 use flexarm::engine::settings::{Setting, SettingError, num};
 use flexarm::engine::signal::ExcitationKind;
+use flexarm::engine::sweep::{SWEEP_FIELDS, SweepPlan, SweepText};
 
 /// Texts at and beyond the edges of `s`, with whether they are valid.
 fn edges(s: &Setting) -> Vec<(String, bool)> {
@@ -318,4 +320,59 @@ fn identification_settings_parse_alike_on_the_page_and_the_command_line() {
         }
     }
     assert!(cases > 30 * 9, "{cases}");
+}
+
+#[test]
+fn sweep_settings_parse_alike_on_the_page_and_the_command_line() {
+    let base = Setup::default();
+    for s in SWEEP_FIELDS {
+        for (text, valid) in edges(s) {
+            // An empty count of modes is its default on both sides.
+            let valid = valid || (s.key == "modes" && text.trim().is_empty());
+            // Page side: the Sweep section's memo calls SweepPlan::new with
+            // its fields' text; short runs keep a wide sweep cheap.
+            let mut sweep = SweepText {
+                param: "payload".into(),
+                from: "0".into(),
+                to: "0.1".into(),
+                steps: "3".into(),
+                modes: String::new(),
+            };
+            match s.key {
+                "steps" => sweep.steps = text.clone(),
+                "modes" => sweep.modes = text.clone(),
+                key => panic!("a sweep row the test does not set: {key}"),
+            }
+            let mut short = base;
+            short.sim.duration = 0.05;
+            let page = SweepPlan::new(&short, &sweep);
+            let own: Vec<_> = page
+                .as_ref()
+                .err()
+                .map(|es| es.iter().filter(|e| e.key == s.key).cloned().collect())
+                .unwrap_or_default();
+            if valid {
+                assert!(own.is_empty(), "{} = {text:?} refused: {own:?}", s.key);
+            } else {
+                assert_eq!(own.len(), 1, "{} = {text:?}", s.key);
+                assert_eq!(own[0].message, wording(s, &text), "{} = {text:?}", s.key);
+            }
+            let args = vec![
+                "sweep".to_string(),
+                "--duration=0.05".into(),
+                "--out".into(),
+                "/dev/null".into(),
+                "--param=payload".into(),
+                "--from=0".into(),
+                "--to=0.1".into(),
+                format!("--steps={}", sweep.steps),
+                format!("--modes={}", sweep.modes),
+            ];
+            let (ok, stderr) = flexarm(&args);
+            assert_eq!(ok, page.is_ok(), "{args:?}: {stderr}");
+            if let Err(errors) = &page {
+                assert_eq!(stderr, cli_stderr(errors), "{args:?}");
+            }
+        }
+    }
 }

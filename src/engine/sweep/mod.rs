@@ -21,6 +21,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::engine::arm::{FdError, FdSolver, natural_frequencies};
 use crate::engine::params::{self, FieldError, FieldSpec, Setup};
+use crate::engine::settings::{Setting, field, row};
 use crate::engine::signal::excitation::{DEFAULT_AMPLITUDE, DEFAULT_SEED};
 use crate::engine::signal::{Excitation, ExcitationKind};
 
@@ -33,6 +34,38 @@ pub const MAX_SWEEP_MODES: usize = 10;
 /// sample period resolves (mode 4 of the default arm, 102.6 Hz, is above
 /// its 70 Hz anti-alias cutoff).
 pub const DEFAULT_SWEEP_MODES: usize = 3;
+/// The sweep's own counts (the range's rows are the swept parameter's own,
+/// relabelled "From" and "To"): what the page's fields and `flexarm sweep`'s
+/// options are checked against, in the one wording of `engine::settings`.
+/// An empty `modes` is its default.
+pub const SWEEP_FIELDS: &[Setting] = &[
+    row(
+        "steps",
+        "Steps",
+        "",
+        MIN_STEPS as f64,
+        MAX_STEPS as f64,
+        true,
+        6.0,
+        "number of evenly spaced values, both ends included",
+    ),
+    row(
+        "modes",
+        "Modes",
+        "",
+        1.0,
+        MAX_SWEEP_MODES as f64,
+        true,
+        DEFAULT_SWEEP_MODES as f64,
+        "modes per value",
+    ),
+];
+
+/// The row `key` of [`SWEEP_FIELDS`].
+pub fn sweep_field(key: &str) -> &'static Setting {
+    field(SWEEP_FIELDS, key)
+}
+
 /// Most FD point updates (segments × steps) of a whole sweep: the cost of
 /// the longest single run the form allows ([`params::MAX_POINT_UPDATES`]).
 pub const MAX_SWEEP_POINT_UPDATES: f64 = params::MAX_POINT_UPDATES;
@@ -122,18 +155,6 @@ pub struct SweepPlan {
     pub modes: usize,
 }
 
-/// `what` (e.g. "steps") as a whole number in `min..=max`.
-fn parse_count(key: &'static str, text: &str, min: usize, max: usize) -> Result<usize, FieldError> {
-    let t = text.trim();
-    match t.parse::<usize>() {
-        Ok(n) if (min..=max).contains(&n) => Ok(n),
-        _ => Err(FieldError {
-            key,
-            message: format!("{key} must be a whole number in {min}..={max}, got '{t}'"),
-        }),
-    }
-}
-
 impl SweepPlan {
     /// Checks a sweep of `base` (already validated) before anything runs.
     /// Errors carry the key of the setting to fix: `param`, `from`, `to`,
@@ -157,15 +178,12 @@ impl SweepPlan {
             .map_err(|e| errors.push(e))
             .ok();
         let to = bound("to", "To", &text.to).map_err(|e| errors.push(e)).ok();
-        let steps = parse_count("steps", &text.steps, MIN_STEPS, MAX_STEPS)
-            .map_err(|e| errors.push(e))
-            .ok();
+        let count = |key, t: &str| sweep_field(key).parse(t).map(|v| v as usize);
+        let steps = count("steps", &text.steps).map_err(|e| errors.push(e)).ok();
         let modes = if text.modes.trim().is_empty() {
             Some(DEFAULT_SWEEP_MODES)
         } else {
-            parse_count("modes", &text.modes, 1, MAX_SWEEP_MODES)
-                .map_err(|e| errors.push(e))
-                .ok()
+            count("modes", &text.modes).map_err(|e| errors.push(e)).ok()
         };
         if let (Some(a), Some(b)) = (from, to)
             && b <= a

@@ -17,7 +17,7 @@ use leptos::prelude::*;
 
 use crate::engine::params::FieldError;
 use crate::engine::sweep::{
-    DEFAULT_SWEEP_MODES, SweepParam, SweepPlan, SweepPoint, SweepResult, SweepText,
+    DEFAULT_SWEEP_MODES, SweepParam, SweepPlan, SweepPoint, SweepResult, SweepText, sweep_field,
 };
 use crate::ui::browser;
 use crate::ui::chart::Chart;
@@ -217,7 +217,7 @@ fn problem(plan: Checked, key: &str) -> Option<String> {
 #[component]
 fn SweepField(
     key: &'static str,
-    name: &'static str,
+    name: String,
     #[prop(optional)] unit: bool,
     text: RwSignal<String>,
     plan: Checked,
@@ -230,7 +230,7 @@ fn SweepField(
             <label for=id.clone()>{move || if unit {
                 format!("{name} ({})", SweepParam::parse(&param.get()).unwrap_or_default().spec().unit)
             } else {
-                name.to_string()
+                name.clone()
             }}</label>
             <input type="text" id=id inputmode="decimal" autocomplete="off" spellcheck="false"
                 prop:value=move || text.get()
@@ -327,6 +327,8 @@ pub fn SweepPanel() -> impl IntoView {
         t
     });
     let [param_text, from, to, steps, modes] = texts;
+    let modes_row = sweep_field("modes");
+    let modes_label = format!("{} (empty: {})", modes_row.label, modes_row.default_text());
     let auto = sweep_pool::default_workers();
     let workers = NumberSetting {
         text: RwSignal::new(String::new()),
@@ -398,10 +400,10 @@ pub fn SweepPanel() -> impl IntoView {
                             }).collect_view()}
                         </select>
                     </div>
-                    <SweepField key="from" name="From" unit=true text=from plan=plan param=param_text/>
-                    <SweepField key="to" name="To" unit=true text=to plan=plan param=param_text/>
-                    <SweepField key="steps" name="Steps" text=steps plan=plan param=param_text/>
-                    <SweepField key="modes" name="Modes (empty: 3)" text=modes plan=plan param=param_text/>
+                    <SweepField key="from" name="From".to_string() unit=true text=from plan=plan param=param_text/>
+                    <SweepField key="to" name="To".to_string() unit=true text=to plan=plan param=param_text/>
+                    <SweepField key="steps" name=sweep_field("steps").label.to_string() text=steps plan=plan param=param_text/>
+                    <SweepField key="modes" name=modes_label text=modes plan=plan param=param_text/>
                     {field_of(workers, "sweep-workers")}
                     <p class="muted">{format!("Workers empty: {auto} (one per core, at most {MAX_WORKERS}).")}</p>
                     <p class="error">{move || problem(plan, "form")}</p>
