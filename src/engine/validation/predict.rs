@@ -22,6 +22,7 @@
 //! but those two small lag buffers.
 
 use crate::engine::model::Predictor;
+use crate::engine::settings::{Setting, row};
 
 /// A free-run prediction is "diverged" once `|ŷ|` exceeds this many times the
 /// largest `|y|` of the measured record (or of 1.0 when `y` is all zero).
@@ -111,6 +112,18 @@ pub fn model_predicted_into(
     }
     diverged_at
 }
+
+/// The horizon `k` of [`k_step_ahead`] as the Validation section sets it.
+pub const HORIZON: Setting = row(
+    "horizon",
+    "Horizon",
+    "samples",
+    1.0,
+    1000.0,
+    true,
+    10.0,
+    "steps ahead of the k-step prediction",
+);
 
 /// k-steps-ahead prediction: `ŷ(t)` from the measured outputs up to
 /// `o = max(t - k, lags.start() - 1)` and the model's own outputs after

@@ -248,6 +248,17 @@ impl NumberSetting {
         )
     }
 
+    /// An optional setting of an engine table: empty at first, and empty
+    /// means the caller's default.
+    pub fn optional(spec: &Setting) -> Self {
+        let s = Self {
+            optional: true,
+            ..Self::of(spec)
+        };
+        s.text.set(String::new());
+        s
+    }
+
     /// This setting as an engine [`Setting`]: its text is parsed by the
     /// same code, with the same wording, as every CLI option.
     pub fn spec(&self) -> Setting {

@@ -135,11 +135,12 @@ pub fn ControlPanel() -> impl IntoView {
     // The form's numbers, in the engine form's order (FORM_KEYS); the
     // shaper frequency is optional: empty = the analytic default.
     let fields = FORM_KEYS.map(|key| {
-        let mut s = NumberSetting::of(control_field(key).expect("a row of CONTROL_FIELDS"));
-        if key == "shaper-frequency" {
-            s.optional = true;
-            s.text.set(String::new());
-        }
+        let row = control_field(key).expect("a row of CONTROL_FIELDS");
+        let s = if key == "shaper-frequency" {
+            NumberSetting::optional(row)
+        } else {
+            NumberSetting::of(row)
+        };
         s.kept(state, format!("control.{key}"))
     });
     let [

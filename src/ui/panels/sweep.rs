@@ -330,16 +330,7 @@ pub fn SweepPanel() -> impl IntoView {
     let modes_row = sweep_field("modes");
     let modes_label = format!("{} (empty: {})", modes_row.label, modes_row.default_text());
     let auto = sweep_pool::default_workers();
-    let workers = NumberSetting {
-        text: RwSignal::new(String::new()),
-        label: "Workers",
-        unit: "",
-        min: 1.0,
-        max: MAX_WORKERS as f64,
-        integer: true,
-        optional: true,
-    }
-    .kept(state, "sweep.workers");
+    let workers = NumberSetting::optional(&sweep_pool::WORKERS).kept(state, "sweep.workers");
     let plan: Checked = Memo::new(move |_| {
         let Ok(setup) = state.setup.get() else {
             return Err(vec![FieldError {

@@ -11,6 +11,7 @@ use crate::engine::data::signal_label;
 use crate::engine::ident::{AnyModel, Method, ModelFile};
 use crate::engine::signal::spectrum::power_db;
 use crate::engine::signal::stats::stats;
+use crate::engine::validation::predict::HORIZON;
 use crate::engine::validation::{Correlation, LEVEL, RULE, k_step_ahead};
 use crate::ui::chart::Chart;
 use crate::ui::components::analysis::analysis_plots;
@@ -52,8 +53,7 @@ pub fn ValidationPanel() -> impl IntoView {
     let state = expect_context::<AppState>();
     let prediction = RwSignal::new(Prediction::Mpo);
     keep_choice(state, "validation.prediction", prediction);
-    let horizon = NumberSetting::new("Horizon", "samples", 10.0, 1.0, 1000.0, true)
-        .kept(state, "validation.horizon");
+    let horizon = NumberSetting::of(&HORIZON).kept(state, "validation.horizon");
     let selected = Memo::new(move |_| {
         let id = state.selected_model.get();
         state.models.with(|ms| {
