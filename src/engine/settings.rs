@@ -226,6 +226,19 @@ pub fn collect<T>(v: T, errors: Vec<SettingError>) -> Result<T, Vec<SettingError
     }
 }
 
+/// The text function of a form's tests: the text of each given key.
+#[cfg(test)]
+pub(crate) fn given(
+    pairs: &'static [(&'static str, &'static str)],
+) -> impl Fn(&str) -> Option<String> {
+    move |k| {
+        pairs
+            .iter()
+            .find(|(key, _)| *key == k)
+            .map(|(_, t)| t.to_string())
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -93,6 +93,14 @@ fn cli_stderr(errors: &[SettingError]) -> String {
     format!("flexarm: {}\n", lines.join("\n"))
 }
 
+/// The refusals of `key` among a form's.
+fn own_errors<T>(page: &Result<T, Vec<SettingError>>, key: &str) -> Vec<SettingError> {
+    match page {
+        Ok(_) => Vec::new(),
+        Err(es) => es.iter().filter(|e| e.key == key).cloned().collect(),
+    }
+}
+
 #[test]
 fn form_fields_parse_alike_on_the_page_and_the_command_line() {
     let mut cases = 0;
@@ -114,11 +122,7 @@ fn form_fields_parse_alike_on_the_page_and_the_command_line() {
                 },
                 ExcitationKind::Prbs,
             );
-            let own: Vec<_> = page
-                .as_ref()
-                .err()
-                .map(|es| es.iter().filter(|e| e.key == s.key).cloned().collect())
-                .unwrap_or_default();
+            let own = own_errors(&page, s.key);
             if valid {
                 // A cross-field limit may still apply (a sample period of
                 // 1 s beyond a 0.01 s run), never the field's own range.
@@ -346,11 +350,7 @@ fn sweep_settings_parse_alike_on_the_page_and_the_command_line() {
             let mut short = base;
             short.sim.duration = 0.05;
             let page = SweepPlan::new(&short, &sweep);
-            let own: Vec<_> = page
-                .as_ref()
-                .err()
-                .map(|es| es.iter().filter(|e| e.key == s.key).cloned().collect())
-                .unwrap_or_default();
+            let own = own_errors(&page, s.key);
             if valid {
                 assert!(own.is_empty(), "{} = {text:?} refused: {own:?}", s.key);
             } else {

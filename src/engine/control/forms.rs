@@ -60,15 +60,7 @@ pub fn control_from_text(
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    fn texts(pairs: &'static [(&'static str, &'static str)]) -> impl Fn(&str) -> Option<String> {
-        move |k| {
-            pairs
-                .iter()
-                .find(|(key, _)| *key == k)
-                .map(|(_, t)| t.to_string())
-        }
-    }
+    use crate::engine::settings::given;
 
     #[test]
     fn nothing_given_is_the_base() {
@@ -76,13 +68,13 @@ mod tests {
             shaper_frequency: Some(2.0),
             ..ControlConfig::default()
         };
-        assert_eq!(control_from_text(&texts(&[]), &base), Ok(base));
+        assert_eq!(control_from_text(&given(&[]), &base), Ok(base));
     }
 
     #[test]
     fn every_number_is_read_by_its_key() {
         let cfg = control_from_text(
-            &texts(&[
+            &given(&[
                 ("kp", "12"),
                 ("kd", "-0.5"),
                 ("target", "1.5"),
@@ -121,14 +113,14 @@ mod tests {
             shaper_frequency: Some(2.0),
             ..ControlConfig::default()
         };
-        let cfg = control_from_text(&texts(&[("shaper-frequency", "  ")]), &base).unwrap();
+        let cfg = control_from_text(&given(&[("shaper-frequency", "  ")]), &base).unwrap();
         assert_eq!(cfg.shaper_frequency, None);
     }
 
     #[test]
     fn every_refusal_is_returned_with_its_key() {
         let errors = control_from_text(
-            &texts(&[("kp", "-1"), ("shaper-frequency", "abc"), ("kd", "0.1")]),
+            &given(&[("kp", "-1"), ("shaper-frequency", "abc"), ("kd", "0.1")]),
             &ControlConfig::default(),
         )
         .unwrap_err();

@@ -75,15 +75,7 @@ pub fn rbf_from_text(
 mod tests {
     use super::*;
     use crate::engine::ident::settings::NEURONS;
-
-    fn texts(pairs: &'static [(&'static str, &'static str)]) -> impl Fn(&str) -> Option<String> {
-        move |k| {
-            pairs
-                .iter()
-                .find(|(key, _)| *key == k)
-                .map(|(_, t)| t.to_string())
-        }
-    }
+    use crate::engine::settings::given;
 
     #[test]
     fn defaults_are_the_configs_defaults() {
@@ -105,7 +97,7 @@ mod tests {
     #[test]
     fn refusals_name_the_setting() {
         let e = mlp_from_text(
-            &texts(&[
+            &given(&[
                 ("hidden", "5,300"),
                 ("epochs", "0"),
                 ("ny", "0"),
@@ -132,10 +124,10 @@ mod tests {
                 ),
             ]
         );
-        let cfg = mlp_from_text(&texts(&[("hidden", "8,6")]), &MlpConfig::default()).unwrap();
+        let cfg = mlp_from_text(&given(&[("hidden", "8,6")]), &MlpConfig::default()).unwrap();
         assert_eq!((cfg.hidden, cfg.activations.len()), (vec![8, 6], 2));
         let e = rbf_from_text(
-            &texts(&[("centres", "501"), ("width", "-1")]),
+            &given(&[("centres", "501"), ("width", "-1")]),
             &RbfConfig::default(),
         )
         .unwrap_err();
