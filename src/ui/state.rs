@@ -173,7 +173,7 @@ pub struct AppState {
     pub nn_job: RwSignal<JobProgress>,
     pub ga_job: RwSignal<JobProgress>,
     /// The Sweep section's running sweep and its last result.
-    pub sweep_job: RwSignal<super::panels::sweep::SweepJob>,
+    pub sweep_job: RwSignal<super::sweep_pool::SweepJob>,
     pub sweep_result: RwSignal<Option<Arc<crate::engine::sweep::SweepResult>>>,
 }
 

@@ -20,6 +20,25 @@ use web_sys::{MessageEvent, Worker, WorkerOptions, WorkerType};
 use crate::engine::settings::{Setting, row};
 use crate::engine::sweep::{SweepPlan, SweepPoint, SweepTask};
 
+/// A sweep in progress (or the last one's outcome), kept in the state so it
+/// survives switching sections.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct SweepJob {
+    pub running: bool,
+    pub done: usize,
+    pub total: usize,
+    pub started_ms: f64,
+    /// "Swept 6 payload values … in 812 ms on 2 workers", or why it stopped.
+    pub message: String,
+    pub failed: bool,
+    /// The running sweep's plan and its points so far, by value.
+    pub plan: Option<SweepPlan>,
+    pub points: Vec<Option<SweepPoint>>,
+    pub workers: usize,
+    /// Counts the redraws of the chart and table asked for (at most one per `panels::sweep::REDRAW_MS`).
+    pub redraws: u64,
+}
+
 /// Most workers a sweep uses, whatever the browser reports.
 pub const MAX_WORKERS: usize = 8;
 

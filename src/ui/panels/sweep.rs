@@ -24,7 +24,7 @@ use crate::ui::chart::Chart;
 use crate::ui::components::fields::{NumberSetting, field_of, keep_text};
 use crate::ui::plot::{Line, LinePlot, PALETTE};
 use crate::ui::state::AppState;
-use crate::ui::sweep_pool::{self, MAX_WORKERS, OnPoint};
+use crate::ui::sweep_pool::{self, MAX_WORKERS, OnPoint, SweepJob};
 
 /// The settings a URL may set, as `sweep-<name>`, with their defaults.
 pub const URL_KEYS: [(&str, &str); 6] = [
@@ -45,25 +45,6 @@ pub fn share_pairs(settings: &std::collections::BTreeMap<String, String>) -> Vec
             (v != default).then(|| (format!("sweep-{name}"), v.clone()))
         })
         .collect()
-}
-
-/// A sweep in progress (or the last one's outcome), kept in the state so it
-/// survives switching sections.
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct SweepJob {
-    pub running: bool,
-    pub done: usize,
-    pub total: usize,
-    pub started_ms: f64,
-    /// "Swept 6 payload values … in 812 ms on 2 workers", or why it stopped.
-    pub message: String,
-    pub failed: bool,
-    /// The running sweep's plan and its points so far, by value.
-    pub plan: Option<SweepPlan>,
-    pub points: Vec<Option<SweepPoint>>,
-    pub workers: usize,
-    /// Counts the redraws of the chart and table asked for (see [`REDRAW_MS`]).
-    pub redraws: u64,
 }
 
 /// Least time between two redraws of a running sweep's chart and table, ms.
