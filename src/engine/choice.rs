@@ -7,7 +7,9 @@
 //! [`ParseChoiceError`] naming the option and the allowed keys, a text the
 //! macro writes from the keys) and serde as the key (written as the key,
 //! read through `FromStr`: one string parser for every choice, smaller in
-//! wasm than a derived enum visitor each).
+//! wasm than a derived enum visitor each), and `CHOICES`, what `FromStr`
+//! reads as data ([`ChoiceSet`]), for code that reads every choice enum
+//! alike (the URL query of `engine::query`).
 
 use std::fmt;
 
@@ -33,6 +35,29 @@ impl fmt::Display for ParseChoiceError {
 }
 
 impl std::error::Error for ParseChoiceError {}
+
+/// A choice enum as data: what its `FromStr` reads (`T::CHOICES`), for
+/// code that reads every choice enum alike. (`FromStr` passes the same
+/// data to [`parse_choice`] itself: a `ChoiceSet` per enum, used or not,
+/// cost page wasm.)
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct ChoiceSet {
+    /// The option, e.g. "trainer".
+    pub option: &'static str,
+    /// The allowed keys, e.g. "lm, rprop, adam".
+    pub allowed: &'static str,
+    /// `(key, label)` of each choice, in `ALL`'s order.
+    pub names: &'static [(&'static str, &'static str)],
+    /// Further names, each with the key it stands for.
+    pub aliases: &'static [(&'static str, &'static str)],
+}
+
+impl ChoiceSet {
+    /// The index of the choice `text` names (see [`parse_choice`]).
+    pub fn parse(&self, text: &str) -> Result<usize, ParseChoiceError> {
+        parse_choice(text, self.option, self.allowed, self.names, self.aliases)
+    }
+}
 
 /// The index of the choice `text` names among `names` (each choice's key
 /// and label, in `ALL`'s order), case-insensitively; an alias names a key.
@@ -137,13 +162,22 @@ macro_rules! choice {
             pub const ALLOWED: &'static str =
                 $crate::engine::choice::choice!(@allowed $($key $(($note))?),+);
 
+            /// What `FromStr` reads, as data (see [`ChoiceSet`]).
+            #[allow(dead_code)] // page-only choices read no `CHOICES`
+            pub const CHOICES: $crate::engine::choice::ChoiceSet = $crate::engine::choice::ChoiceSet {
+                option: $option,
+                allowed: $ty::ALLOWED,
+                names: $ty::NAMES,
+                aliases: &[$($(($alias, $key),)*)+],
+            };
+
             /// CLI / JSON key.
-            pub fn key(self) -> &'static str {
+            pub const fn key(self) -> &'static str {
                 match self { $($ty::$v => $key),+ }
             }
 
             /// Label on the page.
-            pub fn label(self) -> &'static str {
+            pub const fn label(self) -> &'static str {
                 match self { $($ty::$v => $label),+ }
             }
         }

@@ -7,9 +7,9 @@ use std::sync::Arc;
 
 use leptos::prelude::*;
 
-use crate::engine::control::control_field;
 use crate::engine::data::DataSet;
 use crate::engine::params::{self, FieldError, Setup};
+use crate::engine::query;
 use crate::engine::session::{ModelText, Session};
 use crate::engine::signal::ExcitationKind;
 use crate::engine::simulate::Simulation;
@@ -259,11 +259,14 @@ impl AppState {
     }
 
     /// Sets fields from `?key=value` pairs (CLI option names: those of
-    /// `flexarm simulate`, and of `flexarm control` for the Control
-    /// section); returns the keys that are not parameters, for the caller to
+    /// `flexarm simulate`; the sections' settings by `engine::query`:
+    /// `flexarm control`'s for the Control section, `flexarm identify`'s
+    /// after `nn-` / `ga-` for the NN and GA sections); returns the keys
+    /// that are not parameters and the refused choices, for the caller to
     /// report.
     pub fn apply_query(&self, pairs: &[(String, String)]) -> Vec<String> {
         let mut unknown = Vec::new();
+        let mut sections = Vec::new();
         for (k, v) in pairs {
             if k == "embed" {
                 self.embed.set(v != "0");
@@ -280,24 +283,27 @@ impl AppState {
                 }
             } else if params::field(k).is_some() {
                 // Raw text as given: the form shows any error beside the field.
-                self.set_text(k, field_text(v));
+                self.set_text(k, query::cut(v));
             } else if let Some(name) = k.strip_prefix("sweep-")
                 && super::panels::sweep::URL_KEYS
                     .iter()
                     .any(|(n, _)| *n == name)
             {
-                let v = field_text(v);
+                let v = query::cut(v);
                 self.settings.update(|m| {
                     m.insert(format!("sweep.{name}"), v);
                 });
-            } else if control_field(k).is_some() {
-                let v = field_text(v);
-                self.settings.update(|m| {
-                    m.insert(format!("control.{k}"), v);
-                });
             } else {
-                unknown.push(format!("'{k}' is not a parameter"));
+                sections.push((k.clone(), v.clone()));
             }
+        }
+        let mut settings = self.settings.get_untracked();
+        let rest = query::apply(&mut settings, &sections, &mut unknown);
+        if rest.len() < sections.len() {
+            self.settings.set(settings);
+        }
+        for (k, _) in rest {
+            unknown.push(format!("'{k}' is not a parameter"));
         }
         unknown
     }
@@ -315,19 +321,9 @@ impl AppState {
         if kind != ExcitationKind::default() {
             out.push(("excitation".into(), kind.key().into()));
         }
-        self.settings
-            .with(|m| out.extend(super::panels::sweep::share_pairs(m)));
-        // The Control section's settings that differ from their defaults
-        // (an empty optional one means its default too).
         self.settings.with(|m| {
-            for (key, value) in m {
-                if let Some(f) = key.strip_prefix("control.").and_then(control_field)
-                    && !value.is_empty()
-                    && value.parse::<f64>().ok() != Some(f.default)
-                {
-                    out.push((f.key.to_string(), value.clone()));
-                }
-            }
+            out.extend(query::share(m));
+            out.extend(super::panels::sweep::share_pairs(m));
         });
         out
     }
@@ -389,13 +385,6 @@ impl Default for AppState {
     fn default() -> Self {
         Self::new()
     }
-}
-
-/// A field's raw text from outside (the URL), cut to the length a session keeps.
-fn field_text(v: &str) -> String {
-    v.chars()
-        .take(crate::engine::session::MAX_FIELD_CHARS)
-        .collect()
 }
 
 /// The preset's raw text for every field.

@@ -27,8 +27,10 @@ export async function closeBrowser() {
   browser = undefined;
 }
 
-/** A new context and page; `watch.errors` and `watch.foreign` collect problems. */
-export async function openPage(query = "", options = {}) {
+/** A new context and page; `watch.errors` and `watch.foreign` collect
+ * problems. Ready once the button named `ready` shows (a link's `tab=`
+ * opens another section than Simulation). */
+export async function openPage(query = "", options = {}, ready = "Simulate") {
   const b = await getBrowser();
   const context = await b.newContext({ acceptDownloads: true, viewport: { width: 1280, height: 900 }, ...options });
   const page = await context.newPage();
@@ -41,7 +43,7 @@ export async function openPage(query = "", options = {}) {
     if (!u.startsWith(origin) && !u.startsWith("data:") && !u.startsWith("blob:")) watch.foreign.push(u);
   });
   await page.goto(BASE + query);
-  await page.getByRole("button", { name: "Simulate" }).waitFor();
+  await page.getByRole("button", { name: ready }).waitFor();
   return { context, page, watch };
 }
 

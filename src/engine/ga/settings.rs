@@ -134,6 +134,20 @@ pub const GA_FIELDS: &[Setting] = &[
     ),
 ];
 
+/// The lowest order the page's "Best of attempted orders" fits (it fits
+/// every order from it to "Order of GA model" and keeps the lowest AIC);
+/// not a `flexarm identify` option.
+pub const LOWEST_ORDER: Setting = row(
+    "lowest-order",
+    "Lowest attempted order",
+    "",
+    1.0,
+    MAX_ORDER as f64,
+    true,
+    1.0,
+    "lowest order of the scan of Best of attempted orders",
+);
+
 /// The search interval of every whitened coordinate (coefficient coding),
 /// in units of ‖y‖: `--bounds LO,HI`, the page's "Lower bound" and "Upper
 /// bound"; `LO < HI` is checked beside them.

@@ -9,7 +9,8 @@ use leptos::prelude::*;
 
 use crate::engine::data::signal_label;
 use crate::engine::ident::input::split_index;
-use crate::engine::ident::settings::{DATA_FIELDS, field};
+use crate::engine::ident::settings::{DATA_DURATION, DATA_FIELDS, field};
+use crate::engine::query::{DEFAULT_INPUT, DEFAULT_OUTPUT};
 use crate::engine::signal::ExcitationKind;
 use crate::engine::simulate::Simulation;
 use crate::ui::components::charts::period_text;
@@ -35,11 +36,11 @@ pub struct DataChoice {
 impl DataChoice {
     pub fn new() -> Self {
         DataChoice {
-            input: RwSignal::new("torque".into()),
-            output: RwSignal::new("end_acceleration".into()),
+            input: RwSignal::new(DEFAULT_INPUT.into()),
+            output: RwSignal::new(DEFAULT_OUTPUT.into()),
             output_picked: RwSignal::new(0),
             fraction: NumberSetting::of(field(DATA_FIELDS, "split")),
-            duration: NumberSetting::new("Data duration", "s", 15.0, 0.5, 120.0, false),
+            duration: NumberSetting::of(&DATA_DURATION),
         }
     }
 

@@ -6,7 +6,7 @@
 use leptos::prelude::*;
 
 use crate::engine::ga::forms::ga_from_text;
-use crate::engine::ga::settings::{BOUNDS, MAX_ORDER, ga_field};
+use crate::engine::ga::settings::{BOUNDS, LOWEST_ORDER, ga_field};
 use crate::engine::ga::{ArxGaConfig, Coding, Fitness, GaConfig};
 use crate::engine::ident::Method;
 use crate::engine::jobs::JobKind;
@@ -48,15 +48,7 @@ pub fn GaPanel() -> impl IntoView {
     keep_choice(state, "ga.gray", gray);
     let scan = RwSignal::new(false);
     keep_choice(state, "ga.scan", scan);
-    let lowest = NumberSetting::new(
-        "Lowest attempted order",
-        "",
-        1.0,
-        1.0,
-        MAX_ORDER as f64,
-        true,
-    )
-    .kept(state, "ga.lowest");
+    let lowest = NumberSetting::of(&LOWEST_ORDER).kept(state, "ga.lowest");
     let problem_error = RwSignal::new(None::<String>);
 
     // The fields' text goes through the engine's form, as `flexarm identify
