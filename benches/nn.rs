@@ -44,11 +44,7 @@ fn data(n: usize) -> (Vec<f64>, Vec<f64>) {
     (u, y)
 }
 
-const LAGS: Lags = Lags {
-    ny: 4,
-    nu: 4,
-    delay: 1,
-};
+const LAGS: Lags = Lags::new(4, 4, 1);
 
 fn cfg(trainer: TrainerKind) -> MlpConfig {
     MlpConfig {
@@ -125,11 +121,7 @@ fn bench(c: &mut Criterion) {
         d.column("end_acceleration").unwrap(),
     );
     let split = u.len() / 2;
-    let lags = Lags {
-        ny: 10,
-        nu: 10,
-        delay: 1,
-    };
+    let lags = Lags::new(10, 10, 1);
     let mut g = c.benchmark_group("nn/fit");
     g.sample_size(10);
     let mlp = MlpConfig {

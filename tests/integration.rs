@@ -12,11 +12,14 @@
 //! - settings: every setting's edges parse alike on the page and the CLI, in one wording
 //! - identification: LS ARX and MLP free runs on the default FD data
 //! - sweep: parameter sweeps (FD modes against the analytic ones), `flexarm sweep`
+//! - common: helpers the modules share (running the CLI, an independent pole check)
 //! - calibration: Monte Carlo of the validation verdict's false-rejection rate and power, LS coefficient standard errors
 #[path = "integration/calibration.rs"]
 mod calibration;
 #[path = "integration/choices.rs"]
 mod choices;
+#[path = "integration/common.rs"]
+mod common;
 #[path = "integration/control.rs"]
 mod control;
 #[path = "integration/fd.rs"]

@@ -449,11 +449,7 @@ mod tests {
         for (t, v) in y.iter_mut().enumerate() {
             *v += 0.3 * ((t as f64) * 0.7).sin();
         }
-        let lags = crate::engine::model::Lags {
-            ny: 2,
-            nu: 2,
-            delay: 1,
-        };
+        let lags = crate::engine::model::Lags::new(2, 2, 1);
         let ls = fit_least_squares(&u, &y, lags, 0..150).unwrap();
         let request = |fitness| JobRequest {
             kind: JobKind::Ga(ArxGaConfig {
@@ -508,11 +504,7 @@ mod tests {
     fn mlp_job_reports_the_winner_and_the_epochs_run() {
         let (u, y) = second_order(400);
         let cfg = MlpConfig {
-            lags: crate::engine::model::Lags {
-                ny: 2,
-                nu: 2,
-                delay: 1,
-            },
+            lags: crate::engine::model::Lags::new(2, 2, 1),
             ..MlpConfig::default()
         };
         let request = JobRequest {
@@ -591,11 +583,7 @@ mod tests {
         }
         let request = JobRequest {
             kind: JobKind::Rbf(RbfConfig {
-                lags: crate::engine::model::Lags {
-                    ny: 2,
-                    nu: 1,
-                    delay: 1,
-                },
+                lags: crate::engine::model::Lags::new(2, 1, 1),
                 ..RbfConfig::default()
             }),
             u,

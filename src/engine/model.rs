@@ -22,6 +22,11 @@ pub struct Lags {
 }
 
 impl Lags {
+    /// `ny` past outputs, `nu` past inputs from delay `delay`.
+    pub const fn new(ny: usize, nu: usize, delay: usize) -> Lags {
+        Lags { ny, nu, delay }
+    }
+
     /// The first sample index `t` at which every regressor exists.
     pub fn start(&self) -> usize {
         let u_reach = if self.nu == 0 {

@@ -351,6 +351,7 @@ impl Setup {
     pub fn arm_from_text(
         text: impl Fn(&str) -> Option<String>,
     ) -> Result<ArmParams, Vec<FieldError>> {
+        // The fields of `ArmParams::to_array`, in its order.
         const ARM_KEYS: [&str; 8] = [
             "length",
             "width",
@@ -376,16 +377,7 @@ impl Setup {
         if !errors.is_empty() {
             return Err(errors);
         }
-        Ok(ArmParams {
-            length: v[0],
-            width: v[1],
-            thickness: v[2],
-            hub_inertia: v[3],
-            payload: v[4],
-            damping: v[5],
-            youngs_modulus: v[6],
-            density: v[7],
-        })
+        Ok(ArmParams::from_array(v))
     }
 
     /// The FD step Δt of these settings, s: `sqrt(λ m Δx⁴/EI)`.

@@ -2,7 +2,7 @@
 // README; they assert only that each job completed, never a time.
 import { test, after } from "node:test";
 import assert from "node:assert/strict";
-import { openPage, closeBrowser, simulate } from "./helpers.mjs";
+import { openPage, closeBrowser, simulate, generateData, runGa } from "./helpers.mjs";
 
 after(closeBrowser);
 
@@ -59,8 +59,7 @@ test("page timings", async () => {
 
   await page.getByRole("tab", { name: "GA model" }).click();
   await watchLongTasks(page);
-  await page.getByRole("button", { name: "Run GA" }).click();
-  await page.getByText(/^Trained GA/).waitFor({ timeout: 120000 });
+  await runGa(page);
   figures.ga = await page.getByText(/^Trained GA/).textContent();
   figures.ga_long_tasks = await longTasks(page);
   console.log("PAGE FIGURES " + JSON.stringify(figures, null, 1));
@@ -76,9 +75,7 @@ test("page timings", async () => {
 test("default NN training: no dropped frame", async () => {
   const { context, page, watch } = await openPage();
   await simulate(page);
-  await page.getByRole("tab", { name: "NN model" }).click();
-  await page.getByRole("button", { name: "Generate data set" }).click();
-  await page.getByText(/^Generated \d+ samples/).waitFor();
+  await generateData(page, "NN model");
   await watchLongTasks(page);
   await page.evaluate(() => {
     window.__gaps = [];

@@ -8,16 +8,14 @@
 import { test, after } from "node:test";
 import assert from "node:assert/strict";
 import fs from "node:fs/promises";
-import { openPage, closeBrowser, simulate, inkFraction, chooseFile } from "./helpers.mjs";
+import { openPage, closeBrowser, simulate, inkFraction, chooseFile, generateData, runGa } from "./helpers.mjs";
 
 after(closeBrowser);
 
 test("default GA run at order 6: poles drawn, stable model, rAF gaps measured", async () => {
   const { context, page, watch } = await openPage();
   await simulate(page);
-  await page.getByRole("tab", { name: "GA model" }).click();
-  await page.getByRole("button", { name: "Generate data set" }).click();
-  await page.getByText(/^Generated \d+ samples/).waitFor();
+  await generateData(page, "GA model");
   await page.getByLabel(/^Order of GA model/).first().fill("6");
   assert.equal(await page.getByLabel("Coding", { exact: true }).inputValue(), "poles");
   assert.equal(await page.getByLabel("Fitness", { exact: true }).inputValue(), "mpo");
@@ -36,8 +34,7 @@ test("default GA run at order 6: poles drawn, stable model, rAF gaps measured", 
     requestAnimationFrame(tick);
   });
   await page.evaluate(() => { window.__click = performance.now(); });
-  await page.getByRole("button", { name: "Run GA" }).click();
-  await page.getByText(/^Trained GA/).waitFor({ timeout: 120000 });
+  await runGa(page);
   // A few frames after the result, so its redraw is measured too.
   await page.waitForTimeout(300);
   const gaps = await page.evaluate(() => {
@@ -70,13 +67,10 @@ test("default GA run at order 6: poles drawn, stable model, rAF gaps measured", 
 test("a trained model survives a reload and a session file round trip", async () => {
   const { context, page, watch } = await openPage();
   await simulate(page);
-  await page.getByRole("tab", { name: "GA model" }).click();
-  await page.getByRole("button", { name: "Generate data set" }).click();
-  await page.getByText(/^Generated \d+ samples/).waitFor();
+  await generateData(page, "GA model");
   await page.getByLabel(/^Order of GA model/).first().fill("2");
   await page.getByLabel(/^Maximum number of generations/).fill("5");
-  await page.getByRole("button", { name: "Run GA" }).click();
-  await page.getByText(/^Trained GA/).waitFor({ timeout: 120000 });
+  await runGa(page);
   const models = page.getByRole("table", { name: "Models" });
   const row = (await models.textContent()).match(/GA [^·]*· [a-z_]+/);
   assert.ok(row, await models.textContent());

@@ -91,6 +91,19 @@ export async function simulate(page) {
   return status.textContent();
 }
 
+/** Opens the `tab` section and generates its data set from the simulation. */
+export async function generateData(page, tab) {
+  await page.getByRole("tab", { name: tab }).click();
+  await page.getByRole("button", { name: "Generate data set" }).click();
+  await page.getByText(/^Generated \d+ samples/).waitFor();
+}
+
+/** Runs the GA of the GA section until its model is trained. */
+export async function runGa(page) {
+  await page.getByRole("button", { name: "Run GA" }).click();
+  await page.getByText(/^Trained GA/).waitFor({ timeout: 120000 });
+}
+
 export async function chooseFile(page, buttonName, name, content) {
   const [chooser] = await Promise.all([
     page.waitForEvent("filechooser"),

@@ -4,7 +4,7 @@
 import { test, after } from "node:test";
 import assert from "node:assert/strict";
 import fs from "node:fs/promises";
-import { openPage, closeBrowser, simulate, inkFraction, chooseFile } from "./helpers.mjs";
+import { openPage, closeBrowser, simulate, inkFraction, chooseFile, generateData } from "./helpers.mjs";
 
 after(closeBrowser);
 
@@ -24,9 +24,7 @@ async function progressDone(page, name, timeout = 120000) {
 test("train a network on the preset, then validate it", async () => {
   const { context, page, watch } = await openPage();
   await simulate(page);
-  await page.getByRole("tab", { name: "NN model" }).click();
-  await page.getByRole("button", { name: "Generate data set" }).click();
-  await page.getByText(/^Generated \d+ samples/).waitFor();
+  await generateData(page, "NN model");
   await page.getByLabel(/^Epochs/).fill("30");
   await page.getByRole("button", { name: "Train network" }).click();
   const status = await page.getByText(/^Trained /).textContent({ timeout: 120000 });
@@ -148,9 +146,7 @@ test("Cancel stops a long training job and the page stays usable", async () => {
 test("Run GA: the progress bar reaches its maximum and the curve is drawn", async () => {
   const { context, page, watch } = await openPage();
   await simulate(page);
-  await page.getByRole("tab", { name: "GA model" }).click();
-  await page.getByRole("button", { name: "Generate data set" }).click();
-  await page.getByText(/^Generated \d+ samples/).waitFor();
+  await generateData(page, "GA model");
   await page.getByRole("button", { name: "Run GA" }).click();
   const [now, max] = await progressDone(page, "GA progress");
   assert.equal(now, "100");

@@ -5,7 +5,7 @@
 // minimum, and "Use order k as NN lags" carries the order to the NN lags.
 import { test, after } from "node:test";
 import assert from "node:assert/strict";
-import { openPage, closeBrowser, simulate, inkFraction } from "./helpers.mjs";
+import { openPage, closeBrowser, simulate, inkFraction, generateData } from "./helpers.mjs";
 
 after(closeBrowser);
 
@@ -22,9 +22,7 @@ async function clickAtX(page, name, x, x0, x1) {
 test("order selection: chart drawn, clicking an order sets the GA order and the NN lags", async () => {
   const { context, page, watch } = await openPage();
   await simulate(page);
-  await page.getByRole("tab", { name: "GA model" }).click();
-  await page.getByRole("button", { name: "Generate data set" }).click();
-  await page.getByText(/^Generated \d+ samples/).waitFor();
+  await generateData(page, "GA model");
   const summary = page.getByText(/^AIC minimum at order \d+/);
   await summary.waitFor({ timeout: 30000 });
   const best = Number((await summary.textContent()).match(/order (\d+)/)[1]);

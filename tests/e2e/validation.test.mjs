@@ -3,18 +3,15 @@
 // coefficients with their standard errors in the model table.
 import { test, after } from "node:test";
 import assert from "node:assert/strict";
-import { openPage, closeBrowser, simulate, inkFraction } from "./helpers.mjs";
+import { openPage, closeBrowser, simulate, inkFraction, generateData, runGa } from "./helpers.mjs";
 
 after(closeBrowser);
 
 test("a GA ARX model: the calibrated verdict, p-values and coefficient standard errors", async () => {
   const { context, page, watch } = await openPage();
   await simulate(page);
-  await page.getByRole("tab", { name: "GA model" }).click();
-  await page.getByRole("button", { name: "Generate data set" }).click();
-  await page.getByText(/^Generated \d+ samples/).waitFor();
-  await page.getByRole("button", { name: "Run GA" }).click();
-  await page.getByText(/^Trained GA/).waitFor({ timeout: 120000 });
+  await generateData(page, "GA model");
+  await runGa(page);
   await page.getByRole("tab", { name: "Validation" }).click();
   const rule = await page.getByLabel("Correlation verdict").textContent();
   assert.match(rule, /portmanteau χ² per test/);
@@ -46,11 +43,8 @@ test("Results draws Coherence and Frequency response; Validation offers k steps 
   for (const n of ["Coherence", "Frequency response"]) {
     assert.ok((await inkFraction(page, n)) > 0.02, `${n} drawn`);
   }
-  await page.getByRole("tab", { name: "GA model" }).click();
-  await page.getByRole("button", { name: "Generate data set" }).click();
-  await page.getByText(/^Generated \d+ samples/).waitFor();
-  await page.getByRole("button", { name: "Run GA" }).click();
-  await page.getByText(/^Trained GA/).waitFor({ timeout: 120000 });
+  await generateData(page, "GA model");
+  await runGa(page);
   await page.getByRole("tab", { name: "Validation" }).click();
   const kind = page.getByLabel("Prediction", { exact: true });
   assert.equal(await page.getByLabel("Horizon (samples)").count(), 0, "no horizon field for MPO");

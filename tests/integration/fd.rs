@@ -3,6 +3,7 @@
 //! hub-row limits, divergence detection, deterministic excitations, and the
 //! `simulate` / `modes` commands.
 
+use crate::common::flexarm;
 use flexarm::engine::arm::{
     ArmParams, FdError, FdSolver, HUB_LIMIT_MARGIN, eigenvalues, hub_inertia_limit,
     natural_frequencies,
@@ -11,7 +12,6 @@ use flexarm::engine::params::Setup;
 use flexarm::engine::signal::{Excitation, ExcitationKind};
 use flexarm::engine::simulate::simulate;
 use std::f64::consts::PI;
-use std::process::Command;
 
 // ---------- analytic oracle ----------
 
@@ -384,18 +384,6 @@ fn simulate_reports_divergence() {
 }
 
 // ---------- the command line ----------
-
-fn flexarm(args: &[&str]) -> (bool, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_flexarm"))
-        .args(args)
-        .output()
-        .expect("run flexarm");
-    (
-        out.status.success(),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
 
 #[test]
 fn cli_modes_json() {

@@ -2,6 +2,7 @@
 //! mutation, Gray code), convergence on sphere and Rastrigin, ARX fitting
 //! against least squares (one-step-ahead and free-run), determinism.
 
+use crate::common::seeded;
 use flexarm::engine::ga::chromosome::{Layout, from_gray, gene_value, to_gray};
 use flexarm::engine::ga::operators::{crossover_single_point, mutate, ranking, sus};
 use flexarm::engine::ga::{
@@ -44,11 +45,7 @@ fn binary_input(n: usize, seed: u64) -> Vec<f64> {
 // (poles 0.75 ± 0.37i, |p| = 0.84).
 const A: [f64; 2] = [1.5, -0.7];
 const B: [f64; 2] = [1.0, 0.5];
-const LAGS2: Lags = Lags {
-    ny: 2,
-    nu: 2,
-    delay: 1,
-};
+const LAGS2: Lags = Lags::new(2, 2, 1);
 
 /// Equation-error (ARX) data: white noise of std `sigma` enters the equation.
 fn arx_data(n: usize, sigma: f64, seed: u64) -> (Vec<f64>, Vec<f64>) {
@@ -307,15 +304,10 @@ fn whitened_classic_osa_ga_reaches_the_least_squares_sse() {
     let ls_sse = yard.sse_of(&ls).unwrap();
     for seed in 1..=5 {
         let cfg = ArxGaConfig {
-            ga: GaConfig {
-                seed,
-                ..GaConfig::default()
-            },
-            order: 2,
             coding: Coding::Coefficients,
             fitness: Fitness::Osa,
             refine: false,
-            ..ArxGaConfig::default()
+            ..seeded(seed, 2)
         };
         let mut ga = ArxGa::new(&u, &y, est.clone(), &cfg).unwrap();
         ga.run();
@@ -357,14 +349,7 @@ fn mpo_ga_beats_least_squares_in_free_run_on_output_error_data() {
     let dist = |m: &ArxModel| sse(&m.a, &A);
     for seed in 1..=5 {
         // The defaults: pole coding, free-run fitness, refinement; order 2.
-        let cfg = ArxGaConfig {
-            ga: GaConfig {
-                seed,
-                ..GaConfig::default()
-            },
-            order: 2,
-            ..ArxGaConfig::default()
-        };
+        let cfg = seeded(seed, 2);
         let mut ga = ArxGa::new(&u, &y, est.clone(), &cfg).unwrap();
         ga.run();
         let m = ga.model();
@@ -440,35 +425,26 @@ fn best_of_orders_rejects_too_low_and_too_high_orders() {
 
 #[test]
 fn config_errors_name_the_field_and_range() {
-    let bad = GaConfig {
-        generation_gap: 1.5,
-        ..GaConfig::default()
+    let refusal = |set: fn(&mut GaConfig)| {
+        let mut bad = GaConfig::default();
+        set(&mut bad);
+        bad.validate().unwrap_err()
     };
     // The one wording of the settings tables (the page's and the CLI's).
     insta::assert_snapshot!(
-        bad.validate().unwrap_err().to_string(),
+        refusal(|c| c.generation_gap = 1.5).to_string(),
         @"generation gap must be a number in 0.01..=1, got '1.5'"
     );
-    let bad = GaConfig {
-        selective_pressure: 2.5,
-        ..GaConfig::default()
-    };
     insta::assert_snapshot!(
-        bad.validate().unwrap_err().to_string(),
+        refusal(|c| c.selective_pressure = 2.5).to_string(),
         @"selective pressure must be a number in 1..=2, got '2.5'"
     );
-    let bad = GaConfig {
-        population: 1,
-        ..GaConfig::default()
-    };
     assert!(matches!(
-        bad.validate(),
-        Err(IdentError::Setting(
-            flexarm::engine::settings::SettingError {
-                key: "population",
-                ..
-            }
-        ))
+        refusal(|c| c.population = 1),
+        IdentError::Setting(flexarm::engine::settings::SettingError {
+            key: "population",
+            ..
+        })
     ));
     let cfg = serde_json::to_string(&ArxGaConfig::default()).unwrap();
     let back: ArxGaConfig = serde_json::from_str(&cfg).unwrap();

@@ -10,11 +10,10 @@
 //! first half estimates, the report's metrics (`validation::evaluate`: the
 //! free run starts at sample 0 and runs through both halves).
 
+use crate::common::{max_pole, seeded};
 use flexarm::engine::data::{DataSet, ImportOptions};
 use flexarm::engine::ga::chromosome::Layout;
-use flexarm::engine::ga::{
-    ArxGa, ArxGaConfig, ArxObjective, Coding, Fitness, GaConfig, Objective, poles,
-};
+use flexarm::engine::ga::{ArxGa, ArxGaConfig, ArxObjective, Coding, Fitness, Objective, poles};
 use flexarm::engine::ident::arx::{ArxModel, fit_least_squares};
 use flexarm::engine::model::Lags;
 use flexarm::engine::params::Setup;
@@ -25,11 +24,7 @@ use rand::{RngExt, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;
 
 fn lags(k: usize) -> Lags {
-    Lags {
-        ny: k,
-        nu: k,
-        delay: 1,
-    }
+    Lags::new(k, k, 1)
 }
 
 fn default_data() -> DataSet {
@@ -61,39 +56,11 @@ fn schur_cohn(a: &[f64]) -> f64 {
     worst
 }
 
-/// Largest pole modulus by the companion matrix's eigenvalues (nalgebra):
-/// independent of the engine's own root finder.
-fn max_pole(a: &[f64]) -> f64 {
-    let n = a.len();
-    let mut m = nalgebra::DMatrix::<f64>::zeros(n, n);
-    for (j, &v) in a.iter().enumerate() {
-        m[(0, j)] = v;
-    }
-    for i in 1..n {
-        m[(i, i - 1)] = 1.0;
-    }
-    m.complex_eigenvalues()
-        .iter()
-        .map(|e| e.norm())
-        .fold(0.0, f64::max)
-}
-
 fn ga(u: &[f64], y: &[f64], split: usize, cfg: &ArxGaConfig) -> (ArxGa, Evaluation) {
     let mut g = ArxGa::new(u, y, 0..split, cfg).expect("GA starts");
     g.run();
     let ev = evaluate(&g.model(), u, y, split, 20);
     (g, ev)
-}
-
-fn seeded(seed: u64, order: usize) -> ArxGaConfig {
-    ArxGaConfig {
-        ga: GaConfig {
-            seed,
-            ..GaConfig::default()
-        },
-        order,
-        ..ArxGaConfig::default()
-    }
 }
 
 // ------------------------------------------------------------- oracles

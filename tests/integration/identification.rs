@@ -21,6 +21,7 @@
 //! outputs) every LS fit of order 8 or more diverged, through real poles at
 //! z ≈ −1.4 … −25: the inverse of the filter's sampling zeros.
 
+use crate::common::max_pole;
 use flexarm::engine::data::DataSet;
 use flexarm::engine::ident::arx::{ArxModel, fit_least_squares};
 use flexarm::engine::ident::narx::Activation;
@@ -33,11 +34,7 @@ use flexarm::engine::simulate::simulate;
 use flexarm::engine::validation::{Evaluation, evaluate};
 
 fn lags(n: usize) -> Lags {
-    Lags {
-        ny: n,
-        nu: n,
-        delay: 1,
-    }
+    Lags::new(n, n, 1)
 }
 
 fn default_data() -> DataSet {
@@ -56,22 +53,6 @@ fn ls(u: &[f64], y: &[f64], lags: Lags) -> (ArxModel, Evaluation) {
 
 fn fit(ev: &Evaluation) -> f64 {
     100.0 * (1.0 - ev.test.mpo.rrse)
-}
-
-/// Largest pole modulus of `z^n - a_1 z^{n-1} - … - a_n` (companion matrix).
-fn max_pole(a: &[f64]) -> f64 {
-    let n = a.len();
-    let mut m = nalgebra::DMatrix::<f64>::zeros(n, n);
-    for (j, &v) in a.iter().enumerate() {
-        m[(0, j)] = v;
-    }
-    for i in 1..n {
-        m[(i, i - 1)] = 1.0;
-    }
-    m.complex_eigenvalues()
-        .iter()
-        .map(|e| e.norm())
-        .fold(0.0, f64::max)
 }
 
 #[test]

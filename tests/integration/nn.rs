@@ -41,11 +41,7 @@ fn test_half_mpo_fit(model: &dyn Predictor, u: &[f64], y: &[f64]) -> f64 {
     metrics(&y[skip..], &y_hat[skip..]).fit_percent
 }
 
-const LAGS_11: Lags = Lags {
-    ny: 1,
-    nu: 1,
-    delay: 1,
-};
+const LAGS_11: Lags = Lags::new(1, 1, 1);
 
 #[test]
 fn jacobian_matches_central_differences() {
@@ -94,11 +90,7 @@ fn jacobian_matches_central_differences() {
 fn model_forward_equals_net_forward() {
     let (u, y) = narx_system(400, 0.0, 7);
     let cfg = MlpConfig {
-        lags: Lags {
-            ny: 2,
-            nu: 2,
-            delay: 1,
-        },
+        lags: Lags::new(2, 2, 1),
         hidden: vec![4, 3],
         activations: vec![Activation::Tanh, Activation::Logistic],
         epochs: 3,
@@ -128,11 +120,7 @@ fn lm_accepted_steps_never_raise_the_sse() {
     ] {
         let cfg = MlpConfig {
             init,
-            lags: Lags {
-                ny: 2,
-                nu: 2,
-                delay: 1,
-            },
+            lags: Lags::new(2, 2, 1),
             activations: vec![Activation::Tanh; hidden.len()],
             hidden,
             epochs: 100,
@@ -179,11 +167,7 @@ fn mlp_recovers_the_narx_system() {
 
         // Over-parameterised lags and two hidden layers still recover it.
         let cfg = MlpConfig {
-            lags: Lags {
-                ny: 2,
-                nu: 2,
-                delay: 1,
-            },
+            lags: Lags::new(2, 2, 1),
             hidden: vec![8, 8],
             activations: vec![Activation::Tanh, Activation::Tanh],
             init,
@@ -376,11 +360,7 @@ fn stopping_rules_fire() {
 fn sample_models() -> Vec<AnyModel> {
     let (u, y) = narx_system(600, 0.01, 5);
     let cfg = MlpConfig {
-        lags: Lags {
-            ny: 2,
-            nu: 3,
-            delay: 1,
-        },
+        lags: Lags::new(2, 3, 1),
         hidden: vec![3, 2],
         activations: vec![Activation::Tanh, Activation::Logistic],
         epochs: 5,

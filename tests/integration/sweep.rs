@@ -1,5 +1,6 @@
 //! Parameter sweeps against the analytic oracle, and `flexarm sweep`.
 
+use crate::common::{flexarm, flexarm_line};
 use flexarm::engine::arm::natural_frequencies;
 use flexarm::engine::params::Setup;
 use flexarm::engine::sweep::{SweepPlan, SweepText, measure};
@@ -94,18 +95,6 @@ fn a_point_alone_equals_the_sweeps() {
 
 // ---------- the command line ----------
 
-fn flexarm(args: &[&str]) -> (bool, String, String) {
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_flexarm"))
-        .args(args)
-        .output()
-        .expect("run flexarm");
-    (
-        out.status.success(),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
-
 fn numbers(v: &serde_json::Value) -> Vec<Option<f64>> {
     v.as_array().unwrap().iter().map(|x| x.as_f64()).collect()
 }
@@ -114,21 +103,8 @@ fn numbers(v: &serde_json::Value) -> Vec<Option<f64>> {
 /// exactly `flexarm modes` for that value; the FD modes within 1.5 % at n = 40.
 #[test]
 fn cli_sweep_json_matches_flexarm_modes_per_value() {
-    let (ok, out, err) = flexarm(&[
-        "sweep",
-        "--param",
-        "payload",
-        "--from",
-        "0",
-        "--to",
-        "0.1",
-        "--steps",
-        "4",
-        "--segments",
-        "40",
-        "--modes",
-        "3",
-    ]);
+    let (ok, out, err) =
+        flexarm_line("sweep --param payload --from 0 --to 0.1 --steps 4 --segments 40 --modes 3");
     assert!(ok, "{err}");
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     assert_eq!(v["param"], "payload");
@@ -175,23 +151,9 @@ fn cli_sweep_json_matches_flexarm_modes_per_value() {
     assert_eq!(numbers(&written["values"]), vec![Some(0.8), Some(1.0)]);
     // A mode above the FD grid's reach is still measured, and `null` is
     // written where one is missing: ask for 10 modes of a 4-segment arm.
-    let (ok, out, err) = flexarm(&[
-        "sweep",
-        "--param",
-        "payload",
-        "--from",
-        "0",
-        "--to",
-        "0.1",
-        "--steps",
-        "2",
-        "--segments",
-        "4",
-        "--sample-period",
-        "0",
-        "--modes",
-        "10",
-    ]);
+    let (ok, out, err) = flexarm_line(
+        "sweep --param payload --from 0 --to 0.1 --steps 2 --segments 4 --sample-period 0 --modes 10",
+    );
     assert!(ok, "{err}");
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     let fd = numbers(&v["fd_hz"][0]);
@@ -201,52 +163,31 @@ fn cli_sweep_json_matches_flexarm_modes_per_value() {
 
 #[test]
 fn cli_sweep_refuses_bad_input_naming_option_unit_and_range() {
-    let cases: [(&[&str], &str); 5] = [
+    let cases = [
         (
-            &[
-                "--param", "payload", "--from", "0.1", "--to", "0.05", "--steps", "6",
-            ],
+            "--param payload --from 0.1 --to 0.05 --steps 6",
             "flexarm: --to: to (kg) must be greater than from (0.1), got 0.05",
         ),
         (
-            &[
-                "--param", "payload", "--from", "0", "--to", "0.1", "--steps", "0",
-            ],
+            "--param payload --from 0 --to 0.1 --steps 0",
             "flexarm: --steps: steps must be a whole number in 2..=100, got '0'",
         ),
         (
-            &[
-                "--param", "mass", "--from", "0", "--to", "0.1", "--steps", "6",
-            ],
+            "--param mass --from 0 --to 0.1 --steps 6",
             "flexarm: --param: parameter must be one of payload, hub-inertia, length, thickness, damping, got 'mass'",
         ),
         (
-            &[
-                "--param", "length", "--from", "0", "--to", "1", "--steps", "6",
-            ],
+            "--param length --from 0 --to 1 --steps 6",
             "flexarm: --from: from (m) must be a number in 0.05..=5, got '0'",
         ),
         (
-            &[
-                "--param",
-                "payload",
-                "--from",
-                "0",
-                "--to",
-                "0.1",
-                "--steps",
-                "100",
-                "--segments",
-                "200",
-            ],
+            "--param payload --from 0 --to 0.1 --steps 100 --segments 200",
             "flexarm: --steps: steps: the sweep would cost",
         ),
     ];
     for (args, want) in cases {
-        let mut all = vec!["sweep"];
-        all.extend_from_slice(args);
-        let (ok, out, err) = flexarm(&all);
-        assert!(!ok && out.is_empty(), "{args:?}");
-        assert!(err.starts_with(want), "{args:?}: {err}");
+        let (ok, out, err) = flexarm_line(&format!("sweep {args}"));
+        assert!(!ok && out.is_empty(), "{args}");
+        assert!(err.starts_with(want), "{args}: {err}");
     }
 }

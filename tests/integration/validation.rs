@@ -15,8 +15,8 @@ use flexarm::engine::validation::{
 use rand::{RngExt, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;
 use std::f64::consts::PI;
-use std::path::PathBuf;
-use std::process::Command;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
 
 /// Standard normal samples (Box–Muller) from `rng`.
 fn gaussian(rng: &mut Xoshiro256PlusPlus, n: usize) -> Vec<f64> {
@@ -370,8 +370,16 @@ fn write_csv(dir: &std::path::Path, n: usize) -> (PathBuf, ArxModel) {
     (path, truth)
 }
 
-fn flexarm() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_flexarm"))
+/// `flexarm identify --data CSV`, then the options of `line` (split at
+/// whitespace), then each `(option, path)`.
+fn identify(csv: &Path, line: &str, paths: &[(&str, &Path)]) -> Output {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_flexarm"));
+    c.args(["identify", "--data"]).arg(csv);
+    c.args(line.split_whitespace());
+    for (option, path) in paths {
+        c.arg(option).arg(path);
+    }
+    c.output().unwrap()
 }
 
 #[test]
@@ -380,25 +388,11 @@ fn identify_ls_writes_the_interfaces_report_and_model() {
     let (csv, truth) = write_csv(&dir, 1000);
     let report = dir.join("report.json");
     let model = dir.join("model.json");
-    let out = flexarm()
-        .args(["identify", "--data"])
-        .arg(&csv)
-        .args([
-            "--output",
-            "hub_angle",
-            "--method",
-            "ls",
-            "--ny",
-            "2",
-            "--nu",
-            "2",
-        ])
-        .arg("--report")
-        .arg(&report)
-        .arg("--model-out")
-        .arg(&model)
-        .output()
-        .unwrap();
+    let out = identify(
+        &csv,
+        "--output hub_angle --method ls --ny 2 --nu 2",
+        &[("--report", &report), ("--model-out", &model)],
+    );
     assert!(
         out.status.success(),
         "stderr: {}",
@@ -470,21 +464,11 @@ fn identify_ls_writes_the_interfaces_report_and_model() {
 fn identify_prints_the_report_to_stdout_without_report_option() {
     let dir = temp_dir("stdout");
     let (csv, _) = write_csv(&dir, 200);
-    let out = flexarm()
-        .args(["identify", "--data"])
-        .arg(&csv)
-        .args([
-            "--output",
-            "hub_angle",
-            "--method",
-            "ls",
-            "--split",
-            "0.6",
-            "--max-lag",
-            "5",
-        ])
-        .output()
-        .unwrap();
+    let out = identify(
+        &csv,
+        "--output hub_angle --method ls --split 0.6 --max-lag 5",
+        &[],
+    );
     assert!(
         out.status.success(),
         "stderr: {}",
@@ -497,14 +481,9 @@ fn identify_prints_the_report_to_stdout_without_report_option() {
     std::fs::remove_dir_all(&dir).ok();
 }
 
-/// Runs identify with `extra` options; returns (success, stderr).
-fn identify_with(csv: &std::path::Path, extra: &[&str]) -> (bool, String) {
-    let out = flexarm()
-        .args(["identify", "--data"])
-        .arg(csv)
-        .args(extra)
-        .output()
-        .unwrap();
+/// [`identify`] with the options of `line`: (success, stderr).
+fn identify_with(csv: &Path, line: &str) -> (bool, String) {
+    let out = identify(csv, line, &[]);
     (
         out.status.success(),
         String::from_utf8_lossy(&out.stderr).into_owned(),
@@ -515,59 +494,35 @@ fn identify_with(csv: &std::path::Path, extra: &[&str]) -> (bool, String) {
 fn identify_refuses_bad_options_naming_them() {
     let dir = temp_dir("bad");
     let (csv, _) = write_csv(&dir, 200);
-    let cases: &[(&[&str], &str)] = &[
+    // The options given (`ls`: least squares on hub_angle) and what
+    // stderr names.
+    let ls = "--output hub_angle --method ls";
+    let cases = [
+        (format!("{ls} --split 1.5"), "--split"),
+        (format!("{ls} --split 0"), "--split"),
+        (format!("{ls} --ny 1000"), "--ny"),
+        (format!("{ls} --delay -1"), "--delay"),
+        (format!("{ls} --max-lag 0"), "--max-lag"),
+        (format!("{ls} --max-lag -3"), "--max-lag"),
+        ("--output nonexistent --method ls".into(), "--output"),
         (
-            &["--output", "hub_angle", "--method", "ls", "--split", "1.5"],
-            "--split",
-        ),
-        (
-            &["--output", "hub_angle", "--method", "ls", "--split", "0"],
-            "--split",
-        ),
-        (
-            &["--output", "hub_angle", "--method", "ls", "--ny", "1000"],
-            "--ny",
-        ),
-        (
-            &["--output", "hub_angle", "--method", "ls", "--delay", "-1"],
-            "--delay",
-        ),
-        (
-            &["--output", "hub_angle", "--method", "ls", "--max-lag", "0"],
-            "--max-lag",
-        ),
-        (
-            &["--output", "hub_angle", "--method", "ls", "--max-lag", "-3"],
-            "--max-lag",
-        ),
-        (&["--output", "nonexistent", "--method", "ls"], "--output"),
-        (
-            &["--output", "hub_angle", "--input", "nope", "--method", "ls"],
+            "--output hub_angle --input nope --method ls".into(),
             "--input",
         ),
-        (&["--output", "hub_angle", "--method", "nn"], "--method"),
+        ("--output hub_angle --method nn".into(), "--method"),
+        // A cross-field limit, reported on the second of the two.
         (
-            &[
-                "--output",
-                "hub_angle",
-                "--method",
-                "ls",
-                "--ny",
-                "0",
-                "--nu",
-                "0",
-            ],
-            // A cross-field limit, reported on the second of the two.
+            format!("{ls} --ny 0 --nu 0"),
             "--nu: output lags ny and input lags nu are both 0",
         ),
-        (&["--method", "ls"], "--output"),
+        ("--method ls".into(), "--output"),
     ];
-    for (extra, option) in cases {
+    for (extra, option) in &cases {
         let (ok, err) = identify_with(&csv, extra);
-        assert!(!ok, "{extra:?} accepted");
+        assert!(!ok, "{extra} accepted");
         assert!(
             err.contains(option),
-            "{extra:?}: stderr does not name {option}: {err}"
+            "{extra}: stderr does not name {option}: {err}"
         );
     }
     std::fs::remove_dir_all(&dir).ok();
@@ -585,15 +540,12 @@ fn identify_refuses_malformed_files_naming_the_line() {
     lines[7] = fields.join(",");
     let bad = dir.join("bad.csv");
     std::fs::write(&bad, lines.join("\n")).unwrap();
-    let (ok, err) = identify_with(&bad, &["--output", "hub_angle", "--method", "ls"]);
+    let (ok, err) = identify_with(&bad, "--output hub_angle --method ls");
     assert!(!ok);
     assert!(err.contains("line 8"), "{err}");
     assert!(err.contains("--data"), "{err}");
 
-    let (ok, err) = identify_with(
-        &dir.join("missing.csv"),
-        &["--output", "hub_angle", "--method", "ls"],
-    );
+    let (ok, err) = identify_with(&dir.join("missing.csv"), "--output hub_angle --method ls");
     assert!(!ok);
     assert!(
         err.contains("--data") && err.contains("cannot read"),

@@ -54,67 +54,48 @@ pub struct ControlArgs {
     #[command(flatten)]
     pub controller: Box<ControllerArgs>,
     /// Write the CSV record to FILE instead of stdout.
-    #[arg(long, value_name = "FILE")]
+    #[arg(long, value_name = "FILE", help_heading = None)]
     pub out: Option<std::path::PathBuf>,
     /// Write the figures JSON to FILE (default: stdout with --out, else stderr).
-    #[arg(long, value_name = "FILE")]
+    #[arg(long, value_name = "FILE", help_heading = None)]
     pub figures: Option<std::path::PathBuf>,
 }
 
 /// The CONTROLLER options.
 #[derive(clap::Args)]
+#[command(next_help_heading = "Controller")]
 pub struct ControllerArgs {
     /// Controller: pd (collocated PD on hub angle and velocity) [default pd]
-    #[arg(
-        long,
-        value_name = "KIND",
-        allow_hyphen_values = true,
-        help_heading = "Controller"
-    )]
+    #[arg(long, value_name = "KIND", allow_hyphen_values = true)]
     pub controller: Option<String>,
-    #[arg(long, value_name = "NM_PER_RAD", allow_hyphen_values = true, help = help("kp"), help_heading = "Controller")]
+    #[arg(long, value_name = "NM_PER_RAD", allow_hyphen_values = true, help = help("kp"))]
     pub kp: Option<String>,
-    #[arg(long, value_name = "NMS_PER_RAD", allow_hyphen_values = true, help = help("kd"), help_heading = "Controller")]
+    #[arg(long, value_name = "NMS_PER_RAD", allow_hyphen_values = true, help = help("kd"))]
     pub kd: Option<String>,
     /// Reference move: step, smooth (cycloidal), bang-bang (±a acceleration) [default smooth]
-    #[arg(
-        long,
-        value_name = "KIND",
-        allow_hyphen_values = true,
-        help_heading = "Controller"
-    )]
+    #[arg(long, value_name = "KIND", allow_hyphen_values = true)]
     pub reference: Option<String>,
-    #[arg(long, value_name = "RAD", allow_hyphen_values = true, help = help("target"), help_heading = "Controller")]
+    #[arg(long, value_name = "RAD", allow_hyphen_values = true, help = help("target"))]
     pub target: Option<String>,
-    #[arg(long = "move-time", value_name = "S", allow_hyphen_values = true, help = help("move-time"), help_heading = "Controller")]
+    #[arg(long = "move-time", value_name = "S", allow_hyphen_values = true, help = help("move-time"))]
     pub move_time: Option<String>,
-    #[arg(long = "control-period", value_name = "S", allow_hyphen_values = true, help = help("control-period"), help_heading = "Controller")]
+    #[arg(long = "control-period", value_name = "S", allow_hyphen_values = true, help = help("control-period"))]
     pub control_period: Option<String>,
-    #[arg(long = "torque-limit", value_name = "NM", allow_hyphen_values = true, help = help("torque-limit"), help_heading = "Controller")]
+    #[arg(long = "torque-limit", value_name = "NM", allow_hyphen_values = true, help = help("torque-limit"))]
     pub torque_limit: Option<String>,
     /// Input shaper on the reference: none, zv, zvd [default none]
-    #[arg(
-        long,
-        value_name = "KIND",
-        allow_hyphen_values = true,
-        help_heading = "Controller"
-    )]
+    #[arg(long, value_name = "KIND", allow_hyphen_values = true)]
     pub shaper: Option<String>,
-    #[arg(long = "shaper-frequency", value_name = "HZ", allow_hyphen_values = true, help = help("shaper-frequency"), help_heading = "Controller")]
+    #[arg(long = "shaper-frequency", value_name = "HZ", allow_hyphen_values = true, help = help("shaper-frequency"))]
     pub shaper_frequency: Option<String>,
-    #[arg(long = "shaper-damping", value_name = "ZETA", allow_hyphen_values = true, help = help("shaper-damping"), help_heading = "Controller")]
+    #[arg(long = "shaper-damping", value_name = "ZETA", allow_hyphen_values = true, help = help("shaper-damping"))]
     pub shaper_damping: Option<String>,
     /// End-point feedback: none, deflection (gain N·m/m), acceleration (gain N·m·s²/m) [default none]
-    #[arg(
-        long = "end-feedback",
-        value_name = "KIND",
-        allow_hyphen_values = true,
-        help_heading = "Controller"
-    )]
+    #[arg(long = "end-feedback", value_name = "KIND", allow_hyphen_values = true)]
     pub end_feedback: Option<String>,
-    #[arg(long = "end-gain", value_name = "G", allow_hyphen_values = true, help = help("end-gain"), help_heading = "Controller")]
+    #[arg(long = "end-gain", value_name = "G", allow_hyphen_values = true, help = help("end-gain"))]
     pub end_gain: Option<String>,
-    #[arg(long = "settle-window", value_name = "S", allow_hyphen_values = true, help = help("settle-window"), help_heading = "Controller")]
+    #[arg(long = "settle-window", value_name = "S", allow_hyphen_values = true, help = help("settle-window"))]
     pub settle_window: Option<String>,
 }
 

@@ -17,7 +17,7 @@ pub struct SimulateArgs {
     #[command(flatten)]
     pub excitation: ExcitationArgs,
     /// Write the CSV to FILE instead of stdout.
-    #[arg(long, value_name = "FILE")]
+    #[arg(long, value_name = "FILE", help_heading = None)]
     pub out: Option<std::path::PathBuf>,
 }
 

@@ -38,7 +38,7 @@ pub struct SweepArgs {
     #[command(flatten)]
     pub sim: SimArgs,
     /// Write the JSON to FILE instead of stdout.
-    #[arg(long, value_name = "FILE")]
+    #[arg(long, value_name = "FILE", help_heading = None)]
     pub out: Option<std::path::PathBuf>,
 }
 

@@ -311,18 +311,10 @@ fn check(
     }
 }
 
+/// A positive number: the range its refusal has always named (a positive
+/// subnormal, below it, is refused too).
 fn check_positive(field: &'static str, unit: &'static str, value: f64) -> Result<(), FdError> {
-    if value.is_finite() && value > 0.0 {
-        Ok(())
-    } else {
-        Err(FdError::OutOfRange {
-            field,
-            unit,
-            value,
-            min: f64::MIN_POSITIVE,
-            max: f64::MAX,
-        })
-    }
+    check(field, unit, value, f64::MIN_POSITIVE, f64::MAX)
 }
 
 impl FdSolver {

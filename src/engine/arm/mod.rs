@@ -62,6 +62,35 @@ impl ArmParams {
         }
     }
 
+    /// The fields in declaration order (`params::ARM_KEYS`): length, width,
+    /// thickness, hub inertia, payload, damping, E, ρ.
+    pub fn to_array(&self) -> [f64; 8] {
+        [
+            self.length,
+            self.width,
+            self.thickness,
+            self.hub_inertia,
+            self.payload,
+            self.damping,
+            self.youngs_modulus,
+            self.density,
+        ]
+    }
+
+    /// The arm of [`ArmParams::to_array`]'s list.
+    pub fn from_array(v: [f64; 8]) -> ArmParams {
+        ArmParams {
+            length: v[0],
+            width: v[1],
+            thickness: v[2],
+            hub_inertia: v[3],
+            payload: v[4],
+            damping: v[5],
+            youngs_modulus: v[6],
+            density: v[7],
+        }
+    }
+
     /// Mass per unit length `m = ρ·width·thickness`, kg/m.
     pub fn mass_per_length(&self) -> f64 {
         self.density * self.width * self.thickness

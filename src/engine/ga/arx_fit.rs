@@ -93,11 +93,7 @@ impl Default for ArxGaConfig {
 impl ArxGaConfig {
     /// The lag structure of this order and delay.
     pub fn lags(&self) -> Lags {
-        Lags {
-            ny: self.order,
-            nu: self.order,
-            delay: self.delay,
-        }
+        Lags::new(self.order, self.order, self.delay)
     }
 
     /// Checks order, delay and the GA settings (the bounds are checked when
@@ -345,11 +341,7 @@ mod tests {
         for t in 1..6 {
             y[t] = 0.5 * y[t - 1] + 2.0 * u[t - 1];
         }
-        let lags = Lags {
-            ny: 1,
-            nu: 1,
-            delay: 1,
-        };
+        let lags = Lags::new(1, 1, 1);
         for fitness in [Fitness::Osa, Fitness::Mpo] {
             let mut obj =
                 ArxObjective::new(&u, &y, 0..6, lags, fitness, Coding::Coefficients).unwrap();
@@ -379,11 +371,7 @@ mod tests {
         let y: Vec<f64> = (0..200)
             .map(|k| ((k * 104_729) % 11) as f64 - 5.0)
             .collect();
-        let lags = Lags {
-            ny: 1,
-            nu: 1,
-            delay: 1,
-        };
+        let lags = Lags::new(1, 1, 1);
         let mut obj =
             ArxObjective::new(&u, &y, 0..200, lags, Fitness::Mpo, Coding::Coefficients).unwrap();
         let (su, sy) = obj.scales();

@@ -437,11 +437,7 @@ impl<'a> Columns<'a> {
 mod tests {
     use super::*;
 
-    const LAGS: Lags = Lags {
-        ny: 2,
-        nu: 2,
-        delay: 1,
-    };
+    const LAGS: Lags = Lags::new(2, 2, 1);
 
     #[test]
     fn every_check_names_what_is_wrong() {
@@ -460,11 +456,7 @@ mod tests {
                 Err(IdentError::BadRange { len: 20, .. })
             ));
         }
-        let none = Lags {
-            ny: 0,
-            nu: 0,
-            delay: 1,
-        };
+        let none = Lags::new(0, 0, 1);
         assert_eq!(
             IdentInput::new(&u, &y, 0..10, none)
                 .unwrap_err()

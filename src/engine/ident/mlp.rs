@@ -82,39 +82,35 @@ pub struct NetBuffers {
     deltas: Vec<Vec<f64>>,
 }
 
+/// A count of `unit` in `1..=max`, or its refusal.
+fn count_in(
+    field: &'static str,
+    unit: &'static str,
+    n: usize,
+    max: usize,
+) -> Result<(), IdentError> {
+    if (1..=max).contains(&n) {
+        Ok(())
+    } else {
+        Err(IdentError::OutOfRange {
+            field,
+            value: n as f64,
+            min: 1.0,
+            max: max as f64,
+            unit,
+        })
+    }
+}
+
 impl Net {
     /// A network with `inputs` inputs, the given hidden layers and one linear
     /// output. Checks 1..=3 hidden layers, widths 1..=MAX_WIDTH and one
     /// activation per hidden layer.
     pub fn new(inputs: usize, hidden: &[usize], acts: &[Activation]) -> Result<Net, IdentError> {
-        if hidden.is_empty() || hidden.len() > MAX_HIDDEN_LAYERS {
-            return Err(IdentError::OutOfRange {
-                field: "hidden layers",
-                value: hidden.len() as f64,
-                min: 1.0,
-                max: MAX_HIDDEN_LAYERS as f64,
-                unit: "layers",
-            });
-        }
-        if inputs == 0 || inputs > MAX_WIDTH {
-            return Err(IdentError::OutOfRange {
-                field: "ny + nu",
-                value: inputs as f64,
-                min: 1.0,
-                max: MAX_WIDTH as f64,
-                unit: "lagged outputs and inputs",
-            });
-        }
+        count_in("hidden layers", "layers", hidden.len(), MAX_HIDDEN_LAYERS)?;
+        count_in("ny + nu", "lagged outputs and inputs", inputs, MAX_WIDTH)?;
         for &h in hidden {
-            if h == 0 || h > MAX_WIDTH {
-                return Err(IdentError::OutOfRange {
-                    field: "hidden",
-                    value: h as f64,
-                    min: 1.0,
-                    max: MAX_WIDTH as f64,
-                    unit: "neurons",
-                });
-            }
+            count_in("hidden", "neurons", h, MAX_WIDTH)?;
         }
         if acts.len() != hidden.len() {
             return Err(IdentError::Inconsistent {
@@ -477,11 +473,7 @@ mod tests {
         let m = MlpModel::from_flat(
             &net,
             &p,
-            Lags {
-                ny: 1,
-                nu: 1,
-                delay: 1,
-            },
+            Lags::new(1, 1, 1),
             Normalisation::default(),
             String::new(),
         );

@@ -238,11 +238,7 @@ mod tests {
     fn regressor_rows_match_hand_built_lags() {
         let u: Vec<f64> = (0..10).map(|k| k as f64).collect();
         let y: Vec<f64> = (0..10).map(|k| (k * k) as f64).collect();
-        let lags = Lags {
-            ny: 2,
-            nu: 2,
-            delay: 1,
-        };
+        let lags = Lags::new(2, 2, 1);
         let r = build_regressors(&u, &y, lags, 0..10, 1).unwrap();
         // start = max(2, 1 + 2 - 1) = 2, so rows t = 2..10.
         assert_eq!(r.rows(), 8);
@@ -260,11 +256,7 @@ mod tests {
 
     #[test]
     fn refuses_bad_data() {
-        let lags = Lags {
-            ny: 1,
-            nu: 1,
-            delay: 1,
-        };
+        let lags = Lags::new(1, 1, 1);
         let u = vec![1.0; 5];
         let y = vec![0.0, 1.0, 2.0, 3.0, 4.0];
         assert_eq!(

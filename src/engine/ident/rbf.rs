@@ -76,11 +76,7 @@ pub struct RbfConfig {
 impl Default for RbfConfig {
     fn default() -> Self {
         RbfConfig {
-            lags: Lags {
-                ny: 4,
-                nu: 4,
-                delay: 1,
-            },
+            lags: Lags::new(4, 4, 1),
             centres: 30,
             selection: CentreSelection::Ols,
             width: 0.0,
@@ -581,11 +577,7 @@ mod tests {
         y[1..n].copy_from_slice(&u[..n - 1]);
         for sel in [CentreSelection::KMeans, CentreSelection::Ols] {
             let cfg = RbfConfig {
-                lags: Lags {
-                    ny: 0,
-                    nu: 1,
-                    delay: 1,
-                },
+                lags: Lags::new(0, 1, 1),
                 centres: 12,
                 selection: sel,
                 ..RbfConfig::default()

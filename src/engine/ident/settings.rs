@@ -248,11 +248,7 @@ pub const RBF_FIELDS: &[Setting] = &[
 pub fn lags_from_text(text: &dyn Fn(&str) -> Option<String>) -> Result<Lags, Vec<SettingError>> {
     let mut errors = Vec::new();
     let mut get = |k| value(LAG_FIELDS, k, text, &mut errors) as usize;
-    let lags = Lags {
-        ny: get("ny"),
-        nu: get("nu"),
-        delay: get("delay"),
-    };
+    let lags = Lags::new(get("ny"), get("nu"), get("delay"));
     if errors.is_empty() && lags.ny + lags.nu == 0 {
         errors.push(field(LAG_FIELDS, "nu").error(
             "output lags ny and input lags nu are both 0: the model needs at least one lagged output or input (ny + nu ≥ 1)".into(),
@@ -287,14 +283,7 @@ mod tests {
     #[test]
     fn lags_and_layers() {
         let none = |_: &str| None;
-        assert_eq!(
-            lags_from_text(&none),
-            Ok(Lags {
-                ny: 4,
-                nu: 4,
-                delay: 1
-            })
-        );
+        assert_eq!(lags_from_text(&none), Ok(Lags::new(4, 4, 1)));
         let zero = |k: &str| (k != "delay").then(|| "0".to_string());
         for (got, want) in [
             (

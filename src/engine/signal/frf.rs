@@ -216,11 +216,7 @@ mod tests {
     /// Poles 0.9·e^{±0.5i}, zero at -0.5: a resonance a few bins wide.
     fn system() -> ArxModel {
         ArxModel {
-            lags: Lags {
-                ny: 2,
-                nu: 2,
-                delay: 1,
-            },
+            lags: Lags::new(2, 2, 1),
             a: vec![2.0 * 0.9 * 0.5f64.cos(), -0.81],
             b: vec![1.0, 0.5],
         }
@@ -323,11 +319,7 @@ mod tests {
     fn model_band_is_the_delta_method() {
         // One coefficient: H = b e^{-iω}, |H| = |b|, SE(|H|) = SE(b).
         let m = ArxModel {
-            lags: Lags {
-                ny: 0,
-                nu: 1,
-                delay: 1,
-            },
+            lags: Lags::new(0, 1, 1),
             a: vec![],
             b: vec![2.0],
         };

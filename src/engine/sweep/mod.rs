@@ -19,7 +19,7 @@ pub use fd_modes::{FdModes, PROMINENCE, fd_modes};
 
 use serde::{Deserialize, Serialize};
 
-use crate::engine::arm::{FdError, FdSolver, natural_frequencies};
+use crate::engine::arm::{ArmParams, FdError, FdSolver, natural_frequencies};
 use crate::engine::params::{self, FieldError, FieldSpec, Setup};
 use crate::engine::settings::{Setting, field, row};
 use crate::engine::signal::excitation::{DEFAULT_AMPLITUDE, DEFAULT_SEED};
@@ -342,18 +342,18 @@ impl SweepTask {
     /// damping, E, ρ, duration, segments, λ, sample period]` (the
     /// excitation is the sweep's own, [`broadband`]).
     pub fn to_numbers(&self) -> Vec<f64> {
-        let (a, s) = (&self.setup.arm, &self.setup.sim);
+        let (a, s) = (self.setup.arm.to_array(), &self.setup.sim);
         vec![
             self.sweep_index as f64,
             self.modes as f64,
-            a.length,
-            a.width,
-            a.thickness,
-            a.hub_inertia,
-            a.payload,
-            a.damping,
-            a.youngs_modulus,
-            a.density,
+            a[0],
+            a[1],
+            a[2],
+            a[3],
+            a[4],
+            a[5],
+            a[6],
+            a[7],
             s.duration,
             s.segments as f64,
             s.stability,
@@ -366,18 +366,11 @@ impl SweepTask {
         if v.len() != TASK_LEN || v.iter().any(|x| !x.is_finite()) {
             return None;
         }
-        let mut setup = Setup::default();
-        let (a, s) = (&mut setup.arm, &mut setup.sim);
-        [
-            a.length,
-            a.width,
-            a.thickness,
-            a.hub_inertia,
-            a.payload,
-            a.damping,
-            a.youngs_modulus,
-            a.density,
-        ] = std::array::from_fn(|i| v[2 + i]);
+        let mut setup = Setup {
+            arm: ArmParams::from_array(std::array::from_fn(|i| v[2 + i])),
+            ..Setup::default()
+        };
+        let s = &mut setup.sim;
         s.duration = v[10];
         s.segments = v[11] as usize;
         s.stability = v[12];

@@ -35,26 +35,32 @@ fn values_are_evenly_spaced_with_exact_ends() {
 
 #[test]
 fn bad_input_names_the_setting_unit_and_range() {
-    let e = refused(&text("payload", "0.1", "0.05", "6"));
-    assert_eq!(e[0].key, "to");
-    assert_eq!(
-        e[0].message,
-        "to (kg) must be greater than from (0.1), got 0.05"
-    );
-    let e = refused(&text("payload", "0", "0.1", "1"));
-    assert_eq!(e[0].key, "steps");
-    assert_eq!(
-        e[0].message,
-        "steps must be a whole number in 2..=100, got '1'"
-    );
-    let e = refused(&text("payload", "0", "0.1", "101"));
-    assert_eq!(e[0].key, "steps");
-    let e = refused(&text("length", "abc", "0.5", "4"));
-    assert_eq!(e[0].key, "from");
-    assert_eq!(
-        e[0].message,
-        "from (m) must be a number in 0.05..=5, got 'abc'"
-    );
+    // ("param from to steps", the field refused, its message if checked).
+    for (line, key, message) in [
+        (
+            "payload 0.1 0.05 6",
+            "to",
+            Some("to (kg) must be greater than from (0.1), got 0.05"),
+        ),
+        (
+            "payload 0 0.1 1",
+            "steps",
+            Some("steps must be a whole number in 2..=100, got '1'"),
+        ),
+        ("payload 0 0.1 101", "steps", None),
+        (
+            "length abc 0.5 4",
+            "from",
+            Some("from (m) must be a number in 0.05..=5, got 'abc'"),
+        ),
+    ] {
+        let w: Vec<&str> = line.split(' ').collect();
+        let e = refused(&text(w[0], w[1], w[2], w[3]));
+        assert_eq!(e[0].key, key, "{line}");
+        if let Some(m) = message {
+            assert_eq!(e[0].message, m);
+        }
+    }
     let e = refused(&text("mass", "0", "1", "4"));
     assert_eq!(e[0].key, "param");
     assert!(

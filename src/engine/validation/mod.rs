@@ -163,11 +163,7 @@ mod tests {
     #[test]
     fn exact_model_has_zero_error_on_both_parts() {
         let m = ArxModel {
-            lags: Lags {
-                ny: 1,
-                nu: 1,
-                delay: 1,
-            },
+            lags: Lags::new(1, 1, 1),
             a: vec![0.9],
             b: vec![0.5],
         };
@@ -187,11 +183,7 @@ mod tests {
     #[test]
     fn degenerate_splits_do_not_panic() {
         let m = ArxModel {
-            lags: Lags {
-                ny: 3,
-                nu: 1,
-                delay: 1,
-            },
+            lags: Lags::new(3, 1, 1),
             a: vec![0.1, 0.0, 0.0],
             b: vec![1.0],
         };

@@ -271,11 +271,7 @@ mod tests {
 
     #[test]
     fn json_has_the_contract_keys_and_round_trips() {
-        let lags = Lags {
-            ny: 1,
-            nu: 1,
-            delay: 1,
-        };
+        let lags = Lags::new(1, 1, 1);
         let m = ArxModel {
             lags,
             a: vec![0.5],

@@ -143,11 +143,7 @@ mod tests {
         for t in 1..50 {
             y[t] = 0.5 * u[t - 1] + 0.1 * e[t];
         }
-        let lags = Lags {
-            ny: 0,
-            nu: 1,
-            delay: 1,
-        };
+        let lags = Lags::new(0, 1, 1);
         let fit = crate::engine::ident::arx::fit_least_squares(&u, &y, lags, 0..50).unwrap();
         let ce = arx_coefficient_errors(&fit, &u, &y, 0..50).unwrap();
         let rss: f64 = (1..50).map(|t| (y[t] - fit.b[0] * u[t - 1]).powi(2)).sum();
@@ -164,11 +160,7 @@ mod tests {
     #[test]
     fn refusals() {
         let m = ArxModel {
-            lags: Lags {
-                ny: 1,
-                nu: 1,
-                delay: 1,
-            },
+            lags: Lags::new(1, 1, 1),
             a: vec![0.5],
             b: vec![1.0],
         };

@@ -167,11 +167,7 @@ pub struct MlpConfig {
 impl Default for MlpConfig {
     fn default() -> Self {
         MlpConfig {
-            lags: Lags {
-                ny: 4,
-                nu: 4,
-                delay: 1,
-            },
+            lags: Lags::new(4, 4, 1),
             hidden: vec![5],
             activations: vec![Activation::Tanh],
             trainer: TrainerKind::LevenbergMarquardt,
@@ -288,6 +284,21 @@ pub struct EpochReport {
     /// Which start (0-based; 0 is the `init` start) this epoch trained.
     #[serde(default)]
     pub start: usize,
+}
+
+impl EpochReport {
+    /// The reports of `step` called until one says training stopped (that
+    /// one the last).
+    pub fn until_stop(mut step: impl FnMut() -> EpochReport) -> Vec<EpochReport> {
+        let mut out = Vec::new();
+        loop {
+            let r = step();
+            out.push(r);
+            if r.stop.is_some() {
+                return out;
+            }
+        }
+    }
 }
 
 /// Which candidate [`crate::engine::ident::MlpFit`] kept, and why.

@@ -148,14 +148,7 @@ impl MlpFit {
         cfg: &MlpConfig,
         estimation: Range<usize>,
     ) -> Result<MlpFit, IdentError> {
-        let exact_ls = StartSpec {
-            init: InitKind::LeastSquares,
-            seed: cfg.seed,
-            exact: true,
-            all_rows: false,
-            linear_only: false,
-            output_error: false,
-        };
+        let exact_ls = StartSpec::exact_ls(cfg.seed);
         // The least-squares ARX of the training rows, scored as every start is.
         let ls = MlpTrainer::with_start(u, y, cfg, estimation.clone(), exact_ls, 0, None)?;
         let ls_score = ls.best_score();
@@ -197,27 +190,16 @@ impl MlpFit {
                 ));
             }
         }
-        plan.push((
-            StartSpec {
-                init: cfg.init,
-                exact: false,
-                ..exact_ls
-            },
-            false,
-        ));
+        plan.push((StartSpec::new(cfg.init, cfg.seed), false));
         for k in 1..cfg.starts {
             plan.push((
-                StartSpec {
-                    init: InitKind::Random,
-                    seed: cfg.seed.wrapping_add(k as u64),
-                    exact: false,
-                    ..exact_ls
-                },
+                StartSpec::new(InitKind::Random, cfg.seed.wrapping_add(k as u64)),
                 false,
             ));
         }
         let (spec, skip) = plan[0];
-        let trainer = Self::trainer(u, y, cfg, estimation.clone(), spec, 0, skip, oe.as_ref())?;
+        let first = MlpTrainer::with_start(u, y, cfg, estimation.clone(), spec, 0, oe.as_ref())?;
+        let trainer = Self::begin(first, cfg, skip);
         Ok(MlpFit {
             cfg: cfg.clone(),
             u: u[..end].to_vec(),
@@ -239,25 +221,16 @@ impl MlpFit {
         })
     }
 
-    #[allow(clippy::too_many_arguments)]
-    fn trainer(
-        u: &[f64],
-        y: &[f64],
-        cfg: &MlpConfig,
-        estimation: Range<usize>,
-        spec: StartSpec,
-        start: usize,
-        skip_one_step: bool,
-        oe: Option<&ArxModel>,
-    ) -> Result<MlpTrainer, IdentError> {
-        let mut t = MlpTrainer::with_start(u, y, cfg, estimation, spec, start, oe)?;
+    /// `t` ready for its start: straight in the free-run phase with
+    /// `skip_one_step` (the linear fine-tunings), else in the one-step
+    /// phase, which stops early on the one-step validation error.
+    fn begin(mut t: MlpTrainer, cfg: &MlpConfig, skip_one_step: bool) -> MlpTrainer {
         if skip_one_step {
             t.begin_free_run(cfg.selection, cfg.free_run_epochs);
         } else {
-            // The one-step phase stops early on the one-step validation error.
             t.set_selection(Selection::OneStep);
         }
-        Ok(t)
+        t
     }
 
     /// Epochs the fit runs at most: every start's one-step and free-run budget.
@@ -338,17 +311,11 @@ impl MlpFit {
             let (spec, skip) = self.plan[next];
             self.spec = spec;
             // The data and settings were accepted by the first start.
-            if let Ok(t) = Self::trainer(
-                &self.u,
-                &self.y,
-                &self.cfg,
-                self.estimation.clone(),
-                spec,
-                next,
-                skip,
-                self.oe.as_ref(),
-            ) {
-                self.trainer = t;
+            let (u, y, oe) = (&self.u, &self.y, self.oe.as_ref());
+            if let Ok(t) =
+                MlpTrainer::with_start(u, y, &self.cfg, self.estimation.clone(), spec, next, oe)
+            {
+                self.trainer = Self::begin(t, &self.cfg, skip);
                 r.stop = None;
                 return r;
             }
@@ -382,23 +349,7 @@ impl MlpFit {
                 )
             }
             _ => {
-                let spec = StartSpec {
-                    init: InitKind::LeastSquares,
-                    seed: self.cfg.seed,
-                    exact: true,
-                    all_rows: true,
-                    linear_only: false,
-                    output_error: false,
-                };
-                let Ok(t) = MlpTrainer::with_start(
-                    &self.u,
-                    &self.y,
-                    &self.cfg,
-                    self.estimation.clone(),
-                    spec,
-                    0,
-                    None,
-                ) else {
+                let Ok(t) = self.all_rows_linear(None) else {
                     // (not `expect`: no `NnError` Debug in the wasm for it)
                     unreachable!("accepted by the first start")
                 };
@@ -432,6 +383,20 @@ impl MlpFit {
         self.winner = Some(winner);
     }
 
+    /// The trainer of the linear model fitted on every estimation row: the
+    /// least-squares ARX carried exactly, or with `oe` the output-error
+    /// ARX on the linear path alone.
+    fn all_rows_linear(&self, oe: Option<&ArxModel>) -> Result<MlpTrainer, IdentError> {
+        let spec = StartSpec {
+            all_rows: true,
+            linear_only: oe.is_some(),
+            output_error: oe.is_some(),
+            ..StartSpec::exact_ls(self.cfg.seed)
+        };
+        let (u, y) = (&self.u, &self.y);
+        MlpTrainer::with_start(u, y, &self.cfg, self.estimation.clone(), spec, 0, oe)
+    }
+
     /// A linear-path winner is a linear output-error model of these lags,
     /// chosen on the validation rows; like the least-squares floor, the
     /// model kept is then that class fitted on the whole estimation part:
@@ -450,23 +415,7 @@ impl MlpFit {
         else {
             return keep;
         };
-        let spec = StartSpec {
-            init: InitKind::LeastSquares,
-            seed: self.cfg.seed,
-            exact: true,
-            all_rows: true,
-            linear_only: true,
-            output_error: true,
-        };
-        let Ok(t) = MlpTrainer::with_start(
-            &self.u,
-            &self.y,
-            &self.cfg,
-            self.estimation.clone(),
-            spec,
-            0,
-            Some(&arx),
-        ) else {
+        let Ok(t) = self.all_rows_linear(Some(&arx)) else {
             return keep;
         };
         let refit = t.model();
@@ -482,14 +431,7 @@ impl MlpFit {
 
     /// Steps until the fit ends; returns every epoch's report.
     pub fn run(&mut self) -> Vec<EpochReport> {
-        let mut out = Vec::new();
-        loop {
-            let r = self.step();
-            out.push(r);
-            if r.stop.is_some() {
-                return out;
-            }
-        }
+        EpochReport::until_stop(|| self.step())
     }
 
     /// True once the winner is chosen.

@@ -31,11 +31,7 @@ fn every_trainer_lowers_the_sse() {
     ] {
         for init in [InitKind::Random, InitKind::LeastSquares] {
             let cfg = MlpConfig {
-                lags: Lags {
-                    ny: 1,
-                    nu: 1,
-                    delay: 1,
-                },
+                lags: Lags::new(1, 1, 1),
                 trainer: kind,
                 epochs: 60,
                 max_fail: 0,
@@ -65,11 +61,7 @@ fn least_squares_start_reproduces_least_squares() {
     use crate::engine::model::Predictor;
     use crate::engine::validation::one_step_ahead;
     let (u, y) = data(500, 4);
-    let lags = Lags {
-        ny: 2,
-        nu: 3,
-        delay: 1,
-    };
+    let lags = Lags::new(2, 3, 1);
     let ls = fit_least_squares(&u, &y, lags, 0..400).unwrap();
     let want = one_step_ahead(&ls, &u, &y);
     let scale = y.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
@@ -94,12 +86,8 @@ fn least_squares_start_reproduces_least_squares() {
         };
         assert_eq!(cfg.init, InitKind::LeastSquares);
         let exact = StartSpec {
-            init: InitKind::LeastSquares,
-            seed: 1,
-            exact: true,
             all_rows: true,
-            linear_only: false,
-            output_error: false,
+            ..StartSpec::exact_ls(1)
         };
         let tr = MlpTrainer::with_start(&u, &y, &cfg, 0..400, exact, 0, None).unwrap();
         let m = tr.model();
@@ -182,11 +170,7 @@ fn refuses_bad_settings() {
 fn trainable_least_squares_start_is_near_least_squares() {
     use crate::engine::ident::arx::fit_least_squares;
     use crate::engine::validation::one_step_ahead;
-    let lags = Lags {
-        ny: 2,
-        nu: 3,
-        delay: 1,
-    };
+    let lags = Lags::new(2, 3, 1);
     let (u, y_nl) = data(500, 4);
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(6);
     let mut y_lin = vec![0.0; u.len()];
@@ -232,11 +216,7 @@ fn free_run_gradient_matches_central_differences() {
     let (u, y) = data(300, 8);
     for hidden in [vec![4], vec![3, 3]] {
         let cfg = MlpConfig {
-            lags: Lags {
-                ny: 3,
-                nu: 2,
-                delay: 1,
-            },
+            lags: Lags::new(3, 2, 1),
             activations: vec![Activation::Tanh; hidden.len()],
             hidden,
             init: InitKind::Random,

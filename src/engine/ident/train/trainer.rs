@@ -40,6 +40,29 @@ pub(super) struct StartSpec {
     pub output_error: bool,
 }
 
+impl StartSpec {
+    /// A start from `init` with `seed`, every weight trained on the
+    /// training rows.
+    pub fn new(init: InitKind, seed: u64) -> StartSpec {
+        StartSpec {
+            init,
+            seed,
+            exact: false,
+            all_rows: false,
+            linear_only: false,
+            output_error: false,
+        }
+    }
+
+    /// The least-squares ARX of the training rows carried exactly.
+    pub fn exact_ls(seed: u64) -> StartSpec {
+        StartSpec {
+            exact: true,
+            ..StartSpec::new(InitKind::LeastSquares, seed)
+        }
+    }
+}
+
 /// An MLP being trained. Owns the normalised regressors and the network.
 #[derive(Debug)]
 pub struct MlpTrainer {
@@ -161,14 +184,7 @@ impl MlpTrainer {
         cfg: &MlpConfig,
         estimation: Range<usize>,
     ) -> Result<MlpTrainer, IdentError> {
-        let spec = StartSpec {
-            init: cfg.init,
-            seed: cfg.seed,
-            exact: false,
-            all_rows: false,
-            linear_only: false,
-            output_error: false,
-        };
+        let spec = StartSpec::new(cfg.init, cfg.seed);
         Self::with_start(u, y, cfg, estimation, spec, 0, None)
     }
 
@@ -665,14 +681,7 @@ impl MlpTrainer {
 
     /// Steps until a stopping rule fires; returns every epoch's report.
     pub fn run(&mut self) -> Vec<EpochReport> {
-        let mut out = Vec::new();
-        loop {
-            let r = self.step();
-            out.push(r);
-            if r.stop.is_some() {
-                return out;
-            }
-        }
+        EpochReport::until_stop(|| self.step())
     }
 
     /// The model with the best weights so far (the lowest selection score,
