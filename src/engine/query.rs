@@ -1,15 +1,17 @@
-//! The URL query of the page's NN, GA and Control sections
+//! The URL query of the page's NN, GA, Control and Sweep sections
 //! (docs/interfaces.md §4.2): every setting those sections keep (the
 //! page's section settings and a session's `settings`, under `nn.*`,
-//! `ga.*`, `control.*`) with the name a link gives it: for NN and GA the
-//! section and `flexarm identify`'s option name (`nn-epochs=50`,
-//! `ga-coding=coefficients`), for Control `flexarm control`'s (`kp=1.5`). The names are read from
-//! the settings tables where they have one: a number's is its row's
-//! [`Setting::key`], a choice's values are its enum's keys
-//! ([`ChoiceSet`]); [`NN`], [`GA`] and [`DATA`] (the data chooser of both)
-//! say which kept setting each is, [`CONTROL`] is every row of
-//! `CONTROL_FIELDS`. [`apply`] sets kept settings from a
-//! query, [`share`] writes those that differ from their defaults.
+//! `ga.*`, `control.*`, `sweep.*`) with the name a link gives it: for NN
+//! and GA the section and `flexarm identify`'s option name
+//! (`nn-epochs=50`, `ga-coding=coefficients`), for Control `flexarm
+//! control`'s (`kp=1.5`), for the Sweep `sweep-` and `flexarm sweep`'s
+//! (`sweep-steps=4`). The names are read from the settings tables where
+//! they have one: a number's is its row's [`Setting::key`], a choice's
+//! values are its enum's keys ([`ChoiceSet`]); [`NN`], [`GA`], [`DATA`]
+//! (the data chooser of both) and [`SWEEP`] say which kept setting each
+//! is, [`CONTROL`] is every row of `CONTROL_FIELDS`. [`apply`] sets kept
+//! settings from a query, [`share`] writes those that differ from their
+//! defaults.
 //!
 //! A number is kept as the raw text given, as its field holds it, so an
 //! invalid one shows its refusal beside the field (as the Simulation
@@ -31,6 +33,7 @@ use crate::engine::ident::{
 };
 use crate::engine::session::MAX_FIELD_CHARS;
 use crate::engine::settings::Setting;
+use crate::engine::sweep::{DEFAULT_FROM, DEFAULT_PARAM, DEFAULT_TO, SWEEP_FIELDS, WORKERS};
 
 /// The data chooser's input column before any is picked.
 pub const DEFAULT_INPUT: &str = "torque";
@@ -60,6 +63,9 @@ pub enum Kind {
     /// Two number fields in one value `LO,HI` (as `--bounds`), and the
     /// second field's kept key.
     Pair(&'static (&'static [Setting; 2], &'static str)),
+    /// A field's raw text without a row of its own (the sweep's parameter
+    /// and range, whose rows follow the parameter); its first text.
+    Text(&'static &'static str),
 }
 
 /// One kept setting of a section.
@@ -298,15 +304,36 @@ const fn rows<const N: usize>(table: &'static [Setting]) -> [Kept; N] {
     out
 }
 
+/// The Sweep section's settings (kept as `sweep.*`, raw text, as the
+/// Simulation form's): the parameter, the range, the counts and the
+/// page's workers.
+pub static SWEEP: [Kept; 6] = [
+    text("param", &DEFAULT_PARAM),
+    text("from", &DEFAULT_FROM),
+    text("to", &DEFAULT_TO),
+    number("steps", row(SWEEP_FIELDS, "steps")),
+    number("modes", row(SWEEP_FIELDS, "modes")),
+    number("workers", &WORKERS),
+];
+
+const fn text(key: &'static str, first: &'static &'static str) -> Kept {
+    Kept {
+        key,
+        name: key,
+        kind: Kind::Text(first),
+    }
+}
+
 /// Each section's tables: the section (its settings are kept as
 /// `section.key`), the prefix of its names in a link, the table; in the
 /// order a link lists them.
-pub static SECTIONS: [(&str, &str, &[Kept]); 5] = [
+pub static SECTIONS: [(&str, &str, &[Kept]); 6] = [
     ("nn", "nn-", &DATA),
     ("nn", "nn-", &NN),
     ("ga", "ga-", &DATA),
     ("ga", "ga-", &GA),
     ("control", "", &CONTROL),
+    ("sweep", "sweep-", &SWEEP),
 ];
 
 /// The kept setting a link's key names (`nn-epochs`), with its section.
@@ -372,7 +399,7 @@ pub fn apply<'a>(
         };
         let (value, v) = (pair.1.as_str(), pair.1.trim());
         let allowed = match kept.kind {
-            Kind::Number(_) | Kind::Lag(_) => {
+            Kind::Number(_) | Kind::Lag(_) | Kind::Text(_) => {
                 put(settings, section, kept.key, cut(value));
                 continue;
             }
@@ -460,6 +487,7 @@ pub fn share(settings: &BTreeMap<String, String>) -> Vec<(String, String)> {
                     .find(|o| o.1 == text)
                     .map(|o| o.0.to_string()),
                 Kind::Column(default) => unquote(text).filter(|c| c != default),
+                Kind::Text(first) => (text != first).then(|| text.clone()),
                 Kind::Pair((rows, second)) => {
                     let hi = get(second)
                         .cloned()
@@ -510,6 +538,7 @@ mod tests {
                 Kind::Choice(set, default) => put(kept.key, quote(set.names[default as usize].0)),
                 Kind::Fixed(options) => put(kept.key, options[0].1.into()),
                 Kind::Column(c) => put(kept.key, quote(c)),
+                Kind::Text(first) => put(kept.key, first.to_string()),
                 Kind::Pair((rows, second)) => {
                     put(kept.key, rows[0].default_text());
                     put(second, rows[1].default_text());
@@ -603,13 +632,17 @@ mod tests {
             ("ga-scan-orders", "true"),
             ("ga-lowest-order", "2"),
             ("kp", "1.5"),
+            ("sweep-param", "length"),
+            ("sweep-to", "0.9"),
+            ("sweep-steps", "4"),
+            ("sweep-workers", "2"),
             ("length", "0.8"),
         ]);
         let mut m = BTreeMap::new();
         let mut refused = Vec::new();
         let rest = apply(&mut m, &q, &mut refused);
         assert_eq!(refused, Vec::<String>::new());
-        assert_eq!(rest, vec![&q[16]], "not a section's: left to the caller");
+        assert_eq!(rest, vec![&q[20]], "not a section's: left to the caller");
         for (key, v) in [
             ("nn.epochs", "50"),
             ("nn.activation2", "\"logistic\""),
@@ -629,11 +662,15 @@ mod tests {
             ("ga.scan", "true"),
             ("ga.lowest", "2"),
             ("control.kp", "1.5"),
+            ("sweep.param", "length"),
+            ("sweep.to", "0.9"),
+            ("sweep.steps", "4"),
+            ("sweep.workers", "2"),
         ] {
             assert_eq!(m.get(key).map(String::as_str), Some(v), "{key}");
         }
         let written = share(&m);
-        let mut want = q[..16].to_vec();
+        let mut want = q[..20].to_vec();
         want[1].1 = "logistic".into();
         want.push(("ga-fitness".into(), "osa".into()));
         let sorted = |mut v: Vec<(String, String)>| {

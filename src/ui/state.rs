@@ -284,15 +284,6 @@ impl AppState {
             } else if params::field(k).is_some() {
                 // Raw text as given: the form shows any error beside the field.
                 self.set_text(k, query::cut(v));
-            } else if let Some(name) = k.strip_prefix("sweep-")
-                && super::panels::sweep::URL_KEYS
-                    .iter()
-                    .any(|(n, _)| *n == name)
-            {
-                let v = query::cut(v);
-                self.settings.update(|m| {
-                    m.insert(format!("sweep.{name}"), v);
-                });
             } else {
                 sections.push((k.clone(), v.clone()));
             }
@@ -321,10 +312,7 @@ impl AppState {
         if kind != ExcitationKind::default() {
             out.push(("excitation".into(), kind.key().into()));
         }
-        self.settings.with(|m| {
-            out.extend(query::share(m));
-            out.extend(super::panels::sweep::share_pairs(m));
-        });
+        self.settings.with(|m| out.extend(query::share(m)));
         out
     }
 

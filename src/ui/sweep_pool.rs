@@ -17,8 +17,7 @@ use wasm_bindgen::JsCast;
 use wasm_bindgen::prelude::*;
 use web_sys::{MessageEvent, Worker, WorkerOptions, WorkerType};
 
-use crate::engine::settings::{Setting, row};
-use crate::engine::sweep::{SweepPlan, SweepPoint, SweepTask};
+use crate::engine::sweep::{MAX_WORKERS, SweepPlan, SweepPoint, SweepTask};
 
 /// A sweep in progress (or the last one's outcome), kept in the state so it
 /// survives switching sections.
@@ -38,21 +37,6 @@ pub struct SweepJob {
     /// Counts the redraws of the chart and table asked for (at most one per `panels::sweep::REDRAW_MS`).
     pub redraws: u64,
 }
-
-/// Most workers a sweep uses, whatever the browser reports.
-pub const MAX_WORKERS: usize = 8;
-
-/// The Sweep section's "Workers" field (empty: [`default_workers`]).
-pub const WORKERS: Setting = row(
-    "workers",
-    "Workers",
-    "",
-    1.0,
-    MAX_WORKERS as f64,
-    true,
-    1.0,
-    "job workers of a sweep; empty = one per core",
-);
 
 /// Values sent to a worker ahead of its answers (see the module docs). Two
 /// suffice: a value takes milliseconds, reading an answer far less. More

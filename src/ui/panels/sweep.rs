@@ -17,35 +17,15 @@ use leptos::prelude::*;
 
 use crate::engine::params::FieldError;
 use crate::engine::sweep::{
-    DEFAULT_SWEEP_MODES, SweepParam, SweepPlan, SweepPoint, SweepResult, SweepText, sweep_field,
+    DEFAULT_FROM, DEFAULT_PARAM, DEFAULT_SWEEP_MODES, DEFAULT_TO, MAX_WORKERS, SweepParam,
+    SweepPlan, SweepPoint, SweepResult, SweepText, WORKERS, sweep_field,
 };
 use crate::ui::browser;
 use crate::ui::chart::Chart;
 use crate::ui::components::fields::{NumberSetting, field_of, keep_text};
 use crate::ui::plot::{Line, LinePlot, PALETTE};
 use crate::ui::state::AppState;
-use crate::ui::sweep_pool::{self, MAX_WORKERS, OnPoint, SweepJob};
-
-/// The settings a URL may set, as `sweep-<name>`, with their defaults.
-pub const URL_KEYS: [(&str, &str); 6] = [
-    ("param", "payload"),
-    ("from", "0"),
-    ("to", "0.1"),
-    ("steps", "6"),
-    ("modes", ""),
-    ("workers", ""),
-];
-
-/// The `sweep-*` pairs of a share link: the settings that differ from their defaults.
-pub fn share_pairs(settings: &std::collections::BTreeMap<String, String>) -> Vec<(String, String)> {
-    URL_KEYS
-        .iter()
-        .filter_map(|(name, default)| {
-            let v = settings.get(&format!("sweep.{name}"))?;
-            (v != default).then(|| (format!("sweep-{name}"), v.clone()))
-        })
-        .collect()
-}
+use crate::ui::sweep_pool::{self, OnPoint, SweepJob};
 
 /// Least time between two redraws of a running sweep's chart and table, ms.
 /// Values land every few milliseconds on a multi-core machine; drawing the
@@ -302,16 +282,21 @@ fn redrawn_rows<R>(
 #[component]
 pub fn SweepPanel() -> impl IntoView {
     let state = expect_context::<AppState>();
-    let texts: [RwSignal<String>; 5] = std::array::from_fn(|i| {
-        let t = RwSignal::new(URL_KEYS[i].1.to_string());
-        keep_text(state, format!("sweep.{}", URL_KEYS[i].0), t);
+    // Kept as sweep.<key>, as engine::query::SWEEP names them in a link.
+    let text = |key: &str, first: String| {
+        let t = RwSignal::new(first);
+        keep_text(state, format!("sweep.{key}"), t);
         t
-    });
-    let [param_text, from, to, steps, modes] = texts;
+    };
+    let param_text = text("param", DEFAULT_PARAM.into());
+    let from = text("from", DEFAULT_FROM.into());
+    let to = text("to", DEFAULT_TO.into());
+    let steps = text("steps", sweep_field("steps").default_text());
+    let modes = text("modes", String::new());
     let modes_row = sweep_field("modes");
     let modes_label = format!("{} (empty: {})", modes_row.label, modes_row.default_text());
     let auto = sweep_pool::default_workers();
-    let workers = NumberSetting::optional(&sweep_pool::WORKERS).kept(state, "sweep.workers");
+    let workers = NumberSetting::optional(&WORKERS).kept(state, "sweep.workers");
     let plan: Checked = Memo::new(move |_| {
         let Ok(setup) = state.setup.get() else {
             return Err(vec![FieldError {
