@@ -6,6 +6,7 @@
 //! - [`trainer`]: [`MlpTrainer`], one start through its two phases
 //! - [`fit`]: [`MlpFit`], the default identification: several starts, the
 //!   winner chosen on the validation rows, least squares as the floor
+//! - `gram`: the blocked accumulation of `JᵀJ` for Levenberg–Marquardt
 //!
 //! Criteria, in normalised units over the training rows `k`:
 //!
@@ -22,7 +23,7 @@
 //! as NNSYSID's `nnoe`), `dŷ_k/dp = ∂f/∂p + Σ_j ∂f/∂x_j · dŷ_{k−1−j}/dp`.
 //!
 //! Levenberg–Marquardt: per epoch, `JᵀJ` and `Jᵀr` in one pass over the
-//! rows (no J stored), then `(JᵀJ + μ·diag(JᵀJ)) Δp = −Jᵀr` by Cholesky
+//! rows (J kept only in blocks of 16 rows), then `(JᵀJ + μ·diag(JᵀJ)) Δp = −Jᵀr` by Cholesky
 //! (Marquardt's scaling: the damping follows each parameter's curvature).
 //! A step is accepted only if the SSE falls (`μ ← μ·mu_dec`), otherwise
 //! `μ ← μ·mu_inc` and the solve is retried within the epoch until
@@ -51,6 +52,7 @@
 
 pub mod config;
 pub mod fit;
+mod gram;
 pub mod init;
 pub mod trainer;
 

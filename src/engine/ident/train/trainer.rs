@@ -14,6 +14,7 @@ use crate::engine::ident::narx::{Regressors, build_regressors};
 use crate::engine::ident::train::config::{
     EpochReport, InitKind, MlpConfig, Selection, StopReason, TrainerKind, Training,
 };
+use crate::engine::ident::train::gram::Gram;
 use crate::engine::ident::train::init::{
     EXACT_DELTA, arx_map, initialise, initialise_least_squares, initialise_linear,
     least_squares_map, linear_path_mask, ls_start_delta,
@@ -92,8 +93,8 @@ pub struct MlpTrainer {
     sens: Vec<f64>,
     /// LM: `1/√diag(JᵀJ)` of the epoch.
     scale: Vec<f64>,
-    /// Row-major upper triangle of JᵀJ (p × p).
-    jtj: Vec<f64>,
+    /// The upper triangle of JᵀJ (p × p; LM only).
+    gram: Gram,
     /// Jᵀr.
     grad: Vec<f64>,
     /// The damped system, reused (its storage comes back from `unpack`).
@@ -248,6 +249,8 @@ impl MlpTrainer {
         let sse = sse_of(&net, &reg, 0..n_train, &params, &mut buf);
         let val_sse = sse_of(&net, &reg, n_train..rows, &params, &mut buf);
         let lm = cfg.trainer == TrainerKind::LevenbergMarquardt;
+        // LM's buffers are empty for the other trainers.
+        let n_lm = if lm { np } else { 0 };
         let mut t = MlpTrainer {
             cfg: cfg.clone(),
             buf,
@@ -267,21 +270,13 @@ impl MlpTrainer {
             } else {
                 Vec::new()
             },
+            gram: Gram::new(n_lm),
             dx: vec![0.0; lags.ny + lags.nu],
             sens: vec![0.0; lags.ny * np],
-            jtj: if lm { vec![0.0; np * np] } else { Vec::new() },
             scale: vec![1.0; np],
             grad: vec![0.0; np],
-            a: if lm {
-                DMatrix::zeros(np, np)
-            } else {
-                DMatrix::zeros(0, 0)
-            },
-            rhs: if lm {
-                DVector::zeros(np)
-            } else {
-                DVector::zeros(0)
-            },
+            a: DMatrix::zeros(n_lm, n_lm),
+            rhs: DVector::zeros(n_lm),
             mu: cfg.mu,
             epoch: 0,
             epoch_limit: cfg.epochs,
@@ -409,23 +404,13 @@ impl MlpTrainer {
     }
 
     /// Adds the current `row` (a Jacobian row) with residual `e` to `grad`
-    /// and, if `with_jtj`, to the upper triangle of `JᵀJ`.
+    /// and, if `with_jtj`, to `JᵀJ` ([`Gram`]).
     fn add_row(&mut self, e: f64, with_jtj: bool) {
-        let np = self.row.len();
         for (g, j) in self.grad.iter_mut().zip(&self.row) {
             *g += j * e;
         }
         if with_jtj {
-            for i in 0..np {
-                let ri = self.row[i];
-                if ri == 0.0 {
-                    continue;
-                }
-                let dst = &mut self.jtj[i * np + i..(i + 1) * np];
-                for (d, rj) in dst.iter_mut().zip(&self.row[i..]) {
-                    *d += ri * rj;
-                }
-            }
+            self.gram.add(&self.row);
         }
     }
 
@@ -444,7 +429,7 @@ impl MlpTrainer {
         let ny = self.cfg.lags.ny;
         self.grad.fill(0.0);
         if with_jtj {
-            self.jtj.fill(0.0);
+            self.gram.clear();
         }
         let free = self.phase == Training::FreeRun;
         let mut sse = 0.0;
@@ -484,6 +469,9 @@ impl MlpTrainer {
             sse += e * e;
             self.add_row(e, with_jtj);
         }
+        if with_jtj {
+            self.gram.finish();
+        }
         if sse.is_finite() { sse } else { f64::INFINITY }
     }
 
@@ -495,23 +483,23 @@ impl MlpTrainer {
     /// Returns the stop reason if μ ran past `mu_max`.
     fn lm_epoch(&mut self) -> Option<StopReason> {
         let np = self.net.n_params();
-        let d_max = (0..np).map(|i| self.jtj[i * np + i]).fold(0.0, f64::max);
+        let d_max = (0..np).map(|i| self.gram.at(i, i)).fold(0.0, f64::max);
         let floor = (1e-12 * d_max).max(1e-300);
         // Solved in the scaled variables z = D^½ Δp (D = diag(JᵀJ), floored):
         // (D^-½ JᵀJ D^-½ + μI) z = −D^-½ Jᵀr, the same step with a unit
         // diagonal, so Cholesky sees no spread of column scales.
         for i in 0..np {
-            self.scale[i] = 1.0 / self.jtj[i * np + i].max(floor).sqrt();
+            self.scale[i] = 1.0 / self.gram.at(i, i).max(floor).sqrt();
         }
         loop {
+            // Column-major; Cholesky reads the lower triangle only.
+            let a = self.a.as_mut_slice();
             for i in 0..np {
                 let si = self.scale[i];
                 for j in i..np {
-                    let v = self.jtj[i * np + j] * si * self.scale[j];
-                    self.a[(i, j)] = v;
-                    self.a[(j, i)] = v;
+                    a[i * np + j] = self.gram.at(i, j) * si * self.scale[j];
                 }
-                self.a[(i, i)] += self.mu;
+                a[i * np + i] += self.mu;
                 self.rhs[i] = -self.grad[i] * si;
             }
             let m = std::mem::replace(&mut self.a, DMatrix::zeros(0, 0));
