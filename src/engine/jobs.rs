@@ -1,8 +1,10 @@
 //! Long identification jobs (network training, GA runs) as plain data and a
-//! stepped runner. The page's Web Worker deserialises a [`JobRequest`], calls
-//! [`Job::step`] until it returns [`JobEvent::Finished`] or
-//! [`JobEvent::Failed`], and posts every event back; the CLI and the native
-//! tests use the same runner, so the worker adds no logic of its own.
+//! stepped runner. The page's Web Worker posts [`JobEvent::Ready`] once it
+//! listens, deserialises a [`JobRequest`], calls [`Job::step`] until it
+//! returns [`JobEvent::Finished`] or [`JobEvent::Failed`], and posts every
+//! event back; the CLI and the native tests use the same runner, so the
+//! worker adds no logic of its own. The worker's other answers are events
+//! too: a sweep value it could not measure is `Failed`.
 
 use std::ops::Range;
 
@@ -56,9 +58,13 @@ pub struct JobRequest {
     pub meta: ModelMeta,
 }
 
-/// What a running job reports.
+/// What a running job (or the worker running it) reports.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub enum JobEvent {
+    /// The worker listens: posted once, first, by a worker whose module
+    /// has loaded (a message sent to it before is lost). Never from
+    /// [`Job::step`].
+    Ready,
     /// One epoch or generation done. `best` is the SSE so far (training rows,
     /// normalised units for networks, data units for the GA); `mean` the GA
     /// population's mean SSE.

@@ -22,9 +22,9 @@ type Events = Rc<dyn Fn(JobEvent)>;
 /// The job worker and what its handlers share.
 struct Slot {
     worker: Worker,
-    /// The worker has posted "ready" (messages sent before are lost).
+    /// The worker has posted `JobEvent::Ready` (messages sent before are lost).
     ready: Rc<Cell<bool>>,
-    /// A job waiting for "ready".
+    /// A job waiting for `Ready`.
     pending: Rc<RefCell<Option<JsValue>>>,
     /// The running job's callback; `None` while the worker is idle.
     events: Rc<RefCell<Option<Events>>>,
@@ -98,6 +98,15 @@ fn take_events(events: &RefCell<Option<Events>>, last: bool) -> Option<Events> {
     }
 }
 
+/// A message of the job worker as the event it is (an unreadable one as
+/// `Failed`); the sweep's workers' too (`ui::sweep_pool`).
+#[inline(never)]
+pub fn decode(data: JsValue) -> JobEvent {
+    serde_wasm_bindgen::from_value(data).unwrap_or_else(|e| JobEvent::Failed {
+        message: format!("unreadable message from the worker: {e}"),
+    })
+}
+
 fn spawn() -> Result<Slot, String> {
     let options = WorkerOptions::new();
     // A module worker that runs the page's own wasm (see `src/main.rs`).
@@ -114,23 +123,20 @@ fn spawn() -> Result<Slot, String> {
         events.clone(),
     );
     let on_message = Closure::<dyn FnMut(MessageEvent)>::new(move |ev: MessageEvent| {
-        let data = ev.data();
-        let event = if let Some(text) = data.as_string() {
-            if text == "ready" {
+        let event = decode(ev.data());
+        match event {
+            JobEvent::Ready => {
                 is_ready.set(true);
                 if let Some(m) = waiting.borrow_mut().take() {
                     let _ = sender.post_message(&m);
                 }
                 return;
             }
-            // Any other text is the worker failing (e.g. its module did not load).
-            cancel();
-            JobEvent::Failed { message: text }
-        } else {
-            serde_wasm_bindgen::from_value::<JobEvent>(data).unwrap_or_else(|e| JobEvent::Failed {
-                message: format!("unreadable message from the worker: {e}"),
-            })
-        };
+            // Failing before it listens: its module did not load
+            // (www/job_worker.js); the next job gets a new worker.
+            JobEvent::Failed { .. } if !is_ready.get() => cancel(),
+            _ => {}
+        }
         let last = !matches!(event, JobEvent::Progress { .. });
         if let Some(events) = take_events(&current, last) {
             events(event);

@@ -17,6 +17,7 @@ use wasm_bindgen::JsCast;
 use wasm_bindgen::prelude::*;
 use web_sys::{MessageEvent, Worker, WorkerOptions, WorkerType};
 
+use crate::engine::jobs::JobEvent;
 use crate::engine::sweep::{MAX_WORKERS, SweepPlan, SweepPoint, SweepTask};
 
 /// A sweep in progress (or the last one's outcome), kept in the state so it
@@ -157,36 +158,32 @@ fn spawn(pool: &Rc<RefCell<Pool>>, index: usize) -> Result<Member, String> {
     let on_message = Closure::<dyn FnMut(MessageEvent)>::new(move |ev: MessageEvent| {
         let Some(pool) = weak.upgrade() else { return };
         let data = ev.data();
-        let outcome = if let Some(text) = data.as_string() {
-            if text == "ready" {
-                if let Some(m) = pool.borrow_mut().members.get_mut(index) {
-                    m.ready = true;
+        // A value's numbers, or a `JobEvent`: `Ready`, or `Failed` (the
+        // value could not be measured, or the worker's module not loaded).
+        let answer = match data.dyn_ref::<js_sys::Float64Array>() {
+            Some(a) => SweepPoint::from_numbers(&a.to_vec()).map(|(i, p)| (i, Ok(p))),
+            None => match crate::ui::jobs::decode(data) {
+                JobEvent::Ready => {
+                    if let Some(m) = pool.borrow_mut().members.get_mut(index) {
+                        m.ready = true;
+                    }
+                    feed(&pool, index);
+                    return;
                 }
-                None
-            } else {
-                Some((usize::MAX, Err(text)))
-            }
-        } else {
-            let numbers = data
-                .dyn_ref::<js_sys::Float64Array>()
-                .and_then(|a| SweepPoint::from_numbers(&a.to_vec()));
-            match numbers {
-                Some((i, point)) => Some((i, Ok(point))),
-                None => Some((usize::MAX, Err("unreadable sweep answer".into()))),
-            }
+                JobEvent::Failed { message } => Some((usize::MAX, Err(message))),
+                _ => None,
+            },
         };
-        if outcome.is_some()
-            && let Some(m) = pool.borrow_mut().members.get_mut(index)
-        {
+        let (i, point) =
+            answer.unwrap_or_else(|| (usize::MAX, Err("unreadable sweep answer".into())));
+        if let Some(m) = pool.borrow_mut().members.get_mut(index) {
             m.in_flight = m.in_flight.saturating_sub(1);
         }
         // More work first, then the page's share.
         feed(&pool, index);
-        if let Some((i, point)) = outcome {
-            let on_point = pool.borrow().on_point.clone();
-            if let Some(f) = on_point {
-                f(i, point);
-            }
+        let on_point = pool.borrow().on_point.clone();
+        if let Some(f) = on_point {
+            f(i, point);
         }
     });
     let weak = Rc::downgrade(pool);

@@ -1,8 +1,11 @@
-//! The Web Worker side of long jobs. The worker posts "ready" once its wasm is
-//! running (messages sent before that would be lost), then for each
-//! [`JobRequest`] it receives, steps an [`engine::jobs::Job`](crate::engine::jobs::Job)
-//! and posts every [`JobEvent`]; for each sweep task (a `Float64Array`,
-//! [`SweepTask::to_numbers`]) it measures that value and posts its numbers. Cancelling terminates the worker; the page
+//! The Web Worker side of long jobs. The worker posts [`JobEvent::Ready`]
+//! once its wasm is running (messages sent before that would be lost),
+//! then for each [`JobRequest`] it receives, steps an
+//! [`engine::jobs::Job`](crate::engine::jobs::Job) and posts every
+//! [`JobEvent`]; for each sweep task (a `Float64Array`,
+//! [`SweepTask::to_numbers`]) it measures that value and posts its numbers,
+//! or `JobEvent::Failed` with the reason. Every answer but a sweep value's
+//! numbers is a `JobEvent`. Cancelling terminates the worker; the page
 //! starts a fresh one for the next job.
 
 use wasm_bindgen::JsCast;
@@ -12,14 +15,15 @@ use web_sys::{DedicatedWorkerGlobalScope, MessageEvent};
 use crate::engine::jobs::{Job, JobEvent, JobRequest};
 use crate::engine::sweep::SweepTask;
 
+/// Posts `event` (or, should it not serialise, a `Failed` saying so).
 fn post(scope: &DedicatedWorkerGlobalScope, event: &JobEvent) {
-    match serde_wasm_bindgen::to_value(event) {
-        Ok(v) => {
-            let _ = scope.post_message(&v);
-        }
-        Err(e) => {
-            let _ = scope.post_message(&JsValue::from_str(&format!("error: {e}")));
-        }
+    let value = serde_wasm_bindgen::to_value(event).or_else(|_| {
+        serde_wasm_bindgen::to_value(&JobEvent::Failed {
+            message: "the worker could not send its answer".into(),
+        })
+    });
+    if let Ok(v) = value {
+        let _ = scope.post_message(&v);
     }
 }
 
@@ -36,10 +40,12 @@ pub fn start() {
                 Some(task) => task.run(),
                 None => Err("the sweep task could not be read".into()),
             };
-            let _ = match answer {
-                Ok(v) => reply_scope.post_message(&js_sys::Float64Array::from(&v[..])),
-                Err(e) => reply_scope.post_message(&JsValue::from_str(&format!("sweep: {e}"))),
-            };
+            match answer {
+                Ok(v) => {
+                    let _ = reply_scope.post_message(&js_sys::Float64Array::from(&v[..]));
+                }
+                Err(message) => post(&reply_scope, &JobEvent::Failed { message }),
+            }
             return;
         }
         let request: JobRequest = match serde_wasm_bindgen::from_value(ev.data()) {
@@ -79,5 +85,5 @@ pub fn start() {
     });
     scope.set_onmessage(Some(on_message.as_ref().unchecked_ref()));
     on_message.forget();
-    let _ = scope.post_message(&JsValue::from_str("ready"));
+    post(&scope, &JobEvent::Ready);
 }

@@ -288,6 +288,8 @@ pub fn start_job(state: AppState, slot: Slot, kind: JobKind, problem: Problem) {
                 }
             });
         }
+        // Taken by ui::jobs; never a job's.
+        JobEvent::Ready => {}
         JobEvent::Failed { message } => {
             flush();
             progress.update(|p| {
