@@ -13,6 +13,7 @@ use flexarm::engine::ident::rbf::CentreSelection;
 use flexarm::engine::ident::train::{InitKind, Selection, TrainerKind, Training};
 use flexarm::engine::signal::ExcitationKind;
 use flexarm::engine::signal::spectrum::Scale;
+use flexarm::engine::sweep::SweepParam;
 use flexarm::engine::validation::CorrelationTest;
 
 /// The refusals list the keys in the words of the texts once written
@@ -78,6 +79,7 @@ fn every_choice_is_its_key_in_json() {
     json_is_the_key::<EndFeedback>();
     json_is_the_key::<Scale>();
     json_is_the_key::<CorrelationTest>();
+    json_is_the_key::<SweepParam>();
 }
 
 /// The names serde derived before the keys wrote them, which files and

@@ -19,6 +19,8 @@ pub use fd_modes::{FdModes, PROMINENCE, fd_modes};
 
 use serde::{Deserialize, Serialize};
 
+use crate::engine::choice::{ParseChoiceError, choice};
+
 use crate::engine::arm::{ArmParams, FdError, FdSolver, natural_frequencies};
 use crate::engine::params::{self, FieldError, FieldSpec, Setup};
 use crate::engine::settings::{Setting, field, row};
@@ -92,55 +94,33 @@ pub fn sweep_field(key: &str) -> &'static Setting {
 /// the longest single run the form allows ([`params::MAX_POINT_UPDATES`]).
 pub const MAX_SWEEP_POINT_UPDATES: f64 = params::MAX_POINT_UPDATES;
 
-/// The parameter a sweep varies.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum SweepParam {
-    #[default]
-    Payload,
-    HubInertia,
-    Length,
-    Thickness,
-    Damping,
+choice! {
+    /// The parameter a sweep varies: a row of `params::FIELDS`, whose key
+    /// and label it shares ([`SweepParam::spec`]).
+    #[derive(Default)]
+    pub enum SweepParam: "parameter" {
+        #[default]
+        Payload = "payload" => "Payload",
+        HubInertia = "hub-inertia" => "Hub inertia",
+        Length = "length" => "Length",
+        Thickness = "thickness" => "Thickness",
+        Damping = "damping" => "Damping",
+    }
 }
 
 impl SweepParam {
-    pub const ALL: [SweepParam; 5] = [
-        SweepParam::Payload,
-        SweepParam::HubInertia,
-        SweepParam::Length,
-        SweepParam::Thickness,
-        SweepParam::Damping,
-    ];
-
-    /// The CLI option / URL key of the parameter ("hub-inertia").
-    pub fn key(self) -> &'static str {
-        match self {
-            SweepParam::Payload => "payload",
-            SweepParam::HubInertia => "hub-inertia",
-            SweepParam::Length => "length",
-            SweepParam::Thickness => "thickness",
-            SweepParam::Damping => "damping",
-        }
-    }
-
     /// The parameter's form field (label, unit, range).
     pub fn spec(self) -> &'static FieldSpec {
         params::field(self.key()).expect("sweep parameters are form fields")
     }
 
-    /// The parameter named `key` ("payload", …), or a message listing them.
+    /// The parameter named `key` (its key or label, as every choice), or
+    /// the refusal listing them, on the `param` setting.
     pub fn parse(key: &str) -> Result<SweepParam, FieldError> {
-        SweepParam::ALL
-            .into_iter()
-            .find(|p| p.key() == key.trim())
-            .ok_or_else(|| FieldError {
-                key: "param",
-                message: format!(
-                    "parameter must be one of payload, hub-inertia, length, thickness, damping, got '{}'",
-                    key.trim()
-                ),
-            })
+        key.parse().map_err(|e: ParseChoiceError| FieldError {
+            key: "param",
+            message: e.to_string(),
+        })
     }
 
     /// `setup` with this parameter set to `value`.

@@ -218,3 +218,16 @@ fn tasks_and_points_survive_their_number_lists() {
     assert_eq!(SweepPoint::from_numbers(&p.to_numbers(4)), Some((4, p)));
     assert_eq!(SweepPoint::from_numbers(&[0.0, 3.0, 1.0]), None);
 }
+
+#[test]
+fn each_parameter_is_its_form_row_by_key_and_label() {
+    for &p in SweepParam::ALL {
+        assert_eq!((p.key(), p.label()), (p.spec().key, p.spec().label));
+        assert_eq!(SweepParam::parse(p.label()), Ok(p));
+        assert_eq!(SweepParam::parse(&format!(" {} ", p.key())), Ok(p));
+    }
+    assert_eq!(
+        SweepParam::parse("mass").unwrap_err().message,
+        "parameter must be one of payload, hub-inertia, length, thickness, damping, got 'mass'"
+    );
+}

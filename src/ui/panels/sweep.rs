@@ -352,8 +352,8 @@ pub fn SweepPanel() -> impl IntoView {
                     <div class="field">
                         <label for="sweep-param">"Parameter"</label>
                         <select id="sweep-param" on:change=move |ev| param_text.set(event_target_value(&ev))>
-                            {SweepParam::ALL.into_iter().map(|p| view! {
-                                <option value=p.key() selected=move || param_text.get() == p.key()>{p.spec().label}</option>
+                            {SweepParam::ALL.iter().map(|p| view! {
+                                <option value=p.key() selected=move || param_text.get() == p.key()>{p.label()}</option>
                             }).collect_view()}
                         </select>
                     </div>
