@@ -9,9 +9,9 @@
 //! they have one: a number's is its row's [`Setting::key`], a choice's
 //! values are its enum's keys ([`ChoiceSet`]); [`NN`], [`GA`], [`DATA`]
 //! (the data chooser of both) and [`SWEEP`] say which kept setting each
-//! is, [`CONTROL`] is every row of `CONTROL_FIELDS`. [`apply`] sets kept
-//! settings from a query, [`share`] writes those that differ from their
-//! defaults.
+//! is, [`CONTROL`] the Control section's rows of `CONTROL_FIELDS`.
+//! [`apply`] sets kept settings from a query, [`share`] writes those that
+//! differ from their defaults.
 //!
 //! A number is kept as the raw text given, as its field holds it, so an
 //! invalid one shows its refusal beside the field (as the Simulation
@@ -23,6 +23,7 @@ use std::collections::BTreeMap;
 
 use crate::engine::choice::ChoiceSet;
 use crate::engine::control::CONTROL_FIELDS;
+use crate::engine::control::forms::FORM_KEYS;
 use crate::engine::ga::settings::{BOUNDS, GA_FIELDS, LOWEST_ORDER};
 use crate::engine::ga::{Coding, Fitness};
 use crate::engine::ident::settings::{
@@ -289,16 +290,21 @@ pub static GA: [Kept; 14] = [
     number("lowest", &LOWEST_ORDER),
 ];
 
-/// The Control section's settings: every row of `CONTROL_FIELDS`, kept as
-/// `control.<key>`, named in a link by its key alone (`kp=1.5`).
-pub static CONTROL: [Kept; CONTROL_FIELDS.len()] = rows(CONTROL_FIELDS);
+/// The Control section's settings: the rows of `CONTROL_FIELDS` its
+/// fields show (`control::forms::FORM_KEYS`), kept as `control.<key>`,
+/// named in a link by the key alone (`kp=1.5`).
+pub static CONTROL: [Kept; FORM_KEYS.len()] = rows(CONTROL_FIELDS, &FORM_KEYS);
 
-/// A number for every row of `table`, kept and named by its key.
-const fn rows<const N: usize>(table: &'static [Setting]) -> [Kept; N] {
+/// A number for the row of `table` of each of `keys`, kept and named by
+/// its key.
+const fn rows<const N: usize>(
+    table: &'static [Setting],
+    keys: &'static [&'static str; N],
+) -> [Kept; N] {
     let mut out = [number("", &table[0]); N];
     let mut i = 0;
     while i < N {
-        out[i] = number(table[i].key, &table[i]);
+        out[i] = number(keys[i], row(table, keys[i]));
         i += 1;
     }
     out
@@ -598,7 +604,6 @@ mod tests {
                 }
             }
         }
-        assert_eq!(CONTROL.len(), CONTROL_FIELDS.len());
     }
 
     /// The page's kept text of a choice: its JSON (what `keep_choice` writes).
@@ -690,6 +695,18 @@ mod tests {
             &mut refused,
         );
         assert_eq!(m["ga.objective"], "\"mpo\"");
+    }
+
+    /// The Control section's names are its fields' keys, none of them
+    /// a name of the Simulation form (`flexarm control`'s
+    /// `--sample-period` is the form's, and no Control field).
+    #[test]
+    fn control_names_are_the_sections_fields() {
+        let names: Vec<_> = CONTROL.iter().map(|k| k.name).collect();
+        assert_eq!(names, FORM_KEYS);
+        for name in names {
+            assert!(crate::engine::params::field(name).is_none(), "{name}");
+        }
     }
 
     #[test]
