@@ -271,11 +271,11 @@ impl AppState {
             if k == "embed" {
                 self.embed.set(v != "0");
             } else if k == "excitation" {
+                // The choice's own refusal, as the other sections' choices
+                // and `--excitation` word it.
                 match v.parse::<ExcitationKind>() {
                     Ok(kind) => self.excitation.set(kind),
-                    Err(_) => unknown.push(format!(
-                        "excitation '{v}' is not one of prbs, random, bang-bang"
-                    )),
+                    Err(e) => unknown.push(e.to_string()),
                 }
             } else if k == "tab" {
                 if let Some(tab) = Tab::ALL.iter().find(|t| t.id() == v) {

@@ -55,7 +55,7 @@ test(`${FIELDS.length} bad field values are refused beside the field`, async () 
 const URLS = [
   ["?length=abc", async (page) => assert.match(await page.locator("#error-length").textContent(), /length \(m\)/i)],
   ["?colour=red", async (page) => assert.match(await page.getByRole("alert").first().textContent(), /'colour' is not a parameter/)],
-  ["?excitation=sine", async (page) => assert.match(await page.getByRole("alert").first().textContent(), /excitation 'sine'/)],
+  ["?excitation=sine", async (page) => assert.match(await page.getByRole("alert").first().textContent(), /excitation must be one of prbs, random, bang-bang, got 'sine'/)],
   ["?segments=-3&stability=9", async (page) => {
     assert.match(await page.locator("#error-segments").textContent(), /segments/i);
   }],
