@@ -11,7 +11,10 @@
 //! they configure: `engine::params::FIELDS` (arm, simulation, excitation)
 //! and `engine::control::CONTROL_FIELDS`. The CLI's value parsers, the
 //! page's fields, the URL query and session import all read them; the CLI
-//! prefixes a message with `--key: `.
+//! prefixes a message with `--key: `. A value refused in code (a config
+//! built in code, a solver's guard, a cross-field or internal limit) is an
+//! [`OutOfRange`], in the same wording: the out-of-range variant of every
+//! engine error holds one.
 
 use std::fmt;
 
@@ -101,6 +104,62 @@ pub fn num(v: f64) -> String {
     }
 }
 
+/// A value outside the range of a setting, shown in the one wording
+/// (`hub inertia (kg·m²) must be a number in 0..=1.7976931348623157e308, got '-1'`).
+/// From a table row by [`Setting::out_of_range`]; for a limit that is no
+/// row (a solver's guard, a cross-field or internal limit) by
+/// [`OutOfRange::new`], whose row names only the field, unit and range.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct OutOfRange {
+    /// The setting refused by; its `key` names the field ("sample-period",
+    /// "ny + nu"). Its range may be narrower than the table's (a limit of
+    /// this run).
+    pub setting: Setting,
+    /// The value refused.
+    pub value: f64,
+}
+
+impl OutOfRange {
+    /// `value` against `min..=max`: `field` is the name shown and the key.
+    // One copy for its callers (wasm size): a row is nine stores.
+    #[inline(never)]
+    pub const fn new(
+        field: &'static str,
+        unit: &'static str,
+        value: f64,
+        min: f64,
+        max: f64,
+    ) -> Self {
+        let setting = row(field, field, unit, min, max, false, min, "");
+        OutOfRange { setting, value }
+    }
+
+    /// The same limit for a count: whole numbers only.
+    pub const fn whole(mut self) -> Self {
+        self.setting.integer = true;
+        self
+    }
+
+    /// `Ok(value)` when the setting accepts it, else this refusal (`?`
+    /// turns it into the area's error).
+    #[inline(never)]
+    pub fn check(self) -> Result<f64, OutOfRange> {
+        if self.setting.accepts(self.value) {
+            Ok(self.value)
+        } else {
+            Err(self)
+        }
+    }
+}
+
+impl fmt::Display for OutOfRange {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.setting.range_error(&num(self.value)).message)
+    }
+}
+
+impl std::error::Error for OutOfRange {}
+
 impl Setting {
     /// "length (m)" or "segments": the lowercase name with its unit.
     pub fn name(&self) -> String {
@@ -144,6 +203,14 @@ impl Setting {
         SettingError {
             key: self.key,
             message,
+        }
+    }
+
+    /// `v` refused by this row: its label, unit and range.
+    pub const fn out_of_range(&self, v: f64) -> OutOfRange {
+        OutOfRange {
+            setting: *self,
+            value: v,
         }
     }
 
@@ -276,6 +343,44 @@ mod tests {
         assert_eq!(
             t.check(f64::NAN).unwrap_err().to_string(),
             "move time (s) must be a number in 0.001..=60, got 'NaN'"
+        );
+        // A refusal in code: the same wording, from the row or field by field.
+        assert_eq!(
+            t.out_of_range(61.0).to_string(),
+            t.check(61.0).unwrap_err().message
+        );
+        let mut narrower = t.out_of_range(1.5);
+        narrower.setting.min = 2.0;
+        assert_eq!(narrower.setting.key, "epochs");
+        assert_eq!(narrower.check(), Err(narrower));
+        assert_eq!(
+            narrower.to_string(),
+            "move time (s) must be a number in 2..=60, got '1.5'"
+        );
+        let width = OutOfRange::new("ny + nu", "lags", 0.0, 1.0, f64::INFINITY).whole();
+        assert_eq!(
+            width.to_string(),
+            "ny + nu (lags) must be a whole number in 1.., got '0'"
+        );
+        assert_eq!(
+            OutOfRange {
+                value: 3.0,
+                ..width
+            }
+            .check(),
+            Ok(3.0)
+        );
+        assert!(
+            OutOfRange {
+                value: 2.5,
+                ..width
+            }
+            .check()
+            .is_err()
+        );
+        assert_eq!(
+            OutOfRange::new("goal", "", -1.0, 0.0, f64::MAX).to_string(),
+            "goal must be a number in 0..=1.7976931348623157e308, got '-1'"
         );
         assert_eq!(t.label_with_unit(), "Move time (s)");
         assert_eq!(S.default_text(), "100");

@@ -24,7 +24,7 @@
 
 use super::ArmParams;
 use super::stencil::Stencil;
-use crate::engine::settings::num;
+use crate::engine::settings::OutOfRange;
 use std::fmt;
 
 /// Largest number of segments the solver accepts (memory and cost guard;
@@ -45,13 +45,7 @@ pub const HUB_LIMIT_MARGIN: f64 = 1.01;
 #[derive(Clone, Debug, PartialEq)]
 pub enum FdError {
     /// A parameter outside its physically meaningful range.
-    OutOfRange {
-        field: &'static str,
-        unit: &'static str,
-        value: f64,
-        min: f64,
-        max: f64,
-    },
+    OutOfRange(OutOfRange),
     /// The stability factor exceeds the bound `c + d/2 ≤ 1/4`, `d ≤ 1/2`.
     Unstable {
         /// The requested λ.
@@ -78,27 +72,7 @@ pub enum FdError {
 impl fmt::Display for FdError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            FdError::OutOfRange {
-                field,
-                unit,
-                value,
-                min,
-                max,
-            } => {
-                // The one wording of `engine::settings`.
-                let unit = if unit.is_empty() {
-                    String::new()
-                } else {
-                    format!(" ({unit})")
-                };
-                write!(
-                    f,
-                    "{field}{unit} must be a number in {}..={}, got '{}'",
-                    num(*min),
-                    num(*max),
-                    num(*value)
-                )
-            }
+            FdError::OutOfRange(e) => e.fmt(f),
             FdError::Unstable { factor, limit } => write!(
                 f,
                 "stability factor must be at most {limit:.6} for this damping (c + d/2 ≤ 1/4 and d ≤ 1/2), got {factor}"
@@ -116,6 +90,12 @@ impl fmt::Display for FdError {
 }
 
 impl std::error::Error for FdError {}
+
+impl From<OutOfRange> for FdError {
+    fn from(e: OutOfRange) -> FdError {
+        FdError::OutOfRange(e)
+    }
+}
 
 /// The seven outputs at one FD level, SI units.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -291,30 +271,10 @@ pub struct FdSolver {
     steps: u64,
 }
 
-fn check(
-    field: &'static str,
-    unit: &'static str,
-    value: f64,
-    min: f64,
-    max: f64,
-) -> Result<(), FdError> {
-    if value.is_finite() && value >= min && value <= max {
-        Ok(())
-    } else {
-        Err(FdError::OutOfRange {
-            field,
-            unit,
-            value,
-            min,
-            max,
-        })
-    }
-}
-
 /// A positive number: the range its refusal has always named (a positive
 /// subnormal, below it, is refused too).
-fn check_positive(field: &'static str, unit: &'static str, value: f64) -> Result<(), FdError> {
-    check(field, unit, value, f64::MIN_POSITIVE, f64::MAX)
+fn check_positive(field: &'static str, unit: &'static str, value: f64) -> Result<f64, OutOfRange> {
+    OutOfRange::new(field, unit, value, f64::MIN_POSITIVE, f64::MAX).check()
 }
 
 impl FdSolver {
@@ -355,19 +315,13 @@ impl FdSolver {
         check_positive("thickness", "m", arm.thickness)?;
         check_positive("youngs modulus", "Pa", arm.youngs_modulus)?;
         check_positive("density", "kg/m³", arm.density)?;
-        check("hub inertia", "kg·m²", arm.hub_inertia, 0.0, f64::MAX)?;
-        check("payload", "kg", arm.payload, 0.0, f64::MAX)?;
-        check("damping", "N·s", arm.damping, 0.0, f64::MAX)?;
+        OutOfRange::new("hub inertia", "kg·m²", arm.hub_inertia, 0.0, f64::MAX).check()?;
+        OutOfRange::new("payload", "kg", arm.payload, 0.0, f64::MAX).check()?;
+        OutOfRange::new("damping", "N·s", arm.damping, 0.0, f64::MAX).check()?;
         check_positive("stability factor", "", stability)?;
-        if !(4..=MAX_SEGMENTS).contains(&segments) {
-            return Err(FdError::OutOfRange {
-                field: "segments",
-                unit: "",
-                value: segments as f64,
-                min: 4.0,
-                max: MAX_SEGMENTS as f64,
-            });
-        }
+        OutOfRange::new("segments", "", segments as f64, 4.0, MAX_SEGMENTS as f64)
+            .whole()
+            .check()?;
         let n = segments;
         let m = arm.mass_per_length();
         let ei = arm.flexural_rigidity();

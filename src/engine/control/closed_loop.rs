@@ -59,13 +59,9 @@ impl ClosedLoop {
         let rows = ((duration / period + 1e-9).floor() as usize + 1).max(2);
         if rows as f64 > crate::engine::params::MAX_ROWS {
             let f = super::control_field("sample-period").expect("known key");
-            return Err(ControlError::OutOfRange {
-                field: "sample-period",
-                unit: f.unit,
-                value: period,
-                min: duration / crate::engine::params::MAX_ROWS,
-                max: f.max,
-            });
+            let mut e = f.out_of_range(period);
+            e.setting.min = duration / crate::engine::params::MAX_ROWS;
+            return Err(ControlError::OutOfRange(e));
         }
         let total_steps = (rows - 1) * record_steps + 1;
 
@@ -74,15 +70,10 @@ impl ClosedLoop {
             kind => {
                 let f = match cfg.shaper_frequency {
                     Some(f) => f,
-                    None => super::held_hub_mode1(&setup.arm, cfg.kp).ok_or(
-                        ControlError::OutOfRange {
-                            field: "shaper-frequency",
-                            unit: "Hz",
-                            value: f64::NAN,
-                            min: 0.01,
-                            max: 1000.0,
-                        },
-                    )?,
+                    None => super::held_hub_mode1(&setup.arm, cfg.kp).ok_or_else(|| {
+                        let f = super::control_field("shaper-frequency").expect("known key");
+                        ControlError::OutOfRange(f.out_of_range(f64::NAN))
+                    })?,
                 };
                 (Impulses::new(kind, f, cfg.shaper_damping), Some(f))
             }

@@ -58,7 +58,7 @@ use crate::engine::arm::FdError;
 use crate::engine::choice::choice;
 use crate::engine::data::{DataSet, SIGNALS};
 use crate::engine::params::Setup;
-use crate::engine::settings::Setting;
+use crate::engine::settings::{OutOfRange, Setting};
 use serde::{Deserialize, Serialize};
 use std::fmt;
 
@@ -293,19 +293,11 @@ impl Default for ControlConfig {
 impl ControlConfig {
     /// Checks every setting against [`CONTROL_FIELDS`]; returns the first error.
     pub fn validate(&self) -> Result<(), ControlError> {
-        let check = |key: &'static str, v: f64| -> Result<(), ControlError> {
-            let f = control_field(key).expect("known key");
-            if f.accepts(v) {
-                Ok(())
-            } else {
-                Err(ControlError::OutOfRange {
-                    field: key,
-                    unit: f.unit,
-                    value: v,
-                    min: f.min,
-                    max: f.max,
-                })
-            }
+        let check = |key: &'static str, v: f64| -> Result<f64, OutOfRange> {
+            control_field(key)
+                .expect("known key")
+                .out_of_range(v)
+                .check()
         };
         check("kp", self.kp)?;
         check("kd", self.kd)?;
@@ -352,14 +344,10 @@ pub struct ControlRun {
 /// Why a closed-loop run was refused or stopped.
 #[derive(Clone, Debug, PartialEq)]
 pub enum ControlError {
-    /// A controller setting outside its range (`field` is the CLI option name).
-    OutOfRange {
-        field: &'static str,
-        unit: &'static str,
-        value: f64,
-        min: f64,
-        max: f64,
-    },
+    /// A controller setting outside its range: its row of
+    /// [`CONTROL_FIELDS`] (the key is the CLI option name), with a narrower
+    /// range where the run sets one (the sample period at the row limit).
+    OutOfRange(OutOfRange),
     /// The FD solver refused the arm or simulation settings.
     Fd(FdError),
     /// The closed loop diverged (FD divergence or runaway).
@@ -380,30 +368,7 @@ pub enum ControlError {
 impl fmt::Display for ControlError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            ControlError::OutOfRange {
-                field,
-                unit,
-                value,
-                min,
-                max,
-            } => {
-                // The one wording of `engine::settings`.
-                let known = control_field(field).copied();
-                let setting = known.unwrap_or(Setting {
-                    key: field,
-                    label: field,
-                    unit,
-                    min: *min,
-                    max: *max,
-                    integer: false,
-                    default: *min,
-                    help: "",
-                });
-                match setting.check(*value) {
-                    Err(e) => f.write_str(&e.message),
-                    Ok(_) => write!(f, "{} is out of range", setting.name()),
-                }
-            }
+            ControlError::OutOfRange(e) => e.fmt(f),
             ControlError::Fd(e) => e.fmt(f),
             ControlError::Diverged {
                 time,
@@ -428,6 +393,12 @@ impl fmt::Display for ControlError {
 }
 
 impl std::error::Error for ControlError {}
+
+impl From<OutOfRange> for ControlError {
+    fn from(e: OutOfRange) -> ControlError {
+        ControlError::OutOfRange(e)
+    }
+}
 
 /// Runs the closed loop of `cfg` on the arm and simulation settings of
 /// `setup` (validated with [`Setup::from_text`]) to the end of its duration.

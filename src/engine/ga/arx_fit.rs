@@ -38,6 +38,7 @@ use super::settings::{BOUNDS, ga_field};
 use crate::engine::ident::IdentError;
 use crate::engine::ident::arx::ArxModel;
 use crate::engine::model::Lags;
+use crate::engine::settings::OutOfRange;
 
 pub use super::settings::{MAX_ORDER, MAX_REFINE};
 /// Largest input delay accepted, in samples.
@@ -106,15 +107,8 @@ impl ArxGaConfig {
         ] {
             ga_field(key).check(v).map_err(IdentError::Setting)?;
         }
-        if self.delay > MAX_DELAY {
-            return Err(IdentError::OutOfRange {
-                field: "delay",
-                value: self.delay as f64,
-                min: 0.0,
-                max: MAX_DELAY as f64,
-                unit: "samples",
-            });
-        }
+        let delay = OutOfRange::new("delay", "samples", self.delay as f64, 0.0, MAX_DELAY as f64);
+        delay.whole().check()?;
         let (lo, hi) = self.bounds;
         for (row, v) in BOUNDS.iter().zip([lo, hi]) {
             row.check(v).map_err(IdentError::Setting)?;

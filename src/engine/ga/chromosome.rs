@@ -17,6 +17,7 @@ use rand::RngExt;
 
 use super::MAX_PRECISION;
 use crate::engine::ident::IdentError;
+use crate::engine::settings::OutOfRange;
 
 /// How a chromosome maps onto parameters: bounds per parameter, bits each,
 /// binary or Gray code.
@@ -35,15 +36,10 @@ impl Layout {
         if bounds.is_empty() {
             return Err(IdentError::NoParameters);
         }
-        if !(1..=MAX_PRECISION).contains(&precision) {
-            return Err(IdentError::OutOfRange {
-                field: "precision",
-                value: f64::from(precision),
-                min: 1.0,
-                max: f64::from(MAX_PRECISION),
-                unit: "bits per parameter",
-            });
-        }
+        let (bits, max) = (f64::from(precision), f64::from(MAX_PRECISION));
+        OutOfRange::new("precision", "bits per parameter", bits, 1.0, max)
+            .whole()
+            .check()?;
         for (index, &(lo, hi)) in bounds.iter().enumerate() {
             if !(lo.is_finite() && hi.is_finite() && lo < hi) {
                 return Err(IdentError::InvalidBounds { index, lo, hi });
@@ -234,10 +230,7 @@ mod tests {
         ));
         assert!(matches!(
             Layout::new(vec![(0.0, 1.0)], 53, false),
-            Err(IdentError::OutOfRange {
-                field: "precision",
-                ..
-            })
+            Err(IdentError::OutOfRange(e)) if e.setting.key == "precision"
         ));
     }
 }

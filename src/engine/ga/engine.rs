@@ -18,6 +18,7 @@ use super::GaConfig;
 use super::chromosome::Layout;
 use super::operators::{crossover_single_point, mutate, ranking, reinsert, sus, worst_first};
 use crate::engine::ident::IdentError;
+use crate::engine::settings::OutOfRange;
 
 /// The function the GA minimises. `&mut self` lets it keep scratch buffers,
 /// so an evaluation need not allocate.
@@ -88,13 +89,11 @@ impl<F: Objective> Ga<F> {
         let n = cfg.population;
         let len = layout.len();
         if n.saturating_mul(len) > 1 << 30 {
-            return Err(IdentError::OutOfRange {
-                field: "population",
-                value: n as f64,
-                min: 2.0,
-                max: ((1usize << 30) / len).max(2) as f64,
-                unit: "individuals, for this chromosome length",
-            });
+            let max = ((1usize << 30) / len).max(2) as f64;
+            let unit = "individuals, for this chromosome length";
+            return Err(OutOfRange::new("population", unit, n as f64, 2.0, max)
+                .whole()
+                .into());
         }
         // round(GGAP·N), at least 2 (a crossover pair), as the toolbox's `select`.
         let nsel = ((cfg.generation_gap * n as f64).round() as usize).clamp(2, n);

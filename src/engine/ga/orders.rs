@@ -35,6 +35,7 @@ use super::lsq;
 use crate::engine::ident::arx::ArxModel;
 use crate::engine::ident::{IdentError, IdentInput};
 use crate::engine::model::Lags;
+use crate::engine::settings::OutOfRange;
 
 /// ny = nu = k with input delay `delay`.
 fn lags(k: usize, delay: usize) -> Lags {
@@ -148,13 +149,11 @@ impl OrderScan {
         // (the test loss reads them).
         let input = IdentInput::new(u, y, 0..split, lags(1, delay))?;
         if split >= y.len() {
-            return Err(IdentError::OutOfRange {
-                field: "split",
-                value: split as f64,
-                min: 1.0,
-                max: y.len().saturating_sub(1) as f64,
-                unit: "samples: the test part must not be empty",
-            });
+            let last = y.len().saturating_sub(1) as f64;
+            let unit = "samples: the test part must not be empty";
+            return Err(OutOfRange::new("split", unit, split as f64, 1.0, last)
+                .whole()
+                .into());
         }
         input.check_finite(0..y.len())?;
         // Order 1 needs twice its 2 parameters in rows.
@@ -449,7 +448,7 @@ mod tests {
         // No test part.
         assert!(matches!(
             OrderScan::new(&u, &y, 120, 1, 20),
-            Err(IdentError::OutOfRange { field: "split", .. })
+            Err(IdentError::OutOfRange(e)) if e.setting.key == "split"
         ));
         assert!(matches!(
             OrderScan::new(&u, &y, 4, 1, 20),

@@ -26,7 +26,10 @@ use std::ops::Range;
 
 use crate::engine::data::DataSet;
 use crate::engine::model::Lags;
-use crate::engine::settings::SettingError;
+use crate::engine::settings::{OutOfRange, SettingError};
+
+/// The unit of the regressor width `ny + nu` in its refusals.
+pub(crate) const LAGGED: &str = "lagged outputs and inputs";
 
 /// Everything that can be wrong with an identification's data, structure or
 /// settings (least squares, MLP, RBF, GA, model files). Messages are
@@ -106,19 +109,9 @@ pub enum IdentError {
         reciprocal_condition: f64,
     },
     /// A numeric value outside its allowed range (limits that are not rows
-    /// of a settings table: cross-field limits, internal sizes).
-    OutOfRange {
-        /// Field name, as the user sees it (e.g. "ny + nu", "population").
-        field: &'static str,
-        /// The value given.
-        value: f64,
-        /// Smallest allowed value.
-        min: f64,
-        /// Largest allowed value.
-        max: f64,
-        /// Unit or meaning of the value ("" when none).
-        unit: &'static str,
-    },
+    /// of a settings table: cross-field limits, internal sizes; the key is
+    /// the name as the user sees it, e.g. "ny + nu", "population").
+    OutOfRange(OutOfRange),
     /// A setting of a table (`ident::settings`, `ga::settings`) outside its
     /// range, in the one wording of [`crate::engine::settings::Setting::parse`].
     Setting(SettingError),
@@ -199,23 +192,7 @@ impl fmt::Display for IdentError {
                 f,
                 "singular regressors: the lagged inputs and outputs are linearly dependent (reciprocal condition {reciprocal_condition:.1e}); reduce ny/nu or use a richer input"
             ),
-            Self::OutOfRange {
-                field,
-                value,
-                min,
-                max,
-                unit,
-            } => {
-                write!(
-                    f,
-                    "parameter '{field}' is {value}, not in the required range {min}..={max}"
-                )?;
-                if unit.is_empty() {
-                    Ok(())
-                } else {
-                    write!(f, " ({unit})")
-                }
-            }
+            Self::OutOfRange(e) => e.fmt(f),
             Self::Setting(e) => write!(f, "{e}"),
             Self::Inconsistent { what } => write!(f, "{what}"),
             Self::NoParameters => write!(f, "ga needs at least one parameter to search"),
@@ -235,6 +212,12 @@ impl fmt::Debug for IdentError {
 }
 
 impl std::error::Error for IdentError {}
+
+impl From<OutOfRange> for IdentError {
+    fn from(e: OutOfRange) -> IdentError {
+        IdentError::OutOfRange(e)
+    }
+}
 
 /// A checked identification input: equally long finite columns, a
 /// non-empty estimation range inside them, at least one regressor.
@@ -279,13 +262,8 @@ impl<'a> IdentInput<'a> {
             });
         }
         if lags.ny + lags.nu == 0 {
-            return Err(IdentError::OutOfRange {
-                field: "ny + nu",
-                value: 0.0,
-                min: 1.0,
-                max: f64::INFINITY,
-                unit: "lagged outputs and inputs",
-            });
+            let width = OutOfRange::new("ny + nu", LAGGED, 0.0, 1.0, f64::INFINITY);
+            return Err(width.whole().into());
         }
         let input = IdentInput {
             u,
@@ -461,7 +439,7 @@ mod tests {
             IdentInput::new(&u, &y, 0..10, none)
                 .unwrap_err()
                 .to_string(),
-            "parameter 'ny + nu' is 0, not in the required range 1..=inf (lagged outputs and inputs)"
+            "ny + nu (lagged outputs and inputs) must be a whole number in 1.., got '0'"
         );
         let mut bad = y.clone();
         bad[9] = f64::NAN;

@@ -27,9 +27,10 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::engine::ident::input::IdentError;
+use crate::engine::ident::input::{IdentError, LAGGED};
 use crate::engine::ident::narx::{Activation, MAX_WIDTH, Normalisation};
 use crate::engine::model::{Lags, Predictor};
+use crate::engine::settings::OutOfRange;
 
 /// Largest number of hidden layers (3 hidden + the output = 5 layers with the input).
 pub const MAX_HIDDEN_LAYERS: usize = 3;
@@ -89,17 +90,10 @@ fn count_in(
     n: usize,
     max: usize,
 ) -> Result<(), IdentError> {
-    if (1..=max).contains(&n) {
-        Ok(())
-    } else {
-        Err(IdentError::OutOfRange {
-            field,
-            value: n as f64,
-            min: 1.0,
-            max: max as f64,
-            unit,
-        })
-    }
+    OutOfRange::new(field, unit, n as f64, 1.0, max as f64)
+        .whole()
+        .check()?;
+    Ok(())
 }
 
 impl Net {
@@ -108,7 +102,7 @@ impl Net {
     /// activation per hidden layer.
     pub fn new(inputs: usize, hidden: &[usize], acts: &[Activation]) -> Result<Net, IdentError> {
         count_in("hidden layers", "layers", hidden.len(), MAX_HIDDEN_LAYERS)?;
-        count_in("ny + nu", "lagged outputs and inputs", inputs, MAX_WIDTH)?;
+        count_in("ny + nu", LAGGED, inputs, MAX_WIDTH)?;
         for &h in hidden {
             count_in("hidden", "neurons", h, MAX_WIDTH)?;
         }

@@ -17,8 +17,9 @@ use std::ops::Range;
 use serde::{Deserialize, Serialize};
 
 use crate::engine::choice::choice;
-use crate::engine::ident::input::{IdentError, IdentInput};
+use crate::engine::ident::input::{IdentError, IdentInput, LAGGED};
 use crate::engine::model::Lags;
+use crate::engine::settings::OutOfRange;
 
 /// Widest regressor (`ny + nu`), and widest layer a network may have, so
 /// that prediction runs on stack buffers without allocating.
@@ -192,15 +193,10 @@ pub fn build_regressors(
     min_rows: usize,
 ) -> Result<Regressors, IdentError> {
     let input = IdentInput::new(u, y, estimation.clone(), lags)?;
-    if lags.ny + lags.nu > MAX_WIDTH {
-        return Err(IdentError::OutOfRange {
-            field: "ny + nu",
-            value: (lags.ny + lags.nu) as f64,
-            min: 1.0,
-            max: MAX_WIDTH as f64,
-            unit: "lagged outputs and inputs",
-        });
-    }
+    let width = (lags.ny + lags.nu) as f64;
+    OutOfRange::new("ny + nu", LAGGED, width, 1.0, MAX_WIDTH as f64)
+        .whole()
+        .check()?;
     let rows = input.require_rows(min_rows.max(1))?;
     let first = input.first();
     let output = Normaliser::fit(&y[estimation.clone()])

@@ -44,6 +44,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::engine::choice::choice;
 use crate::engine::order;
+use crate::engine::settings::OutOfRange;
 
 choice! {
     /// How a spectrum is shown: linear density or decibels (`10 log10 P`).
@@ -99,26 +100,13 @@ impl Default for WelchConfig {
 #[derive(Clone, Debug, PartialEq)]
 pub enum SpectrumError {
     /// A setting outside its allowed range.
-    OutOfRange {
-        field: &'static str,
-        value: f64,
-        min: f64,
-        max: f64,
-    },
+    OutOfRange(OutOfRange),
 }
 
 impl fmt::Display for SpectrumError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            SpectrumError::OutOfRange {
-                field,
-                value,
-                min,
-                max,
-            } => write!(
-                f,
-                "parameter '{field}' is {value}, not in the allowed range {min}..{max}"
-            ),
+            SpectrumError::OutOfRange(e) => e.fmt(f),
         }
     }
 }
@@ -140,21 +128,11 @@ impl WelchConfig {
 
     /// Checks the settings as a form would (the analyser itself clamps).
     pub fn validate(&self) -> Result<(), SpectrumError> {
-        if !(self.overlap.is_finite() && (0.0..=MAX_OVERLAP).contains(&self.overlap)) {
-            return Err(SpectrumError::OutOfRange {
-                field: "overlap",
-                value: self.overlap,
-                min: 0.0,
-                max: MAX_OVERLAP,
-            });
-        }
+        let overlap = OutOfRange::new("overlap", "", self.overlap, 0.0, MAX_OVERLAP);
+        overlap.check().map_err(SpectrumError::OutOfRange)?;
         if self.segment_len == 1 {
-            return Err(SpectrumError::OutOfRange {
-                field: "segment_len",
-                value: 1.0,
-                min: 2.0,
-                max: f64::INFINITY,
-            });
+            let len = OutOfRange::new("segment length", "samples", 1.0, 2.0, f64::INFINITY);
+            return Err(SpectrumError::OutOfRange(len.whole()));
         }
         Ok(())
     }
@@ -669,6 +647,21 @@ mod tests {
             assert!(cfg.validate().is_err());
         }
         assert!(WelchConfig::default().validate().is_ok());
+        let message = |segment_len, overlap| {
+            let cfg = WelchConfig {
+                segment_len,
+                overlap,
+            };
+            cfg.validate().unwrap_err().to_string()
+        };
+        assert_eq!(
+            message(1, 0.5),
+            "segment length (samples) must be a whole number in 2.., got '1'"
+        );
+        assert_eq!(
+            message(7, 2.0),
+            "overlap must be a number in 0..=0.95, got '2'"
+        );
         assert!(Spectrum::default().peaks(3, 1.0).is_empty());
         assert!(Spectrum::default().in_db().is_empty());
     }

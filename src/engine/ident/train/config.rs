@@ -10,6 +10,7 @@ use crate::engine::ident::input::IdentError;
 use crate::engine::ident::narx::Activation;
 use crate::engine::ident::settings::{MLP_FIELDS, field};
 use crate::engine::model::Lags;
+use crate::engine::settings::OutOfRange;
 
 choice! {
     /// Which optimiser [`MlpTrainer`] uses.
@@ -233,19 +234,7 @@ impl MlpConfig {
                 .check(v)
                 .map_err(IdentError::Setting)?;
         }
-        fn range(field: &'static str, value: f64, min: f64, max: f64) -> Result<(), IdentError> {
-            if value.is_finite() && value >= min && value <= max {
-                Ok(())
-            } else {
-                Err(IdentError::OutOfRange {
-                    field,
-                    value,
-                    min,
-                    max,
-                    unit: "",
-                })
-            }
-        }
+        let range = |field, value, min, max| OutOfRange::new(field, "", value, min, max).check();
         range("goal", self.goal, 0.0, f64::MAX)?;
         range("min_grad", self.min_grad, 0.0, f64::MAX)?;
         range("mu", self.mu, 1e-20, 1e20)?;

@@ -147,10 +147,7 @@ fn refuses_bad_settings() {
     };
     assert!(matches!(
         MlpTrainer::new(&u, &y, &cfg, 0..100),
-        Err(IdentError::OutOfRange {
-            field: "mu_dec",
-            ..
-        })
+        Err(IdentError::OutOfRange(e)) if e.setting.key == "mu_dec"
     ));
     let cfg = MlpConfig {
         hidden: vec![50],
