@@ -2,7 +2,7 @@
 // README; they assert only that each job completed, never a time.
 import { test, after } from "node:test";
 import assert from "node:assert/strict";
-import { openPage, closeBrowser, simulate, generateData, runGa } from "./helpers.mjs";
+import { openPage, closeBrowser, simulate, generateData, runGa, watchJob, checkJob, jobMs } from "./helpers.mjs";
 
 after(closeBrowser);
 
@@ -67,46 +67,23 @@ test("page timings", async () => {
   await context.close();
 });
 
-// Issues 13 and 15: the default NN training on the generated data set (15 s,
-// 2933 samples, end acceleration, ny = nu = 10, every default) in the worker:
-// its wall time with the worker's start, the main thread's long tasks and
-// the largest gap between animation frames while it runs (no frame dropped:
-// every gap ≤ 50 ms, asserted; the time is only printed).
-test("default NN training: no dropped frame", async () => {
+// Issues 13, 15 and 24: the default NN training on the generated data set
+// (15 s, 2933 samples, end acceleration, ny = nu = 10, every default) runs in
+// the worker: no main-thread task of the job's length, its progress arriving
+// while it runs (helpers' checkJob). Its wall time, the main thread's long
+// tasks and the largest gap between animation frames are printed, never
+// asserted: they depend on the machine's load (tests/bench/ measures them).
+test("default NN training runs in the worker with progress", async () => {
   const { context, page, watch } = await openPage();
   await simulate(page);
   await generateData(page, "NN model");
-  await watchLongTasks(page);
-  await page.evaluate(() => {
-    window.__gaps = [];
-    let last = performance.now();
-    const tick = (t) => {
-      window.__gaps.push(t - last);
-      last = t;
-      if (!window.__stopFrames) requestAnimationFrame(tick);
-    };
-    requestAnimationFrame(tick);
-  });
+  await watchJob(page, "Training progress");
   await page.getByRole("button", { name: "Train network" }).click();
   const trained = await page.getByText(/^Trained /).textContent({ timeout: 120000 });
-  // A few frames after the result, so its redraw is measured too.
+  // A few frames after the result, so its redraw is watched too.
   await page.waitForTimeout(300);
-  const gaps = await page.evaluate(() => {
-    window.__stopFrames = true;
-    return window.__gaps.slice(1);
-  });
-  const figures = {
-    trained,
-    frames: gaps.length,
-    max_frame_gap_ms: Math.max(...gaps).toFixed(1),
-    long_tasks: await longTasks(page),
-  };
-  console.log("NN DEFAULT FIGURES " + JSON.stringify(figures, null, 1));
-  assert.ok(gaps.length > 5, "frames were drawn while training");
-  // The 50 ms bar: 17 ms here at load 2 (2026-12-17), asserted. The
-  // worker's time (in `trained`): 3.4-4.0 s at load 5-6, 1.7-2.1x native
-  // `flexarm identify` on the same data (README, NN section); not asserted.
-  assert.ok(Math.max(...gaps) <= 50, `largest rAF gap ${Math.max(...gaps)} ms`);
+  const figures = await checkJob(page, "NN training", jobMs(trained));
+  console.log("NN DEFAULT FIGURES " + JSON.stringify({ trained, ...figures }, null, 1));
   assert.deepEqual(watch.errors, []);
   await context.close();
 });

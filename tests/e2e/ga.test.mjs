@@ -1,18 +1,17 @@
-// Issues 12 and 15 (GA section): the default GA run at order 6 (pole coding,
-// free-run fitness, refinement) draws its poles in the z-plane and reports a
-// stable model (max |pole| < 1) in the GA table and the model tables. The
-// requestAnimationFrame gaps during the run and just after its result are
-// measured and the issue's bar (no gap over 50 ms) asserted: 17-33 ms on this
-// 2-core machine at load 2 (2026-12-17, after the result was split into
-// tasks, the stored data set kept apart and the job worker started ahead).
+// Issues 12, 15 and 24 (GA section): the default GA run at order 6 (pole
+// coding, free-run fitness, refinement) draws its poles in the z-plane and
+// reports a stable model (max |pole| < 1) in the GA table and the model
+// tables. It runs in the worker: no main-thread task of the job's length,
+// progress arriving while it runs (helpers' checkJob); the frame gaps and
+// long tasks are printed, never asserted (tests/bench/ measures them).
 import { test, after } from "node:test";
 import assert from "node:assert/strict";
 import fs from "node:fs/promises";
-import { openPage, closeBrowser, simulate, inkFraction, chooseFile, generateData, runGa } from "./helpers.mjs";
+import { openPage, closeBrowser, simulate, inkFraction, chooseFile, generateData, runGa, watchJob, checkJob, jobMs } from "./helpers.mjs";
 
 after(closeBrowser);
 
-test("default GA run at order 6: poles drawn, stable model, rAF gaps measured", async () => {
+test("default GA run at order 6 in the worker: poles drawn, stable model", async () => {
   const { context, page, watch } = await openPage();
   await simulate(page);
   await generateData(page, "GA model");
@@ -20,34 +19,13 @@ test("default GA run at order 6: poles drawn, stable model, rAF gaps measured", 
   assert.equal(await page.getByLabel("Coding", { exact: true }).inputValue(), "poles");
   assert.equal(await page.getByLabel("Fitness", { exact: true }).inputValue(), "mpo");
   assert.ok(await page.getByLabel("Memetic refinement").isChecked());
-  await page.evaluate(() => {
-    window.__gaps = [];
-    window.__rafOn = true;
-    let last = performance.now();
-    const tick = (t) => {
-      window.__gaps.push(t - last);
-      window.__at = window.__at || [];
-      window.__at.push([Math.round(t - (window.__click || t)), document.querySelector('[aria-label="GA progress"]')?.getAttribute("aria-valuenow")]);
-      last = t;
-      if (window.__rafOn) requestAnimationFrame(tick);
-    };
-    requestAnimationFrame(tick);
-  });
-  await page.evaluate(() => { window.__click = performance.now(); });
+  await watchJob(page, "GA progress");
   await runGa(page);
-  // A few frames after the result, so its redraw is measured too.
+  // A few frames after the result, so its redraw is watched too.
   await page.waitForTimeout(300);
-  const gaps = await page.evaluate(() => {
-    window.__rafOn = false;
-    return window.__gaps;
-  });
-  const worst = Math.max(...gaps);
-  const at = await page.evaluate(() => window.__at);
-  console.log(JSON.stringify(gaps.map((g, i) => [Math.round(g), ...at[i]]).filter((x) => x[0] > 25)));
   const status = await page.getByText(/^Trained GA/).textContent();
-  console.log(`GA run: ${gaps.length} frames, largest rAF gap ${worst.toFixed(1)} ms; ${status}`);
-  assert.ok(gaps.length > 10, `only ${gaps.length} frames measured`);
-  assert.ok(worst <= 50, `rAF gap of ${worst.toFixed(1)} ms during the GA run`);
+  const figures = await checkJob(page, "GA run", jobMs(status));
+  console.log(`GA run: ${status}; ${JSON.stringify(figures)}`);
   assert.match(status, /ny=6 nu=6/);
   assert.ok((await inkFraction(page, "GA fitness")) > 0.01);
   assert.ok((await inkFraction(page, "GA model poles")) > 0.01);

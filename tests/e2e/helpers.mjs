@@ -1,6 +1,7 @@
 // Shared set-up for the browser tests: Debian's Chromium driven by
 // playwright-core, one fresh context per test, console errors and
 // requests to other origins collected so each test can assert there were none.
+import assert from "node:assert/strict";
 import { chromium } from "playwright-core";
 
 export const BASE = process.env.FLEXARM_URL || "http://127.0.0.1:8765/";
@@ -110,4 +111,63 @@ export async function chooseFile(page, buttonName, name, content) {
     page.getByRole("button", { name: buttonName, exact: true }).click(),
   ]);
   await chooser.setFiles({ name, mimeType: "text/plain", buffer: Buffer.from(content) });
+}
+
+/** Starts watching a job on the main thread: the long tasks
+ * (PerformanceObserver `longtask`), the requestAnimationFrame gaps (printed
+ * only: they depend on the machine's load) and every value the progress bar
+ * named `bar` shows, with whether the job was still running then. */
+export async function watchJob(page, bar) {
+  await page.evaluate((bar) => {
+    const w = { longTasks: [], gaps: [], progress: [], stop: false };
+    window.__job = w;
+    new PerformanceObserver((list) => {
+      for (const e of list.getEntries()) w.longTasks.push(Math.round(e.duration));
+    }).observe({ type: "longtask" });
+    let last = performance.now();
+    const frame = (t) => {
+      w.gaps.push(t - last);
+      last = t;
+      if (!w.stop) requestAnimationFrame(frame);
+    };
+    requestAnimationFrame(frame);
+    new MutationObserver(() => {
+      const b = document.querySelector(`[role="progressbar"][aria-label="${bar}"]`);
+      if (b) w.progress.push([Number(b.getAttribute("aria-valuenow")), Number(b.getAttribute("aria-valuemax"))]);
+    }).observe(document.body, { subtree: true, childList: true, attributes: true, attributeFilter: ["aria-valuenow"] });
+  }, bar);
+}
+
+/** Ends the watch of [`watchJob`] and asserts what does not depend on the
+ * machine's load: the job ran in the worker (no main-thread task of the job's
+ * own length `jobMs`, the time its status reports, and none over a generous
+ * 500 ms guard, which a job that fell back onto the main thread would break),
+ * and its progress arrived while it ran (at least two values strictly between
+ * 0 and the total). Returns the figures, to print. */
+export async function checkJob(page, what, jobMs) {
+  const w = await page.evaluate(() => {
+    window.__job.stop = true;
+    return window.__job;
+  });
+  const longest = Math.max(0, ...w.longTasks);
+  const gaps = w.gaps.slice(1);
+  const figures = {
+    job_ms: jobMs,
+    long_tasks: w.longTasks,
+    frames: gaps.length,
+    max_frame_gap_ms: Number(Math.max(0, ...gaps).toFixed(1)),
+    progress_totals: [...new Set(w.progress.map(([, max]) => max))],
+  };
+  const between = new Set(w.progress.filter(([now, max]) => now > 0 && now < max).map(([now]) => now));
+  assert.ok(between.size >= 2, `${what}: progress seen while it ran: ${JSON.stringify(w.progress)}`);
+  assert.ok(longest < 500, `${what}: a main-thread task of ${longest} ms (the job on the main thread?)`);
+  assert.ok(longest < jobMs, `${what}: a main-thread task of ${longest} ms during a ${jobMs} ms job`);
+  return figures;
+}
+
+/** The job's time the status reports ("... in 840 ms ..."). */
+export function jobMs(status) {
+  const m = status.match(/ in (\d+) ms/);
+  if (!m) throw new Error(`no time in ${status}`);
+  return Number(m[1]);
 }

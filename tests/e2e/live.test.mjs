@@ -1,7 +1,7 @@
 // Issue 16: live mode. With the "Live" switch on, dragging a slider or
 // typing in a field re-simulates and redraws the response and spectrum
 // without pressing Simulate. The drag prints the redraw rate for the README
-// (asserting that redraws happened; the rate only with FLEXARM_RAF_BAR=1).
+// (asserting that redraws happened, never the rate: a timing).
 import { test, after } from "node:test";
 import assert from "node:assert/strict";
 import { openPage, closeBrowser } from "./helpers.mjs";
@@ -57,12 +57,7 @@ test("live mode: a dragged slider and a typed value re-simulate and redraw", asy
   const rate = redraws / seconds;
   console.log(`LIVE FIGURES ${redraws} redraws of both charts in ${seconds.toFixed(2)} s of dragging (${(moves / seconds).toFixed(1)} pointer moves/s): ${rate.toFixed(1)} updates/s; main-thread long tasks ${JSON.stringify(longTasks)}`);
   assert.ok(redraws >= 2, `redraws: ${JSON.stringify({ before, after })}`);
-  // The issue's bar (20 updates/s) is a timing, asserted on request, as the
-  // frame-gap bars (FLEXARM_RAF_BAR=1): other builds on this shared 2-core
-  // machine take the cores from the page.
-  if (process.env.FLEXARM_RAF_BAR === "1") {
-    assert.ok(rate >= 20, `${rate.toFixed(1)} live updates/s while dragging`);
-  }
+  // The rate is a timing: printed, never asserted (tests/bench/ measures it).
   // The field follows the slider to its end, and the last run is of that value.
   assert.equal(await page.getByLabel(/^Payload/).inputValue(), "0.2");
   const table = await page.getByRole("table", { name: "Analytic natural frequencies" }).textContent();

@@ -6,32 +6,9 @@
 import { test, after } from "node:test";
 import assert from "node:assert/strict";
 import fs from "node:fs/promises";
-import { openPage, closeBrowser, inkFraction, colourCount } from "./helpers.mjs";
+import { openPage, closeBrowser, inkFraction, colourCount, watchJob, checkJob, jobMs } from "./helpers.mjs";
 
 after(closeBrowser);
-
-/** Starts recording requestAnimationFrame gaps and the progress bar's values. */
-async function watchFramesAndProgress(page) {
-  await page.evaluate(() => {
-    window.__gaps = [];
-    window.__progress = [];
-    window.__longTasks = [];
-    new PerformanceObserver((list) => {
-      for (const e of list.getEntries()) window.__longTasks.push(Math.round(e.duration));
-    }).observe({ type: "longtask" });
-    let last = performance.now();
-    const frame = (t) => {
-      window.__gaps.push(t - last);
-      last = t;
-      if (!window.__stopFrames) requestAnimationFrame(frame);
-    };
-    requestAnimationFrame(frame);
-    new MutationObserver(() => {
-      const b = document.querySelector('[role="progressbar"][aria-label="Sweep progress"]');
-      if (b) window.__progress.push([Number(b.getAttribute("aria-valuenow")), Number(b.getAttribute("aria-valuemax"))]);
-    }).observe(document.body, { subtree: true, childList: true, attributes: true, attributeFilter: ["aria-valuenow"] });
-  });
-}
 
 /** Runs the sweep and returns its status once this run (not an earlier one) is done. */
 async function runSweep(page) {
@@ -45,7 +22,7 @@ async function runSweep(page) {
   return page.locator(sel).textContent();
 }
 
-test("a 6-value payload sweep completes with progress and its chart, the page painting throughout", async () => {
+test("a 6-value payload sweep completes in the workers with progress and its chart", async () => {
   const { context, page, watch } = await openPage("?segments=40");
   await page.getByRole("tab", { name: "Sweep" }).click();
   assert.equal(await page.getByLabel("Parameter", { exact: true }).inputValue(), "payload");
@@ -56,21 +33,14 @@ test("a 6-value payload sweep completes with progress and its chart, the page pa
   await page.getByLabel(/^From/).fill("0");
   await page.getByLabel(/^To/).fill("0.1");
   await page.getByLabel(/^Steps/).fill("6");
-  await watchFramesAndProgress(page);
+  await watchJob(page, "Sweep progress");
   const status = await runSweep(page);
-  const { gaps, progress, longTasks } = await page.evaluate(() => {
-    window.__stopFrames = true;
-    return { gaps: window.__gaps, progress: window.__progress, longTasks: window.__longTasks };
-  });
   assert.match(status, /^Swept 6 payload values \(n = 40, 5 s each\) in \d+ ms on \d+ workers?$/);
-  assert.ok(progress.length > 0 && progress.every(([, max]) => max === 6), JSON.stringify(progress));
-  assert.ok(progress.some(([now]) => now > 0 && now < 6), `progress seen: ${JSON.stringify(progress)}`);
-  const worst = Math.max(...gaps.slice(1));
-  console.log(`SWEEP FRAMES ${gaps.length} frames, longest gap ${worst.toFixed(1)} ms, main-thread long tasks ${JSON.stringify(longTasks)}`);
-  // The issue's bar: no frame gap over 50 ms while the workers sweep
-  // (16.7 ms in the CI run of 2026-12-17; 17–50 ms while other builds
-  // loaded both cores). Asserted, as for the GA run and the NN training.
-  assert.ok(worst <= 50, `a frame gap of ${worst.toFixed(1)} ms during the sweep`);
+  // In the workers (no main-thread task of the sweep's length), progress
+  // while it ran; the frame gaps are printed, never asserted (tests/bench/).
+  const figures = await checkJob(page, "sweep", jobMs(status));
+  console.log(`SWEEP FIGURES ${JSON.stringify(figures)}`);
+  assert.deepEqual(figures.progress_totals, [6]);
   assert.ok((await inkFraction(page, "Modes against parameter")) > 0.01, "chart drawn");
   assert.ok((await colourCount(page, "Modes against parameter")) > 6, "lines and points in colour");
   const table = page.getByRole("table", { name: "Sweep modes" });
