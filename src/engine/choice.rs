@@ -9,7 +9,7 @@
 //! read through `FromStr`: one string parser for every choice, smaller in
 //! wasm than a derived enum visitor each), and `CHOICES`, what `FromStr`
 //! reads as data ([`ChoiceSet`]), for code that reads every choice enum
-//! alike (the URL query of `engine::query`).
+//! alike (the page's URL query, `page::query`).
 
 use std::fmt;
 

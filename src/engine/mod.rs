@@ -13,8 +13,6 @@
 //! - [`ga`]: the genetic algorithm fitting parametric ARX models
 //! - [`jobs`]: long identification jobs as data plus a stepped runner (used by the web worker)
 //! - [`validation`]: OSA / MPO predictions, metrics, correlation tests, reports
-//! - [`session`]: versioned session files (form, data, models) for export and storage;
-//!   [`query`]: the NN and GA sections' settings in the page's URL query
 //! - [`control`]: closed-loop hub-angle control test-bed
 //! - [`sweep`]: parameter sweeps: analytic and FD-measured modes against payload, hub inertia, …
 
@@ -30,8 +28,6 @@ pub mod maths;
 pub mod model;
 pub mod order;
 pub mod params;
-pub mod query;
-pub mod session;
 pub mod settings;
 pub mod signal;
 pub mod simulate;

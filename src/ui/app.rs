@@ -9,8 +9,8 @@ use leptos::prelude::*;
 use wasm_bindgen::JsCast;
 use wasm_bindgen::prelude::*;
 
-use crate::engine::session::Session;
 use crate::engine::signal::ExcitationKind;
+use crate::page::session::Session;
 
 use super::browser;
 use super::components::file_import::{FileImport, Imported};
@@ -204,7 +204,7 @@ fn SessionTools() -> impl IntoView {
             <button on:click=copy_link>"Copy link"</button>
             <button on:click=export>"Export session"</button>
             <FileImport label="Import session" input_label="Session file" accept=".json,application/json"
-                max_bytes=crate::engine::session::MAX_BYTES as f64 on_import=on_import/>
+                max_bytes=crate::page::session::MAX_BYTES as f64 on_import=on_import/>
             <button on:click=move |_| { state.reset_to_preset(); state.info("Form reset to the Sheffield preset."); }>"Reset to preset"</button>
         </nav>
     }
@@ -269,7 +269,7 @@ fn saved_data(state: AppState) -> Option<crate::engine::data::DataSet> {
     let text = browser::load(state::DATA_KEY)?;
     let checked = serde_json::from_str::<crate::engine::data::DataSet>(&text)
         .map_err(|e| e.to_string())
-        .and_then(|d| crate::engine::session::check_data(&d).map(|()| d));
+        .and_then(|d| crate::page::session::check_data(&d).map(|()| d));
     match checked {
         Ok(d) => Some(d),
         Err(e) => {

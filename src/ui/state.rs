@@ -9,11 +9,11 @@ use leptos::prelude::*;
 
 use crate::engine::data::DataSet;
 use crate::engine::params::{self, FieldError, Setup};
-use crate::engine::query;
-use crate::engine::session::{ModelText, Session};
 use crate::engine::signal::ExcitationKind;
 use crate::engine::simulate::Simulation;
 use crate::engine::validation::Evaluation;
+use crate::page::query;
+use crate::page::session::{ModelText, Session};
 
 use super::browser;
 
@@ -259,7 +259,7 @@ impl AppState {
     }
 
     /// Sets fields from `?key=value` pairs (CLI option names: those of
-    /// `flexarm simulate`; the sections' settings by `engine::query`:
+    /// `flexarm simulate`; the sections' settings by `page::query`:
     /// `flexarm control`'s for the Control section, `flexarm identify`'s
     /// after `nn-` / `ga-` for the NN and GA sections); returns the keys
     /// that are not parameters and the refused choices, for the caller to

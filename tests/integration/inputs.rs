@@ -4,8 +4,8 @@
 
 use flexarm::engine::ident::ModelFile;
 use flexarm::engine::params::{self, Setup};
-use flexarm::engine::session::Session;
 use flexarm::engine::signal::ExcitationKind;
+use flexarm::page::session::Session;
 use proptest::prelude::*;
 
 fn known(key: &str) -> bool {

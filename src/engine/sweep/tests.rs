@@ -176,35 +176,6 @@ fn result_json_and_csv_shapes() {
 }
 
 #[test]
-fn a_session_keeps_the_sweep_and_refuses_a_damaged_one() {
-    use crate::engine::session::Session;
-    let plan = SweepPlan::new(&Setup::default(), &text("length", "0.8", "1", "2")).unwrap();
-    let point = SweepPoint {
-        analytic_hz: vec![15.0],
-        fd_hz: vec![None],
-    };
-    let mut session = Session::new(
-        Default::default(),
-        "prbs",
-        None,
-        false,
-        vec![],
-        Default::default(),
-    );
-    session.sweep = Some(SweepResult::from_points(&plan, vec![point.clone(), point]));
-    let json = session.to_json();
-    let back = Session::from_json(&json, |_| true).unwrap();
-    assert_eq!(back.sweep, session.sweep);
-    // Without a sweep the file has no "sweep" key (older builds read it).
-    session.sweep = None;
-    assert!(!session.to_json().contains("sweep"));
-    let damaged = json.replace(r#""values":[0.8,1.0]"#, r#""values":[0.8]"#);
-    assert_ne!(damaged, json);
-    let e = Session::from_json(&damaged, |_| true).unwrap_err();
-    assert!(e.to_string().contains("the sweep's rows"), "{e}");
-}
-
-#[test]
 fn tasks_and_points_survive_their_number_lists() {
     let plan =
         SweepPlan::new(&Setup::default(), &text("thickness", "0.002", "0.004", "3")).unwrap();

@@ -282,7 +282,7 @@ fn redrawn_rows<R>(
 #[component]
 pub fn SweepPanel() -> impl IntoView {
     let state = expect_context::<AppState>();
-    // Kept as sweep.<key>, as engine::query::SWEEP names them in a link.
+    // Kept as sweep.<key>, as page::query::SWEEP names them in a link.
     let text = |key: &str, first: String| {
         let t = RwSignal::new(first);
         keep_text(state, format!("sweep.{key}"), t);

@@ -32,9 +32,9 @@ use crate::engine::ident::settings::{
 use crate::engine::ident::{
     Activation, CentreSelection, InitKind, Selection, TrainerKind, Training,
 };
-use crate::engine::session::MAX_FIELD_CHARS;
 use crate::engine::settings::Setting;
 use crate::engine::sweep::{DEFAULT_FROM, DEFAULT_PARAM, DEFAULT_TO, SWEEP_FIELDS, WORKERS};
+use crate::page::session::MAX_FIELD_CHARS;
 
 /// The data chooser's input column before any is picked.
 pub const DEFAULT_INPUT: &str = "torque";

@@ -312,6 +312,8 @@ pub fn check_data(data: &DataSet) -> Result<(), String> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::engine::params::Setup;
+    use crate::engine::sweep::{SweepPlan, SweepPoint, SweepResult, SweepText};
 
     fn known(k: &str) -> bool {
         matches!(k, "length" | "payload")
@@ -393,6 +395,44 @@ mod tests {
         let text = sample().to_json().replace("0.005", "-1");
         let e = Session::from_json(&text, known).unwrap_err();
         assert!(e.to_string().contains("sample period"), "{e}");
+    }
+
+    #[test]
+    fn a_session_keeps_the_sweep_and_refuses_a_damaged_one() {
+        let plan = SweepPlan::new(
+            &Setup::default(),
+            &SweepText {
+                param: "length".into(),
+                from: "0.8".into(),
+                to: "1".into(),
+                steps: "2".into(),
+                modes: String::new(),
+            },
+        )
+        .unwrap();
+        let point = SweepPoint {
+            analytic_hz: vec![15.0],
+            fd_hz: vec![None],
+        };
+        let mut session = Session::new(
+            Default::default(),
+            "prbs",
+            None,
+            false,
+            vec![],
+            Default::default(),
+        );
+        session.sweep = Some(SweepResult::from_points(&plan, vec![point.clone(), point]));
+        let json = session.to_json();
+        let back = Session::from_json(&json, |_| true).unwrap();
+        assert_eq!(back.sweep, session.sweep);
+        // Without a sweep the file has no "sweep" key (older builds read it).
+        session.sweep = None;
+        assert!(!session.to_json().contains("sweep"));
+        let damaged = json.replace(r#""values":[0.8,1.0]"#, r#""values":[0.8]"#);
+        assert_ne!(damaged, json);
+        let e = Session::from_json(&damaged, |_| true).unwrap_err();
+        assert!(e.to_string().contains("the sweep's rows"), "{e}");
     }
 
     #[test]
