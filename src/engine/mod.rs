@@ -1,35 +1,41 @@
 //! The numerical core. Everything here builds and tests natively and in wasm;
 //! nothing here touches the web, a clock, a global RNG or the file system.
 //!
-//! - [`settings`]: one definition of every numeric setting and its parsing;
-//!   [`choice`]: the one convention of the choice enums
-//! - [`params`]: user text → validated arm, simulation and excitation settings
-//! - [`arm`]: the arm model, the FD solver, analytic natural frequencies
-//! - [`signal`]: excitations, anti-alias resampling, spectra, statistics
-//! - [`simulate`]: one open-loop FD run → a [`data::DataSet`] and the y(x, t) surface
-//! - [`data`]: named input-output columns, CSV in and out
-//! - [`model`]: the NARX predictor interface every model implements
-//! - [`ident`]: least-squares ARX, NARX MLP and RBF networks and their training
-//! - [`ga`]: the genetic algorithm fitting parametric ARX models
-//! - [`jobs`]: long identification jobs as data plus a stepped runner (used by the web worker)
-//! - [`validation`]: OSA / MPO predictions, metrics, correlation tests, reports
-//! - [`control`]: closed-loop hub-angle control test-bed
-//! - [`sweep`]: parameter sweeps: analytic and FD-measured modes against payload, hub inertia, …
+//! Layers, each importing only those before it (checked by
+//! `tests/integration/layers.rs`):
+//!
+//! - [`core`]: settings rows and their one wording, choices, file headers,
+//!   maths, the stable sort, and the numerics several areas share (QR least
+//!   squares, Levenberg–Marquardt, polynomial roots and Schur–Cohn)
+//! - [`sim`]: the arm, the FD solver, one open-loop run and their settings;
+//!   [`signal`]: excitations, anti-alias resampling, spectra, statistics;
+//!   [`data`]: named input-output columns, CSV in and out
+//! - [`model`]: the NARX predictor interface every model implements, and its
+//!   one-step, k-step and free-run predictions
+//! - [`ident`]: least-squares ARX and the rest of linear identification
+//!   (`ident::arx`), NARX MLP and RBF networks and their training
+//! - [`ga`]: the genetic algorithm and its ARX fit; [`validation`]: metrics,
+//!   correlation tests, reports; [`control`]: the closed-loop test-bed;
+//!   [`sweep`]: parameter sweeps of the modes
+//! - [`jobs`]: long identification jobs as data plus a stepped runner (the
+//!   page's worker and the CLI run the same)
+//!
+//! What the page keeps and links (the URL query, the session document) is
+//! the page's (`crate::page`), above the engine.
 
-pub mod arm;
-pub mod choice;
 pub mod control;
+pub mod core;
 pub mod data;
-pub mod file_header;
 pub mod ga;
 pub mod ident;
 pub mod jobs;
-pub mod maths;
 pub mod model;
-pub mod order;
-pub mod params;
-pub mod settings;
 pub mod signal;
-pub mod simulate;
+pub mod sim;
 pub mod sweep;
 pub mod validation;
+
+// Shims of the layering move (old paths), removed once every use moved.
+pub use self::core::stable_sort as order;
+pub use self::core::{choice, file_header, maths, settings};
+pub use sim::{arm, params, simulate};

@@ -13,7 +13,7 @@
 use crate::common::{max_pole, seeded};
 use flexarm::engine::data::{DataSet, ImportOptions};
 use flexarm::engine::ga::chromosome::Layout;
-use flexarm::engine::ga::{ArxGa, ArxGaConfig, ArxObjective, Coding, Fitness, Objective, poles};
+use flexarm::engine::ga::{ArxGa, ArxGaConfig, ArxObjective, Coding, Fitness, poles};
 use flexarm::engine::ident::arx::{ArxModel, fit_least_squares};
 use flexarm::engine::model::Lags;
 use flexarm::engine::params::Setup;

@@ -10,12 +10,12 @@
 //! ```
 //!
 //! What the chromosome codes and what it scores are the objective's
-//! ([`super::objective`]): by default the poles of A (stable by
+//! (`ident::arx::objective`): by default the poles of A (stable by
 //! construction) with B by least squares, and the free-run SSE.
 //!
 //! Memetic refinement (on by default): every `refine_every` generations the
 //! best individual gets `refine_iterations` Levenberg–Marquardt iterations
-//! ([`super::refine`]) on the same SSE and goes back into the population;
+//! (`core::lm`) on the same SSE and goes back into the population;
 //! [`ArxGa::refined_at`] lists the generations where it ran, and the drops
 //! it causes show in the history.
 //!
@@ -30,15 +30,15 @@ use std::ops::{Range, RangeInclusive};
 use serde::{Deserialize, Serialize};
 
 use super::GaConfig;
-use super::engine::{Ga, GenerationStats};
-use super::objective::{ArxObjective, Coding, Fitness};
-use super::orders::Criterion;
-use super::refine::{Lm, Residuals};
+use super::engine::{Ga, GenerationStats, Objective};
 use super::settings::{BOUNDS, ga_field};
+use crate::engine::core::lm::{Lm, Residuals};
+use crate::engine::core::settings::OutOfRange;
 use crate::engine::ident::IdentError;
 use crate::engine::ident::arx::ArxModel;
+use crate::engine::ident::arx::objective::{ArxObjective, Coding, Fitness};
+use crate::engine::ident::arx::orders::Criterion;
 use crate::engine::model::Lags;
-use crate::engine::settings::OutOfRange;
 
 pub use super::settings::{MAX_ORDER, MAX_REFINE};
 /// Largest input delay accepted, in samples.
@@ -282,31 +282,11 @@ pub fn best_of_orders(
         .ok_or(IdentError::NoOrders)
 }
 
-/// Levenberg–Marquardt iterations of [`output_error_fit`].
-pub const OUTPUT_ERROR_ITERATIONS: usize = 40;
-
-/// The output-error ARX of `lags` on the samples `range`: the
-/// least-squares fit's poles (the GA's LS start) refined by
-/// Levenberg–Marquardt on the free-run SSE in the pole coding, the
-/// numerator solved by least squares for each set of poles: the GA's
-/// memetic step with no population. A stable model whose free run is
-/// at least as good as the LS start's on `range`; `None` without output
-/// lags or when the data are refused.
-///
-/// Least squares minimises the one-step error; on the arm's data its
-/// free run is far from the free-run optimum of the same lags, and an LM
-/// in coefficient space from it stops in a nearer, worse basin (0.67× LS
-/// on the default end acceleration at 10/10, against 0.42× here).
-pub fn output_error_fit(u: &[f64], y: &[f64], range: Range<usize>, lags: Lags) -> Option<ArxModel> {
-    if lags.ny == 0 {
-        return None;
+/// The GA scores a chromosome by the ARX objective's SSE.
+impl Objective for ArxObjective {
+    fn evaluate(&mut self, params: &[f64]) -> f64 {
+        ArxObjective::evaluate(self, params)
     }
-    let mut objective = ArxObjective::new(u, y, range, lags, Fitness::Mpo, Coding::Poles).ok()?;
-    let mut genes = objective.ls_start()?;
-    let bounds = objective.bounds((-1.0, 1.0));
-    let mut lm = Lm::new(genes.len(), objective.residual_count());
-    lm.refine(&mut objective, &mut genes, &bounds, OUTPUT_ERROR_ITERATIONS)?;
-    Some(objective.model(&genes))
 }
 
 #[cfg(test)]

@@ -21,15 +21,10 @@
 //! - [`chromosome`]: binary / Gray chromosomes, decoding with bounds (`crtbp`, `bs2rv`)
 //! - [`operators`]: ranking, SUS, single-point crossover, bit mutation, reinsertion
 //! - [`engine`]: [`Ga`], the seeded generation loop, one [`Ga::step`] per generation
-//! - [`objective`]: the ARX objective: pole coding with B by least squares
-//!   (default) or whitened coefficients; one-step-ahead or free-run SSE
-//! - [`poles`]: the stable-by-construction pole genes
-//! - [`refine`]: Levenberg–Marquardt refinement of the elite (memetic step)
-//! - [`lsq`]: allocation-free Householder QR and Cholesky solves
-//! - [`arx_fit`]: [`ArxGa`] and [`best_of_orders`]
+//! - [`arx_fit`]: [`ArxGa`] and [`best_of_orders`], on the ARX objective,
+//!   pole coding and LM refinement of `ident::arx` (which never imports the GA)
 //! - [`settings`]: the table of the GA's settings ([`settings::GA_FIELDS`]);
 //!   [`forms`]: their text as an [`ArxGaConfig`] (page and CLI alike)
-//! - [`orders`]: the least-squares order scan (test loss, AIC / MDL per order)
 //!
 //! Everything is deterministic for a seed (Xoshiro256++), allocation-free per
 //! generation after construction, and wasm-safe (no clock, no threads).
@@ -38,23 +33,30 @@ pub mod arx_fit;
 pub mod chromosome;
 pub mod engine;
 pub mod forms;
-pub mod lsq;
-pub mod objective;
 pub mod operators;
-pub mod orders;
-pub mod poles;
-pub mod refine;
 pub mod settings;
+
+// Shims of the layering move (old paths), removed once every use moved.
+pub use crate::engine::core::lm as refine;
+pub use crate::engine::core::lsq;
+pub use crate::engine::ident::arx::{objective, orders};
+pub mod poles {
+    //! Shim: the pole coding is `ident::arx::poles`, the roots `core::poly`.
+    pub use crate::engine::core::poly::*;
+    pub use crate::engine::ident::arx::poles::*;
+}
 
 use serde::{Deserialize, Serialize};
 
 use crate::engine::ident::IdentError;
 
-pub use arx_fit::{ArxGa, ArxGaConfig, best_of_orders, output_error_fit};
+pub use arx_fit::{ArxGa, ArxGaConfig, best_of_orders};
 pub use chromosome::Layout;
 pub use engine::{Ga, GenerationStats, Objective};
-pub use objective::{ArxObjective, Coding, Fitness};
-pub use orders::{Criterion, OrderPoint, OrderScan};
+// Shims of the layering move.
+pub use crate::engine::ident::arx::objective::{ArxObjective, Coding, Fitness};
+pub use crate::engine::ident::arx::orders::{Criterion, OrderPoint, OrderScan};
+pub use crate::engine::ident::arx::output_error_fit;
 
 use settings::ga_field;
 pub use settings::{MAX_GENERATIONS, MAX_POPULATION, MAX_PRECISION};

@@ -32,7 +32,8 @@ pub mod metrics;
 pub mod portmanteau;
 pub mod predict;
 pub mod report;
-pub mod uncertainty;
+// Shim of the layering move: the standard errors are `ident::arx`'s.
+pub use crate::engine::ident::arx::uncertainty;
 
 pub use correlation::{Correlation, CorrelationTest, correlation_tests, correlation_tests_with};
 pub use metrics::{Metrics, metrics};

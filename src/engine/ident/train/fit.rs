@@ -4,7 +4,7 @@
 //! fine-tuned on the free-run error as a linear model (its linear path
 //! alone; on linear data the nonlinear neurons only overfit the training
 //! run), then the same from the output-error ARX of the training rows
-//! (`ga::output_error_fit`: LM in the GA's pole coding). Then every start (the `init` start, then seeded random ones) is
+//! (`ident::arx::output_error_fit`: LM in the pole coding). Then every start (the `init` start, then seeded random ones) is
 //! trained on the one-step error with early stopping on the
 //! validation rows' one-step SSE, then fine-tuned on the free-run error
 //! ([`Training::FreeRun`]); the winner is the start whose kept weights have
@@ -19,8 +19,9 @@
 
 use std::ops::Range;
 
-use crate::engine::ga::output_error_fit;
+use crate::engine::core::poly::roots_within;
 use crate::engine::ident::arx::ArxModel;
+use crate::engine::ident::arx::output_error_fit;
 use crate::engine::ident::input::IdentError;
 use crate::engine::ident::mlp::MlpModel;
 use crate::engine::ident::train::config::{
@@ -28,7 +29,7 @@ use crate::engine::ident::train::config::{
 };
 use crate::engine::ident::train::trainer::{MlpTrainer, StartSpec};
 use crate::engine::model::Predictor;
-use crate::engine::validation::predict::model_predicted;
+use crate::engine::model::predict::model_predicted;
 
 /// Free-run SSE (raw units) of `model` over the samples `first..end`, the
 /// run seeded with the measured samples before `first`.
@@ -55,30 +56,6 @@ fn fresh_sse(
 /// circle, and least squares puts them a hair outside
 /// (tests/integration/identification.rs); beyond that a free run drifts off.
 const POLE_LIMIT: f64 = 1.002;
-
-/// True when every root of `zⁿ − a₁zⁿ⁻¹ − … − aₙ` has modulus below `rho`:
-/// the step-down (Schur–Cohn) recursion on the coefficients of the
-/// polynomial with roots scaled by `1/rho`, `+ − × ÷` only (the same
-/// answer native and in the browser).
-fn roots_within(a: &[f64], rho: f64) -> bool {
-    // c = [1, c1..cn] of 1 + c1 z⁻¹ + … + cn z⁻ⁿ, roots scaled by 1/rho.
-    let mut c: Vec<f64> = Vec::with_capacity(a.len());
-    let mut g = 1.0;
-    for &ak in a {
-        g /= rho;
-        c.push(-ak * g);
-    }
-    while let Some(&k) = c.last() {
-        if k.is_nan() || k.abs() >= 1.0 {
-            return false;
-        }
-        let n = c.len();
-        let d = 1.0 - k * k;
-        let next: Vec<f64> = (0..n - 1).map(|i| (c[i] - k * c[n - 2 - i]) / d).collect();
-        c = next;
-    }
-    true
-}
 
 /// The output-lag coefficients of `model` linearised about the estimation
 /// means (central differences in raw units), and whether its poles are
@@ -463,26 +440,5 @@ impl MlpFit {
     /// The configuration.
     pub fn config(&self) -> &MlpConfig {
         &self.cfg
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::roots_within;
-
-    #[test]
-    fn schur_cohn_counts_roots_inside_the_radius() {
-        // z² − 1.5z + 0.56 = (z − 0.7)(z − 0.8).
-        assert!(roots_within(&[1.5, -0.56], 1.0));
-        assert!(!roots_within(&[1.5, -0.56], 0.75));
-        // z² − 2r cos θ z + r²: a complex pair of modulus r = 1.01.
-        let (r, th) = (1.01_f64, 0.3_f64);
-        let a = [2.0 * r * th.cos(), -r * r];
-        assert!(!roots_within(&a, 1.0));
-        assert!(!roots_within(&a, 1.002));
-        assert!(roots_within(&a, 1.02));
-        // An integrator z − 1 is inside any radius above 1.
-        assert!(roots_within(&[1.0], 1.002));
-        assert!(!roots_within(&[1.0], 0.999));
     }
 }

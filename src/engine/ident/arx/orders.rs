@@ -27,12 +27,12 @@
 //! `Σ_{i ≥ 2k} (Qᵀy)_i²` because the later reflectors only rotate rows
 //! ≥ 2k (they keep that sum). Cost O(m·K²) for all K orders, a small
 //! slice per step. Columns are scaled to unit RMS first, so the rank test
-//! of [`lsq`](super::lsq) compares like with like.
+//! of `core::lsq` compares like with like.
 
 use serde::{Deserialize, Serialize};
 
-use super::lsq;
-use crate::engine::ident::arx::ArxModel;
+use super::ArxModel;
+use crate::engine::core::lsq;
 use crate::engine::ident::{IdentError, IdentInput};
 use crate::engine::model::Lags;
 use crate::engine::settings::OutOfRange;

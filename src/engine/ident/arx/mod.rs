@@ -14,6 +14,27 @@
 //! condition number (lightly damped arm data are already ill conditioned).
 //! No constant term is fitted: the model is `ArxModel` exactly as the GA and
 //! the page use it. Units are the data's own.
+//!
+//! Linear identification beyond least squares lives beside it, for the NN
+//! trainer, the GA, the Validation section and the order chart alike:
+//! - [`poles`]: the stable-by-construction pole coding of `A(q)`
+//! - [`objective`]: the ARX objective (pole or whitened-coefficient coding;
+//!   one-step or free-run SSE, the numerator by least squares)
+//! - [`output_error`]: the output-error fit (LM on the free-run SSE in the
+//!   pole coding)
+//! - [`orders`]: the least-squares order scan (test loss, AIC / MDL per order)
+//! - [`frf`]: the model's frequency response and its confidence band
+//! - [`uncertainty`]: standard errors of the least-squares coefficients
+
+pub mod frf;
+pub mod objective;
+pub mod orders;
+pub mod output_error;
+pub mod poles;
+pub mod uncertainty;
+
+pub use objective::{ArxObjective, Coding, Fitness};
+pub use output_error::{OUTPUT_ERROR_ITERATIONS, output_error_fit};
 
 use serde::{Deserialize, Serialize};
 
@@ -44,15 +65,15 @@ impl ArxModel {
         }
         // zᵏ + c_1 zᵏ⁻¹ + … with c_j = -a_j.
         let c: Vec<f64> = self.a.iter().map(|a| -a).collect();
-        crate::engine::ga::poles::roots(&c)
+        crate::engine::core::poly::roots(&c)
     }
 
     /// The largest pole modulus `max |p|` (0 when `ny = 0`): below 1 the
     /// model is stable, its free run cannot diverge. Computed by bisection
-    /// on the Schur–Cohn test (see `ga::poles::max_pole_modulus`), robust
+    /// on the Schur–Cohn test (see `core::poly::max_pole_modulus`), robust
     /// where root finders lose accuracy on clustered poles near 1.
     pub fn max_pole_modulus(&self) -> f64 {
-        crate::engine::ga::poles::max_pole_modulus(&self.a)
+        crate::engine::core::poly::max_pole_modulus(&self.a)
     }
 }
 

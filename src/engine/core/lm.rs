@@ -1,6 +1,7 @@
-//! Memetic refinement (Renders & Flasse, 1996: a GA whose elite is polished
-//! by a local optimiser): a few Levenberg–Marquardt iterations on the genes
-//! of one individual, inside the genes' bounds.
+//! A bounded Levenberg–Marquardt over any [`Residuals`]: a few iterations
+//! on a parameter vector inside its bounds. The GA's memetic refinement
+//! (Renders & Flasse, 1996: a GA whose elite is polished by a local
+//! optimiser) and the output-error ARX fit both run it.
 //!
 //! With residuals `r(x)` (length m) and the forward-difference Jacobian
 //! `J_ij = (r_i(x + h_j e_j) - r_i(x)) / h_j`, `h_j = 10⁻⁷ (hi_j - lo_j)`

@@ -7,6 +7,17 @@
 //!
 //! with `d` the input delay (default 1, the seed's form). Models work in the
 //! data's own units: any normalisation is internal to the model.
+//!
+//! [`predict`]: one-step-ahead, k-step-ahead and free-run (model predicted
+//! output) predictions of any [`Predictor`], which validation, the trainers
+//! and the GA's objective all use.
+
+pub mod predict;
+
+pub use predict::{
+    DIVERGENCE_FACTOR, FreeRun, k_step_ahead, model_predicted, model_predicted_into,
+    model_predicted_run, one_step_ahead, one_step_ahead_into,
+};
 
 use serde::{Deserialize, Serialize};
 

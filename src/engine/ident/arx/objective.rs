@@ -1,5 +1,6 @@
-//! The GA's ARX objective: what a chromosome means ([`Coding`]) and the SSE
-//! it scores ([`Fitness`]), on RMS-normalised estimation data.
+//! The ARX objective of the GA and the output-error fit: what a parameter
+//! vector means ([`Coding`]) and the SSE it scores ([`Fitness`]), on
+//! RMS-normalised estimation data.
 //!
 //! Model of order k (ny = nu = k, delay d):
 //! `ŷ(t) = Σ_{j=1..k} a_j y(t-j) + Σ_{j=0..k-1} b_j u(t-d-j)`, scored over
@@ -32,16 +33,16 @@
 //!
 //! Normalisation: `u' = u/σ_u`, `y' = y/σ_y` (RMS over the estimation
 //! range, 1 if zero); `a` is unchanged and `b = b'·σ_y/σ_u`. SSEs are
-//! returned normalised; [`super::ArxGa`] reports them in data units.
+//! returned normalised; the GA's `ArxGa` reports them in data units.
 
 use std::ops::Range;
 
-use super::engine::Objective;
-use super::lsq::{apply_qt, least_squares, qr_in_place, solve_r};
+use super::ArxModel;
 use super::poles;
-use super::refine::Residuals;
-use crate::engine::choice::choice;
-use crate::engine::ident::arx::ArxModel;
+use crate::engine::core::choice::choice;
+use crate::engine::core::lm::Residuals;
+use crate::engine::core::lsq::{apply_qt, least_squares, qr_in_place, solve_r};
+use crate::engine::core::poly;
 use crate::engine::ident::{IdentError, IdentInput};
 use crate::engine::model::Lags;
 
@@ -286,7 +287,7 @@ impl ArxObjective {
         let (mut tau, mut theta) = (vec![0.0; q], vec![0.0; q]);
         least_squares(&mut phi, m, q, &mut tau, &mut rhs, &mut theta);
         let c: Vec<f64> = theta[..ny].iter().map(|a| -a).collect();
-        poles::genes_of(&poles::roots(&c))
+        poles::genes_of(&poly::roots(&c))
     }
 
     /// The model in data units of genes `params`.
@@ -299,6 +300,12 @@ impl ArxObjective {
             a: s.a.clone(),
             b: s.b.iter().map(|b| b * g).collect(),
         }
+    }
+
+    /// The SSE (normalised units) of the candidate `params`; a penalty
+    /// (finite, ordered) where its free run blows up.
+    pub fn evaluate(&mut self, params: &[f64]) -> f64 {
+        self.p.solve(params, &mut self.s)
     }
 
     /// This objective's SSE (data units) of any ARX model with the same
@@ -327,7 +334,7 @@ impl Problem {
                 // Poles inside the circle can still give f64 coefficients
                 // whose polynomial is not (clustered poles near 1 at high
                 // order): refuse those, worse than any other candidate.
-                if !poles::schur_cohn_inside(&s.a, 1.0, &mut s.sc, &mut s.sc_prev) {
+                if !poly::schur_cohn_inside(&s.a, 1.0, &mut s.sc, &mut s.sc_prev) {
                     return 2.0 * self.penalty;
                 }
                 match self.fitness {
@@ -435,12 +442,6 @@ impl Problem {
             sse += e * e;
         }
         sse
-    }
-}
-
-impl Objective for ArxObjective {
-    fn evaluate(&mut self, params: &[f64]) -> f64 {
-        self.p.solve(params, &mut self.s)
     }
 }
 

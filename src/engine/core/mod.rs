@@ -1,0 +1,22 @@
+//! The foundations every area builds on; nothing here imports another
+//! engine area.
+//!
+//! - [`settings`]: `Setting` (one row per numeric field), its one parser and
+//!   wording, `OutOfRange`; [`choice`]: the one convention of the choice enums
+//! - [`file_header`]: the `format`/`version` header of sessions and model files
+//! - [`maths`]: the transcendental functions of seeded paths (bit-identical
+//!   natively and in wasm)
+//! - [`stable_sort`]: the one stable sort (indices through a `dyn` comparator)
+//! - the numerics several areas share, once: [`lsq`] (allocation-free
+//!   Householder QR least squares, Cholesky solves), [`lm`] (a bounded
+//!   Levenberg–Marquardt over any [`lm::Residuals`]), [`poly`] (polynomial
+//!   roots and the Schur–Cohn stability test)
+
+pub mod choice;
+pub mod file_header;
+pub mod lm;
+pub mod lsq;
+pub mod maths;
+pub mod poly;
+pub mod settings;
+pub mod stable_sort;
