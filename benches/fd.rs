@@ -4,10 +4,10 @@
 //! surface recording). Setup is outside the timed loop; torques are seeded.
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
-use flexarm::engine::arm::{ArmParams, FdSolver};
-use flexarm::engine::params::Setup;
 use flexarm::engine::signal::Excitation;
-use flexarm::engine::simulate::simulate;
+use flexarm::engine::sim::arm::{ArmParams, FdSolver};
+use flexarm::engine::sim::params::Setup;
+use flexarm::engine::sim::simulate::simulate;
 use std::hint::black_box;
 
 const BLOCK: usize = 1000;

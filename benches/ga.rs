@@ -14,9 +14,10 @@
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use flexarm::engine::ga::{ArxGa, ArxGaConfig, Coding, Fitness};
-use flexarm::engine::params::Setup;
-use flexarm::engine::simulate::simulate;
+use flexarm::engine::ga::{ArxGa, ArxGaConfig};
+use flexarm::engine::ident::arx::{Coding, Fitness};
+use flexarm::engine::sim::params::Setup;
+use flexarm::engine::sim::simulate::simulate;
 
 fn bench(c: &mut Criterion) {
     let d = simulate(&Setup::default())

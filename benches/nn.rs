@@ -27,9 +27,9 @@ use flexarm::engine::ident::{
     CentreSelection, MlpConfig, MlpFit, MlpTrainer, RbfConfig, TrainerKind, fit_rbf,
 };
 use flexarm::engine::model::Lags;
-use flexarm::engine::params::Setup;
-use flexarm::engine::simulate::simulate;
-use flexarm::engine::validation::predict::model_predicted;
+use flexarm::engine::model::predict::model_predicted;
+use flexarm::engine::sim::params::Setup;
+use flexarm::engine::sim::simulate::simulate;
 use rand::{RngExt, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;
 

@@ -4,14 +4,14 @@
 //! page computes exactly what the CLI computes (no SmallRng, no
 //! platform-dependent maths in the seeded paths).
 
-use flexarm::engine::arm::{ArmParams, FdSolver, natural_frequencies};
 use flexarm::engine::data::{DataSet, ImportOptions};
 use flexarm::engine::ga::{ArxGa, ArxGaConfig, GaConfig};
 use flexarm::engine::ident::{MlpConfig, MlpTrainer};
-use flexarm::engine::params::Setup;
 use flexarm::engine::signal::spectrum::{SpectrumAnalyzer, WelchConfig};
 use flexarm::engine::signal::{Excitation, ExcitationKind};
-use flexarm::engine::simulate::simulate;
+use flexarm::engine::sim::arm::{ArmParams, FdSolver, natural_frequencies};
+use flexarm::engine::sim::params::Setup;
+use flexarm::engine::sim::simulate::simulate;
 
 #[cfg(target_arch = "wasm32")]
 use wasm_bindgen_test::{wasm_bindgen_test as test, wasm_bindgen_test_configure};

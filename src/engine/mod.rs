@@ -34,8 +34,3 @@ pub mod signal;
 pub mod sim;
 pub mod sweep;
 pub mod validation;
-
-// Shims of the layering move (old paths), removed once every use moved.
-pub use self::core::stable_sort as order;
-pub use self::core::{choice, file_header, maths, settings};
-pub use sim::{arm, params, simulate};

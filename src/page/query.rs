@@ -21,18 +21,18 @@
 
 use std::collections::BTreeMap;
 
-use crate::engine::choice::ChoiceSet;
 use crate::engine::control::CONTROL_FIELDS;
 use crate::engine::control::forms::FORM_KEYS;
+use crate::engine::core::choice::ChoiceSet;
+use crate::engine::core::settings::Setting;
 use crate::engine::ga::settings::{BOUNDS, GA_FIELDS, LOWEST_ORDER};
-use crate::engine::ga::{Coding, Fitness};
+use crate::engine::ident::arx::{Coding, Fitness};
 use crate::engine::ident::settings::{
     DATA_DURATION, DATA_FIELDS, LAG_FIELDS, MLP_FIELDS, NEURONS, RBF_FIELDS, recommended_lags,
 };
 use crate::engine::ident::{
     Activation, CentreSelection, InitKind, Selection, TrainerKind, Training,
 };
-use crate::engine::settings::Setting;
 use crate::engine::sweep::{DEFAULT_FROM, DEFAULT_PARAM, DEFAULT_TO, SWEEP_FIELDS, WORKERS};
 use crate::page::session::MAX_FIELD_CHARS;
 
@@ -705,7 +705,7 @@ mod tests {
         let names: Vec<_> = CONTROL.iter().map(|k| k.name).collect();
         assert_eq!(names, FORM_KEYS);
         for name in names {
-            assert!(crate::engine::params::field(name).is_none(), "{name}");
+            assert!(crate::engine::sim::params::field(name).is_none(), "{name}");
         }
     }
 

@@ -16,8 +16,8 @@ use std::fmt;
 
 use serde::{Deserialize, Serialize};
 
+use crate::engine::core::file_header::Header;
 use crate::engine::data::DataSet;
-use crate::engine::file_header::Header;
 
 /// One trained model of a session: its model file's JSON text, kept as it
 /// is (the page reads it with `ident::ModelFile::from_json` when the session
@@ -302,7 +302,7 @@ pub fn check_data(data: &DataSet) -> Result<(), String> {
         }
     }
     let names: Vec<&String> = data.names.iter().collect();
-    let names = crate::engine::order::sorted_by(&names, |a, b| a.cmp(b));
+    let names = crate::engine::core::stable_sort::sorted_by(&names, |a, b| a.cmp(b));
     if let Some(w) = names.windows(2).find(|w| w[0] == w[1]) {
         return Err(format!("column '{}' appears twice", w[0]));
     }
@@ -312,7 +312,7 @@ pub fn check_data(data: &DataSet) -> Result<(), String> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::engine::params::Setup;
+    use crate::engine::sim::params::Setup;
     use crate::engine::sweep::{SweepPlan, SweepPoint, SweepResult, SweepText};
 
     fn known(k: &str) -> bool {

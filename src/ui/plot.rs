@@ -311,7 +311,7 @@ impl LinePlot {
     }
 }
 
-crate::engine::choice::choice! {
+crate::engine::core::choice::choice! {
     /// Colour maps for the 3D surface.
     #[derive(Default)]
     pub enum ColourMap: "colour map" {

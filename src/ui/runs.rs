@@ -8,8 +8,8 @@ use std::sync::Arc;
 
 use leptos::prelude::*;
 
-use crate::engine::params::Setup;
-use crate::engine::simulate::{SimError, Simulation, Simulator};
+use crate::engine::sim::params::Setup;
+use crate::engine::sim::simulate::{SimError, Simulation, Simulator};
 use crate::ui::browser;
 use crate::ui::slices::run_in_slices;
 use crate::ui::state::AppState;

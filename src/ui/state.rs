@@ -8,9 +8,9 @@ use std::sync::Arc;
 use leptos::prelude::*;
 
 use crate::engine::data::DataSet;
-use crate::engine::params::{self, FieldError, Setup};
 use crate::engine::signal::ExcitationKind;
-use crate::engine::simulate::Simulation;
+use crate::engine::sim::params::{self, FieldError, Setup};
+use crate::engine::sim::simulate::Simulation;
 use crate::engine::validation::Evaluation;
 use crate::page::query;
 use crate::page::session::{ModelText, Session};

@@ -15,10 +15,10 @@
 //! N = [`SAMPLES`], the first half estimates, the second half tests (the
 //! product's default split), correlation lags up to 20.
 
+use flexarm::engine::ident::arx::uncertainty::arx_coefficient_errors;
 use flexarm::engine::ident::arx::{ArxModel, fit_least_squares};
 use flexarm::engine::model::{Lags, Predictor};
 use flexarm::engine::signal::excitation::{Excitation, ExcitationKind};
-use flexarm::engine::validation::uncertainty::arx_coefficient_errors;
 use flexarm::engine::validation::{correlation_tests, evaluate};
 use nalgebra::{DMatrix, DVector};
 use rand::{RngExt, SeedableRng};

@@ -1,13 +1,13 @@
 //! Every choice enum through `choice!`: its refusal lists the keys (in the
 //! words once written by hand beside each table), each choice is its key
 //! in JSON and reads back as itself, and aliases and labels name a choice.
-//! (Here, not in `engine::choice`, which would otherwise import every area
+//! (Here, not in `engine::core::choice`, which would otherwise import every area
 //! that declares a choice.)
 
-use flexarm::engine::choice::Choice;
 use flexarm::engine::control::{EndFeedback, ReferenceKind, ShaperKind};
-use flexarm::engine::ga::objective::{Coding, Fitness};
+use flexarm::engine::core::choice::Choice;
 use flexarm::engine::ident::Method;
+use flexarm::engine::ident::arx::objective::{Coding, Fitness};
 use flexarm::engine::ident::narx::Activation;
 use flexarm::engine::ident::rbf::CentreSelection;
 use flexarm::engine::ident::train::{InitKind, Selection, TrainerKind, Training};

@@ -8,7 +8,7 @@ use flexarm::engine::control::{
     run_closed_loop,
 };
 use flexarm::engine::data::{DataSet, ImportOptions};
-use flexarm::engine::params::Setup;
+use flexarm::engine::sim::params::Setup;
 use std::f64::consts::PI;
 use std::process::Command;
 

@@ -4,13 +4,13 @@
 //! `simulate` / `modes` commands.
 
 use crate::common::flexarm;
-use flexarm::engine::arm::{
+use flexarm::engine::signal::{Excitation, ExcitationKind};
+use flexarm::engine::sim::arm::{
     ArmParams, FdError, FdSolver, HUB_LIMIT_MARGIN, eigenvalues, hub_inertia_limit,
     natural_frequencies,
 };
-use flexarm::engine::params::Setup;
-use flexarm::engine::signal::{Excitation, ExcitationKind};
-use flexarm::engine::simulate::simulate;
+use flexarm::engine::sim::params::Setup;
+use flexarm::engine::sim::simulate::simulate;
 use std::f64::consts::PI;
 
 // ---------- analytic oracle ----------

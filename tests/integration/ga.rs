@@ -5,13 +5,11 @@
 use crate::common::seeded;
 use flexarm::engine::ga::chromosome::{Layout, from_gray, gene_value, to_gray};
 use flexarm::engine::ga::operators::{crossover_single_point, mutate, ranking, sus};
-use flexarm::engine::ga::{
-    ArxGa, ArxGaConfig, ArxObjective, Coding, Fitness, Ga, GaConfig, best_of_orders,
-};
+use flexarm::engine::ga::{ArxGa, ArxGaConfig, Ga, GaConfig, best_of_orders};
 use flexarm::engine::ident::IdentError;
-use flexarm::engine::ident::arx::{ArxModel, fit_least_squares};
+use flexarm::engine::ident::arx::{ArxModel, ArxObjective, Coding, Fitness, fit_least_squares};
 use flexarm::engine::model::Lags;
-use flexarm::engine::validation::predict::model_predicted;
+use flexarm::engine::model::predict::model_predicted;
 use rand::{RngExt, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;
 
@@ -441,7 +439,7 @@ fn config_errors_name_the_field_and_range() {
     );
     assert!(matches!(
         refusal(|c| c.population = 1),
-        IdentError::Setting(flexarm::engine::settings::SettingError {
+        IdentError::Setting(flexarm::engine::core::settings::SettingError {
             key: "population",
             ..
         })

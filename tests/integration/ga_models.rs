@@ -13,11 +13,12 @@
 use crate::common::{max_pole, seeded};
 use flexarm::engine::data::{DataSet, ImportOptions};
 use flexarm::engine::ga::chromosome::Layout;
-use flexarm::engine::ga::{ArxGa, ArxGaConfig, ArxObjective, Coding, Fitness, poles};
+use flexarm::engine::ga::{ArxGa, ArxGaConfig};
 use flexarm::engine::ident::arx::{ArxModel, fit_least_squares};
+use flexarm::engine::ident::arx::{ArxObjective, Coding, Fitness, poles};
 use flexarm::engine::model::Lags;
-use flexarm::engine::params::Setup;
-use flexarm::engine::simulate::simulate;
+use flexarm::engine::sim::params::Setup;
+use flexarm::engine::sim::simulate::simulate;
 use flexarm::engine::validation::{Evaluation, evaluate};
 use proptest::prelude::*;
 use rand::{RngExt, SeedableRng};

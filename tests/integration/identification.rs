@@ -8,7 +8,7 @@
 //! two for the rigid body, and some for the anti-alias filter (6th order at
 //! 68.4 Hz), which is part of the sampled torque-to-output relation because
 //! the torque is a zero-order hold at T and only the outputs are filtered
-//! (`engine::simulate`). Measured test-half MPO fits (release, this data):
+//! (`engine::sim::simulate`). Measured test-half MPO fits (release, this data):
 //!
 //! | output           | LS 8/8 | LS 10/10 | LS 12/12 | LS 16/16 |
 //! |------------------|--------|----------|----------|----------|
@@ -28,9 +28,9 @@ use flexarm::engine::ident::narx::Activation;
 use flexarm::engine::ident::train::{MlpConfig, MlpFit, MlpTrainer, Training};
 use flexarm::engine::ident::{RbfConfig, fit_rbf};
 use flexarm::engine::model::Lags;
-use flexarm::engine::params::Setup;
 use flexarm::engine::signal::resample;
-use flexarm::engine::simulate::simulate;
+use flexarm::engine::sim::params::Setup;
+use flexarm::engine::sim::simulate::simulate;
 use flexarm::engine::validation::{Evaluation, evaluate};
 
 fn lags(n: usize) -> Lags {

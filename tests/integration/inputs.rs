@@ -3,8 +3,8 @@
 //! `signal`). Each must return a value or an error with a message.
 
 use flexarm::engine::ident::ModelFile;
-use flexarm::engine::params::{self, Setup};
 use flexarm::engine::signal::ExcitationKind;
+use flexarm::engine::sim::params::{self, Setup};
 use flexarm::page::session::Session;
 use proptest::prelude::*;
 

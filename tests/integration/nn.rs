@@ -9,9 +9,9 @@ use flexarm::engine::ident::{
     ModelMeta, Net, Normalisation, RbfConfig, Selection, StopReason, TrainerKind, Training, Winner,
     fit_rbf,
 };
+use flexarm::engine::model::predict::model_predicted;
 use flexarm::engine::model::{Lags, Predictor};
 use flexarm::engine::validation::metrics::metrics;
-use flexarm::engine::validation::predict::model_predicted;
 use rand::{RngExt, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;
 

@@ -16,6 +16,7 @@ use std::process::Command;
 
 use flexarm::engine::control::forms::control_from_text;
 use flexarm::engine::control::{CONTROL_FIELDS, ControlConfig};
+use flexarm::engine::core::settings::{Setting, SettingError, num};
 use flexarm::engine::ga::ArxGaConfig;
 use flexarm::engine::ga::forms::ga_from_text;
 use flexarm::engine::ga::settings::{BOUNDS, GA_FIELDS};
@@ -24,9 +25,8 @@ use flexarm::engine::ident::settings::{
     DATA_FIELDS, LAG_FIELDS, MLP_FIELDS, NETWORK_SEED, NEURONS, RBF_FIELDS, lags_from_text,
 };
 use flexarm::engine::ident::{MlpConfig, RbfConfig};
-use flexarm::engine::params::{FIELDS, Setup};
-use flexarm::engine::settings::{Setting, SettingError, num};
 use flexarm::engine::signal::ExcitationKind;
+use flexarm::engine::sim::params::{FIELDS, Setup};
 use flexarm::engine::sweep::{SWEEP_FIELDS, SweepPlan, SweepText};
 
 /// Texts at and beyond the edges of `s`, with whether they are valid.

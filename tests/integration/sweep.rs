@@ -1,8 +1,8 @@
 //! Parameter sweeps against the analytic oracle, and `flexarm sweep`.
 
 use crate::common::{flexarm, flexarm_line};
-use flexarm::engine::arm::natural_frequencies;
-use flexarm::engine::params::Setup;
+use flexarm::engine::sim::arm::natural_frequencies;
+use flexarm::engine::sim::params::Setup;
 use flexarm::engine::sweep::{SweepPlan, SweepText, measure};
 
 fn plan(param: &str, from: &str, to: &str, steps: usize, segments: usize) -> SweepPlan {

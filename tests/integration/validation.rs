@@ -8,10 +8,9 @@
 
 use flexarm::engine::ident::IdentError;
 use flexarm::engine::ident::arx::{ArxModel, fit_least_squares};
+use flexarm::engine::model::predict::{model_predicted, one_step_ahead};
 use flexarm::engine::model::{Lags, Predictor};
-use flexarm::engine::validation::{
-    CorrelationTest, Report, correlation_tests, evaluate, metrics, model_predicted, one_step_ahead,
-};
+use flexarm::engine::validation::{CorrelationTest, Report, correlation_tests, evaluate, metrics};
 use rand::{RngExt, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;
 use std::f64::consts::PI;

@@ -1,13 +1,13 @@
 //! Option groups shared by the `flexarm` subcommands: ARM, SIM and
 //! EXCITATION of docs/interfaces.md. Every option is taken as raw text and
-//! validated by `engine::params` (the same code as the page), so a bad
+//! validated by `engine::sim::params` (the same code as the page), so a bad
 //! value gets the page's message, prefixed with the option name. Help texts
 //! come from `params::FIELDS`: unit, valid range and default.
 
-use flexarm::engine::arm::ArmParams;
-use flexarm::engine::params::{self, FieldError, Setup};
-use flexarm::engine::settings::Setting;
+use flexarm::engine::core::settings::Setting;
 use flexarm::engine::signal::ExcitationKind;
+use flexarm::engine::sim::arm::ArmParams;
+use flexarm::engine::sim::params::{self, FieldError, Setup};
 
 /// "Beam length from the hub axis to the tip [m, 0.05..=5, default 0.96]".
 fn help(key: &str) -> String {

@@ -3,7 +3,7 @@
 //! `{"modes_hz":[f1, f2, …]}` on stdout (docs/physics.md's closed form).
 
 use crate::args::ArmArgs;
-use flexarm::engine::arm::{MAX_MODES, natural_frequencies};
+use flexarm::engine::sim::arm::{MAX_MODES, natural_frequencies};
 
 /// Options of `flexarm modes`.
 #[derive(clap::Args)]

@@ -4,7 +4,7 @@
 //! to FILE or stdout.
 
 use crate::args::{ArmArgs, ExcitationArgs, SimArgs};
-use flexarm::engine::simulate::simulate;
+use flexarm::engine::sim::simulate::simulate;
 use std::io::Write;
 
 /// Options of `flexarm simulate`.

@@ -14,10 +14,10 @@ use super::{
     ControlConfig, ControlError, ControlRun, EndFeedback, Impulses, ReferenceKind, ShaperKind,
     column_names, trajectory,
 };
-use crate::engine::arm::{FdError, FdSolver, Outputs};
 use crate::engine::data::DataSet;
-use crate::engine::params::Setup;
 use crate::engine::signal::resample::decimation_factor;
+use crate::engine::sim::arm::{FdError, FdSolver, Outputs};
+use crate::engine::sim::params::Setup;
 
 /// A closed-loop run in progress.
 #[derive(Clone, Debug)]
@@ -57,10 +57,10 @@ impl ClosedLoop {
         let period = record_steps as f64 * dt;
         let duration = setup.sim.duration;
         let rows = ((duration / period + 1e-9).floor() as usize + 1).max(2);
-        if rows as f64 > crate::engine::params::MAX_ROWS {
+        if rows as f64 > crate::engine::sim::params::MAX_ROWS {
             let f = super::control_field("sample-period").expect("known key");
             let mut e = f.out_of_range(period);
-            e.setting.min = duration / crate::engine::params::MAX_ROWS;
+            e.setting.min = duration / crate::engine::sim::params::MAX_ROWS;
             return Err(ControlError::OutOfRange(e));
         }
         let total_steps = (rows - 1) * record_steps + 1;

@@ -2,12 +2,12 @@
 //! ([`control_from_text`]): the page's Control section and `flexarm control`
 //! both call it, with the text of each field or option by its key in
 //! [`CONTROL_FIELDS`], so they accept and refuse alike, in the one wording
-//! of `engine::settings`. Choices (reference, shaper, end feedback) and the
+//! of `engine::core::settings`. Choices (reference, shaper, end feedback) and the
 //! record period come in a base configuration; numbers not given take their
 //! row's default.
 
 use super::{CONTROL_FIELDS, ControlConfig};
-use crate::engine::settings::{SettingError, collect, value};
+use crate::engine::core::settings::{SettingError, collect, value};
 
 /// The numeric settings a form sets, in form order: every row but the
 /// record period, which is the simulation's on the command line and not on
@@ -60,7 +60,7 @@ pub fn control_from_text(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::engine::settings::given;
+    use crate::engine::core::settings::given;
 
     #[test]
     fn nothing_given_is_the_base() {

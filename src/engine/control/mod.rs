@@ -54,11 +54,11 @@ pub use figures::Figures;
 pub use modes::held_hub_mode1;
 pub use reference::{Impulses, ParseChoiceError, ReferenceKind, ShaperKind, trajectory};
 
-use crate::engine::arm::FdError;
-use crate::engine::choice::choice;
+use crate::engine::core::choice::choice;
+use crate::engine::core::settings::{OutOfRange, Setting};
 use crate::engine::data::{DataSet, SIGNALS};
-use crate::engine::params::Setup;
-use crate::engine::settings::{OutOfRange, Setting};
+use crate::engine::sim::arm::FdError;
+use crate::engine::sim::params::Setup;
 use serde::{Deserialize, Serialize};
 use std::fmt;
 
@@ -215,7 +215,7 @@ pub const CONTROL_FIELDS: &[ControlField] = &[
 
 /// The field `key` of [`CONTROL_FIELDS`].
 pub fn control_field(key: &str) -> Option<&'static ControlField> {
-    crate::engine::settings::find(CONTROL_FIELDS, key)
+    crate::engine::core::settings::find(CONTROL_FIELDS, key)
 }
 
 /// A controller design and test: plain data, SI units. `Default` is the

@@ -18,7 +18,7 @@
 //! Kd damps and shifts this mode; measure the closed loop's residual
 //! ([`super::Figures::residual_frequency_hz`]) when that matters.
 
-use crate::engine::arm::{ArmParams, frequency_equation, natural_frequencies};
+use crate::engine::sim::arm::{ArmParams, frequency_equation, natural_frequencies};
 
 /// The first natural frequency (Hz) of the arm with a hub spring `kp`
 /// (N·m/rad), or `None` for a non-physical arm.

@@ -30,8 +30,8 @@
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
-pub use crate::engine::choice::ParseChoiceError;
-use crate::engine::choice::choice;
+pub use crate::engine::core::choice::ParseChoiceError;
+use crate::engine::core::choice::choice;
 
 choice! {
     /// The shape of the reference move.
@@ -73,7 +73,7 @@ pub fn trajectory(kind: ReferenceKind, target: f64, move_time: f64, t: f64) -> f
     match kind {
         ReferenceKind::Step => target,
         ReferenceKind::Smooth => {
-            target * (s - crate::engine::maths::sin(2.0 * PI * s) / (2.0 * PI))
+            target * (s - crate::engine::core::maths::sin(2.0 * PI * s) / (2.0 * PI))
         }
         ReferenceKind::BangBang => {
             // In units of the move: θ/target = 2 s² for s < 1/2, 1 - 2(1-s)².
@@ -102,7 +102,7 @@ impl Impulses {
     /// frequency) and damping ratio `damping` (0 ≤ ζ < 1; checked by the caller).
     pub fn new(kind: ShaperKind, frequency: f64, damping: f64) -> Impulses {
         let root = (1.0 - damping * damping).sqrt();
-        let k = crate::engine::maths::exp(-damping * PI / root);
+        let k = crate::engine::core::maths::exp(-damping * PI / root);
         let half = 1.0 / (2.0 * frequency * root);
         match kind {
             ShaperKind::None => Impulses {

@@ -160,11 +160,11 @@ macro_rules! choice {
 
             /// The keys a refusal lists as allowed.
             pub const ALLOWED: &'static str =
-                $crate::engine::choice::choice!(@allowed $($key $(($note))?),+);
+                $crate::engine::core::choice::choice!(@allowed $($key $(($note))?),+);
 
             /// What `FromStr` reads, as data (see [`ChoiceSet`]).
             #[allow(dead_code)] // page-only choices read no `CHOICES`
-            pub const CHOICES: $crate::engine::choice::ChoiceSet = $crate::engine::choice::ChoiceSet {
+            pub const CHOICES: $crate::engine::core::choice::ChoiceSet = $crate::engine::core::choice::ChoiceSet {
                 option: $option,
                 allowed: $ty::ALLOWED,
                 names: $ty::NAMES,
@@ -182,7 +182,7 @@ macro_rules! choice {
             }
         }
 
-        impl $crate::engine::choice::Choice for $ty {
+        impl $crate::engine::core::choice::Choice for $ty {
             const ALL: &'static [$ty] = $ty::ALL;
             fn key(self) -> &'static str {
                 $ty::key(self)
@@ -196,11 +196,11 @@ macro_rules! choice {
         }
 
         impl std::str::FromStr for $ty {
-            type Err = $crate::engine::choice::ParseChoiceError;
+            type Err = $crate::engine::core::choice::ParseChoiceError;
 
             /// Accepts the key, the label or an alias, case-insensitively.
-            fn from_str(s: &str) -> Result<$ty, $crate::engine::choice::ParseChoiceError> {
-                $crate::engine::choice::parse_choice(
+            fn from_str(s: &str) -> Result<$ty, $crate::engine::core::choice::ParseChoiceError> {
+                $crate::engine::core::choice::parse_choice(
                     s,
                     $option,
                     $ty::ALLOWED,
@@ -219,7 +219,7 @@ macro_rules! choice {
 
         impl<'de> ::serde::Deserialize<'de> for $ty {
             fn deserialize<D: ::serde::Deserializer<'de>>(d: D) -> Result<$ty, D::Error> {
-                $crate::engine::choice::deserialize(d)
+                $crate::engine::core::choice::deserialize(d)
             }
         }
     };

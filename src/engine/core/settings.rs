@@ -8,7 +8,7 @@
 //! ```
 //!
 //! (`lo..` when there is no upper bound). The tables are owned by the areas
-//! they configure: `engine::params::FIELDS` (arm, simulation, excitation)
+//! they configure: `engine::sim::params::FIELDS` (arm, simulation, excitation)
 //! and `engine::control::CONTROL_FIELDS`. The CLI's value parsers, the
 //! page's fields, the URL query and session import all read them; the CLI
 //! prefixes a message with `--key: `. A value refused in code (a config

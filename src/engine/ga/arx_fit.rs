@@ -395,10 +395,9 @@ mod tests {
         };
         assert!(matches!(
             ArxGa::new(&u, &u, 0..100, &c),
-            Err(IdentError::Setting(crate::engine::settings::SettingError {
-                key: "order",
-                ..
-            }))
+            Err(IdentError::Setting(
+                crate::engine::core::settings::SettingError { key: "order", .. }
+            ))
         ));
         let c = ArxGaConfig {
             bounds: (1.0, -1.0),

@@ -16,8 +16,8 @@
 use rand::RngExt;
 
 use super::MAX_PRECISION;
+use crate::engine::core::settings::OutOfRange;
 use crate::engine::ident::IdentError;
-use crate::engine::settings::OutOfRange;
 
 /// How a chromosome maps onto parameters: bounds per parameter, bits each,
 /// binary or Gray code.

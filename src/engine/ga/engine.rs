@@ -17,8 +17,8 @@ use serde::{Deserialize, Serialize};
 use super::GaConfig;
 use super::chromosome::Layout;
 use super::operators::{crossover_single_point, mutate, ranking, reinsert, sus, worst_first};
+use crate::engine::core::settings::OutOfRange;
 use crate::engine::ident::IdentError;
-use crate::engine::settings::OutOfRange;
 
 /// The function the GA minimises. `&mut self` lets it keep scratch buffers,
 /// so an evaluation need not allocate.

@@ -7,8 +7,8 @@
 
 use super::arx_fit::ArxGaConfig;
 use super::settings::{BOUNDS, GA_FIELDS};
+use crate::engine::core::settings::SettingError;
 use crate::engine::ident::settings::{LAG_FIELDS, collect, value};
-use crate::engine::settings::SettingError;
 
 /// "LO,HI": two values of the [`BOUNDS`] rows with `LO < HI`.
 pub fn bounds_from_text(text: &str) -> Result<(f64, f64), SettingError> {

@@ -36,16 +36,6 @@ pub mod forms;
 pub mod operators;
 pub mod settings;
 
-// Shims of the layering move (old paths), removed once every use moved.
-pub use crate::engine::core::lm as refine;
-pub use crate::engine::core::lsq;
-pub use crate::engine::ident::arx::{objective, orders};
-pub mod poles {
-    //! Shim: the pole coding is `ident::arx::poles`, the roots `core::poly`.
-    pub use crate::engine::core::poly::*;
-    pub use crate::engine::ident::arx::poles::*;
-}
-
 use serde::{Deserialize, Serialize};
 
 use crate::engine::ident::IdentError;
@@ -53,10 +43,6 @@ use crate::engine::ident::IdentError;
 pub use arx_fit::{ArxGa, ArxGaConfig, best_of_orders};
 pub use chromosome::Layout;
 pub use engine::{Ga, GenerationStats, Objective};
-// Shims of the layering move.
-pub use crate::engine::ident::arx::objective::{ArxObjective, Coding, Fitness};
-pub use crate::engine::ident::arx::orders::{Criterion, OrderPoint, OrderScan};
-pub use crate::engine::ident::arx::output_error_fit;
 
 use settings::ga_field;
 pub use settings::{MAX_GENERATIONS, MAX_POPULATION, MAX_PRECISION};

@@ -21,7 +21,7 @@
 
 use rand::RngExt;
 
-use crate::engine::order::sort_indices;
+use crate::engine::core::stable_sort::sort_indices;
 
 /// Linear-ranking fitness of `objv` (minimised) into `fitness`; `order` is
 /// scratch of the same length (left holding the indices worst first).

@@ -6,7 +6,7 @@
 //! one wording for both. This module depends on no configuration type, so
 //! the GA area can read it without an import circle.
 
-use crate::engine::settings::{Setting, row};
+use crate::engine::core::settings::{Setting, row};
 
 /// Largest population accepted (keeps the chromosome matrix within memory).
 pub const MAX_POPULATION: usize = 100_000;

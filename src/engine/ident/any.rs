@@ -15,8 +15,8 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::engine::choice::choice;
-use crate::engine::file_header::Header;
+use crate::engine::core::choice::choice;
+use crate::engine::core::file_header::Header;
 use crate::engine::ident::arx::ArxModel;
 use crate::engine::ident::input::IdentError;
 use crate::engine::ident::mlp::MlpModel;

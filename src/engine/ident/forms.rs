@@ -5,12 +5,12 @@
 //! `ident::settings`. Choices (activations, trainer, …) come in a base
 //! configuration; numbers not given take their row's default.
 
+use crate::engine::core::settings::SettingError;
 use crate::engine::ident::rbf::RbfConfig;
 use crate::engine::ident::settings::{
     MLP_FIELDS, RBF_FIELDS, collect, hidden_from_text, lags_from_text, value,
 };
 use crate::engine::ident::train::MlpConfig;
-use crate::engine::settings::SettingError;
 
 /// The MLP configuration of these texts (`hidden` as "5" or "8,8", the
 /// lags, [`MLP_FIELDS`]); what is not given keeps `base` (the choices:
@@ -74,8 +74,8 @@ pub fn rbf_from_text(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::engine::core::settings::given;
     use crate::engine::ident::settings::NEURONS;
-    use crate::engine::settings::given;
 
     #[test]
     fn defaults_are_the_configs_defaults() {

@@ -24,9 +24,9 @@
 use std::fmt;
 use std::ops::Range;
 
+use crate::engine::core::settings::{OutOfRange, SettingError};
 use crate::engine::data::DataSet;
 use crate::engine::model::Lags;
-use crate::engine::settings::{OutOfRange, SettingError};
 
 /// The unit of the regressor width `ny + nu` in its refusals.
 pub(crate) const LAGGED: &str = "lagged outputs and inputs";
@@ -113,7 +113,7 @@ pub enum IdentError {
     /// the name as the user sees it, e.g. "ny + nu", "population").
     OutOfRange(OutOfRange),
     /// A setting of a table (`ident::settings`, `ga::settings`) outside its
-    /// range, in the one wording of [`crate::engine::settings::Setting::parse`].
+    /// range, in the one wording of [`crate::engine::core::settings::Setting::parse`].
     Setting(SettingError),
     /// Two settings that do not fit together (e.g. activations vs layers).
     Inconsistent {

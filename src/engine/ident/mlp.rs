@@ -27,10 +27,10 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::engine::core::settings::OutOfRange;
 use crate::engine::ident::input::{IdentError, LAGGED};
 use crate::engine::ident::narx::{Activation, MAX_WIDTH, Normalisation};
 use crate::engine::model::{Lags, Predictor};
-use crate::engine::settings::OutOfRange;
 
 /// Largest number of hidden layers (3 hidden + the output = 5 layers with the input).
 pub const MAX_HIDDEN_LAYERS: usize = 3;

@@ -16,10 +16,10 @@ use std::ops::Range;
 
 use serde::{Deserialize, Serialize};
 
-use crate::engine::choice::choice;
+use crate::engine::core::choice::choice;
+use crate::engine::core::settings::OutOfRange;
 use crate::engine::ident::input::{IdentError, IdentInput, LAGGED};
 use crate::engine::model::Lags;
-use crate::engine::settings::OutOfRange;
 
 /// Widest regressor (`ny + nu`), and widest layer a network may have, so
 /// that prediction runs on stack buffers without allocating.
@@ -44,8 +44,8 @@ impl Activation {
     #[inline]
     pub fn apply(self, z: f64) -> f64 {
         match self {
-            Activation::Tanh => crate::engine::maths::tanh(z),
-            Activation::Logistic => 1.0 / (1.0 + crate::engine::maths::exp(-z)),
+            Activation::Tanh => crate::engine::core::maths::tanh(z),
+            Activation::Logistic => 1.0 / (1.0 + crate::engine::core::maths::exp(-z)),
             Activation::Linear => z,
         }
     }

@@ -28,7 +28,7 @@ use rand::{RngExt, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;
 use serde::{Deserialize, Serialize};
 
-use crate::engine::choice::choice;
+use crate::engine::core::choice::choice;
 use crate::engine::ident::input::IdentError;
 use crate::engine::ident::narx::{MAX_WIDTH, Normalisation, Regressors, build_regressors};
 use crate::engine::ident::settings::{RBF_FIELDS, field};
@@ -171,7 +171,7 @@ impl RbfModel {
         }
         for (c, wj) in self.centres.chunks_exact(w).zip(&self.weights) {
             let d2: f64 = c.iter().zip(x).map(|(a, b)| (a - b) * (a - b)).sum();
-            s += wj * crate::engine::maths::exp(k * d2);
+            s += wj * crate::engine::core::maths::exp(k * d2);
         }
         s
     }
@@ -316,7 +316,7 @@ fn ols_select(reg: &Regressors, rows: usize, m: usize, width: f64, linear: bool)
     for (i, &ci) in cand.iter().enumerate() {
         let c = reg.row(ci);
         for t in 0..n {
-            cols[i * n + t] = crate::engine::maths::exp(k * dist2(reg.row(t), c));
+            cols[i * n + t] = crate::engine::core::maths::exp(k * dist2(reg.row(t), c));
         }
     }
     // The bias is always in the model: orthogonalise against the constant first.
@@ -423,7 +423,7 @@ fn solve_output(
     let k = -0.5 / (width * width);
     let phi = DMatrix::from_fn(rows, m + nl + 1, |t, j| {
         if j < m {
-            crate::engine::maths::exp(k * dist2(reg.row(t), &centres[j * w..(j + 1) * w]))
+            crate::engine::core::maths::exp(k * dist2(reg.row(t), &centres[j * w..(j + 1) * w]))
         } else if j < m + nl {
             reg.row(t)[j - m]
         } else {
@@ -563,7 +563,7 @@ pub fn fit_rbf(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::engine::settings::SettingError;
+    use crate::engine::core::settings::SettingError;
 
     /// A target that is exactly an RBF network of the chosen centres is
     /// reproduced by the least-squares output layer.

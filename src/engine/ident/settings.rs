@@ -14,11 +14,11 @@
 //! depends on no configuration type, so the areas it configures can read
 //! it without an import circle.
 
+use crate::engine::core::settings::{Setting, SettingError, row};
+pub use crate::engine::core::settings::{collect, field, value};
 use crate::engine::ident::mlp::MAX_HIDDEN_LAYERS;
 use crate::engine::ident::narx::MAX_WIDTH;
 use crate::engine::model::Lags;
-use crate::engine::settings::{Setting, SettingError, row};
-pub use crate::engine::settings::{collect, field, value};
 
 /// Largest `ny`, `nu` and `delay`, samples.
 pub const MAX_LAG: usize = 100;

@@ -10,14 +10,15 @@ use std::ops::Range;
 
 use serde::{Deserialize, Serialize};
 
-use crate::engine::ga::{ArxGa, ArxGaConfig, ArxObjective};
+use crate::engine::ga::{ArxGa, ArxGaConfig};
+use crate::engine::ident::arx::ArxObjective;
 use crate::engine::ident::arx::fit_least_squares;
 use crate::engine::ident::{
     AnyModel, IdentInput, Method, MlpConfig, MlpFit, ModelFile, ModelMeta, RbfConfig, Training,
     fit_rbf,
 };
 use crate::engine::model::Predictor;
-use crate::engine::validation::one_step_ahead;
+use crate::engine::model::predict::one_step_ahead;
 
 /// The model to identify.
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -468,16 +469,29 @@ mod tests {
             estimation: (0, 150),
             meta: ModelMeta::default(),
         };
-        let mpo = lags_ls(&request(crate::engine::ga::Fitness::Mpo), lags, 0..150).unwrap();
-        let osa = lags_ls(&request(crate::engine::ga::Fitness::Osa), lags, 0..150).unwrap();
-        let free_run =
-            crate::engine::validation::predict::model_predicted(&ls, &u[..150], &y[..150], 0);
+        let mpo = lags_ls(
+            &request(crate::engine::ident::arx::Fitness::Mpo),
+            lags,
+            0..150,
+        )
+        .unwrap();
+        let osa = lags_ls(
+            &request(crate::engine::ident::arx::Fitness::Osa),
+            lags,
+            0..150,
+        )
+        .unwrap();
+        let free_run = crate::engine::model::predict::model_predicted(&ls, &u[..150], &y[..150], 0);
         let want_mpo: f64 = (2..150).map(|t| (y[t] - free_run[t]).powi(2)).sum();
         assert!(
             (mpo - want_mpo).abs() <= 1e-9 * want_mpo,
             "{mpo} vs {want_mpo}"
         );
-        let want_osa = osa_sse(&ls, &request(crate::engine::ga::Fitness::Osa), 0..150);
+        let want_osa = osa_sse(
+            &ls,
+            &request(crate::engine::ident::arx::Fitness::Osa),
+            0..150,
+        );
         assert!(
             (osa - want_osa).abs() <= 1e-9 * want_osa,
             "{osa} vs {want_osa}"

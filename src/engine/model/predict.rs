@@ -167,11 +167,30 @@ pub fn k_step_ahead(model: &dyn Predictor, u: &[f64], y: &[f64], k: usize) -> Ve
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::engine::ident::arx::ArxModel;
     use crate::engine::model::Lags;
 
-    fn arx(a: &[f64], b: &[f64], delay: usize) -> ArxModel {
-        ArxModel {
+    /// A linear predictor `ŷ(t) = Σ a_k y(t-k) + Σ b_k u(t-d-k)`: the ARX
+    /// form, written here so the model layer's tests need no model above it.
+    struct Linear {
+        lags: Lags,
+        a: Vec<f64>,
+        b: Vec<f64>,
+    }
+
+    impl Predictor for Linear {
+        fn lags(&self) -> Lags {
+            self.lags
+        }
+
+        fn predict(&self, y_past: &[f64], u_past: &[f64]) -> f64 {
+            let ya: f64 = self.a.iter().zip(y_past).map(|(a, y)| a * y).sum();
+            let ub: f64 = self.b.iter().zip(u_past).map(|(b, u)| b * u).sum();
+            ya + ub
+        }
+    }
+
+    fn arx(a: &[f64], b: &[f64], delay: usize) -> Linear {
+        Linear {
             lags: Lags {
                 ny: a.len(),
                 nu: b.len(),

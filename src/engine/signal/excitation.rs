@@ -26,7 +26,7 @@ use rand::{RngExt, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;
 use serde::{Deserialize, Serialize};
 
-use crate::engine::choice::choice;
+use crate::engine::core::choice::choice;
 
 choice! {
     /// Which excitation drives the hub.

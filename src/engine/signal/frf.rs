@@ -129,9 +129,6 @@ fn effective_averages(w: &[f64], step: usize, segments: usize) -> f64 {
     k / (1.0 + 2.0 * sum)
 }
 
-// Shim of the layering move: the model's response is `ident::arx::frf`'s.
-pub use crate::engine::ident::arx::frf::{arx_magnitude_se, arx_response};
-
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -11,7 +11,7 @@
 //! The filter starts at rest, like the arm.
 //!
 //! For identification data filter the OUTPUTS only and hold the input over
-//! each sample period (as `engine::simulate` does): the samples of a
+//! each sample period (as `engine::sim::simulate` does): the samples of a
 //! filtered input do not say what it did between samples, and the sampled
 //! relation between a filtered input and the filtered outputs contains the
 //! inverse of this filter's ZOH equivalent, whose sampling zeros lie outside
@@ -83,12 +83,12 @@ impl AntiAlias {
         let factor = factor.max(1);
         let period = factor as f64 * fd_dt;
         let fc = CUTOFF_RATIO / (2.0 * period);
-        let k = crate::engine::maths::tan(std::f64::consts::PI * fc * fd_dt);
+        let k = crate::engine::core::maths::tan(std::f64::consts::PI * fc * fd_dt);
         // Butterworth pole pairs at angles (2i+1)π/(2N) from the negative
         // real axis: Q_i = 1/(2 cos θ_i).
         let sections = std::array::from_fn(|i| {
             let theta = (2 * i + 1) as f64 * std::f64::consts::PI / (2 * ORDER) as f64;
-            Biquad::lowpass(k, 1.0 / (2.0 * crate::engine::maths::cos(theta)))
+            Biquad::lowpass(k, 1.0 / (2.0 * crate::engine::core::maths::cos(theta)))
         });
         AntiAlias {
             factor,

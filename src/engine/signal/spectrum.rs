@@ -42,9 +42,9 @@ use rustfft::num_complex::Complex;
 use rustfft::{Fft, FftDirection};
 use serde::{Deserialize, Serialize};
 
-use crate::engine::choice::choice;
-use crate::engine::order;
-use crate::engine::settings::OutOfRange;
+use crate::engine::core::choice::choice;
+use crate::engine::core::settings::OutOfRange;
+use crate::engine::core::stable_sort;
 
 choice! {
     /// How a spectrum is shown: linear density or decibels (`10 log10 P`).
@@ -281,7 +281,7 @@ impl Spectrum {
             .filter(|&k| self.psd[k] > self.psd[k - 1] && self.psd[k] >= self.psd[k + 1])
             .map(|k| self.refined_peak(k))
             .collect();
-        let candidates = order::sorted_by(&candidates, |x, y| y.level.total_cmp(&x.level));
+        let candidates = stable_sort::sorted_by(&candidates, |x, y| y.level.total_cmp(&x.level));
         let sep = if min_separation_hz.is_finite() {
             min_separation_hz.max(0.0)
         } else {
@@ -296,7 +296,7 @@ impl Spectrum {
                 chosen.push(c);
             }
         }
-        order::sorted_by(&chosen, |x, y| x.freq.total_cmp(&y.freq))
+        stable_sort::sorted_by(&chosen, |x, y| x.freq.total_cmp(&y.freq))
     }
 }
 
@@ -431,7 +431,9 @@ impl SpectrumAnalyzer {
         match kind {
             Window::Hann => self.window.extend((0..l).map(|i| {
                 0.5 - 0.5
-                    * crate::engine::maths::cos(2.0 * std::f64::consts::PI * i as f64 / l as f64)
+                    * crate::engine::core::maths::cos(
+                        2.0 * std::f64::consts::PI * i as f64 / l as f64,
+                    )
             })),
             Window::Boxcar => self.window.resize(l, 1.0),
         }

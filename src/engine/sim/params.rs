@@ -14,10 +14,10 @@
 //!   most [`MAX_ROWS`] rows;
 //! - `duration`: at most [`MAX_POINT_UPDATES`] FD point updates (segments × steps).
 
-use crate::engine::arm::{self, ArmParams, SimParams};
-use crate::engine::settings::{Setting, SettingError, num, row as spec};
+use crate::engine::core::settings::{Setting, SettingError, num, row as spec};
 use crate::engine::signal::excitation::{DEFAULT_AMPLITUDE, DEFAULT_PULSE_WIDTH, DEFAULT_SEED};
 use crate::engine::signal::{Excitation, ExcitationKind};
+use crate::engine::sim::arm::{self, ArmParams, SimParams};
 use serde::{Deserialize, Serialize};
 
 /// Most output rows a run may produce (memory guard).
@@ -185,7 +185,7 @@ pub const FIELDS: &[FieldSpec] = &[
 
 /// The field called `key`.
 pub fn field(key: &str) -> Option<&'static FieldSpec> {
-    crate::engine::settings::find(FIELDS, key)
+    crate::engine::core::settings::find(FIELDS, key)
 }
 
 /// A field's text or value is invalid (key and message).

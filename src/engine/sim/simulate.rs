@@ -24,11 +24,11 @@
 //! 8/8 to 16/16 all diverge with a filtered torque; with the held torque
 //! 10/10 reaches a 99.7 % test free-run fit on end acceleration).
 
-use crate::engine::arm::{FdError, FdSolver, natural_frequencies};
 use crate::engine::data::{DataSet, SIGNALS};
-use crate::engine::params::Setup;
 use crate::engine::signal::resample::decimation_factor;
 use crate::engine::signal::{AntiAlias, Excitation};
+use crate::engine::sim::arm::{FdError, FdSolver, natural_frequencies};
+use crate::engine::sim::params::Setup;
 use serde::{Deserialize, Serialize};
 use std::fmt;
 

@@ -19,13 +19,13 @@ pub use fd_modes::{FdModes, PROMINENCE, fd_modes};
 
 use serde::{Deserialize, Serialize};
 
-use crate::engine::choice::{ParseChoiceError, choice};
+use crate::engine::core::choice::{ParseChoiceError, choice};
 
-use crate::engine::arm::{ArmParams, FdError, FdSolver, natural_frequencies};
-use crate::engine::params::{self, FieldError, FieldSpec, Setup};
-use crate::engine::settings::{Setting, field, row};
+use crate::engine::core::settings::{Setting, field, row};
 use crate::engine::signal::excitation::{DEFAULT_AMPLITUDE, DEFAULT_SEED};
 use crate::engine::signal::{Excitation, ExcitationKind};
+use crate::engine::sim::arm::{ArmParams, FdError, FdSolver, natural_frequencies};
+use crate::engine::sim::params::{self, FieldError, FieldSpec, Setup};
 
 /// Fewest and most values of a sweep.
 pub const MIN_STEPS: usize = 2;
@@ -38,7 +38,7 @@ pub const MAX_SWEEP_MODES: usize = 10;
 pub const DEFAULT_SWEEP_MODES: usize = 3;
 /// The sweep's own counts (the range's rows are the swept parameter's own,
 /// relabelled "From" and "To"): what the page's fields and `flexarm sweep`'s
-/// options are checked against, in the one wording of `engine::settings`.
+/// options are checked against, in the one wording of `engine::core::settings`.
 /// An empty `modes` is its default.
 pub const SWEEP_FIELDS: &[Setting] = &[
     row(

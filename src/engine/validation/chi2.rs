@@ -13,7 +13,7 @@
 //! quantile inverts the CDF by bisection on a bracket (60 halvings of a
 //! bracket of width ≤ 4k + 200, then the result is within 1e-12 of the root).
 //! `ln Γ` is `libm::lgamma`, and every exp/log is libm's code (through
-//! `engine::maths`), so the figures are the same bits natively and in wasm.
+//! `engine::core::maths`), so the figures are the same bits natively and in wasm.
 
 /// `P(a, x)`, the regularized lower incomplete gamma function, for `a > 0`,
 /// `x ≥ 0`; NaN outside that domain.
@@ -54,7 +54,7 @@ pub fn gamma_q(a: f64, x: f64) -> f64 {
 
 /// `e^{-x} x^a / Γ(a)`, the common prefactor, in logs.
 fn log_prefactor(a: f64, x: f64) -> f64 {
-    -x + a * crate::engine::maths::log(x) - crate::engine::maths::lgamma(a)
+    -x + a * crate::engine::core::maths::log(x) - crate::engine::core::maths::lgamma(a)
 }
 
 /// `P(a, x)` by the series (good for `x < a + 1`).
@@ -71,7 +71,7 @@ fn series(a: f64, x: f64) -> f64 {
             break;
         }
     }
-    (sum * crate::engine::maths::exp(log_prefactor(a, x))).clamp(0.0, 1.0)
+    (sum * crate::engine::core::maths::exp(log_prefactor(a, x))).clamp(0.0, 1.0)
 }
 
 /// `Q(a, x)` by the continued fraction (good for `x ≥ a + 1`).
@@ -101,7 +101,7 @@ fn continued_fraction(a: f64, x: f64) -> f64 {
             break;
         }
     }
-    (crate::engine::maths::exp(log_prefactor(a, x)) * h).clamp(0.0, 1.0)
+    (crate::engine::core::maths::exp(log_prefactor(a, x)) * h).clamp(0.0, 1.0)
 }
 
 /// `P(X ≤ x)` for `X ~ χ²(k)`; NaN for `k = 0` or a NaN `x`; 0 for `x ≤ 0`.

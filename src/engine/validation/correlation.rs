@@ -43,7 +43,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::engine::choice::choice;
+use crate::engine::core::choice::choice;
 
 choice! {
     /// One of the five tests of seed eq. 17, in its order; the label is the

@@ -2,11 +2,10 @@
 //! seed eq. 14) predictions, fit metrics, the five correlation tests of seed
 //! eq. 17–18, and the `identify` report (docs/interfaces.md).
 //!
-//! - [`predict`]: OSA and MPO of any [`Predictor`], divergence capping
+//! - [`predict`]: the k-step horizon setting (the predictions are `model::predict`'s)
 //! - [`metrics`]: SSE, MSE, RRSE, fit %
 //! - [`correlation`]: the Billings–Voon tests
 //! - [`portmanteau`], [`chi2`]: their calibrated verdict (χ² per test, Holm)
-//! - [`uncertainty`]: standard errors of least-squares ARX coefficients
 //! - [`report`]: the JSON report of `flexarm identify` and the page
 //!
 //! [`evaluate`] is the whole procedure of the seed: the record is split at
@@ -32,21 +31,16 @@ pub mod metrics;
 pub mod portmanteau;
 pub mod predict;
 pub mod report;
-// Shim of the layering move: the standard errors are `ident::arx`'s.
-pub use crate::engine::ident::arx::uncertainty;
 
 pub use correlation::{Correlation, CorrelationTest, correlation_tests, correlation_tests_with};
 pub use metrics::{Metrics, metrics};
 pub use portmanteau::{EstimationError, LEVEL, RULE};
-pub use predict::{
-    DIVERGENCE_FACTOR, FreeRun, k_step_ahead, model_predicted, model_predicted_into,
-    model_predicted_run, one_step_ahead, one_step_ahead_into,
-};
 pub use report::Report;
 
 use serde::{Deserialize, Serialize};
 
 use crate::engine::model::Predictor;
+use crate::engine::model::predict::{model_predicted_run, one_step_ahead};
 
 /// OSA and MPO metrics on one part of the record.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -79,9 +73,9 @@ pub struct Evaluation {
     /// Largest correlation lag.
     pub max_lag: usize,
     /// Standard errors of a linear (ARX) model's coefficients on the
-    /// estimation part, when the caller adds them ([`uncertainty`]).
+    /// estimation part, when the caller adds them (`ident::arx::uncertainty`).
     #[serde(default)]
-    pub coefficients: Option<uncertainty::CoefficientErrors>,
+    pub coefficients: Option<crate::engine::ident::arx::uncertainty::CoefficientErrors>,
 }
 
 /// Validates `model` on the record `(u, y)` split at `split` (see the module

@@ -225,7 +225,7 @@ pub fn holm(p_values: &[Option<f64>], level: f64) -> Vec<bool> {
         .enumerate()
         .filter_map(|(i, p)| p.map(|p| (i, if p.is_nan() { 0.0 } else { p })))
         .collect();
-    let order = crate::engine::order::sorted_by(&tested, |x, y| x.1.total_cmp(&y.1));
+    let order = crate::engine::core::stable_sort::sorted_by(&tested, |x, y| x.1.total_cmp(&y.1));
     let k = order.len();
     let mut passed = vec![true; p_values.len()];
     for (rank, (i, p)) in order.into_iter().enumerate() {

@@ -5,7 +5,7 @@
 use crate::engine::core::settings::{Setting, row};
 pub use crate::engine::model::predict::*;
 
-/// The horizon `k` of [`k_step_ahead`] as the Validation section sets it.
+/// The horizon `k` of [`k_step_ahead`](crate::engine::model::predict::k_step_ahead) as the Validation section sets it.
 pub const HORIZON: Setting = row(
     "horizon",
     "Horizon",

@@ -29,9 +29,9 @@
 use serde::{Deserialize, Deserializer, Serialize};
 
 use super::metrics::f64_or_nan;
-use super::uncertainty::CoefficientErrors;
 use super::{Correlation, CorrelationTest, Evaluation, Metrics, PartMetrics};
 use crate::engine::ident::Method;
+use crate::engine::ident::arx::uncertainty::CoefficientErrors;
 use crate::engine::model::Lags;
 
 /// Metrics of one part of the record in the report.

@@ -6,7 +6,8 @@
 
 use crate::engine::data::{DataSet, signal_label};
 use crate::engine::ident::arx::ArxModel;
-use crate::engine::signal::frf::{arx_magnitude_se, arx_response, frequency_response};
+use crate::engine::ident::arx::frf::{arx_magnitude_se, arx_response};
+use crate::engine::signal::frf::frequency_response;
 use crate::engine::signal::spectrum::{WelchConfig, magnitude_db};
 use crate::ui::components::charts::with_analyzer;
 use crate::ui::plot::{Line, LinePlot, PALETTE};

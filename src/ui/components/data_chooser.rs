@@ -11,7 +11,7 @@ use crate::engine::data::signal_label;
 use crate::engine::ident::input::split_index;
 use crate::engine::ident::settings::{DATA_DURATION, DATA_FIELDS, field};
 use crate::engine::signal::ExcitationKind;
-use crate::engine::simulate::Simulation;
+use crate::engine::sim::simulate::Simulation;
 use crate::page::query::{DEFAULT_INPUT, DEFAULT_OUTPUT};
 use crate::ui::components::charts::period_text;
 use crate::ui::components::fields::{NumberSetting, field_of, keep_choice, keep_text};

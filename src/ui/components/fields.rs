@@ -5,10 +5,10 @@ use leptos::prelude::*;
 
 use serde::Serialize;
 
-use crate::engine::choice::Choice;
-use crate::engine::params;
-use crate::engine::settings::Setting;
+use crate::engine::core::choice::Choice;
+use crate::engine::core::settings::Setting;
 use crate::engine::signal::ExcitationKind;
+use crate::engine::sim::params;
 use crate::ui::state::AppState;
 
 /// The visible label of a parameter, with its unit (e.g. "Length (m)").

@@ -10,10 +10,10 @@ use std::sync::Arc;
 use leptos::prelude::*;
 
 use crate::engine::data::DataSet;
+use crate::engine::ident::arx::uncertainty::arx_coefficient_errors;
 use crate::engine::ident::{AnyModel, Method, ModelFile, ModelMeta};
 use crate::engine::jobs::{JobEvent, JobKind, JobRequest};
 use crate::engine::validation::evaluate;
-use crate::engine::validation::uncertainty::arx_coefficient_errors;
 use crate::ui::browser;
 use crate::ui::chart::Chart;
 use crate::ui::components::file_import::{FileImport, Imported};

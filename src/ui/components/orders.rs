@@ -16,7 +16,8 @@ use std::sync::Arc;
 
 use leptos::prelude::*;
 
-use crate::engine::ga::{ArxGaConfig, Criterion, OrderPoint, OrderScan};
+use crate::engine::ga::ArxGaConfig;
+use crate::engine::ident::arx::orders::{Criterion, OrderPoint, OrderScan};
 use crate::ui::browser;
 use crate::ui::chart::Chart;
 use crate::ui::components::data_chooser::DataChoice;

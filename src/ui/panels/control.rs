@@ -15,8 +15,8 @@ use crate::engine::control::{
     ClosedLoop, ControlConfig, ControlError, ControlRun, EndFeedback, Figures, ReferenceKind,
     ShaperKind, control_field,
 };
+use crate::engine::core::settings::refusal;
 use crate::engine::data::DataSet;
-use crate::engine::settings::refusal;
 use crate::ui::browser;
 use crate::ui::chart::Chart;
 use crate::ui::components::charts::decimated;

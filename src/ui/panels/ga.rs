@@ -5,12 +5,13 @@
 
 use leptos::prelude::*;
 
+use crate::engine::core::settings::refusal;
 use crate::engine::ga::forms::ga_from_text;
 use crate::engine::ga::settings::{BOUNDS, LOWEST_ORDER, ga_field};
-use crate::engine::ga::{ArxGaConfig, Coding, Fitness, GaConfig};
+use crate::engine::ga::{ArxGaConfig, GaConfig};
 use crate::engine::ident::Method;
+use crate::engine::ident::arx::{Coding, Fitness};
 use crate::engine::jobs::JobKind;
-use crate::engine::settings::refusal;
 use crate::ui::chart::Chart;
 use crate::ui::components::data_chooser::{DataChoice, DataChooser};
 use crate::ui::components::fields::{NumberSetting, SettingField, field_of, keep_choice};

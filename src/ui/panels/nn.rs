@@ -5,6 +5,7 @@
 
 use leptos::prelude::*;
 
+use crate::engine::core::settings::refusal;
 use crate::engine::ident::forms::{mlp_from_text, rbf_from_text};
 use crate::engine::ident::settings::{
     LAG_FIELDS, MLP_FIELDS, NEURONS, RBF_FIELDS, field, recommended_lags,
@@ -13,13 +14,12 @@ use crate::engine::ident::{
     Activation, CentreSelection, InitKind, MlpConfig, RbfConfig, Selection, TrainerKind, Training,
 };
 use crate::engine::jobs::JobKind;
-use crate::engine::settings::refusal;
 use crate::ui::components::data_chooser::{DataChoice, DataChooser};
 use crate::ui::components::fields::{NumberSetting, SettingField, field_of, keep_choice};
 use crate::ui::components::models::{self, JobView, Slot};
 use crate::ui::state::{AppState, Tab};
 
-crate::engine::choice::choice! {
+crate::engine::core::choice::choice! {
     /// The network the section trains.
     enum NetKind: "network type" {
         Mlp = "mlp" => "Multilayer perceptron",

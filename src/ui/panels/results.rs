@@ -10,7 +10,7 @@ use crate::engine::data::{DataSet, ImportOptions, signal_label};
 use crate::engine::ident::settings::{DATA_FIELDS, field};
 use crate::engine::signal::spectrum::{MODE_MATCH_REL, Scale, matching_mode, power_db};
 use crate::engine::signal::stats::stats;
-use crate::engine::simulate::Simulation;
+use crate::engine::sim::simulate::Simulation;
 use crate::ui::browser;
 use crate::ui::chart::Chart;
 use crate::ui::components::analysis::AnalysisCharts;

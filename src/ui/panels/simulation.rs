@@ -6,10 +6,10 @@
 
 use leptos::prelude::*;
 
-use crate::engine::arm::{FdSolver, natural_frequencies};
 use crate::engine::data::{SIGNAL_LABELS, SIGNALS};
 use crate::engine::signal::ExcitationKind;
 use crate::engine::signal::spectrum::Scale;
+use crate::engine::sim::arm::{FdSolver, natural_frequencies};
 use crate::ui::browser;
 use crate::ui::chart::Chart;
 use crate::ui::components::charts::{spectrum_plot, time_plot};
@@ -56,7 +56,7 @@ fn measure_fd_speed(state: AppState) -> Result<String, String> {
     let times = (0..BLOCKS)
         .map(|_| block_ms(&mut solver))
         .collect::<Result<Vec<f64>, String>>()?;
-    let times = crate::engine::order::sorted_by(&times, f64::total_cmp);
+    let times = crate::engine::core::stable_sort::sorted_by(&times, f64::total_cmp);
     let ms = times[BLOCKS / 2];
     let rate = (n * torque.len()) as f64 / (ms / 1e3) / 1e6;
     Ok(format!(

@@ -15,7 +15,7 @@ use std::sync::Arc;
 
 use leptos::prelude::*;
 
-use crate::engine::params::FieldError;
+use crate::engine::sim::params::FieldError;
 use crate::engine::sweep::{
     DEFAULT_FROM, DEFAULT_PARAM, DEFAULT_SWEEP_MODES, DEFAULT_TO, MAX_WORKERS, SweepParam,
     SweepPlan, SweepPoint, SweepResult, SweepText, WORKERS, sweep_field,

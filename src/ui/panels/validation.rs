@@ -9,10 +9,11 @@ use leptos::prelude::*;
 
 use crate::engine::data::signal_label;
 use crate::engine::ident::{AnyModel, Method, ModelFile};
+use crate::engine::model::predict::k_step_ahead;
 use crate::engine::signal::spectrum::power_db;
 use crate::engine::signal::stats::stats;
 use crate::engine::validation::predict::HORIZON;
-use crate::engine::validation::{Correlation, LEVEL, RULE, k_step_ahead};
+use crate::engine::validation::{Correlation, LEVEL, RULE};
 use crate::ui::chart::Chart;
 use crate::ui::components::analysis::analysis_plots;
 use crate::ui::components::charts::psd;
@@ -30,7 +31,7 @@ struct Shown {
     split: usize,
 }
 
-crate::engine::choice::choice! {
+crate::engine::core::choice::choice! {
     /// What the plots predict; the keys are the names the page's sessions
     /// have always kept.
     enum Prediction: "prediction" {

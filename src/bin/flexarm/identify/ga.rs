@@ -8,10 +8,11 @@
 //! each generation. Defaults are the engine's (`ArxGaConfig::default`) and
 //! the page's: pole coding, free-run fitness, refinement on.
 
-use flexarm::engine::choice::ParseChoiceError;
+use flexarm::engine::core::choice::ParseChoiceError;
 use flexarm::engine::ga::forms::ga_from_text;
 use flexarm::engine::ga::settings::{BOUNDS, ga_field};
-use flexarm::engine::ga::{ArxGa, ArxGaConfig, Coding, Fitness};
+use flexarm::engine::ga::{ArxGa, ArxGaConfig};
+use flexarm::engine::ident::arx::{Coding, Fitness};
 use flexarm::engine::ident::{AnyModel, Method};
 
 use super::problem::{Fitted, ModelArgs, Problem, method_help, report};

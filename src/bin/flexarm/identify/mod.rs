@@ -25,13 +25,13 @@ use std::path::{Path, PathBuf};
 use flexarm::engine::data::{DataSet, ImportOptions};
 use flexarm::engine::ga::ArxGaConfig;
 use flexarm::engine::ident::arx::fit_least_squares;
+use flexarm::engine::ident::arx::uncertainty::arx_coefficient_errors;
 use flexarm::engine::ident::input::Columns;
 use flexarm::engine::ident::settings::{
     DATA_FIELDS, NETWORK_SEED, collect, field, lags_from_text, value,
 };
 use flexarm::engine::ident::{AnyModel, IdentError, Method};
 use flexarm::engine::model::Lags;
-use flexarm::engine::validation::uncertainty::arx_coefficient_errors;
 use flexarm::engine::validation::{Report, evaluate};
 
 use crate::args::help_of;

@@ -4,11 +4,11 @@
 //! [`Problem`] (columns, lags, split) and what a method returns
 //! ([`Fitted`]). The method files (`nn`, `ga`) import this module only.
 
+use flexarm::engine::core::settings::Setting;
 use flexarm::engine::data::DataSet;
 use flexarm::engine::ident::settings::{LAG_FIELDS, NETWORK_SEED, field};
 use flexarm::engine::ident::{AnyModel, Method, ModelFile, ModelMeta};
 use flexarm::engine::model::{Lags, Predictor};
-use flexarm::engine::settings::Setting;
 
 use crate::args::help_of;
 

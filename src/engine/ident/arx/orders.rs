@@ -33,9 +33,9 @@ use serde::{Deserialize, Serialize};
 
 use super::ArxModel;
 use crate::engine::core::lsq;
+use crate::engine::core::settings::OutOfRange;
 use crate::engine::ident::{IdentError, IdentInput};
 use crate::engine::model::Lags;
-use crate::engine::settings::OutOfRange;
 
 /// ny = nu = k with input delay `delay`.
 fn lags(k: usize, delay: usize) -> Lags {
@@ -62,11 +62,11 @@ impl Criterion {
     /// errors sum to `sse` (a zero SSE counts as the smallest positive).
     pub fn score(self, residuals: usize, sse: f64, params: usize) -> f64 {
         let m = residuals.max(1) as f64;
-        let fit = m * crate::engine::maths::log(sse.max(f64::MIN_POSITIVE) / m);
+        let fit = m * crate::engine::core::maths::log(sse.max(f64::MIN_POSITIVE) / m);
         let p = params as f64;
         match self {
             Criterion::Aic => fit + 2.0 * p,
-            Criterion::Mdl => fit + p * crate::engine::maths::log(m),
+            Criterion::Mdl => fit + p * crate::engine::core::maths::log(m),
         }
     }
 

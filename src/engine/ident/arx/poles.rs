@@ -65,12 +65,12 @@ pub fn bounds(order: usize) -> Vec<(f64, f64)> {
 
 /// `r = 1 - 10^(-s)`.
 pub fn radius(s: f64) -> f64 {
-    1.0 - crate::engine::maths::pow(10.0, -s)
+    1.0 - crate::engine::core::maths::pow(10.0, -s)
 }
 
 /// `s = -log10(1 - r)` for `0 ≤ r < 1` (the inverse of [`radius`]).
 pub fn log_radius(r: f64) -> f64 {
-    -crate::engine::maths::log10(1.0 - r)
+    -crate::engine::core::maths::log10(1.0 - r)
 }
 
 /// Writes the ARX `a` (`+` convention, `a.len() == k`) of pole genes `g`.
@@ -118,7 +118,7 @@ fn real_pair(r: f64, w: f64) -> (f64, f64) {
 fn section(s: f64, w: f64) -> (f64, f64) {
     let r = radius(s);
     if (0.0..=PI).contains(&w) {
-        (-2.0 * r * crate::engine::maths::cos(w), r * r)
+        (-2.0 * r * crate::engine::core::maths::cos(w), r * r)
     } else {
         let (p1, p2) = real_pair(r, w);
         (-(p1 + p2), p1 * p2)
@@ -134,8 +134,8 @@ pub fn poles(g: &[f64]) -> Vec<(f64, f64)> {
         let r = radius(pair[0]);
         if (0.0..=PI).contains(&pair[1]) {
             let (s, c) = (
-                crate::engine::maths::sin(pair[1]),
-                crate::engine::maths::cos(pair[1]),
+                crate::engine::core::maths::sin(pair[1]),
+                crate::engine::core::maths::cos(pair[1]),
             );
             out.push((r * c, r * s));
             out.push((r * c, -r * s));
@@ -187,12 +187,13 @@ pub fn genes_of(p: &[(f64, f64)]) -> Option<Vec<f64>> {
     if 2 * complex.len() + real.len() != k || complex.len() > k / 2 {
         return None;
     }
-    let real = crate::engine::order::sorted_by(&real, |a, b| b.abs().total_cmp(&a.abs()));
+    let real =
+        crate::engine::core::stable_sort::sorted_by(&real, |a, b| b.abs().total_cmp(&a.abs()));
     let mut g = Vec::with_capacity(k);
     for (re, im) in complex {
         let r = (re * re + im * im).sqrt();
         g.push(log_radius(r).clamp(0.0, MAX_LOG_RADIUS));
-        g.push(crate::engine::maths::atan2(im, re).clamp(0.0, PI));
+        g.push(crate::engine::core::maths::atan2(im, re).clamp(0.0, PI));
     }
     let mut it = real.chunks_exact(2);
     for pair in &mut it {

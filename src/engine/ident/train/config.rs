@@ -5,12 +5,12 @@ use std::fmt;
 
 use serde::{Deserialize, Serialize};
 
-use crate::engine::choice::choice;
+use crate::engine::core::choice::choice;
+use crate::engine::core::settings::OutOfRange;
 use crate::engine::ident::input::IdentError;
 use crate::engine::ident::narx::Activation;
 use crate::engine::ident::settings::{MLP_FIELDS, field};
 use crate::engine::model::Lags;
-use crate::engine::settings::OutOfRange;
 
 choice! {
     /// Which optimiser [`MlpTrainer`] uses.

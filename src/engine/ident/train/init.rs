@@ -25,7 +25,7 @@ pub(super) fn initialise(net: &Net, seed: u64) -> Vec<f64> {
     for l in 0..n_layers {
         let (n_in, n_out) = (sizes[l], sizes[l + 1]);
         if l + 1 < n_layers {
-            let beta = 0.7 * crate::engine::maths::pow(n_out as f64, 1.0 / n_in as f64);
+            let beta = 0.7 * crate::engine::core::maths::pow(n_out as f64, 1.0 / n_in as f64);
             let start = p.len();
             for _ in 0..n_in * n_out {
                 p.push(rng.random_range(-0.5..0.5));

@@ -59,7 +59,7 @@ fn every_trainer_lowers_the_sse() {
 fn least_squares_start_reproduces_least_squares() {
     use crate::engine::ident::arx::fit_least_squares;
     use crate::engine::model::Predictor;
-    use crate::engine::validation::one_step_ahead;
+    use crate::engine::model::predict::one_step_ahead;
     let (u, y) = data(500, 4);
     let lags = Lags::new(2, 3, 1);
     let ls = fit_least_squares(&u, &y, lags, 0..400).unwrap();
@@ -166,7 +166,7 @@ fn refuses_bad_settings() {
 #[test]
 fn trainable_least_squares_start_is_near_least_squares() {
     use crate::engine::ident::arx::fit_least_squares;
-    use crate::engine::validation::one_step_ahead;
+    use crate::engine::model::predict::one_step_ahead;
     let lags = Lags::new(2, 3, 1);
     let (u, y_nl) = data(500, 4);
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(6);

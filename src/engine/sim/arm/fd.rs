@@ -24,7 +24,7 @@
 
 use super::ArmParams;
 use super::stencil::Stencil;
-use crate::engine::settings::OutOfRange;
+use crate::engine::core::settings::OutOfRange;
 use std::fmt;
 
 /// Largest number of segments the solver accepts (memory and cost guard;
