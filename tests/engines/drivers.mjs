@@ -147,8 +147,9 @@ export async function webkit({ port }) {
         for (const e of await call("POST", `${s}/elements`, { using: "css selector", value: css })) {
           const id = e[KEY];
           try {
-            if (!(ROLES_IN_WEBKIT[role] || [role]).includes(await call("GET", `${s}/element/${id}/computedrole`))) continue;
+            // The label first: most candidates differ there, one round trip each.
             if ((await call("GET", `${s}/element/${id}/computedlabel`)) !== name) continue;
+            if (!(ROLES_IN_WEBKIT[role] || [role]).includes(await call("GET", `${s}/element/${id}/computedrole`))) continue;
             if (await call("GET", `${s}/element/${id}/displayed`)) return id;
           } catch (err) {
             // The page re-rendered under us: look again.
