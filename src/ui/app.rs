@@ -26,7 +26,18 @@ pub fn App() -> impl IntoView {
     let state = AppState::new();
     provide_context(state);
     let restored = restore(state);
-    let problems = state.apply_query(&browser::query_pairs());
+    let mut pairs = browser::query_pairs();
+    // A test hook, never in a link a user gets (`ui::jobs::arm_test_trap`).
+    pairs.retain(|(k, v)| {
+        if k != "test-trap" {
+            return true;
+        }
+        if let Err(e) = super::jobs::arm_test_trap(v) {
+            state.error(e);
+        }
+        false
+    });
+    let problems = state.apply_query(&pairs);
     if !problems.is_empty() {
         state.error(format!("Link ignored: {}", problems.join("; ")));
     }
@@ -107,6 +118,7 @@ pub fn App() -> impl IntoView {
             <span class="spacer"></span>
             <SessionTools/>
         </header>
+        <RunningJobs/>
         {move || state.notice.get().map(|n| view! {
             <div class=if n.error { "message-banner" } else { "message-banner info" } role="alert">
                 <span>{n.text}</span>
@@ -126,6 +138,53 @@ pub fn App() -> impl IntoView {
             }}
         </main>
         <footer>"FlexArm Lab runs entirely in your browser; nothing is sent anywhere. Rebuilt from SCEFMAS (University of Sheffield)."</footer>
+    }
+}
+
+/// The jobs running in the background, visible from every section so
+/// nothing runs unseen: each one's section (a button that opens it), its
+/// progress, and Cancel.
+#[component]
+fn RunningJobs() -> impl IntoView {
+    use super::components::models::{Slot, cancel_job, progress_of};
+    let state = expect_context::<AppState>();
+    let any = move || {
+        Slot::ALL
+            .iter()
+            .any(|&s| progress_of(state, s).with(|p| p.running))
+            || state.sweep_job.with(|j| j.running)
+    };
+    let job = move |slot: Slot| {
+        let progress = progress_of(state, slot);
+        let tab = match slot {
+            Slot::Nn => Tab::Nn,
+            Slot::Ga => Tab::Ga,
+        };
+        let name = slot.job_name();
+        view! {
+            <Show when=move || progress.with(|p| p.running)>
+                <li>
+                    <button class="link" on:click=move |_| state.tab.set(tab)>{name}</button>
+                    <span>{move || progress.with(|p| if p.waiting { "waiting for a free worker".to_string() } else { format!("{} / {}", p.done, p.total) })}</span>
+                    <button aria-label=format!("Cancel {name}") on:click=move |_| cancel_job(state, slot)>"Cancel"</button>
+                </li>
+            </Show>
+        }
+    };
+    view! {
+        <Show when=any>
+            <ul class="running-jobs" aria-label="Running jobs">
+                {job(Slot::Nn)}
+                {job(Slot::Ga)}
+                <Show when=move || state.sweep_job.with(|j| j.running)>
+                    <li>
+                        <button class="link" on:click=move |_| state.tab.set(Tab::Sweep)>"Sweep"</button>
+                        <span>{move || state.sweep_job.with(|j| format!("{} / {}", j.done, j.total))}</span>
+                        <button aria-label="Cancel the sweep" on:click=move |_| panels::sweep::cancel_sweep(state)>"Cancel"</button>
+                    </li>
+                </Show>
+            </ul>
+        </Show>
     }
 }
 

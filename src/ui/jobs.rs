@@ -1,14 +1,23 @@
-//! The page side of long jobs: one job worker, started ahead of need
-//! ([`prewarm`], when an identification section opens) and kept from one
-//! job to the next, fed one [`JobRequest`] at a time, its events delivered
-//! to that job's callback. Cancel terminates it; a crash is reported as a
-//! failed job, and the next job gets a new worker.
+//! The page side of long jobs: a small pool of job workers, one job of
+//! each section ([`Slot`]: the NN and GA sections) at a time, so a network
+//! trains while the GA runs (and while a sweep runs on its own pool,
+//! `ui::sweep_pool`). The pool holds at most [`capacity`] workers; a job
+//! that finds none free waits in a queue (its section says so) and starts
+//! when one is. Workers are started ahead of need ([`prewarm`], when an
+//! identification section opens) and kept from one job to the next.
+//!
+//! A new job of a section replaces that section's job (the section asks
+//! first); Cancel terminates that job's worker only. A worker that dies
+//! (an uncaught wasm trap, out of memory, a module that does not load) is
+//! reported to its job's `on_died` with the reason, and taken out of the
+//! pool; the next job gets a new one.
 //!
 //! Why ahead of need: a new worker compiles the page's wasm, a few hundred
 //! ms of CPU; started with the job, on a 2-core machine it starved the
 //! page's own thread (frame gaps of 50-150 ms just after "Run GA").
 
 use std::cell::{Cell, RefCell};
+use std::collections::VecDeque;
 use std::rc::Rc;
 
 use wasm_bindgen::JsCast;
@@ -17,84 +26,225 @@ use web_sys::{MessageEvent, Worker, WorkerOptions, WorkerType};
 
 use crate::engine::jobs::{JobEvent, JobRequest};
 
-type Events = Rc<dyn Fn(JobEvent)>;
+/// The section a job belongs to: one job of each runs at a time.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Slot {
+    Nn,
+    Ga,
+}
 
-/// The job worker and what its handlers share.
-struct Slot {
+impl Slot {
+    pub const ALL: [Slot; 2] = [Slot::Nn, Slot::Ga];
+
+    fn index(self) -> usize {
+        self as usize
+    }
+
+    /// What the section's job is called ("NN training", "GA run").
+    pub fn job_name(self) -> &'static str {
+        match self {
+            Slot::Nn => "NN training",
+            Slot::Ga => "GA run",
+        }
+    }
+
+    /// The key a test hook names the section by (`?test-trap=nn:20`).
+    pub fn key(self) -> &'static str {
+        match self {
+            Slot::Nn => "nn",
+            Slot::Ga => "ga",
+        }
+    }
+}
+
+/// Workers the pool may hold: the cores less one (the page keeps one), at
+/// least one; but on a machine of 2 or more cores at least one per section,
+/// so two sections' jobs never wait for each other (docs/architecture.md:
+/// a user who starts a training and then a GA run expects both to run; a
+/// job's share of the page's thread is a redraw per frame). One core: one
+/// worker, and the second section's job waits, saying so.
+pub fn capacity() -> usize {
+    let cores = web_sys::window()
+        .map(|w| w.navigator().hardware_concurrency())
+        .filter(|n| n.is_finite() && *n >= 1.0)
+        .map_or(1, |n| n as usize);
+    let sections = Slot::ALL.len();
+    let by_cores = cores.saturating_sub(1).max(1);
+    // More workers than sections would only idle.
+    by_cores.max(cores.min(sections)).min(sections)
+}
+
+type Events = Rc<dyn Fn(JobEvent)>;
+type Died = Rc<dyn Fn(String)>;
+
+/// Who hears a job: its events, and the reason should its worker die.
+#[derive(Clone)]
+struct Listener {
+    events: Events,
+    died: Died,
+}
+
+struct Member {
+    /// Names the member in its handlers (indices move as members leave).
+    id: u64,
     worker: Worker,
     /// The worker has posted `JobEvent::Ready` (messages sent before are lost).
-    ready: Rc<Cell<bool>>,
-    /// A job waiting for `Ready`.
-    pending: Rc<RefCell<Option<JsValue>>>,
-    /// The running job's callback; `None` while the worker is idle.
-    events: Rc<RefCell<Option<Events>>>,
-    // Kept alive as long as the worker is.
+    ready: bool,
+    /// The section whose job it runs; `None` while idle.
+    slot: Option<Slot>,
+    /// The job given before `Ready`, posted then.
+    pending: Option<JsValue>,
     _on_message: Closure<dyn FnMut(MessageEvent)>,
     _on_error: Closure<dyn FnMut(web_sys::ErrorEvent)>,
 }
 
+#[derive(Default)]
+struct Pool {
+    members: Vec<Member>,
+    /// Jobs waiting for a worker, oldest first.
+    queue: VecDeque<(Slot, JsValue)>,
+    /// Each section's running or waiting job.
+    listeners: [Option<Listener>; 2],
+    next_id: u64,
+}
+
 thread_local! {
-    static SLOT: RefCell<Option<Slot>> = const { RefCell::new(None) };
+    static POOL: Rc<RefCell<Pool>> = Rc::new(RefCell::new(Pool::default()));
+    /// Test hook: the next job of this section traps after this many steps.
+    static TRAP: Cell<Option<(Slot, u32)>> = const { Cell::new(None) };
 }
 
-/// Stops the running job, if any, with its worker.
-pub fn cancel() {
-    let taken = SLOT.with(|s| s.borrow_mut().take());
-    if let Some(slot) = taken {
-        slot.worker.terminate();
-        // Dropping the closures while one of them runs is not allowed: hand
-        // them to the event loop.
-        wasm_bindgen_futures::spawn_local(async move {
-            drop(slot);
-        });
+/// Whether `slot` has a job (running or waiting).
+pub fn busy(slot: Slot) -> bool {
+    POOL.with(|p| p.borrow().listeners[slot.index()].is_some())
+}
+
+/// Arms the test hook of `?test-trap=SECTION:STEPS` (read by `ui::app`
+/// only when the page was opened with it): that section's next job makes
+/// its worker trap (a wasm `unreachable`, as an out-of-memory abort does)
+/// after `STEPS` steps, so tests can see a worker die mid-job.
+pub fn arm_test_trap(text: &str) -> Result<(), String> {
+    let (section, steps) = text.split_once(':').unwrap_or((text, "1"));
+    let slot = Slot::ALL
+        .into_iter()
+        .find(|s| s.key() == section)
+        .ok_or_else(|| format!("test-trap must name nn or ga, got '{section}'"))?;
+    let steps = steps
+        .parse::<u32>()
+        .map_err(|_| format!("test-trap steps must be a whole number, got '{steps}'"))?;
+    TRAP.with(|t| t.set(Some((slot, steps))));
+    Ok(())
+}
+
+/// Stops `slot`'s job, if any: its worker is terminated (the only way to
+/// stop a busy one), or it leaves the queue. A waiting job may then start.
+pub fn cancel(slot: Slot) {
+    let pool = POOL.with(Rc::clone);
+    let gone = {
+        let mut p = pool.borrow_mut();
+        p.listeners[slot.index()] = None;
+        p.queue.retain(|(s, _)| *s != slot);
+        let at = p.members.iter().position(|m| m.slot == Some(slot));
+        at.map(|i| p.members.remove(i))
+    };
+    if let Some(member) = gone {
+        member.worker.terminate();
+        drop_later(member);
     }
+    pump(&pool);
 }
 
-/// Starts the job worker now if there is none, so that the next job finds
-/// it loaded. Failures are left to [`start`] to report.
+/// Dropping the closures while one of them runs is not allowed: hand
+/// them to the event loop.
+fn drop_later(member: Member) {
+    wasm_bindgen_futures::spawn_local(async move {
+        drop(member);
+    });
+}
+
+/// Starts a worker now if none is idle and there is room, so that the next
+/// job finds it loaded. Failures are left to [`start`] to report.
 pub fn prewarm() {
-    if SLOT.with(|s| s.borrow().is_none())
-        && let Ok(slot) = spawn()
-    {
-        SLOT.with(|s| *s.borrow_mut() = Some(slot));
+    let pool = POOL.with(Rc::clone);
+    let room = {
+        let p = pool.borrow();
+        !p.members.iter().any(|m| m.slot.is_none()) && p.members.len() < capacity()
+    };
+    if room && let Ok(member) = spawn(&pool) {
+        pool.borrow_mut().members.push(member);
     }
 }
 
-/// Starts `request`; `on_event` sees every event, the last one being
-/// `Finished` or `Failed`. A job already running is cancelled.
-pub fn start(request: &JobRequest, on_event: impl Fn(JobEvent) + 'static) -> Result<(), String> {
-    if SLOT.with(|s| {
-        s.borrow()
-            .as_ref()
-            .is_some_and(|s| s.events.borrow().is_some())
-    }) {
-        cancel();
+/// Starts `request` as `slot`'s job, replacing the one it has (the caller
+/// asked the user first). `on_event` sees every event, the last one being
+/// `Finished` or `Failed`; `on_died` the reason, should the worker die
+/// first. `Ok(true)` when the job waits for a free worker.
+pub fn start(
+    slot: Slot,
+    request: &JobRequest,
+    on_event: impl Fn(JobEvent) + 'static,
+    on_died: impl Fn(String) + 'static,
+) -> Result<bool, String> {
+    if busy(slot) {
+        cancel(slot);
     }
     let message = serde_wasm_bindgen::to_value(request)
         .map_err(|e| format!("the job could not be sent: {e}"))?;
-    prewarm();
-    SLOT.with(|s| {
-        let s = s.borrow();
-        let slot = s
-            .as_ref()
-            .ok_or_else(|| "the background worker could not start".to_string())?;
-        *slot.events.borrow_mut() = Some(Rc::new(on_event));
-        if slot.ready.get() {
-            let _ = slot.worker.post_message(&message);
-        } else {
-            *slot.pending.borrow_mut() = Some(message);
-        }
-        Ok(())
-    })
+    if let Some((s, steps)) = TRAP.with(Cell::get)
+        && s == slot
+    {
+        TRAP.with(|t| t.set(None));
+        let _ = js_sys::Reflect::set(&message, &"testTrapAfter".into(), &steps.into());
+    }
+    let pool = POOL.with(Rc::clone);
+    pool.borrow_mut().listeners[slot.index()] = Some(Listener {
+        events: Rc::new(on_event),
+        died: Rc::new(on_died),
+    });
+    pool.borrow_mut().queue.push_back((slot, message));
+    pump(&pool);
+    let waiting = pool.borrow().queue.iter().any(|(s, _)| *s == slot);
+    if waiting && pool.borrow().members.is_empty() {
+        pool.borrow_mut().listeners[slot.index()] = None;
+        pool.borrow_mut().queue.retain(|(s, _)| *s != slot);
+        return Err("the background worker could not start".into());
+    }
+    Ok(waiting)
 }
 
-/// The running job's callback, taken when the job is over (the worker
-/// stays, idle).
-fn take_events(events: &RefCell<Option<Events>>, last: bool) -> Option<Events> {
-    if last {
-        events.borrow_mut().take()
-    } else {
-        events.borrow().clone()
+/// Gives waiting jobs to idle workers, starting workers while there is room.
+fn pump(pool: &Rc<RefCell<Pool>>) {
+    loop {
+        let idle = {
+            let p = pool.borrow();
+            if p.queue.is_empty() {
+                return;
+            }
+            p.members.iter().position(|m| m.slot.is_none())
+        };
+        let i = match idle {
+            Some(i) => i,
+            None if pool.borrow().members.len() < capacity() => match spawn(pool) {
+                Ok(m) => {
+                    let mut p = pool.borrow_mut();
+                    p.members.push(m);
+                    p.members.len() - 1
+                }
+                Err(_) => return,
+            },
+            None => return,
+        };
+        let mut p = pool.borrow_mut();
+        let Some((slot, message)) = p.queue.pop_front() else {
+            return;
+        };
+        let m = &mut p.members[i];
+        m.slot = Some(slot);
+        if m.ready {
+            let _ = m.worker.post_message(&message);
+        } else {
+            m.pending = Some(message);
+        }
     }
 }
 
@@ -107,60 +257,100 @@ pub fn decode(data: JsValue) -> JobEvent {
     })
 }
 
-fn spawn() -> Result<Slot, String> {
+/// Takes member `id` out of the pool (terminated) and tells its job, if
+/// it had one, that it died of `reason`.
+fn died(pool: &Rc<RefCell<Pool>>, id: u64, reason: String) {
+    let (member, listener) = {
+        let mut p = pool.borrow_mut();
+        let Some(i) = p.members.iter().position(|m| m.id == id) else {
+            return;
+        };
+        let member = p.members.remove(i);
+        let listener = member.slot.and_then(|s| p.listeners[s.index()].take());
+        (member, listener)
+    };
+    member.worker.terminate();
+    drop_later(member);
+    pump(pool);
+    if let Some(l) = listener {
+        (l.died)(reason);
+    }
+}
+
+fn spawn(pool: &Rc<RefCell<Pool>>) -> Result<Member, String> {
     let options = WorkerOptions::new();
     // A module worker that runs the page's own wasm (see `src/main.rs`).
     options.set_type(WorkerType::Module);
     let worker = Worker::new_with_options("./job_worker.js", &options)
         .map_err(|_| "the background worker could not start".to_string())?;
-    let ready = Rc::new(Cell::new(false));
-    let pending: Rc<RefCell<Option<JsValue>>> = Rc::default();
-    let events: Rc<RefCell<Option<Events>>> = Rc::default();
-    let (sender, is_ready, waiting, current) = (
-        worker.clone(),
-        ready.clone(),
-        pending.clone(),
-        events.clone(),
-    );
+    let id = {
+        let mut p = pool.borrow_mut();
+        p.next_id += 1;
+        p.next_id
+    };
+    let weak = Rc::downgrade(pool);
     let on_message = Closure::<dyn FnMut(MessageEvent)>::new(move |ev: MessageEvent| {
+        let Some(pool) = weak.upgrade() else { return };
         let event = decode(ev.data());
-        match event {
-            JobEvent::Ready => {
-                is_ready.set(true);
-                if let Some(m) = waiting.borrow_mut().take() {
-                    let _ = sender.post_message(&m);
-                }
+        let listener = {
+            let mut p = pool.borrow_mut();
+            let Some(m) = p.members.iter_mut().find(|m| m.id == id) else {
                 return;
+            };
+            match &event {
+                JobEvent::Ready => {
+                    m.ready = true;
+                    if let Some(job) = m.pending.take() {
+                        let _ = m.worker.post_message(&job);
+                    }
+                    return;
+                }
+                // Failing before it listens: its module did not load
+                // (www/job_worker.js).
+                JobEvent::Failed { message } if !m.ready => {
+                    let message = message.clone();
+                    drop(p);
+                    died(&pool, id, message);
+                    return;
+                }
+                _ => {}
             }
-            // Failing before it listens: its module did not load
-            // (www/job_worker.js); the next job gets a new worker.
-            JobEvent::Failed { .. } if !is_ready.get() => cancel(),
-            _ => {}
+            let Some(slot) = m.slot else { return };
+            if matches!(event, JobEvent::Progress { .. }) {
+                p.listeners[slot.index()].clone()
+            } else {
+                // The job is over; the worker stays, idle, for the next.
+                m.slot = None;
+                p.listeners[slot.index()].take()
+            }
+        };
+        if !matches!(event, JobEvent::Progress { .. }) {
+            pump(&pool);
         }
-        let last = !matches!(event, JobEvent::Progress { .. });
-        if let Some(events) = take_events(&current, last) {
-            events(event);
+        if let Some(l) = listener {
+            (l.events)(event);
         }
     });
-    let current = events.clone();
+    let weak = Rc::downgrade(pool);
     let on_error =
         Closure::<dyn FnMut(web_sys::ErrorEvent)>::new(move |ev: web_sys::ErrorEvent| {
+            // Reported in the job's section, not the console.
             ev.prevent_default();
-            let events = take_events(&current, true);
-            cancel();
-            if let Some(events) = events {
-                events(JobEvent::Failed {
-                    message: format!("the background worker failed: {}", ev.message()),
-                });
-            }
+            let Some(pool) = weak.upgrade() else { return };
+            let reason = match ev.message() {
+                m if m.is_empty() => "it stopped with no reason given".to_string(),
+                m => m,
+            };
+            died(&pool, id, reason);
         });
     worker.set_onmessage(Some(on_message.as_ref().unchecked_ref()));
     worker.set_onerror(Some(on_error.as_ref().unchecked_ref()));
-    Ok(Slot {
+    Ok(Member {
+        id,
         worker,
-        ready,
-        pending,
-        events,
+        ready: false,
+        slot: None,
+        pending: None,
         _on_message: on_message,
         _on_error: on_error,
     })

@@ -118,7 +118,12 @@ pub struct TrainedModel {
 /// Progress of a background job, kept in the state so it survives tab changes.
 #[derive(Clone, Debug, PartialEq, Default)]
 pub struct JobProgress {
+    /// A job of the section is running or waiting.
     pub running: bool,
+    /// It waits for a free worker of the pool (`ui::jobs::capacity`).
+    pub waiting: bool,
+    /// Its worker died (`failed` too): the section offers Retry.
+    pub died: bool,
     pub done: usize,
     pub total: usize,
     /// Best SSE per epoch / generation so far.

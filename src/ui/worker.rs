@@ -48,6 +48,10 @@ pub fn start() {
             }
             return;
         }
+        // Test hook (`ui::jobs::arm_test_trap`): trap after this many steps.
+        let trap_after = js_sys::Reflect::get(&ev.data(), &"testTrapAfter".into())
+            .ok()
+            .and_then(|v| v.as_f64());
         let request: JobRequest = match serde_wasm_bindgen::from_value(ev.data()) {
             Ok(r) => r,
             Err(e) => {
@@ -74,7 +78,14 @@ pub fn start() {
         // baseline code, 5.5× native for the default NN. Called through a
         // pointer, each step is a call of its own, optimised after a few.
         let step: fn(&mut Job) -> JobEvent = std::hint::black_box(Job::step);
+        let mut steps = 0.0;
         loop {
+            if trap_after.is_some_and(|n| steps >= n) {
+                // What an out-of-memory abort does: a wasm `unreachable`,
+                // uncaught, an `error` event at the page's end.
+                std::process::abort();
+            }
+            steps += 1.0;
             let event = step(&mut job);
             let last = !matches!(event, JobEvent::Progress { .. });
             post(&reply, &event);

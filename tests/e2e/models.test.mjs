@@ -132,7 +132,7 @@ test("Cancel stops a long training job and the page stays usable", async () => {
   await page.getByLabel(/^Neurons in hidden layer 1/).fill("8");
   await page.getByRole("button", { name: "Train network" }).click();
   await page.waitForFunction(() => Number(document.querySelector('[role="progressbar"]').getAttribute("aria-valuenow")) >= 2, null, { timeout: 60000 });
-  await page.getByRole("button", { name: "Cancel" }).click();
+  await page.getByRole("button", { name: "Cancel", exact: true }).click();
   await page.getByText(/^Cancelled after/).waitFor();
   const before = await page.getByRole("progressbar").getAttribute("aria-valuenow");
   await page.waitForTimeout(1000);

@@ -1,5 +1,5 @@
 //! Building blocks the sections share: form fields bound to kept settings
-//! ([`fields`]), chart builders ([`charts`]), the coherence and frequency
+//! ([`fields`]), the confirm dialog ([`confirm`]), chart builders ([`charts`]), the coherence and frequency
 //! response charts of Results and Validation ([`analysis`]), the data
 //! chooser of the NN and GA sections ([`data_chooser`]), the file-import
 //! button of data, sessions and model files ([`file_import`]), trained models
@@ -9,6 +9,7 @@
 
 pub mod analysis;
 pub mod charts;
+pub mod confirm;
 pub mod data_chooser;
 pub mod fields;
 pub mod file_import;

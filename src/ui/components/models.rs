@@ -99,19 +99,26 @@ pub fn restore_model(
     })
 }
 
-/// Which job slot (NN or GA section) a job reports to.
-#[derive(Clone, Copy, PartialEq, Eq)]
-pub enum Slot {
-    Nn,
-    Ga,
+pub use crate::ui::jobs::Slot;
+
+/// The progress view of `slot`'s job.
+pub fn progress_of(state: AppState, slot: Slot) -> RwSignal<JobProgress> {
+    match slot {
+        Slot::Nn => state.nn_job,
+        Slot::Ga => state.ga_job,
+    }
 }
 
-impl Slot {
-    fn progress(self, state: AppState) -> RwSignal<JobProgress> {
-        match self {
-            Slot::Nn => state.nn_job,
-            Slot::Ga => state.ga_job,
-        }
+thread_local! {
+    /// Each section's last job, what "Retry" runs again.
+    static LAST: RefCell<[Option<(JobKind, Problem)>; 2]> = const { RefCell::new([None, None]) };
+}
+
+/// Runs `slot`'s last job again, in a new worker (after its worker died).
+pub fn retry_job(state: AppState, slot: Slot) {
+    let last = LAST.with(|l| l.borrow()[slot as usize].clone());
+    if let Some((kind, problem)) = last {
+        start_job(state, slot, kind, problem);
     }
 }
 
@@ -124,9 +131,11 @@ pub struct Problem {
     pub split: usize,
 }
 
-/// Starts `kind` on `problem` in the worker; progress goes to `slot`.
+/// Starts `kind` on `problem` in a worker of the pool, replacing `slot`'s
+/// job if it has one (the section asked first); progress goes to `slot`.
 pub fn start_job(state: AppState, slot: Slot, kind: JobKind, problem: Problem) {
-    let progress = slot.progress(state);
+    let progress = progress_of(state, slot);
+    LAST.with(|l| l.borrow_mut()[slot as usize] = Some((kind.clone(), problem.clone())));
     let (Some(u), Some(y)) = (
         problem.data.column(&problem.input),
         problem.data.column(&problem.output),
@@ -138,19 +147,6 @@ pub fn start_job(state: AppState, slot: Slot, kind: JobKind, problem: Problem) {
         });
         return;
     };
-    // Only one worker runs at a time: a job of the other section is cancelled.
-    let other = match slot {
-        Slot::Nn => Slot::Ga,
-        Slot::Ga => Slot::Nn,
-    }
-    .progress(state);
-    if other.with_untracked(|p| p.running) {
-        jobs::cancel();
-        other.update(|p| {
-            p.running = false;
-            p.message = "Cancelled: another job was started.".into();
-        });
-    }
     let method = kind.method();
     let request = JobRequest {
         kind,
@@ -197,6 +193,7 @@ pub fn start_job(state: AppState, slot: Slot, kind: JobKind, problem: Problem) {
                 return;
             }
             progress.update(|p| {
+                p.waiting = false;
                 for (done, total, best, mean, stage) in items {
                     p.done = done;
                     p.total = total;
@@ -212,56 +209,74 @@ pub fn start_job(state: AppState, slot: Slot, kind: JobKind, problem: Problem) {
             });
         })
     };
-    let result = jobs::start(&request, move |event| match event {
-        JobEvent::Progress {
-            done,
-            total,
-            best,
-            mean,
-            stage,
-        } => {
-            let first = {
-                let mut q = queued.borrow_mut();
-                q.push((done, total, best, mean, stage));
-                q.len() == 1
-            };
-            if first {
-                let flush = flush.clone();
-                request_animation_frame(move || flush());
-            }
-        }
-        JobEvent::Finished {
-            model_json,
-            history,
-            ls_sse,
-            note,
-        } => {
-            flush();
-            let ms = browser::now_ms() - started;
-            // The result is used in three tasks, so that none is long (a
-            // frame gap): here the model file is read; in the next task the
-            // model is validated (OSA, MPO, correlation tests: 5-20 ms in
-            // wasm); in the one after it joins the models and the page
-            // redraws its tables and charts.
-            let file = ModelFile::from_json(&model_json);
-            let problem = problem.clone();
-            wasm_bindgen_futures::spawn_local(async move {
-                browser::next_task().await;
-                let prepared =
-                    file.map(|f| prepare_model(state, f, &model_json, &problem, ls_sse, ms));
-                browser::next_task().await;
-                let outcome = prepared.map(|model| {
-                    let name = model.name.clone();
-                    let id = model.id;
-                    state.models.update(|m| m.push(Arc::new(model)));
-                    state.selected_model.set(Some(id));
-                    name
-                });
-                // A job started in between owns the progress view now.
-                if progress.with_untracked(|p| p.started_ms != started) {
-                    return;
+    let died = move |reason: String| {
+        progress.update(|p| {
+            p.running = false;
+            p.waiting = false;
+            p.failed = true;
+            p.died = true;
+            // The curve so far stays; settings and models are untouched.
+            p.message = format!(
+                "The background worker stopped after {} of {}: {reason}. Your settings and models are kept; Retry runs the same {} in a new worker.",
+                p.done,
+                p.total,
+                slot.job_name().to_lowercase()
+            );
+        });
+    };
+    let result = jobs::start(
+        slot,
+        &request,
+        move |event| match event {
+            JobEvent::Progress {
+                done,
+                total,
+                best,
+                mean,
+                stage,
+            } => {
+                let first = {
+                    let mut q = queued.borrow_mut();
+                    q.push((done, total, best, mean, stage));
+                    q.len() == 1
+                };
+                if first {
+                    let flush = flush.clone();
+                    request_animation_frame(move || flush());
                 }
-                match outcome {
+            }
+            JobEvent::Finished {
+                model_json,
+                history,
+                ls_sse,
+                note,
+            } => {
+                flush();
+                let ms = browser::now_ms() - started;
+                // The result is used in three tasks, so that none is long (a
+                // frame gap): here the model file is read; in the next task the
+                // model is validated (OSA, MPO, correlation tests: 5-20 ms in
+                // wasm); in the one after it joins the models and the page
+                // redraws its tables and charts.
+                let file = ModelFile::from_json(&model_json);
+                let problem = problem.clone();
+                wasm_bindgen_futures::spawn_local(async move {
+                    browser::next_task().await;
+                    let prepared =
+                        file.map(|f| prepare_model(state, f, &model_json, &problem, ls_sse, ms));
+                    browser::next_task().await;
+                    let outcome = prepared.map(|model| {
+                        let name = model.name.clone();
+                        let id = model.id;
+                        state.models.update(|m| m.push(Arc::new(model)));
+                        state.selected_model.set(Some(id));
+                        name
+                    });
+                    // A job started in between owns the progress view now.
+                    if progress.with_untracked(|p| p.started_ms != started) {
+                        return;
+                    }
+                    match outcome {
                     Ok(name) => progress.update(|p| {
                         p.running = false;
                         // The epochs actually run (training stops early), not the budget.
@@ -286,33 +301,37 @@ pub fn start_job(state: AppState, slot: Slot, kind: JobKind, problem: Problem) {
                         p.message = format!("The result could not be used: {e}");
                     }),
                 }
-            });
-        }
-        // Taken by ui::jobs; never a job's.
-        JobEvent::Ready => {}
-        JobEvent::Failed { message } => {
-            flush();
-            progress.update(|p| {
-                p.running = false;
-                p.failed = true;
-                p.message = format!("Stopped: {message}");
-            })
-        }
-    });
-    if let Err(e) = result {
-        progress.set(JobProgress {
+                });
+            }
+            // Taken by ui::jobs; never a job's.
+            JobEvent::Ready => {}
+            JobEvent::Failed { message } => {
+                flush();
+                progress.update(|p| {
+                    p.running = false;
+                    p.failed = true;
+                    p.message = format!("Stopped: {message}");
+                })
+            }
+        },
+        died,
+    );
+    match result {
+        Ok(waiting) => progress.update(|p| p.waiting = waiting),
+        Err(e) => progress.set(JobProgress {
             message: e,
             failed: true,
             ..Default::default()
-        });
+        }),
     }
 }
 
 /// Cancels the job of `slot`.
 pub fn cancel_job(state: AppState, slot: Slot) {
-    jobs::cancel();
-    slot.progress(state).update(|p| {
+    jobs::cancel(slot);
+    progress_of(state, slot).update(|p| {
         p.running = false;
+        p.waiting = false;
         p.message = format!("Cancelled after {} of {}.", p.done, p.total);
     });
 }
@@ -376,7 +395,7 @@ const CURVE_MS: f64 = 100.0;
 #[component]
 pub fn JobView(which: Slot, label: &'static str, curve_label: &'static str) -> impl IntoView {
     let state = expect_context::<AppState>();
-    let progress = which.progress(state);
+    let progress = progress_of(state, which);
     // While the job runs the live curve is redrawn at most every CURVE_MS (a
     // chart draw is 3-10 ms of the main thread; the bar and the status
     // follow every frame); the last draw comes when the job ends.
@@ -451,8 +470,19 @@ pub fn JobView(which: Slot, label: &'static str, curve_label: &'static str) -> i
             <span class="muted">{move || progress.with(|p| format!("{} / {}", p.done, p.total))}</span>
         </div>
         <p role="status" class:error=move || progress.with(|p| p.failed)>
-            {move || progress.with(|p| if p.running { format!("Running… {}{} SSE {}", p.stage, if p.stage.is_empty() { "best" } else { ":" }, p.best.last().map(|v| format!("{v:.4e}")).unwrap_or_default()) } else { p.message.clone() })}
+            {move || progress.with(|p| if p.waiting {
+                "Waiting for a free worker: the other section's job is running; this one starts when it ends.".to_string()
+            } else if p.running {
+                format!("Running… {}{} SSE {}", p.stage, if p.stage.is_empty() { "best" } else { ":" }, p.best.last().map(|v| format!("{v:.4e}")).unwrap_or_default())
+            } else {
+                p.message.clone()
+            })}
         </p>
+        <Show when=move || progress.with(|p| p.died && !p.running)>
+            <div class="actions">
+                <button on:click=move |_| retry_job(state, which)>"Retry"</button>
+            </div>
+        </Show>
         <Chart label=curve_label plot=curve file=curve_label.to_lowercase().replace(' ', "-") height=260/>
     }
 }

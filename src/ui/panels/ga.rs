@@ -13,6 +13,7 @@ use crate::engine::ident::Method;
 use crate::engine::ident::arx::{Coding, Fitness};
 use crate::engine::jobs::JobKind;
 use crate::ui::chart::Chart;
+use crate::ui::components::confirm::Confirm;
 use crate::ui::components::data_chooser::{DataChoice, DataChooser};
 use crate::ui::components::fields::{NumberSetting, SettingField, field_of, keep_choice};
 use crate::ui::components::models::{self, JobView, Slot};
@@ -89,7 +90,8 @@ pub fn GaPanel() -> impl IntoView {
     };
     let running = move || state.ga_job.with(|p| p.running);
     let ready = move || config().is_ok() && choice.problem(state).is_ok();
-    let run = move |_| match (choice.problem(state), config()) {
+    let replace = RwSignal::new(false);
+    let start = move || match (choice.problem(state), config()) {
         (Ok(problem), Ok(cfg)) => {
             problem_error.set(None);
             let kind = if scan.get_untracked() {
@@ -110,6 +112,15 @@ pub fn GaPanel() -> impl IntoView {
         }
         (Err(e), _) | (_, Err(e)) => problem_error.set(Some(e)),
     };
+    // A running GA is replaced only when the user says so.
+    let run = move |_| {
+        if running() {
+            replace.set(true);
+        } else {
+            start();
+        }
+    };
+    let replace_now = Callback::new(move |()| start());
     let last_ga = move || {
         state
             .models
@@ -196,11 +207,14 @@ pub fn GaPanel() -> impl IntoView {
                     <p class="muted">"Poles: the GA searches the poles of A(q) (radius on a log scale towards 1, angle), always stable; B is solved by least squares for each candidate. Coefficients: the Sheffield classic, all ARX coefficients in whitened coordinates. Refinement: Levenberg–Marquardt on the best individual every 10 generations."</p>
                 </fieldset>
                 <div class="actions">
-                    <button class="primary" on:click=run disabled=move || !ready() || running()>"Run GA"</button>
+                    <button class="primary" on:click=run disabled=move || !ready()>"Run GA"</button>
                     <button on:click=move |_| models::cancel_job(state, Slot::Ga) disabled=move || !running()>"Cancel"</button>
                     <button on:click=move |_| state.tab.set(Tab::Validation) disabled=move || last_ga().is_none()>"Validation plots"</button>
                 </div>
                 {move || problem_error.get().or_else(|| config().err()).or_else(|| choice.problem(state).err()).map(|e| view! { <p class="error-text" role="alert">{e}</p> })}
+                <Confirm open=replace id="replace-ga" question="Replace the running GA run?"
+                    detail="The GA is running. Replacing it stops that run and throws its progress away; the models already trained are kept."
+                    yes="Replace" no="Keep running" on_yes=replace_now/>
             </div>
             <div class="card">
                 <h2>"Fitness per generation"</h2>

@@ -14,6 +14,7 @@ use crate::engine::ident::{
     Activation, CentreSelection, InitKind, MlpConfig, RbfConfig, Selection, TrainerKind, Training,
 };
 use crate::engine::jobs::JobKind;
+use crate::ui::components::confirm::Confirm;
 use crate::ui::components::data_chooser::{DataChoice, DataChooser};
 use crate::ui::components::fields::{NumberSetting, SettingField, field_of, keep_choice};
 use crate::ui::components::models::{self, JobView, Slot};
@@ -161,6 +162,7 @@ pub fn NnPanel() -> impl IntoView {
         }
     };
     let running = move || state.nn_job.with(|p| p.running);
+    let replace = RwSignal::new(false);
     let ready = move || config().is_ok() && choice.problem(state).is_ok();
     let train = move |_| {
         let problem = match choice.problem(state) {
@@ -173,11 +175,21 @@ pub fn NnPanel() -> impl IntoView {
         match config() {
             Ok(k) => {
                 problem_error.set(None);
-                models::start_job(state, Slot::Nn, k, problem);
+                // A running training is replaced only when the user says so.
+                if running() {
+                    replace.set(true);
+                } else {
+                    models::start_job(state, Slot::Nn, k, problem);
+                }
             }
             Err(e) => problem_error.set(Some(e)),
         }
     };
+    let replace_now = Callback::new(move |()| {
+        if let (Ok(problem), Ok(k)) = (choice.problem(state), config()) {
+            models::start_job(state, Slot::Nn, k, problem);
+        }
+    });
     let has_nn_model = move || {
         state
             .models
@@ -286,11 +298,14 @@ pub fn NnPanel() -> impl IntoView {
                     {field_of(seed, "nn-seed")}
                 </fieldset>
                 <div class="actions">
-                    <button class="primary" on:click=train disabled=move || !ready() || running()>"Train network"</button>
+                    <button class="primary" on:click=train disabled=move || !ready()>"Train network"</button>
                     <button on:click=move |_| models::cancel_job(state, Slot::Nn) disabled=move || !running()>"Cancel"</button>
                     <button on:click=move |_| state.tab.set(Tab::Validation) disabled=move || !has_nn_model()>"Model validation"</button>
                 </div>
                 {move || problem_error.get().or_else(|| config().err()).or_else(|| choice.problem(state).err()).map(|e| view! { <p class="error-text" role="alert">{e}</p> })}
+                <Confirm open=replace id="replace-nn" question="Replace the running training?"
+                    detail="A network is training. Replacing it stops that training and throws its progress away; the models already trained are kept."
+                    yes="Replace" no="Keep training" on_yes=replace_now/>
             </div>
             <div class="card">
                 <h2>"Training"</h2>

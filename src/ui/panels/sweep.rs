@@ -107,7 +107,8 @@ fn start_sweep(state: AppState, plan: SweepPlan, workers: usize) {
     }
 }
 
-fn cancel_sweep(state: AppState) {
+/// Stops the running sweep (also the header's running-jobs line, `ui::app`).
+pub fn cancel_sweep(state: AppState) {
     sweep_pool::cancel();
     state.sweep_job.update(|job| {
         if job.running {
