@@ -83,6 +83,77 @@ pub struct Session {
     /// The last parameter sweep's result (the Sweep section), if any.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub sweep: Option<crate::engine::sweep::SweepResult>,
+    /// Browser storage only: which write of the stored session this is,
+    /// and by which tab (docs/interfaces.md 3.5). None in exported files.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stamp: Option<Stamp>,
+}
+
+/// The stored session's revision: two tabs of one browser share one
+/// stored session, and each write says which it is and who made it, so a
+/// tab can tell that another tab changed it (docs/interfaces.md 3.5).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Stamp {
+    /// Counts the writes of the stored session, from 1.
+    pub revision: u64,
+    /// The tab whose form, settings and data set it holds.
+    pub tab: String,
+    /// Every tab that has written it (its form or only its models), oldest first.
+    #[serde(default)]
+    pub tabs: Vec<String>,
+}
+
+impl Stamp {
+    /// The stamp of the write after `self` by `tab`, which keeps the form
+    /// of `owner`.
+    pub fn next(&self, tab: &str, owner: &str) -> Stamp {
+        let mut tabs = self.tabs.clone();
+        for t in [owner, tab] {
+            if !tabs.iter().any(|x| x == t) {
+                tabs.push(t.to_string());
+            }
+        }
+        Stamp {
+            revision: self.revision + 1,
+            tab: owner.to_string(),
+            tabs,
+        }
+    }
+}
+
+/// A model's identity across tabs: FNV-1a (64 bits) of its model file's
+/// text. Two trainings give two files (their histories and weights
+/// differ); one file imported twice is one model.
+pub fn model_id(text: &str) -> u64 {
+    text.bytes().fold(0xcbf2_9ce4_8422_2325, |h, b| {
+        (h ^ b as u64).wrapping_mul(0x0100_0000_01b3)
+    })
+}
+
+/// The models a write keeps, merged by [`model_id`]: this tab's (`mine`,
+/// in their order), less those it had seen stored (`seen`) that another
+/// tab has since removed, then the stored ones it has not seen (another
+/// tab's new models); a stored model it has seen and no longer has, it
+/// removed. So a model trained in one tab is never lost by a write from
+/// the other, and a removal holds.
+pub fn merge_models(mine: &[String], stored: &[String], seen: &[u64]) -> Vec<String> {
+    let stored_ids: Vec<u64> = stored.iter().map(|t| model_id(t)).collect();
+    let mut out: Vec<String> = mine
+        .iter()
+        .filter(|m| {
+            let id = model_id(m);
+            stored_ids.contains(&id) || !seen.contains(&id)
+        })
+        .cloned()
+        .collect();
+    let mut ids: Vec<u64> = out.iter().map(|t| model_id(t)).collect();
+    for (text, id) in stored.iter().zip(stored_ids) {
+        if !seen.contains(&id) && !ids.contains(&id) {
+            ids.push(id);
+            out.push(text.clone());
+        }
+    }
+    out
 }
 
 /// Why a session file was refused.
@@ -162,6 +233,7 @@ impl Session {
             models,
             settings,
             sweep: None,
+            stamp: None,
         }
     }
 
@@ -433,6 +505,54 @@ mod tests {
         assert_ne!(damaged, json);
         let e = Session::from_json(&damaged, |_| true).unwrap_err();
         assert!(e.to_string().contains("the sweep's rows"), "{e}");
+    }
+
+    #[test]
+    fn merged_models_keep_both_tabs_and_removals() {
+        let (a, b, c) = (
+            "{\"a\":1}".to_string(),
+            "{\"b\":2}".to_string(),
+            "{\"c\":3}".to_string(),
+        );
+        // Tab B never saw A's model: a write from B keeps it.
+        let merged = merge_models(std::slice::from_ref(&b), std::slice::from_ref(&a), &[]);
+        assert_eq!(merged, vec![b.clone(), a.clone()]);
+        // A removed its model after B's write, which it had seen: gone.
+        let seen = [model_id(&a), model_id(&b)];
+        assert_eq!(
+            merge_models(std::slice::from_ref(&b), &[b.clone(), a.clone()], &seen),
+            vec![b.clone()]
+        );
+        // B hears of it: a model it had seen stored and is no longer there.
+        assert_eq!(
+            merge_models(&[b.clone(), a.clone()], std::slice::from_ref(&b), &seen),
+            vec![b.clone()]
+        );
+        // A new model of this tab, not yet stored, stays.
+        assert_eq!(
+            merge_models(&[b.clone(), c.clone()], std::slice::from_ref(&b), &seen),
+            vec![b.clone(), c]
+        );
+        // One file twice is one model.
+        assert_eq!(
+            merge_models(std::slice::from_ref(&a), std::slice::from_ref(&a), &[]),
+            vec![a]
+        );
+    }
+
+    #[test]
+    fn stamps_count_writes_and_name_the_tabs() {
+        let first = Stamp::default().next("a", "a");
+        assert_eq!((first.revision, first.tab.as_str()), (1, "a"));
+        // B, overtaken, writes only its models: A's form stays, B is named.
+        let second = first.next("b", "a");
+        assert_eq!(second.revision, 2);
+        assert_eq!(second.tab, "a");
+        assert_eq!(second.tabs, vec!["a".to_string(), "b".to_string()]);
+        let mut s = sample();
+        s.stamp = Some(second.clone());
+        let back = Session::from_json(&s.to_json(), known).unwrap();
+        assert_eq!(back.stamp, Some(second));
     }
 
     #[test]

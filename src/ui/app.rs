@@ -66,7 +66,7 @@ pub fn App() -> impl IntoView {
         let dirty = dirty.clone();
         Closure::<dyn FnMut()>::new(move || {
             if dirty.replace(false) {
-                state.persist();
+                super::store::write(state);
             }
         })
     };
@@ -81,13 +81,19 @@ pub fn App() -> impl IntoView {
             listen(&d, "visibilitychange");
         }
     }
-    Effect::new(move |_| {
+    super::store::listen(state);
+    Effect::new(move |first: Option<()>| {
         state.texts.track();
         state.excitation.track();
         state.data.track();
         state.models.track();
         state.settings.track();
         state.sweep_result.track();
+        // The first run sees what was restored, no change: writing it would
+        // tell another tab that this one changed the session.
+        if first.is_none() {
+            return;
+        }
         dirty.set(true);
         if let Some(w) = &window {
             if let Some(t) = timer.take() {
@@ -119,9 +125,17 @@ pub fn App() -> impl IntoView {
             <SessionTools/>
         </header>
         <RunningJobs/>
+        {move || state.overtaken.get().map(|other| view! {
+            <div class="message-banner info" role="alert" aria-label="Another tab">
+                <span>{format!("Another tab (tab {other}) saved a newer session. This tab's form and settings are no longer saved; its models still are, beside the other tab's.")}</span>
+                <button on:click=move |_| super::store::load_newer(state, apply_session)>"Load the newer session"</button>
+                <button on:click=move |_| super::store::keep_copy(state)>"Keep mine as a copy"</button>
+            </div>
+        })}
         {move || state.notice.get().map(|n| view! {
             <div class=if n.error { "message-banner" } else { "message-banner info" } role="alert">
                 <span>{n.text}</span>
+                {n.export.then(|| view! { <button on:click=move |_| export_session(state)>"Export session"</button> })}
                 <button on:click=move |_| state.notice.set(None)>"Dismiss"</button>
             </div>
         })}
@@ -232,12 +246,7 @@ fn Tabs() -> impl IntoView {
 #[component]
 fn SessionTools() -> impl IntoView {
     let state = expect_context::<AppState>();
-    let export = move |_| {
-        let json = state.snapshot().to_json();
-        if let Err(e) = browser::download("flexarm-session.json", "application/json", &json) {
-            state.error(e);
-        }
-    };
+    let export = move |_| export_session(state);
     let on_import = Callback::new(move |(_, text): Imported| {
         match text.and_then(|t| Session::from_json(&t, state::is_field).map_err(|e| e.to_string()))
         {
@@ -265,7 +274,16 @@ fn SessionTools() -> impl IntoView {
             <FileImport label="Import session" input_label="Session file" accept=".json,application/json"
                 max_bytes=crate::page::session::MAX_BYTES as f64 on_import=on_import/>
             <button on:click=move |_| { state.reset_to_preset(); state.info("Form reset to the Sheffield preset."); }>"Reset to preset"</button>
+            <span class="muted">{format!("This tab: {}", super::store::tab_id())}</span>
         </nav>
+    }
+}
+
+/// Offers the whole state as a session file.
+fn export_session(state: AppState) {
+    let json = state.snapshot().to_json();
+    if let Err(e) = browser::download("flexarm-session.json", "application/json", &json) {
+        state.error(e);
     }
 }
 
@@ -312,7 +330,16 @@ fn restore(state: AppState) -> bool {
             if session.data.is_none() {
                 session.data = saved_data(state);
             }
+            super::store::loaded(&session);
+            let mut note = session.stamp.as_ref().and_then(super::store::restored_note);
+            if session.data.is_none() && session.data_imported {
+                // Storage was full when it was written (`AppState::persist_data`).
+                note = Some("The imported data set was not kept in browser storage (it did not fit); import it again, or import an exported session.".into());
+            }
             apply_session(state, session);
+            if let Some(note) = note {
+                state.info(note);
+            }
             true
         }
         Err(e) => {

@@ -1,7 +1,8 @@
 //! The Leptos page over the engine (wasm32 only). `state` owns the engine
 //! objects the page shows; `panels` are the sections, built of the shared
 //! `components`; `plot` and `chart` draw (on `canvas_backend`); `jobs` and
-//! `worker` are the two ends of the background worker; `slices` runs long
+//! `worker` are the two ends of the job workers; `store` the stored session
+//! the browser's tabs share; `slices` runs long
 //! main-thread work a task at a time, `runs` the page's simulation runs over
 //! it; `browser` wraps storage, downloads, the URL and the clock.
 
@@ -16,6 +17,7 @@ mod plot;
 mod runs;
 mod slices;
 mod state;
+mod store;
 mod sweep_pool;
 pub mod worker;
 

@@ -88,6 +88,8 @@ impl Tab {
 pub struct Notice {
     pub text: String,
     pub error: bool,
+    /// Offer "Export session" beside it (storage full: work not kept).
+    pub export: bool,
 }
 
 /// A model trained (or imported) in this session, with its validation.
@@ -173,6 +175,9 @@ pub struct AppState {
     /// number stops.
     pub sim_generation: StoredValue<u64>,
     pub notice: RwSignal<Option<Notice>>,
+    /// Another tab's form is the stored one now (its id): this tab's form
+    /// is not written until the user chooses (`ui::store`).
+    pub overtaken: RwSignal<Option<String>>,
     pub next_model_id: StoredValue<u32>,
     pub embed: RwSignal<bool>,
     pub nn_job: RwSignal<JobProgress>,
@@ -206,6 +211,7 @@ impl AppState {
             sim_progress: RwSignal::new(None),
             sim_generation: StoredValue::new(0),
             notice: RwSignal::new(None),
+            overtaken: RwSignal::new(None),
             next_model_id: StoredValue::new(1),
             embed: RwSignal::new(false),
             nn_job: RwSignal::new(JobProgress::default()),
@@ -241,6 +247,7 @@ impl AppState {
         self.notice.set(Some(Notice {
             text: text.into(),
             error: true,
+            export: false,
         }));
     }
 
@@ -248,6 +255,7 @@ impl AppState {
         self.notice.set(Some(Notice {
             text: text.into(),
             error: false,
+            export: false,
         }));
     }
 
@@ -326,7 +334,8 @@ impl AppState {
         self.session_with(self.data.get().map(|d| (*d).clone()))
     }
 
-    fn session_with(&self, data: Option<DataSet>) -> Session {
+    /// The state as a session document with `data` as its data set.
+    pub fn session_with(&self, data: Option<DataSet>) -> Session {
         let models = self.models.with(|ms| {
             ms.iter()
                 .filter_map(|m| ModelText::new(m.file_json.clone()).ok())
@@ -344,33 +353,34 @@ impl AppState {
         session
     }
 
-    /// Writes the state to browser storage, reporting a full quota: the data
-    /// set under [`DATA_KEY`] when it changed, the rest under [`STORAGE_KEY`].
-    /// A failed data write leaves both keys as they were (a consistent older
-    /// state) and is tried again on the next change.
-    pub fn persist(&self) {
+    /// Writes the data set under [`DATA_KEY`] when it changed since the
+    /// last write. A full quota removes the stored data set (an older one
+    /// must not stand for the models trained on this one) and says which
+    /// part was not kept; the rest is written by `ui::store::write`.
+    pub fn persist_data(&self) -> Result<(), String> {
         let data = self.data.get();
         let stored = STORED_DATA.with(|s| match &*s.borrow() {
             Some(Some(d)) => data.as_ref().is_some_and(|n| Arc::ptr_eq(d, n)),
             Some(None) => data.is_none(),
             None => false,
         });
-        if !stored {
-            let written = match &data {
-                Some(d) => {
-                    browser::save(DATA_KEY, &serde_json::to_string(&**d).unwrap_or_default())
-                }
-                None => browser::remove(DATA_KEY),
-            };
-            if let Err(e) = written {
-                self.error(e);
-                return;
-            }
-            STORED_DATA.with(|s| *s.borrow_mut() = Some(data));
+        if stored {
+            return Ok(());
         }
-        if let Err(e) = browser::save(STORAGE_KEY, &self.session_with(None).to_json()) {
-            self.error(e);
+        let written = match &data {
+            Some(d) => browser::save(DATA_KEY, &serde_json::to_string(&**d).unwrap_or_default()),
+            None => browser::remove(DATA_KEY),
+        };
+        if let Err(e) = written {
+            let _ = browser::remove(DATA_KEY);
+            STORED_DATA.with(|s| *s.borrow_mut() = Some(None));
+            let name = data.as_ref().map_or("", |d| d.display_name()).to_string();
+            return Err(format!(
+                "The data set '{name}' was not kept ({e}); the form, settings and models were. Export the session to keep the data set too."
+            ));
         }
+        STORED_DATA.with(|s| *s.borrow_mut() = Some(data));
+        Ok(())
     }
 }
 
