@@ -209,7 +209,10 @@ pub fn start_job(state: AppState, slot: Slot, kind: JobKind, problem: Problem) {
             });
         })
     };
+    let flushed = flush.clone();
     let died = move |reason: String| {
+        // What was received before the worker died goes on screen first.
+        flushed();
         progress.update(|p| {
             p.running = false;
             p.waiting = false;
