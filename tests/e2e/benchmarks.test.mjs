@@ -87,3 +87,39 @@ test("default NN training runs in the worker with progress", async () => {
   assert.deepEqual(watch.errors, []);
   await context.close();
 });
+
+// Issue 25: the default NN training and the default GA run, each alone and
+// then started together (each in a worker of its own). The pair's wall
+// time against the longer one alone is printed, never asserted (the aim on
+// 2 cores: under 1.6×); the test asserts that both finished.
+test("NN training and GA run together, against each alone", async () => {
+  const { context, page, watch } = await openPage();
+  await simulate(page);
+  await generateData(page, "NN model");
+  const running = page.getByRole("list", { name: "Running jobs" });
+  const train = page.getByRole("button", { name: "Train network" });
+  await train.click();
+  const nnAlone = jobMs(await page.getByText(/^Trained /).textContent({ timeout: 120000 }));
+  await page.getByRole("tab", { name: "GA model" }).click();
+  await runGa(page);
+  const gaAlone = jobMs(await page.getByText(/^Trained GA/).textContent());
+  await page.getByRole("tab", { name: "NN model" }).click();
+  const t0 = await page.evaluate(() => performance.now());
+  await train.click();
+  await page.getByRole("tab", { name: "GA model" }).click();
+  await page.getByRole("button", { name: "Run GA" }).click();
+  await running.getByText("GA run").waitFor();
+  await running.waitFor({ state: "detached", timeout: 120000 });
+  const pairMs = Math.round((await page.evaluate(() => performance.now())) - t0);
+  const gaPair = jobMs(await page.getByText(/^Trained GA/).textContent());
+  await page.getByRole("tab", { name: "NN model" }).click();
+  const nnPair = jobMs(await page.getByText(/^Trained /).textContent());
+  const longer = Math.max(nnAlone, gaAlone);
+  console.log("PAIR FIGURES " + JSON.stringify({
+    nn_alone_ms: nnAlone, ga_alone_ms: gaAlone, nn_in_pair_ms: nnPair, ga_in_pair_ms: gaPair,
+    pair_ms: pairMs, pair_over_longer: Number((pairMs / longer).toFixed(2)),
+  }, null, 1));
+  assert.equal(await page.getByRole("table", { name: "Models" }).locator("tbody tr").count(), 4);
+  assert.deepEqual(watch.errors, []);
+  await context.close();
+});
