@@ -140,6 +140,7 @@ pub fn App() -> impl IntoView {
             </div>
         })}
         <Tabs/>
+        <super::scheduler::Status/>
         <main id="panel" role="tabpanel" aria-labelledby=move || format!("tab-{}", state.tab.get().id())>
             {move || match state.tab.get() {
                 Tab::Simulation => view! { <panels::simulation::SimulationPanel/> }.into_any(),

@@ -6,6 +6,7 @@ use leptos::prelude::*;
 
 use super::browser;
 use super::plot::LinePlot;
+use super::scheduler;
 
 /// Pixels of the canvas taken by the y labels (left) and the right margin:
 /// the same numbers [`LinePlot::draw`] uses, to map a drag to x values.
@@ -41,25 +42,29 @@ pub fn Chart(
     let to_text = RwSignal::new(String::new());
     let drag_start = StoredValue::new(None::<f64>);
     let last_extent = StoredValue::new(None::<(f64, f64)>);
+    let data_extent_seen = StoredValue::new(None::<Option<(f64, f64)>>);
 
-    // The first draw waits one task after mounting: a section with many
-    // charts (Validation has nine) then paints its layout at once and draws
-    // each chart in a task of its own, none of them long. Later changes draw
-    // at once. `data-drawn` counts the draws (tests wait for the first).
-    let ready = RwSignal::new(false);
+    // Every draw is a piece of the page's work queue (ui::scheduler), in a
+    // task of its own: a section with many charts (Validation has nine)
+    // paints its layout at once and then each chart, none of them a long
+    // task, the newest request first and a stale one dropped. What the plot
+    // is computed from (a spectrum memo, a model's predictions) is computed
+    // in that piece too. `data-drawn` counts the draws (tests wait for the
+    // first).
     let drawn = RwSignal::new(0u32);
-    wasm_bindgen_futures::spawn_local(async move {
-        browser::next_task().await;
-        // The chart may be gone by then (its section closed).
-        let _ = ready.try_set(true);
-    });
-    Effect::new(move |_| {
-        if !ready.get() {
-            return;
-        }
+    scheduler::deferred(label, move || {
         let Some(el) = canvas.get() else { return };
         let mut p = plot.get().unwrap_or_default();
         let extent = data_extent(&p);
+        // New data (another signal, another run) resets the zoom: before
+        // the zoom is read, so setting it does not wake this piece again.
+        if data_extent_seen
+            .get_value()
+            .is_some_and(|seen| seen != extent)
+        {
+            range.set(None);
+        }
+        data_extent_seen.set_value(Some(extent));
         // Clicks and drags map to the x range drawn (a plot may fix it).
         last_extent.set_value(p.x_range.or(extent));
         if let Some(r) = range.get() {
@@ -69,14 +74,6 @@ pub fn Chart(
             web_sys::console::warn_1(&e.into());
         }
         drawn.update(|n| *n += 1);
-    });
-    // New data (another signal, another run) resets the zoom.
-    Effect::new(move |prev: Option<Option<(f64, f64)>>| {
-        let extent = plot.with(|p| p.as_ref().and_then(data_extent));
-        if prev.is_some() && prev != Some(extent) {
-            range.set(None);
-        }
-        extent
     });
     Effect::new(move |_| match range.get() {
         Some((a, b)) => {

@@ -10,6 +10,7 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use super::canvas_backend::PageCanvas;
+use crate::engine::signal::stats::decimate_polyline;
 use web_sys::HtmlCanvasElement;
 
 /// Okabe–Ito colours, in the order lines are given them.
@@ -24,6 +25,10 @@ pub const PALETTE: [RGBColor; 7] = [
 ];
 
 const FONT: &str = "sans-serif";
+
+/// Pixels of a line plot's width outside its plotting area: the y label
+/// area (68), the left margin (8) and the right margin (16).
+const PLOT_MARGIN_X: usize = 92;
 
 /// One line of a [`LinePlot`].
 #[derive(Clone, Debug, PartialEq)]
@@ -239,13 +244,24 @@ impl LinePlot {
                 .map_err(err)?;
         }
         let mut labelled = false;
+        // A joined line is drawn decimated to the plot's pixel columns (at
+        // most four points per column: first, min, max, last), so a long
+        // record costs what a short one does and looks the same.
+        let columns = (canvas.width() as usize)
+            .saturating_sub(PLOT_MARGIN_X)
+            .max(1);
+        let mut decimated = Vec::new();
         for line in &self.lines {
             let color = line.color;
-            let pts: Vec<(f64, f64)> = line
+            let mut pts: Vec<(f64, f64)> = line
                 .points
                 .iter()
                 .filter_map(|&(x, y)| transform(y).map(|y| (x, y)))
                 .collect();
+            if !line.stems {
+                decimate_polyline(&pts, (x0, x1), columns, &mut decimated);
+                std::mem::swap(&mut pts, &mut decimated);
+            }
             let anno = if line.stems {
                 chart
                     .draw_series(pts.iter().map(|&(x, y)| {

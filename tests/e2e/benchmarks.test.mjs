@@ -82,7 +82,8 @@ test("default NN training runs in the worker with progress", async () => {
   const trained = await page.getByText(/^Trained /).textContent({ timeout: 120000 });
   // A few frames after the result, so its redraw is watched too.
   await page.waitForTimeout(300);
-  const figures = await checkJob(page, "NN training", jobMs(trained));
+  // The validation, the model tables, then the charts: three slices at least.
+  const figures = await checkJob(page, "NN training", jobMs(trained), 3);
   console.log("NN DEFAULT FIGURES " + JSON.stringify({ trained, ...figures }, null, 1));
   assert.deepEqual(watch.errors, []);
   await context.close();

@@ -24,7 +24,8 @@ test("default GA run at order 6 in the worker: poles drawn, stable model", async
   // A few frames after the result, so its redraw is watched too.
   await page.waitForTimeout(300);
   const status = await page.getByText(/^Trained GA/).textContent();
-  const figures = await checkJob(page, "GA run", jobMs(status));
+  // The validation, the model tables, then the charts: three slices at least.
+  const figures = await checkJob(page, "GA run", jobMs(status), 3);
   console.log(`GA run: ${status}; ${JSON.stringify(figures)}`);
   assert.match(status, /ny=6 nu=6/);
   assert.ok((await inkFraction(page, "GA fitness")) > 0.01);

@@ -142,9 +142,14 @@ export async function watchJob(page, bar) {
  * machine's load: the job ran in the worker (no main-thread task of the job's
  * own length `jobMs`, the time its status reports, and none over a generous
  * 500 ms guard, which a job that fell back onto the main thread would break),
- * and its progress arrived while it ran (at least two values strictly between
- * 0 and the total). Returns the figures, to print. */
-export async function checkJob(page, what, jobMs) {
+ * its progress arrived while it ran (at least two values strictly between
+ * 0 and the total), and the work its result caused went as `minSlices` or
+ * more tasks of the page's drawing queue (`data-burst`, docs/interfaces.md
+ * 4.1). Returns the figures, to print. */
+export async function checkJob(page, what, jobMs, minSlices = 1) {
+  // The result's work done: the page's drawing queue empty again.
+  await page.waitForFunction(() => document.querySelector(".work-status")?.dataset.busy === "false");
+  const burst = Number(await page.locator(".work-status").getAttribute("data-burst"));
   const w = await page.evaluate(() => {
     window.__job.stop = true;
     return window.__job;
@@ -157,11 +162,14 @@ export async function checkJob(page, what, jobMs) {
     frames: gaps.length,
     max_frame_gap_ms: Number(Math.max(0, ...gaps).toFixed(1)),
     progress_totals: [...new Set(w.progress.map(([, max]) => max))],
+    result_slices: burst,
   };
   const between = new Set(w.progress.filter(([now, max]) => now > 0 && now < max).map(([now]) => now));
   assert.ok(between.size >= 2, `${what}: progress seen while it ran: ${JSON.stringify(w.progress)}`);
   assert.ok(longest < 500, `${what}: a main-thread task of ${longest} ms (the job on the main thread?)`);
   assert.ok(longest < jobMs, `${what}: a main-thread task of ${longest} ms during a ${jobMs} ms job`);
+  // The result's work went in slices (ui::scheduler's last burst of tasks).
+  assert.ok(burst >= minSlices, `${what}: the result's work used ${burst} slices, expected ${minSlices} or more`);
   return figures;
 }
 

@@ -15,7 +15,10 @@
 //!
 //! [`minmax_decimate`] reduces a long trace to one (t, min, max) triple per
 //! pixel column, so narrow peaks survive drawing (plain every-k-th picking
-//! loses them).
+//! loses them). [`decimate_polyline`] does the same for any line of (x, y)
+//! points about to be drawn: at most four points per pixel column (the
+//! first, lowest, highest and last), whatever the record's length, so a
+//! 60 s record draws as fast as a 5 s one and looks the same.
 
 use serde::{Deserialize, Serialize};
 
@@ -105,6 +108,60 @@ pub fn minmax_decimate_into(
             .iter()
             .fold((f64::NAN, f64::NAN), |(a, c), &v| (v.min(a), v.max(c)));
         out.push((t0 + lo as f64 * dt, mn, mx));
+    }
+}
+
+/// Min-max decimation of a line about to be drawn: the points of `points`
+/// (x ascending) in each of `columns` equal columns of `x0..=x1` reduced to
+/// the column's first, lowest, highest and last point, in x order, into
+/// `out` (cleared first). The nearest point outside the range on each side
+/// is kept, so the line still leaves the plot at its edges. At most
+/// `4·columns + 2` points, whatever `points.len()`; a line short enough
+/// (at most four points per column), not ascending in x, or a degenerate
+/// range is copied as it is.
+pub fn decimate_polyline(
+    points: &[(f64, f64)],
+    (x0, x1): (f64, f64),
+    columns: usize,
+    out: &mut Vec<(f64, f64)>,
+) {
+    out.clear();
+    let ascending = points.windows(2).all(|w| w[0].0 <= w[1].0);
+    let width = x1 - x0;
+    if points.len() <= 4 * columns || !ascending || width.is_nan() || width <= 0.0 || columns == 0 {
+        out.extend_from_slice(points);
+        return;
+    }
+    let first_in = points.partition_point(|p| p.0 < x0);
+    let end_in = points.partition_point(|p| p.0 <= x1);
+    if first_in > 0 {
+        out.push(points[first_in - 1]);
+    }
+    let column_of = |x: f64| (((x - x0) / width * columns as f64) as usize).min(columns - 1);
+    let mut i = first_in;
+    while i < end_in {
+        let c = column_of(points[i].0);
+        let start = i;
+        let (mut lo, mut hi) = (i, i);
+        while i < end_in && column_of(points[i].0) == c {
+            if points[i].1 < points[lo].1 {
+                lo = i;
+            }
+            if points[i].1 > points[hi].1 {
+                hi = i;
+            }
+            i += 1;
+        }
+        let last = i - 1;
+        let (a, b) = if lo <= hi { (lo, hi) } else { (hi, lo) };
+        for k in [start, a, b, last] {
+            if out.last() != Some(&points[k]) {
+                out.push(points[k]);
+            }
+        }
+    }
+    if end_in < points.len() {
+        out.push(points[end_in]);
     }
 }
 
@@ -198,5 +255,71 @@ mod tests {
         let mut buf = Vec::new();
         minmax_decimate_into(0.0, 1.0, &y, 2, &mut buf);
         assert_eq!(buf, vec![(0.0, 1.0, 1.0), (1.0, 2.0, 3.0)]);
+    }
+
+    #[test]
+    fn polyline_keeps_every_columns_extremes_in_bounded_points() {
+        // A noisy 60 s record at 1 kHz with one-sample spikes.
+        let n = 60_000;
+        let mut pts: Vec<(f64, f64)> = (0..n)
+            .map(|k| {
+                let x = k as f64 * 1e-3;
+                let noise =
+                    ((k as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15) >> 40) as f64 / 16_777_216.0;
+                (x, (x * 7.0).sin() + 0.1 * noise)
+            })
+            .collect();
+        pts[12_345].1 = 9.0;
+        pts[54_321].1 = -9.0;
+        let columns = 808;
+        let range = (0.0, 59.999);
+        let mut out = Vec::new();
+        decimate_polyline(&pts, range, columns, &mut out);
+        assert!(out.len() <= 4 * columns + 2, "{} points", out.len());
+        // The same bound for a record ten times shorter or longer: the count
+        // depends on the columns only.
+        let mut long = pts.clone();
+        long.extend((n..10 * n).map(|k| (k as f64 * 1e-3, (k as f64).sin())));
+        let mut out_long = Vec::new();
+        decimate_polyline(&long, (0.0, 599.999), columns, &mut out_long);
+        assert!(out_long.len() <= 4 * columns + 2);
+        // In x order, and every column's min and max are among the points.
+        assert!(out.windows(2).all(|w| w[0].0 <= w[1].0));
+        let col = |x: f64| {
+            (((x - range.0) / (range.1 - range.0) * columns as f64) as usize).min(columns - 1)
+        };
+        let mut lo = vec![f64::INFINITY; columns];
+        let mut hi = vec![f64::NEG_INFINITY; columns];
+        for &(x, y) in &pts {
+            lo[col(x)] = lo[col(x)].min(y);
+            hi[col(x)] = hi[col(x)].max(y);
+        }
+        for c in 0..columns {
+            let kept: Vec<f64> = out.iter().filter(|p| col(p.0) == c).map(|p| p.1).collect();
+            assert!(kept.contains(&lo[c]) && kept.contains(&hi[c]), "column {c}");
+        }
+        assert!(out.contains(&pts[12_345]) && out.contains(&pts[54_321]));
+        // The first and last points of the record are kept.
+        assert_eq!((out[0], *out.last().unwrap()), (pts[0], pts[n - 1]));
+    }
+
+    #[test]
+    fn polyline_zoomed_short_and_unordered() {
+        let pts: Vec<(f64, f64)> = (0..10_000).map(|k| (k as f64, (k % 7) as f64)).collect();
+        let mut out = Vec::new();
+        // Zoomed to 1000..2000: the neighbour outside on each side, and
+        // nothing further out.
+        decimate_polyline(&pts, (1000.0, 2000.0), 50, &mut out);
+        assert_eq!(out[0], (999.0, 999.0 % 7.0));
+        assert_eq!(*out.last().unwrap(), (2001.0, 2001.0 % 7.0));
+        assert!(out.len() <= 4 * 50 + 2);
+        // Short, unordered or degenerate: copied unchanged.
+        decimate_polyline(&pts[..100], (0.0, 99.0), 50, &mut out);
+        assert_eq!(out, pts[..100]);
+        let zigzag = [(0.0, 1.0), (2.0, 0.0), (1.0, 3.0)].repeat(200);
+        decimate_polyline(&zigzag, (0.0, 2.0), 10, &mut out);
+        assert_eq!(out, zigzag);
+        decimate_polyline(&pts, (5.0, 5.0), 10, &mut out);
+        assert_eq!(out, pts);
     }
 }

@@ -7,10 +7,15 @@
 use crate::engine::data::{DataSet, signal_label};
 use crate::engine::ident::arx::ArxModel;
 use crate::engine::ident::arx::frf::{arx_magnitude_se, arx_response};
-use crate::engine::signal::frf::frequency_response;
+use crate::engine::signal::frf::{FrequencyResponse, frequency_response};
 use crate::engine::signal::spectrum::{WelchConfig, magnitude_db};
 use crate::ui::components::charts::with_analyzer;
+use crate::ui::memo_cache::{Cache, record_key};
 use crate::ui::plot::{Line, LinePlot, PALETTE};
+
+thread_local! {
+    static FRFS: Cache<FrequencyResponse> = const { Cache::new() };
+}
 
 /// The input column of `data` for `output`: "torque" if present, else the
 /// first other column (a measured file's `column1`).
@@ -40,7 +45,12 @@ pub fn analysis_plots(
     }
     let (u, y) = (data.column(input)?, data.column(output)?);
     let dt = data.sample_period;
-    let est = with_analyzer(|an| frequency_response(an, u, y, dt, &WelchConfig::default()));
+    // Estimated once per record (ui::memo_cache).
+    let est = FRFS.with(|c| {
+        c.get_or(record_key(&[u, y], dt), || {
+            with_analyzer(|an| frequency_response(an, u, y, dt, &WelchConfig::default()))
+        })
+    });
     if est.freqs.len() < 3 {
         return None;
     }

@@ -5,10 +5,12 @@
 //! `engine::signal::spectrum::power_db`.
 
 use std::cell::RefCell;
+use std::rc::Rc;
 
 use crate::engine::data::{DataSet, signal_label, signal_unit};
 use crate::engine::signal::spectrum::{Peak, Scale, SpectrumAnalyzer, WelchConfig, power_db};
 use crate::engine::signal::stats::minmax_decimate;
+use crate::ui::memo_cache::{Cache, record_key};
 use crate::ui::plot::{Line, LinePlot, PALETTE};
 
 /// Buckets of min/max decimation: about one per horizontal pixel.
@@ -72,14 +74,26 @@ pub fn with_analyzer<R>(f: impl FnOnce(&mut SpectrumAnalyzer) -> R) -> R {
     ANALYZER.with(|a| f(&mut a.borrow_mut()))
 }
 
-/// Welch PSD of a column and its peaks.
-pub fn psd(column: &[f64], sample_period: f64) -> (Vec<(f64, f64)>, Vec<Peak>) {
-    let s = with_analyzer(|a| a.welch(column, sample_period, &WelchConfig::default()));
-    let peaks = s.peaks(6, 2.0 * s.bin_width());
-    (
-        s.freqs.iter().copied().zip(s.psd.iter().copied()).collect(),
-        peaks,
-    )
+/// A Welch PSD as (frequency, power) points, and its peaks.
+pub type Psd = (Vec<(f64, f64)>, Vec<Peak>);
+
+thread_local! {
+    /// Spectra already estimated, per record (ui::memo_cache).
+    static PSDS: Cache<Psd> = const { Cache::new() };
+}
+
+/// Welch PSD of a column and its peaks, estimated once per record.
+pub fn psd(column: &[f64], sample_period: f64) -> Rc<Psd> {
+    PSDS.with(|c| {
+        c.get_or(record_key(&[column], sample_period), || {
+            let s = with_analyzer(|a| a.welch(column, sample_period, &WelchConfig::default()));
+            let peaks = s.peaks(6, 2.0 * s.bin_width());
+            (
+                s.freqs.iter().copied().zip(s.psd.iter().copied()).collect(),
+                peaks,
+            )
+        })
+    })
 }
 
 fn to_scale(points: &[(f64, f64)], scale: Scale) -> Vec<(f64, f64)> {
@@ -101,22 +115,23 @@ pub fn spectrum_plot(
     let mut peaks = Vec::new();
     let mut bin_width = 0.0;
     if let Some(col) = data.column(name) {
-        let (pts, p) = psd(col, data.sample_period);
-        peaks = p;
+        let spectrum = psd(col, data.sample_period);
+        let (pts, p) = &*spectrum;
+        peaks = p.clone();
         if let [a, b, ..] = pts.as_slice() {
             bin_width = b.0 - a.0;
         }
         lines.push(Line::new(
             if reference.is_some() { "this run" } else { "" },
-            to_scale(&pts, scale),
+            to_scale(pts, scale),
             PALETTE[0],
         ));
     }
     if let Some(r) = reference
         && let Some(col) = r.column(name)
     {
-        let (pts, _) = psd(col, r.sample_period);
-        lines.push(Line::new("reference", to_scale(&pts, scale), PALETTE[1]));
+        let (pts, _) = &*psd(col, r.sample_period);
+        lines.push(Line::new("reference", to_scale(pts, scale), PALETTE[1]));
     }
     // An imported column's unit is not known (the label shows none).
     let unit = signal_unit(name).unwrap_or("");

@@ -19,6 +19,7 @@ use crate::ui::chart::Chart;
 use crate::ui::components::file_import::{FileImport, Imported};
 use crate::ui::jobs;
 use crate::ui::plot::{Line, LinePlot, PALETTE};
+use crate::ui::scheduler;
 use crate::ui::state::{AppState, JobProgress, TrainedModel};
 
 /// Maximum lag of the correlation tests: the default of its row, as the
@@ -256,54 +257,54 @@ pub fn start_job(state: AppState, slot: Slot, kind: JobKind, problem: Problem) {
             } => {
                 flush();
                 let ms = browser::now_ms() - started;
-                // The result is used in three tasks, so that none is long (a
-                // frame gap): here the model file is read; in the next task the
-                // model is validated (OSA, MPO, correlation tests: 5-20 ms in
-                // wasm); in the one after it joins the models and the page
-                // redraws its tables and charts.
+                // The result is used in pieces of the page's work queue
+                // (ui::scheduler), so that no task is long: here the model
+                // file is read; in a piece the model is validated (OSA, MPO,
+                // correlation tests); in the next it joins the models, and
+                // each chart it changes redraws in a piece of its own.
                 let file = ModelFile::from_json(&model_json);
                 let problem = problem.clone();
-                wasm_bindgen_futures::spawn_local(async move {
-                    browser::next_task().await;
+                scheduler::push(scheduler::key(), "the model's validation", move || {
                     let prepared =
                         file.map(|f| prepare_model(state, f, &model_json, &problem, ls_sse, ms));
-                    browser::next_task().await;
-                    let outcome = prepared.map(|model| {
-                        let name = model.name.clone();
-                        let id = model.id;
-                        state.models.update(|m| m.push(Arc::new(model)));
-                        state.selected_model.set(Some(id));
-                        name
-                    });
-                    // A job started in between owns the progress view now.
-                    if progress.with_untracked(|p| p.started_ms != started) {
-                        return;
-                    }
-                    match outcome {
-                    Ok(name) => progress.update(|p| {
-                        p.running = false;
-                        // The epochs actually run (training stops early), not the budget.
-                        p.done = match slot {
-                            Slot::Nn if history.len() > 1 => history.len().min(p.total),
-                            _ => p.total,
-                        };
-                        if p.best.len() < history.len() {
-                            p.best = history.clone();
+                    scheduler::push(scheduler::key(), "the model tables", move || {
+                        let outcome = prepared.map(|model| {
+                            let name = model.name.clone();
+                            let id = model.id;
+                            state.models.update(|m| m.push(Arc::new(model)));
+                            state.selected_model.set(Some(id));
+                            name
+                        });
+                        // A job started in between owns the progress view now.
+                        if progress.with_untracked(|p| p.started_ms != started) {
+                            return;
                         }
-                        let steps = match slot {
-                            Slot::Nn if history.len() > 1 => format!(", {} epochs", history.len()),
-                            Slot::Ga => format!(", {} generations", history.len()),
-                            _ => String::new(),
-                        };
-                        let note = if note.is_empty() { String::new() } else { format!("; {note}") };
-                        p.message = format!("Trained {name} in {ms:.0} ms (in the worker, including its start{steps}{note})");
-                    }),
-                    Err(e) => progress.update(|p| {
-                        p.running = false;
-                        p.failed = true;
-                        p.message = format!("The result could not be used: {e}");
-                    }),
-                }
+                        match outcome {
+                            Ok(name) => progress.update(|p| {
+                                p.running = false;
+                                // The epochs actually run (training stops early), not the budget.
+                                p.done = match slot {
+                                    Slot::Nn if history.len() > 1 => history.len().min(p.total),
+                                    _ => p.total,
+                                };
+                                if p.best.len() < history.len() {
+                                    p.best = history.clone();
+                                }
+                                let steps = match slot {
+                                    Slot::Nn if history.len() > 1 => format!(", {} epochs", history.len()),
+                                    Slot::Ga => format!(", {} generations", history.len()),
+                                    _ => String::new(),
+                                };
+                                let note = if note.is_empty() { String::new() } else { format!("; {note}") };
+                                p.message = format!("Trained {name} in {ms:.0} ms (in the worker, including its start{steps}{note})");
+                            }),
+                            Err(e) => progress.update(|p| {
+                                p.running = false;
+                                p.failed = true;
+                                p.message = format!("The result could not be used: {e}");
+                            }),
+                        }
+                    });
                 });
             }
             // Taken by ui::jobs; never a job's.

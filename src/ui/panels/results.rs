@@ -18,6 +18,7 @@ use crate::ui::components::charts::{period_text, spectrum_plot, time_plot};
 use crate::ui::components::fields::{keep_choice, keep_text};
 use crate::ui::components::file_import::{FileImport, Imported};
 use crate::ui::plot::{self, ColourMap, LinePlot, SurfacePlot};
+use crate::ui::scheduler;
 use crate::ui::state::AppState;
 
 #[component]
@@ -244,7 +245,8 @@ fn Motion3d() -> impl IntoView {
             state.simulation.get()
         }
     };
-    Effect::new(move |_| {
+    // Drawn as a piece of the page's work queue, after the section paints.
+    scheduler::deferred("3D motion", move || {
         let Some(el) = canvas.get() else { return };
         let started = browser::now_ms();
         let sim = sim();
@@ -354,7 +356,7 @@ fn ArmAnimation() -> impl IntoView {
         }
     };
     let rows = move || sim().map_or(0, |s| s.surface.times.len());
-    Effect::new(move |_| {
+    scheduler::deferred("Arm animation", move || {
         let Some(el) = canvas.get() else { return };
         let Some(s) = sim() else {
             let _ = LinePlot::default().draw(&el);

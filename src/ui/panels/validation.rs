@@ -142,9 +142,9 @@ pub fn ValidationPanel() -> impl IntoView {
     let spectra_plot = Signal::derive(move || {
         let m = selected.get()?;
         let Shown { y, yhat, dt, .. } = series(&m)?;
-        let db = |pts: Vec<(f64, f64)>| {
-            pts.into_iter()
-                .map(|(f, p)| (f, power_db(p)))
+        let db = |s: std::rc::Rc<crate::ui::components::charts::Psd>| {
+            s.0.iter()
+                .map(|&(f, p)| (f, power_db(p)))
                 .collect::<Vec<_>>()
         };
         Some(LinePlot {
@@ -152,8 +152,8 @@ pub fn ValidationPanel() -> impl IntoView {
             x_label: "Frequency (Hz)".into(),
             y_label: "PSD (dB)".into(),
             lines: vec![
-                Line::new("actual", db(psd(&y, dt).0), PALETTE[0]),
-                Line::new(which(), db(psd(&yhat, dt).0), PALETTE[1]),
+                Line::new("actual", db(psd(&y, dt)), PALETTE[0]),
+                Line::new(which(), db(psd(&yhat, dt)), PALETTE[1]),
             ],
             ..Default::default()
         })
