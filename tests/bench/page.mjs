@@ -1,0 +1,247 @@
+// A benchmark of the page's smoothness (issue 24), not a test: it asserts
+// nothing and scripts/test does not run it. It drives the release page in
+// headless Chromium (Debian's, through playwright-core, as tests/e2e) with
+// the DevTools CPU throttling at each rate asked for, through: a cold first
+// visit to the simulated result (a fresh context: no service worker, no
+// cache, no storage), Simulate, every Results signal, the default NN
+// training, the default GA run, a 6-value sweep, live mode and the
+// Validation section with three models. Per step it prints the longest
+// main-thread task (PerformanceObserver `longtask`, which reports tasks of
+// 50 ms and more, plus the longest gap between animation frames, which
+// bounds every task) and the step's time, with the load average before and
+// after.
+//
+//     node tests/bench/page.mjs http://127.0.0.1:8080/ [--rates 1,4] [--profile]
+//
+// `--profile` also takes a CPU profile (CDP Profiler) of the cold first
+// visit at each rate and prints where its time goes, by function.
+import os from "node:os";
+// playwright-core through the link scripts/test makes (tests/e2e/node_modules).
+import { chromium } from "../e2e/node_modules/playwright-core/index.mjs";
+
+const args = process.argv.slice(2);
+const URL_ = args.find((a) => !a.startsWith("--")) || process.env.FLEXARM_URL || "http://127.0.0.1:8080/";
+const flag = (name) => args.includes(name);
+const opt = (name, dflt) => {
+  const i = args.indexOf(name);
+  return i >= 0 ? args[i + 1] : dflt;
+};
+const RATES = opt("--rates", "1,4").split(",").map(Number);
+
+const ARGS = [
+  "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
+  "--disable-background-networking", "--disable-component-update", "--disable-sync",
+];
+
+// In the page from its first script: every long task and every animation
+// frame's gap, with their times, so a step's window can be cut out later.
+function recorder() {
+  const b = { tasks: [], gaps: [] };
+  window.__bench = b;
+  try {
+    new PerformanceObserver((list) => {
+      for (const e of list.getEntries()) b.tasks.push([e.startTime, e.duration]);
+    }).observe({ type: "longtask", buffered: true });
+  } catch (_) { /* no longtask support */ }
+  let last = performance.now();
+  const frame = (t) => {
+    b.gaps.push([last, t - last]);
+    last = t;
+    requestAnimationFrame(frame);
+  };
+  requestAnimationFrame(frame);
+}
+
+/** Resolves once the page's work queue (ui::scheduler) has finished its
+ * burst (`data-busy`), two animation frames later (the last draw painted). Each step
+ * first waits for its own outcome (a status line). */
+async function settled(page, timeout = 180000) {
+  await page.waitForFunction(() => {
+    const q = document.querySelector(".work-status");
+    return !q || q.dataset.busy === "false";
+  }, null, { timeout, polling: 25 });
+  await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
+}
+
+const now = (page) => page.evaluate(() => performance.now());
+
+/** Runs `body` as a step: its time, longest long task and frame gap. */
+async function step(page, name, body, rows) {
+  const t0 = await now(page);
+  await body();
+  await settled(page);
+  const t1 = await now(page);
+  const { task, gap } = await page.evaluate(([t0, t1]) => {
+    const b = window.__bench;
+    const task = Math.max(0, ...b.tasks.filter(([s, d]) => s + d >= t0 && s <= t1).map(([, d]) => d));
+    const gap = Math.max(0, ...b.gaps.filter(([s, d]) => s + d >= t0 && s <= t1).map(([, d]) => d));
+    return { task, gap };
+  }, [t0, t1]);
+  rows.push({ step: name, ms: t1 - t0, longTask: task, frameGap: gap });
+}
+
+const slices = (page) => page.evaluate(() => Number(document.querySelector(".work-status")?.dataset.slices || 0));
+
+async function waitStatus(page, re, timeout = 180000) {
+  await page.getByText(re).first().waitFor({ timeout });
+}
+
+async function run(browser, rate) {
+  const context = await browser.newContext({ viewport: { width: 1280, height: 900 }, serviceWorkers: "block" });
+  await context.addInitScript(recorder);
+  const page = await context.newPage();
+  const cdp = await context.newCDPSession(page);
+  await cdp.send("Network.enable");
+  await cdp.send("Network.clearBrowserCache");
+  await cdp.send("Network.setCacheDisabled", { cacheDisabled: true });
+  await cdp.send("Emulation.setCPUThrottlingRate", { rate });
+  const rows = [];
+  const notes = {};
+  let profile;
+  if (flag("--profile")) {
+    await cdp.send("Profiler.enable");
+    await cdp.send("Profiler.setSamplingInterval", { interval: 200 });
+    await cdp.send("Profiler.start");
+  }
+
+  // Cold first visit: navigation start to the simulated result drawn.
+  await page.goto(URL_);
+  await waitStatus(page, /^Simulated 5 s/);
+  await settled(page);
+  if (profile === undefined && flag("--profile")) profile = (await cdp.send("Profiler.stop")).profile;
+  const first = await page.evaluate(() => {
+    const b = window.__bench;
+    const wasm = performance.getEntriesByType("resource").find((e) => e.name.endsWith(".wasm"));
+    const fcp = performance.getEntriesByName("first-contentful-paint")[0];
+    const drawn = performance.now();
+    return {
+      wasm_arrived_ms: wasm ? wasm.responseEnd : null,
+      first_contentful_paint_ms: fcp ? fcp.startTime : null,
+      result_drawn_ms: drawn,
+      longTask: Math.max(0, ...b.tasks.map(([, d]) => d)),
+      frameGap: Math.max(0, ...b.gaps.map(([, d]) => d)),
+    };
+  });
+  rows.push({ step: "cold first visit to the simulated result", ms: first.result_drawn_ms, longTask: first.longTask, frameGap: first.frameGap });
+  notes.first_visit = first;
+
+  await step(page, "Simulate", async () => {
+    const before = await page.getByRole("status").filter({ hasText: /^Simulated/ }).textContent();
+    await page.getByRole("button", { name: "Simulate" }).click();
+    await page.waitForFunction((b) => [...document.querySelectorAll('[role="status"]')].some((e) => /^Simulated/.test(e.textContent) && e.textContent !== b), before);
+  }, rows);
+
+  await page.getByRole("tab", { name: "Results" }).click();
+  await settled(page);
+  const signals = await page.locator("#results-signal option").evaluateAll((os) => os.map((o) => o.value));
+  const s0 = await slices(page);
+  await step(page, `switching every Results signal (${signals.length})`, async () => {
+    for (const s of signals) {
+      await page.selectOption("#results-signal", s);
+      await settled(page);
+    }
+  }, rows);
+  notes.results_slices = (await slices(page)) - s0;
+
+  await page.getByRole("tab", { name: "NN model" }).click();
+  await page.getByRole("button", { name: "Generate data set" }).click();
+  await waitStatus(page, /^Generated \d+ samples/);
+  await settled(page);
+  await step(page, "default NN training", async () => {
+    await page.getByRole("button", { name: "Train network" }).click();
+    await waitStatus(page, /^Trained /);
+  }, rows);
+  notes.nn = await page.getByText(/^Trained /).first().textContent();
+
+  await page.getByRole("tab", { name: "GA model" }).click();
+  await page.getByRole("button", { name: "Generate data set" }).click();
+  await waitStatus(page, /^Generated \d+ samples/);
+  await settled(page);
+  await step(page, "default GA run", async () => {
+    await page.getByRole("button", { name: "Run GA" }).click();
+    await waitStatus(page, /^Trained GA/);
+  }, rows);
+  notes.ga = await page.getByText(/^Trained GA/).first().textContent();
+  // A third model for the Validation step: a short GA of order 2.
+  const order = page.getByLabel(/^Order of GA model/).first();
+  const generations = page.getByLabel(/^Maximum number of generations/);
+  const [o0, g0] = [await order.inputValue(), await generations.inputValue()];
+  await order.fill("2");
+  await generations.fill("20");
+  await page.getByRole("button", { name: "Run GA" }).click();
+  await page.waitForFunction(() => document.querySelectorAll('[aria-label="Models"] tbody tr').length >= 3, null, { timeout: 120000 });
+  await settled(page);
+  await order.fill(o0);
+  await generations.fill(g0);
+
+  await page.getByRole("tab", { name: "Sweep" }).click();
+  await page.getByLabel(/^From/).fill("0");
+  await page.getByLabel(/^To/).fill("0.1");
+  await page.getByLabel(/^Steps/).fill("6");
+  await step(page, "6-value payload sweep", async () => {
+    await page.getByRole("button", { name: "Run sweep" }).click();
+    await waitStatus(page, /^Swept 6 /);
+  }, rows);
+
+  await page.getByRole("tab", { name: "Simulation" }).click();
+  await settled(page);
+  await step(page, "live mode: switch on, drag the payload slider (60 moves)", async () => {
+    await page.getByRole("switch", { name: "Live" }).check();
+    const box = await page.locator("#slider-payload").boundingBox();
+    const y = box.y + box.height / 2;
+    await page.mouse.move(box.x + 2, y);
+    await page.mouse.down();
+    for (let i = 1; i <= 60; i++) {
+      await page.mouse.move(box.x + 2 + (box.width - 4) * (i / 60), y);
+      await page.waitForTimeout(16);
+    }
+    await page.mouse.up();
+    await page.waitForTimeout(300);
+  }, rows);
+  await page.getByRole("switch", { name: "Live" }).uncheck();
+  await settled(page);
+
+  const v0 = await slices(page);
+  await step(page, "Validation: open it, select each of three models", async () => {
+    await page.getByRole("tab", { name: "Validation" }).click();
+    await settled(page);
+    const ids = await page.locator("#validation-model option").evaluateAll((os) => os.map((o) => o.value));
+    for (const id of ids.slice(-3)) {
+      await page.selectOption("#validation-model", id);
+      await settled(page);
+    }
+  }, rows);
+  notes.validation_slices = (await slices(page)) - v0;
+  await context.close();
+  return { rows, notes, profile };
+}
+
+/** Self time per function of a CDP CPU profile, largest first. */
+function summarise(profile, top = 18) {
+  const self = new Map();
+  const byId = new Map(profile.nodes.map((n) => [n.id, n]));
+  const dt = profile.timeDeltas;
+  const counts = new Map();
+  profile.samples.forEach((id, i) => counts.set(id, (counts.get(id) || 0) + (dt[i] || 0)));
+  for (const [id, us] of counts) {
+    const f = byId.get(id).callFrame;
+    const name = `${f.functionName || "(anonymous)"} ${f.url ? f.url.split("/").pop() : ""}`.trim();
+    self.set(name, (self.get(name) || 0) + us);
+  }
+  return [...self].sort((a, b) => b[1] - a[1]).slice(0, top).map(([n, us]) => `${(us / 1000).toFixed(1).padStart(8)} ms  ${n}`);
+}
+
+const fmt = (v) => v.toFixed(0).padStart(6);
+const browser = await chromium.launch({ executablePath: process.env.CHROMIUM || "/usr/bin/chromium", headless: true, args: ARGS });
+console.log(`${URL_} · Chromium ${browser.version()} · ${os.cpus().length} cores · load average before ${os.loadavg().map((l) => l.toFixed(2)).join(" ")}`);
+for (const rate of RATES) {
+  const { rows, notes, profile } = await run(browser, rate);
+  console.log(`\nCPU throttling ${rate}×`);
+  console.log("| step | time (ms) | longest task (ms) | longest frame gap (ms) |");
+  console.log("|---|---:|---:|---:|");
+  for (const r of rows) console.log(`| ${r.step} | ${fmt(r.ms)} | ${r.longTask ? fmt(r.longTask) : "  < 50"} | ${fmt(r.frameGap)} |`);
+  console.log(JSON.stringify(notes));
+  if (profile) console.log(`CPU profile of the cold first visit at ${rate}× (self time):\n${summarise(profile).join("\n")}`);
+}
+console.log(`\nload average after ${os.loadavg().map((l) => l.toFixed(2)).join(" ")}`);
+await browser.close();
