@@ -4,5 +4,6 @@
 //! every target so it is unit-tested natively; `ui` (the Leptos view)
 //! reads and writes through it. The engine never imports `page`.
 
+pub mod frame;
 pub mod query;
 pub mod session;

@@ -14,6 +14,7 @@ use crate::page::session::Session;
 
 use super::browser;
 use super::components::file_import::{FileImport, Imported};
+use super::embed::{self, FrameView};
 use super::panels;
 use super::runs;
 use super::state::{self, AppState, Tab};
@@ -37,7 +38,12 @@ pub fn App() -> impl IntoView {
         }
         false
     });
-    let problems = state.apply_query(&pairs);
+    // The frame keys first (page::frame), the settings from the rest.
+    let ids = Tab::ALL.map(Tab::id);
+    let mut problems = Vec::new();
+    let (frame, pairs) = crate::page::frame::take(pairs, &ids, embed::lockable, &mut problems);
+    problems.extend(state.apply_query(&pairs));
+    provide_context(embed::start(state, &frame, &pairs));
     if !problems.is_empty() {
         state.error(format!("Link ignored: {}", problems.join("; ")));
     }
@@ -206,12 +212,12 @@ fn RunningJobs() -> impl IntoView {
 #[component]
 fn Tabs() -> impl IntoView {
     let state = expect_context::<AppState>();
+    // The link's sections (all by default), in its order.
+    let shown = expect_context::<FrameView>().sections;
+    let tabs = shown.clone();
     let on_key = move |ev: web_sys::KeyboardEvent| {
-        let current = Tab::ALL
-            .iter()
-            .position(|t| *t == state.tab.get())
-            .unwrap_or(0);
-        let n = Tab::ALL.len();
+        let current = tabs.iter().position(|t| *t == state.tab.get()).unwrap_or(0);
+        let n = tabs.len();
         let next = match ev.key().as_str() {
             "ArrowRight" => (current + 1) % n,
             "ArrowLeft" => (current + n - 1) % n,
@@ -220,10 +226,10 @@ fn Tabs() -> impl IntoView {
             _ => return,
         };
         ev.prevent_default();
-        state.tab.set(Tab::ALL[next]);
+        state.tab.set(tabs[next]);
         if let Some(el) = web_sys::window()
             .and_then(|w| w.document())
-            .and_then(|d| d.get_element_by_id(&format!("tab-{}", Tab::ALL[next].id())))
+            .and_then(|d| d.get_element_by_id(&format!("tab-{}", tabs[next].id())))
             .and_then(|e| e.dyn_into::<web_sys::HtmlElement>().ok())
         {
             let _ = el.focus();
@@ -231,7 +237,7 @@ fn Tabs() -> impl IntoView {
     };
     view! {
         <nav role="tablist" aria-label="Sections" on:keydown=on_key>
-            {Tab::ALL.iter().map(|&tab| view! {
+            {shown.into_iter().map(|tab| view! {
                 <button role="tab" id=format!("tab-{}", tab.id()) aria-controls="panel"
                     aria-selected=move || (state.tab.get() == tab).to_string()
                     tabindex=move || if state.tab.get() == tab { "0" } else { "-1" }

@@ -4,13 +4,15 @@
 //! `worker` are the two ends of the job workers; `store` the stored session
 //! the browser's tabs share; `slices` runs long
 //! main-thread work a task at a time, `runs` the page's simulation runs over
-//! it; `browser` wraps storage, downloads, the URL and the clock.
+//! it; `browser` wraps storage, downloads, the URL and the clock; `embed`
+//! is the page in a course page's frame (sections, locks, host messages).
 
 mod app;
 mod browser;
 mod canvas_backend;
 mod chart;
 mod components;
+mod embed;
 mod jobs;
 mod memo_cache;
 mod panels;

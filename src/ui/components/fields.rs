@@ -48,6 +48,13 @@ pub fn ParamField(
     let err_id = format!("error-{key}");
     let help = params::field(key).map(|s| s.help).unwrap_or_default();
     let error = move || state.field_error(key);
+    // Locked by the link (`lock=`): read-only, and held by `embed`.
+    let locked = use_context::<crate::ui::embed::FrameView>().is_some_and(|f| f.is_locked(key));
+    let described = if locked {
+        format!("{err_id} lock-{key}")
+    } else {
+        err_id.clone()
+    };
     view! {
         <div class="field" class:with-slider=slider.is_some() class:invalid=move || error().is_some()>
             <label for=id.clone() title=help>{move || if key == "pulse-width" {
@@ -56,15 +63,17 @@ pub fn ParamField(
                 label_with_unit(key)
             }}</label>
             {slider.map(|(min, max, step)| view! {
-                <input type="range" id=format!("slider-{key}") min=min max=max step=step tabindex="-1" aria-hidden="true"
+                <input type="range" id=format!("slider-{key}") min=min max=max step=step tabindex="-1" aria-hidden="true" disabled=locked
                     prop:value=move || state.text(key)
                     on:input=move |ev| state.set_text(key, event_target_value(&ev))/>
             })}
             <input type="text" id=id inputmode="decimal" autocomplete="off" spellcheck="false"
+                readonly=locked
                 prop:value=move || state.text(key)
                 on:input=move |ev| state.set_text(key, event_target_value(&ev))
                 aria-invalid=move || error().is_some().to_string()
-                aria-describedby=err_id.clone()/>
+                aria-describedby=described/>
+            {locked.then(|| view! { <span class="locked-note" id=format!("lock-{key}")>"Set by your instructor"</span> })}
             <span class="error" id=err_id aria-live="polite">{error}</span>
         </div>
     }

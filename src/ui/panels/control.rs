@@ -227,6 +227,7 @@ pub fn ControlPanel() -> impl IntoView {
                     .unwrap_or_default(),
                 ms.max(1.0)
             ));
+            crate::ui::embed::post_control(&r.figures, r.saturated);
             current.set(Some(Arc::new(Design {
                 label: design_label(&cfg),
                 run: r,

@@ -71,6 +71,8 @@ pub fn SimulationPanel() -> impl IntoView {
     let output = RwSignal::new(5usize); // end deflection
     keep_choice(state, "simulation.output", output);
     let invalid = move || state.setup.with(|s| s.is_err());
+    let excitation_locked =
+        use_context::<crate::ui::embed::FrameView>().is_some_and(|f| f.is_locked("excitation"));
     let speed = RwSignal::new(String::new());
     let modes = Memo::new(move |_| {
         state
@@ -119,13 +121,15 @@ pub fn SimulationPanel() -> impl IntoView {
                         <legend>"Input"</legend>
                         <div class="field">
                             <label for="excitation">"Excitation"</label>
-                            <select id="excitation" on:change=move |ev| {
+                            <select id="excitation" disabled=excitation_locked
+                                aria-describedby=excitation_locked.then_some("lock-excitation") on:change=move |ev| {
                                 if let Ok(k) = event_target_value(&ev).parse::<ExcitationKind>() { state.excitation.set(k); }
                             }>
                                 {ExcitationKind::ALL.iter().map(|&k| view! {
                                     <option value=k.key() selected=move || state.excitation.get() == k>{k.label()}</option>
                                 }).collect_view()}
                             </select>
+                            {excitation_locked.then(|| view! { <span class="locked-note" id="lock-excitation">"Set by your instructor"</span> })}
                         </div>
                         <ParamField key="amplitude"/>
                         <ParamField key="pulse-width"/>
