@@ -12,6 +12,7 @@
 //! - settings: every setting's edges parse alike on the page and the CLI, in one wording
 //! - identification: LS ARX and MLP free runs on the default FD data
 //! - sweep: parameter sweeps (FD modes against the analytic ones), `flexarm sweep`
+//! - jobs: `flexarm identify` of every method writes the model file the job runner writes
 //! - layers: every `crate::` import of src/ follows the layer order, no import circle
 //! - common: helpers the modules share (running the CLI, an independent pole check)
 //! - calibration: Monte Carlo of the validation verdict's false-rejection rate and power, LS coefficient standard errors
@@ -35,6 +36,8 @@ mod identification;
 mod import;
 #[path = "integration/inputs.rs"]
 mod inputs;
+#[path = "integration/jobs.rs"]
+mod jobs;
 #[path = "integration/layers.rs"]
 mod layers;
 #[path = "integration/nn.rs"]

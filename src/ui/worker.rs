@@ -66,7 +66,8 @@ pub fn start() {
         };
         let mut job = match Job::new(request) {
             Ok(j) => j,
-            Err(message) => {
+            Err(e) => {
+                let message = e.to_string();
                 post(&reply, &JobEvent::Failed { message });
                 return;
             }

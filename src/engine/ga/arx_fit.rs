@@ -19,13 +19,10 @@
 //! [`ArxGa::refined_at`] lists the generations where it ran, and the drops
 //! it causes show in the history.
 //!
-//! Order selection ([`best_of_orders`], the page's "best of attempted
-//! orders"): every order is fitted and the one with the lowest Akaike
-//! information criterion `AIC = m·ln(SSE/m) + 2·2k` (m scored samples, 2k
-//! parameters, SSE of the chosen fitness on the estimation part) is kept:
-//! the SSE alone always prefers the highest order.
+//! Order selection (`super::best_of_orders`, the page's "best of attempted
+//! orders") keeps the order of lowest [`ArxGa::aic`].
 
-use std::ops::{Range, RangeInclusive};
+use std::ops::Range;
 
 use serde::{Deserialize, Serialize};
 
@@ -252,34 +249,6 @@ impl ArxGa {
             lags.ny + lags.nu,
         )
     }
-}
-
-/// Fits every order in `orders` with `cfg` (same seed each) and keeps the one
-/// with the lowest [`ArxGa::aic`] ("the best set of parameters among all the
-/// attempted orders"); ties go to the lower order. Returns the order, its
-/// model and its history.
-pub fn best_of_orders(
-    u: &[f64],
-    y: &[f64],
-    estimation: Range<usize>,
-    cfg: &ArxGaConfig,
-    orders: RangeInclusive<usize>,
-) -> Result<(usize, ArxModel, Vec<f64>), IdentError> {
-    let mut best: Option<(f64, usize, ArxModel, Vec<f64>)> = None;
-    for order in orders {
-        let c = ArxGaConfig {
-            order,
-            ..cfg.clone()
-        };
-        let mut g = ArxGa::new(u, y, estimation.clone(), &c)?;
-        g.run();
-        let aic = g.aic();
-        if best.as_ref().is_none_or(|b| aic < b.0) {
-            best = Some((aic, order, g.model(), g.history()));
-        }
-    }
-    best.map(|(_, k, m, h)| (k, m, h))
-        .ok_or(IdentError::NoOrders)
 }
 
 /// The GA scores a chromosome by the ARX objective's SSE.

@@ -21,8 +21,10 @@
 //! - [`chromosome`]: binary / Gray chromosomes, decoding with bounds (`crtbp`, `bs2rv`)
 //! - [`operators`]: ranking, SUS, single-point crossover, bit mutation, reinsertion
 //! - [`engine`]: [`Ga`], the seeded generation loop, one [`Ga::step`] per generation
-//! - [`arx_fit`]: [`ArxGa`] and [`best_of_orders`], on the ARX objective,
-//!   pole coding and LM refinement of `ident::arx` (which never imports the GA)
+//! - [`arx_fit`]: [`ArxGa`], on the ARX objective, pole coding and LM
+//!   refinement of `ident::arx` (which never imports the GA)
+//! - [`best_of_orders`](mod@best_of_orders): the order search keeping the
+//!   lowest AIC, stepped ([`OrderSearch`]) or run to the end
 //! - [`settings`]: the table of the GA's settings ([`settings::GA_FIELDS`]);
 //!   [`forms`]: their text as an [`ArxGaConfig`] (page and CLI alike)
 //!
@@ -30,6 +32,7 @@
 //! generation after construction, and wasm-safe (no clock, no threads).
 
 pub mod arx_fit;
+pub mod best_of_orders;
 pub mod chromosome;
 pub mod engine;
 pub mod forms;
@@ -40,7 +43,8 @@ use serde::{Deserialize, Serialize};
 
 use crate::engine::ident::IdentError;
 
-pub use arx_fit::{ArxGa, ArxGaConfig, best_of_orders};
+pub use arx_fit::{ArxGa, ArxGaConfig};
+pub use best_of_orders::{OrderSearch, SearchStep, best_of_orders};
 pub use chromosome::Layout;
 pub use engine::{Ga, GenerationStats, Objective};
 

@@ -136,7 +136,7 @@ pub const GA_FIELDS: &[Setting] = &[
 
 /// The lowest order the page's "Best of attempted orders" fits (it fits
 /// every order from it to "Order of GA model" and keeps the lowest AIC);
-/// not a `flexarm identify` option.
+/// `flexarm identify --lowest-order`.
 pub const LOWEST_ORDER: Setting = row(
     "lowest-order",
     "Lowest attempted order",

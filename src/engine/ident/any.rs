@@ -17,6 +17,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::engine::core::choice::choice;
 use crate::engine::core::file_header::Header;
+use crate::engine::data::DataSet;
 use crate::engine::ident::arx::ArxModel;
 use crate::engine::ident::input::IdentError;
 use crate::engine::ident::mlp::MlpModel;
@@ -203,6 +204,31 @@ pub struct ModelMeta {
     /// ARX was kept); absent for other methods and in older files.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub winner: Option<Winner>,
+}
+
+impl ModelMeta {
+    /// The metadata of a model of `method` identified on the columns
+    /// `input` → `output` of `data`, estimated on rows `0..estimation_end`:
+    /// what the page and the CLI record alike. The method's own fields
+    /// (history, the MLP's trainer and winner) are the job runner's.
+    pub fn identified(
+        method: Method,
+        data: &DataSet,
+        input: &str,
+        output: &str,
+        estimation_end: usize,
+    ) -> ModelMeta {
+        ModelMeta {
+            method,
+            output: output.into(),
+            input: input.into(),
+            source: data.source.clone(),
+            history: Vec::new(),
+            estimation_end: Some(estimation_end),
+            data_set: Some(data.display_name().to_string()),
+            ..ModelMeta::default()
+        }
+    }
 }
 
 /// A model file: format tag, version, the model, metadata.

@@ -11,8 +11,8 @@ use leptos::prelude::*;
 
 use crate::engine::data::DataSet;
 use crate::engine::ident::arx::uncertainty::arx_coefficient_errors;
-use crate::engine::ident::{AnyModel, Method, ModelFile, ModelMeta};
-use crate::engine::jobs::{JobEvent, JobKind, JobRequest};
+use crate::engine::ident::{AnyModel, Method, ModelFile, ModelMeta, Training};
+use crate::engine::jobs::{JobEvent, JobKind, JobRequest, Stage};
 use crate::engine::validation::evaluate;
 use crate::ui::browser;
 use crate::ui::chart::Chart;
@@ -154,20 +154,17 @@ pub fn start_job(state: AppState, slot: Slot, kind: JobKind, problem: Problem) {
         u: u.to_vec(),
         y: y.to_vec(),
         estimation: (0, problem.split),
-        meta: ModelMeta {
+        meta: ModelMeta::identified(
             method,
-            output: problem.output.clone(),
-            input: problem.input.clone(),
-            source: problem.data.source.clone(),
-            history: Vec::new(),
-            estimation_end: Some(problem.split),
-            data_set: Some(problem.data.display_name().to_string()),
-            ..ModelMeta::default()
-        },
+            &problem.data,
+            &problem.input,
+            &problem.output,
+            problem.split,
+        ),
     };
     let total = match &request.kind {
         JobKind::Mlp(c) => c.epoch_budget(),
-        JobKind::Rbf(_) => 1,
+        JobKind::Ls(_) | JobKind::Rbf(_) => 1,
         JobKind::Ga(c) => c.ga.generations,
         JobKind::GaOrders { cfg, lowest } => {
             (cfg.order + 1).saturating_sub(*lowest) * cfg.ga.generations
@@ -183,7 +180,7 @@ pub fn start_job(state: AppState, slot: Slot, kind: JobKind, problem: Problem) {
     // Progress is coalesced: the worker posts one message per generation or
     // epoch, often several per frame; they are queued and applied in one
     // update (one redraw of the bar and the curve) per animation frame.
-    type Queued = (usize, usize, f64, Option<f64>, Option<String>);
+    type Queued = (usize, usize, f64, Option<f64>, Option<Stage>);
     let queued: Rc<RefCell<Vec<Queued>>> = Rc::default();
     let flush = {
         let queued = queued.clone();
@@ -200,8 +197,8 @@ pub fn start_job(state: AppState, slot: Slot, kind: JobKind, problem: Problem) {
                     p.total = total;
                     p.best.push(best);
                     if let Some(stage) = stage {
-                        p.free_run.push(stage.contains("free-run"));
-                        p.stage = stage;
+                        p.free_run.push(stage.phase == Training::FreeRun);
+                        p.stage = stage.to_string();
                     }
                     if let Some(m) = mean {
                         p.mean.push(m);

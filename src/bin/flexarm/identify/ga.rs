@@ -1,6 +1,7 @@
-//! `flexarm identify --method ga`: the GA options and the fit the identify
-//! command calls (`engine::ga::ArxGa`, Sheffield-toolbox GA on ARX
-//! coefficients, seed eq. 13).
+//! `flexarm identify --method ga`: the GA options, read into the job the
+//! identify command runs (`engine::jobs`: `ga::ArxGa`, Sheffield-toolbox GA
+//! on ARX models, seed eq. 13; with --lowest-order, `ga::OrderSearch`, the
+//! page's "Best of attempted orders").
 //!
 //! The model is ARX with ny = nu = --order (the --ny / --nu options are not
 //! used by this method) and the input delay of --delay. The fit runs on the
@@ -9,13 +10,13 @@
 //! the page's: pole coding, free-run fitness, refinement on.
 
 use flexarm::engine::core::choice::ParseChoiceError;
+use flexarm::engine::ga::ArxGaConfig;
 use flexarm::engine::ga::forms::ga_from_text;
-use flexarm::engine::ga::settings::{BOUNDS, ga_field};
-use flexarm::engine::ga::{ArxGa, ArxGaConfig};
+use flexarm::engine::ga::settings::{BOUNDS, LOWEST_ORDER, ga_field};
 use flexarm::engine::ident::arx::{Coding, Fitness};
-use flexarm::engine::ident::{AnyModel, Method};
+use flexarm::engine::jobs::JobKind;
 
-use super::problem::{Fitted, ModelArgs, Problem, method_help, report};
+use super::problem::{ModelArgs, method_help, report};
 
 fn help(key: &str) -> String {
     if key == "mutation-rate" {
@@ -77,6 +78,18 @@ pub struct GaArgs {
     pub crossover_rate: Option<String>,
     #[arg(long, value_name = "P", allow_hyphen_values = true, help = help("mutation-rate"))]
     pub mutation_rate: Option<String>,
+    /// GA: best of attempted orders: fit every order from K to --order
+    /// (same settings and seed) and keep the one of lowest AIC.
+    #[arg(long, value_name = "K", allow_hyphen_values = true, help = lowest_help())]
+    pub lowest_order: Option<String>,
+}
+
+/// `--lowest-order`'s help: its row's, without a default (absent = one order).
+fn lowest_help() -> String {
+    format!(
+        "GA: best of attempted orders: fit every order from K to --order (same settings and seed) and keep the one of lowest AIC [{}; absent: --order only]",
+        LOWEST_ORDER.range()
+    )
 }
 
 impl GaArgs {
@@ -99,10 +112,10 @@ impl GaArgs {
     }
 }
 
-/// The validated engine configuration of these options (the input delay
-/// and the seed from `m`); the numbers are read by the engine's
-/// `ga::forms`, as the page's fields are.
-pub fn config(args: &GaArgs, m: &ModelArgs) -> Result<ArxGaConfig, String> {
+/// The validated job of these options (the input delay and the seed from
+/// `m`); the numbers are read by the engine's `ga::forms`, as the page's
+/// fields are.
+pub fn config(args: &GaArgs, m: &ModelArgs) -> Result<JobKind, String> {
     let coding: Coding = args
         .coding
         .parse()
@@ -124,15 +137,11 @@ pub fn config(args: &GaArgs, m: &ModelArgs) -> Result<ArxGaConfig, String> {
     let text = |k: &str| args.text(k).or_else(|| m.text(k));
     let cfg = ga_from_text(&text, &base).map_err(|e| report(&e))?;
     cfg.validate().map_err(|e| format!("method 'ga': {e}"))?;
-    Ok(cfg)
-}
-
-/// `ga`: GA-fitted ARX of order --order on the estimation part.
-pub fn fit_ga(p: &Problem<'_>, cfg: &ArxGaConfig) -> Result<Fitted, String> {
-    let mut ga = ArxGa::new(p.u, p.y, 0..p.split, cfg).map_err(|e| format!("method 'ga': {e}"))?;
-    ga.run();
-    let model = ga.model();
-    let history = ga.history();
-    let json = p.model_json(Method::Ga, AnyModel::Arx(model.clone()), &history);
-    Ok((Box::new(model), history, json))
+    match &args.lowest_order {
+        None => Ok(JobKind::Ga(cfg)),
+        Some(text) => {
+            let lowest = LOWEST_ORDER.parse(text).map_err(|e| report(&[e]))? as usize;
+            Ok(JobKind::GaOrders { cfg, lowest })
+        }
+    }
 }

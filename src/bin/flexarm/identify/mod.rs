@@ -4,17 +4,19 @@
 //! model file (`engine::ident::ModelFile`) to `--model-out`.
 //!
 //! The record is split at `round(split · N)`: samples before it estimate,
-//! the rest are held out for testing. Every method is one arm of
-//! [`MethodConfig`]: its options become a validated configuration before
-//! the data are read (`nn::config`, `ga::config`, through the engine's
-//! settings tables, as the page's fields), and its fit returns the fitted
-//! predictor, its history (best SSE per epoch or generation) and its
-//! model-file JSON ([`Fitted`]).
+//! the rest are held out for testing. Every method's options become a
+//! validated `engine::jobs::JobKind` before the data are read (`nn::config`,
+//! `ga::config`, through the engine's settings tables, as the page's
+//! fields), and every method runs as the page's worker runs it: one
+//! `engine::jobs::Job` over the same `JobRequest`, whose model file is
+//! written as it is (so the CLI's file is the page's, byte for byte) and
+//! whose model and history the report describes.
 //!
 //! Files: `problem` (what every method shares: the lag options, the
-//! validated [`Problem`]), `nn` (mlp, rbf) and `ga`, which depend on
-//! `problem` only; this file reads the data, builds the problem and
-//! dispatches. Every refusal names the option, its unit and range.
+//! validated [`Problem`] and its job request), `nn` (mlp, rbf) and `ga`,
+//! which depend on `problem` only; this file reads the data, builds the
+//! problem and runs the job. Every refusal names the option, its unit and
+//! range.
 
 mod ga;
 mod nn;
@@ -23,21 +25,21 @@ mod problem;
 use std::path::{Path, PathBuf};
 
 use flexarm::engine::data::{DataSet, ImportOptions};
-use flexarm::engine::ga::ArxGaConfig;
 use flexarm::engine::ident::arx::fit_least_squares;
 use flexarm::engine::ident::arx::uncertainty::arx_coefficient_errors;
 use flexarm::engine::ident::input::Columns;
 use flexarm::engine::ident::settings::{
     DATA_FIELDS, NETWORK_SEED, collect, field, lags_from_text, value,
 };
-use flexarm::engine::ident::{AnyModel, IdentError, Method};
-use flexarm::engine::model::Lags;
+use flexarm::engine::ident::{AnyModel, IdentError, Method, ModelFile};
+use flexarm::engine::jobs::{Job, JobError, JobEvent, JobKind};
+use flexarm::engine::model::{Lags, Predictor};
 use flexarm::engine::validation::{Report, evaluate};
 
 use crate::args::help_of;
 use ga::GaArgs;
-use nn::{NnArgs, NnConfig};
-use problem::{Fitted, ModelArgs, Problem, report};
+use nn::NnArgs;
+use problem::{ModelArgs, Problem, report};
 
 /// Options of `flexarm identify`.
 #[derive(clap::Args)]
@@ -81,33 +83,27 @@ pub struct IdentifyArgs {
     pub ga: Box<GaArgs>,
 }
 
-/// The validated configuration of the chosen method.
-enum MethodConfig {
-    Ls,
-    Nn(NnConfig),
-    Ga(ArxGaConfig),
-}
-
 /// Checks the method's options (before any data are read: a refused
-/// option is reported at once), the lags among them.
-fn method_config(args: &IdentifyArgs, method: Method) -> Result<(Lags, MethodConfig), String> {
+/// option is reported at once), the lags among them: the job to run and
+/// the lags (--ny, --nu, --delay) the data are checked against.
+fn method_config(args: &IdentifyArgs, method: Method) -> Result<(Lags, JobKind), String> {
     let m = &args.model;
     if method.is_network() {
         // The network's configuration holds the lags (and their refusals).
-        let cfg = nn::config(&args.nn, m, method)?;
-        return Ok((cfg.lags(), MethodConfig::Nn(cfg)));
+        let kind = nn::config(&args.nn, m, method)?;
+        return Ok((kind.lags(), kind));
     }
     let lags = lags_from_text(&|k| m.text(k)).map_err(|e| report(&e));
-    let method = match method {
-        Method::Ga => ga::config(&args.ga, m).map(MethodConfig::Ga),
+    let kind = match method {
+        Method::Ga => ga::config(&args.ga, m).map(Some),
         // ls is deterministic: --seed is not used, but still a seed.
         _ => match m.text("seed").map(|t| NETWORK_SEED.parse(&t)) {
             Some(Err(e)) => Err(report(&[e])),
-            _ => Ok(MethodConfig::Ls),
+            _ => Ok(None),
         },
     };
-    match (lags, method) {
-        (Ok(lags), Ok(method)) => Ok((lags, method)),
+    match (lags, kind) {
+        (Ok(lags), Ok(kind)) => Ok((lags, kind.unwrap_or(JobKind::Ls(lags)))),
         (Err(a), Err(b)) => Err(format!("{a}\n{b}")),
         (Err(e), _) | (_, Err(e)) => Err(e),
     }
@@ -180,17 +176,36 @@ fn problem<'a>(
         output: &args.output,
         u: ident.u,
         y: ident.y,
-        lags,
         split: ident.estimation.1,
     })
 }
 
-/// `ls`: least-squares ARX on the estimation part (the reference).
-fn fit_ls(p: &Problem<'_>) -> Result<Fitted, String> {
-    let model =
-        fit_least_squares(p.u, p.y, p.lags, 0..p.split).map_err(|e| format!("method 'ls': {e}"))?;
-    let json = p.model_json(Method::Ls, AnyModel::Arx(model.clone()), &[]);
-    Ok((Box::new(model), Vec::new(), json))
+/// Runs the job of `kind` on `p` as the page's worker does: the model
+/// file's text and the file it holds.
+fn fit(p: &Problem<'_>, kind: JobKind) -> Result<(String, ModelFile), String> {
+    let method = kind.method();
+    let refused = |e: JobError| match e {
+        JobError::LowestOrder { .. } => format!("option '--lowest-order': {e}"),
+        e => format!("method '{method}': {e}"),
+    };
+    let mut job = Job::new(p.request(kind)).map_err(refused)?;
+    match job.run() {
+        JobEvent::Finished {
+            model_json, note, ..
+        } => {
+            if !note.is_empty() {
+                // An RBF's note names its method already.
+                let prefix = format!("{method}: ");
+                let note = note.strip_prefix(&prefix).unwrap_or(&note);
+                eprintln!("flexarm: {method}: {note}");
+            }
+            let file =
+                ModelFile::from_json(&model_json).map_err(|e| format!("method '{method}': {e}"))?;
+            Ok((model_json, file))
+        }
+        JobEvent::Failed { message } => Err(format!("method '{method}': {message}")),
+        other => Err(format!("method '{method}': the job ended with {other:?}")),
+    }
 }
 
 /// Runs `flexarm identify`.
@@ -226,22 +241,21 @@ pub fn run(args: IdentifyArgs) -> Result<(), String> {
     );
     let problem = problem(&args, &data, lags, options.split)?;
 
-    let (model, history, model_json) = match &method {
-        MethodConfig::Ls => fit_ls(&problem)?,
-        MethodConfig::Nn(cfg) => nn::fit_nn(&problem, cfg)?,
-        MethodConfig::Ga(cfg) => ga::fit_ga(&problem, cfg)?,
-    };
+    let (model_text, file) = fit(&problem, method)?;
+    let model_json: serde_json::Value = serde_json::from_str(&model_text)
+        .map_err(|e| format!("cannot read the model file: {e}"))?;
 
     // The method may choose its own structure (e.g. the GA's --order): the
     // report describes the model actually fitted.
-    let lags = model.lags();
+    let lags = file.model.lags();
     let eval = evaluate(
-        model.as_ref(),
+        &file.model,
         problem.u,
         problem.y,
         problem.split,
         options.max_lag,
     );
+    let history = file.meta.history.clone();
     let mut out = Report::new(kind, problem.output, problem.input, lags, &eval, history);
     out.model = model_json.get("model").cloned();
     if kind == Method::Ls {
@@ -266,9 +280,7 @@ pub fn run(args: IdentifyArgs) -> Result<(), String> {
         None => println!("{report_text}"),
     }
     if let Some(path) = &args.model_out {
-        let text = serde_json::to_string_pretty(&model_json)
-            .map_err(|e| format!("cannot serialise the model: {e}"))?;
-        write("--model-out", path, &text)?;
+        write("--model-out", path, &model_text)?;
     }
     Ok(())
 }

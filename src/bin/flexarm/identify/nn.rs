@@ -1,6 +1,6 @@
-//! `flexarm identify --method mlp|rbf`: the neural-network options and the
-//! fit the identify command calls (`engine::ident`: [`MlpTrainer`] with
-//! Levenberg–Marquardt / iRprop− / Adam, [`fit_rbf`] with k-means or OLS
+//! `flexarm identify --method mlp|rbf`: the neural-network options, read
+//! into the job the identify command runs (`engine::jobs`: `MlpFit` with
+//! Levenberg–Marquardt / iRprop− / Adam, `fit_rbf` with k-means or OLS
 //! centres).
 //!
 //! The lags come from the shared --ny, --nu, --delay. The network trains on
@@ -23,12 +23,12 @@
 use flexarm::engine::ident::forms::{mlp_from_text, rbf_from_text};
 use flexarm::engine::ident::settings::{MLP_FIELDS, RBF_FIELDS, field};
 use flexarm::engine::ident::{
-    Activation, AnyModel, CentreSelection, IdentError, InitKind, Method, MlpConfig, MlpFit,
-    RbfConfig, Selection, TrainerKind, Training, fit_rbf,
+    Activation, CentreSelection, IdentError, InitKind, Method, MlpConfig, RbfConfig, Selection,
+    TrainerKind, Training,
 };
-use flexarm::engine::model::Lags;
+use flexarm::engine::jobs::JobKind;
 
-use super::problem::{Fitted, ModelArgs, Problem, method_help, report};
+use super::problem::{ModelArgs, method_help, report};
 
 fn mlp_help(key: &str) -> String {
     method_help("MLP", field(MLP_FIELDS, key))
@@ -112,22 +112,6 @@ impl NnArgs {
     }
 }
 
-/// A validated configuration of the mlp or rbf method.
-pub enum NnConfig {
-    Mlp(MlpConfig),
-    Rbf(RbfConfig),
-}
-
-impl NnConfig {
-    /// The network's lags.
-    pub fn lags(&self) -> Lags {
-        match self {
-            NnConfig::Mlp(c) => c.lags,
-            NnConfig::Rbf(c) => c.lags,
-        }
-    }
-}
-
 fn nn_error(method: &str, e: IdentError) -> String {
     format!("method '{method}': {e}")
 }
@@ -161,7 +145,7 @@ fn choice<T: std::str::FromStr<Err: std::fmt::Display>>(
 /// The validated configuration of `method` (MLP or RBF) from these
 /// options; the numbers are read by the engine's `ident::forms`, as the
 /// page's fields are.
-pub fn config(a: &NnArgs, m: &ModelArgs, method: Method) -> Result<NnConfig, String> {
+pub fn config(a: &NnArgs, m: &ModelArgs, method: Method) -> Result<JobKind, String> {
     let text = |k: &str| a.text(k).or_else(|| m.text(k));
     if method == Method::Rbf {
         let base = RbfConfig {
@@ -170,7 +154,7 @@ pub fn config(a: &NnArgs, m: &ModelArgs, method: Method) -> Result<NnConfig, Str
             ..RbfConfig::default()
         };
         return rbf_from_text(&text, &base)
-            .map(NnConfig::Rbf)
+            .map(JobKind::Rbf)
             .map_err(|e| report(&e));
     }
     let base = MlpConfig {
@@ -183,41 +167,5 @@ pub fn config(a: &NnArgs, m: &ModelArgs, method: Method) -> Result<NnConfig, Str
     let mut cfg = mlp_from_text(&text, &base).map_err(|e| report(&e))?;
     cfg.activations = parse_activations(&a.activation, cfg.hidden.len())?;
     cfg.validate().map_err(|e| nn_error("mlp", e))?;
-    Ok(NnConfig::Mlp(cfg))
-}
-
-/// Fits the `mlp` or `rbf` model of `cfg` on the estimation part of `p`.
-pub fn fit_nn(p: &Problem<'_>, cfg: &NnConfig) -> Result<Fitted, String> {
-    match cfg {
-        NnConfig::Mlp(cfg) => {
-            let mut fit = MlpFit::new(p.u, p.y, cfg, 0..p.split).map_err(|e| nn_error("mlp", e))?;
-            let reports = fit.run();
-            let (Some(model), Some(winner)) = (fit.model().cloned(), fit.winner().cloned()) else {
-                return Err("method 'mlp': training did not finish".into());
-            };
-            if let Some(stop) = reports.last().and_then(|r| r.stop) {
-                eprintln!(
-                    "flexarm: mlp ({} training, {} starts) ran {} epochs (last phase: {stop}); {}",
-                    cfg.training,
-                    fit.starts(),
-                    fit.done(),
-                    winner.describe()
-                );
-            }
-            let history = fit.history().to_vec();
-            let mut meta = p.meta(Method::Mlp, &history);
-            meta.trainer = Some(cfg.trainer);
-            meta.init = Some(cfg.init);
-            meta.selection = Some(cfg.selection);
-            meta.training = Some(cfg.training);
-            meta.winner = Some(winner);
-            let json = p.file_json(AnyModel::Mlp(model.clone()), meta);
-            Ok((Box::new(model), history, json))
-        }
-        NnConfig::Rbf(cfg) => {
-            let model = fit_rbf(p.u, p.y, cfg, 0..p.split).map_err(|e| nn_error("rbf", e))?;
-            let json = p.model_json(Method::Rbf, AnyModel::Rbf(model.clone()), &[]);
-            Ok((Box::new(model), Vec::new(), json))
-        }
-    }
+    Ok(JobKind::Mlp(cfg))
 }

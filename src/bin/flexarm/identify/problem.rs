@@ -1,14 +1,14 @@
 //! What every method of `flexarm identify` shares and depends on: the
 //! model-structure options ([`ModelArgs`]: `--ny`, `--nu`, `--delay`,
-//! `--seed`, raw text read by the engine's tables), the validated
-//! [`Problem`] (columns, lags, split) and what a method returns
-//! ([`Fitted`]). The method files (`nn`, `ga`) import this module only.
+//! `--seed`, raw text read by the engine's tables) and the validated
+//! [`Problem`] (columns, lags, split) with the job request of a method on
+//! it. The method files (`nn`, `ga`) import this module only.
 
 use flexarm::engine::core::settings::Setting;
 use flexarm::engine::data::DataSet;
+use flexarm::engine::ident::ModelMeta;
 use flexarm::engine::ident::settings::{LAG_FIELDS, NETWORK_SEED, field};
-use flexarm::engine::ident::{AnyModel, Method, ModelFile, ModelMeta};
-use flexarm::engine::model::{Lags, Predictor};
+use flexarm::engine::jobs::{JobKind, JobRequest};
 
 use crate::args::help_of;
 
@@ -64,43 +64,27 @@ pub struct Problem<'a> {
     pub u: &'a [f64],
     /// Output samples.
     pub y: &'a [f64],
-    /// Lag structure from --ny, --nu, --delay.
-    pub lags: Lags,
     /// First test sample: samples `0..split` estimate.
     pub split: usize,
 }
 
-/// What a method returns: the fitted predictor, its history (best SSE per
-/// epoch or generation; empty when there is none) and its model-file JSON.
-pub type Fitted = (Box<dyn Predictor>, Vec<f64>, serde_json::Value);
-
 impl Problem<'_> {
-    /// The model-file metadata of `method` for this problem.
-    pub fn meta(&self, method: Method, history: &[f64]) -> ModelMeta {
-        ModelMeta {
-            method,
-            output: self.output.into(),
-            input: self.input.into(),
-            source: self.data.source.clone(),
-            history: history.to_vec(),
-            estimation_end: Some(self.split),
-            data_set: Some(self.data.display_name().to_string()),
-            ..ModelMeta::default()
+    /// The job of `kind` on this problem, as the page's worker gets it:
+    /// the estimation part `0..split`, the metadata of the data and columns.
+    pub fn request(&self, kind: JobKind) -> JobRequest {
+        let meta = ModelMeta::identified(
+            kind.method(),
+            self.data,
+            self.input,
+            self.output,
+            self.split,
+        );
+        JobRequest {
+            kind,
+            u: self.u.to_vec(),
+            y: self.y.to_vec(),
+            estimation: (0, self.split),
+            meta,
         }
-    }
-
-    /// The model file of `model` with `meta`, as JSON.
-    pub fn file_json(&self, model: AnyModel, meta: ModelMeta) -> serde_json::Value {
-        serde_json::to_value(ModelFile::new(model, meta)).unwrap_or(serde_json::Value::Null)
-    }
-
-    /// The model file of `model` for this problem, as JSON.
-    pub fn model_json(
-        &self,
-        method: Method,
-        model: AnyModel,
-        history: &[f64],
-    ) -> serde_json::Value {
-        self.file_json(model, self.meta(method, history))
     }
 }

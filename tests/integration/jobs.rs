@@ -1,0 +1,218 @@
+//! One code path for identification: `flexarm identify` of every method
+//! (ls, mlp, rbf, ga, and the GA's best of attempted orders) runs the
+//! `engine::jobs::Job` the page's worker runs. Each case runs the CLI
+//! binary on a data file and the `Job` runner directly on a request built
+//! here from the same file (the configuration written out, not read
+//! through the CLI's option code), and the two model files must be the
+//! same bytes.
+
+use crate::common::flexarm;
+use flexarm::engine::data::{DataSet, ImportOptions};
+use flexarm::engine::ga::{ArxGaConfig, GaConfig};
+use flexarm::engine::ident::{Method, MlpConfig, ModelMeta, RbfConfig};
+use flexarm::engine::jobs::{Job, JobEvent, JobKind, JobRequest};
+use flexarm::engine::model::Lags;
+use std::path::{Path, PathBuf};
+
+/// A short default simulation (1 s) written by `flexarm simulate`.
+fn data_file(dir: &Path) -> PathBuf {
+    let path = dir.join("short.csv");
+    let (ok, _, err) = flexarm(&[
+        "simulate",
+        "--duration",
+        "1",
+        "--out",
+        path.to_str().expect("utf-8 path"),
+    ]);
+    assert!(ok, "simulate failed: {err}");
+    path
+}
+
+/// The data set as `flexarm identify --data` names it.
+fn read(path: &Path) -> DataSet {
+    let text = std::fs::read_to_string(path).expect("readable data");
+    let mut data = DataSet::from_csv(&text, &ImportOptions::default()).expect("valid data");
+    data.source = format!("{} ({})", path.display(), data.source);
+    data.name = path
+        .file_name()
+        .expect("a file name")
+        .to_string_lossy()
+        .into_owned();
+    data
+}
+
+/// The model file of `kind` from the job runner, on torque → end
+/// acceleration with the default split (half).
+fn job_file(data: &DataSet, kind: JobKind) -> String {
+    let u = data.column("torque").expect("torque").to_vec();
+    let y = data
+        .column("end_acceleration")
+        .expect("end acceleration")
+        .to_vec();
+    let split = (0.5 * u.len() as f64).round() as usize;
+    let meta = ModelMeta::identified(kind.method(), data, "torque", "end_acceleration", split);
+    let request = JobRequest {
+        kind,
+        u,
+        y,
+        estimation: (0, split),
+        meta,
+    };
+    match Job::new(request).expect("the job starts").run() {
+        JobEvent::Finished { model_json, .. } => model_json,
+        other => panic!("the job did not finish: {other:?}"),
+    }
+}
+
+/// The model file `flexarm identify` writes for `args`.
+fn cli_file(dir: &Path, data: &Path, name: &str, args: &[&str]) -> String {
+    let out = dir.join(format!("{name}.model.json"));
+    let report = dir.join(format!("{name}.report.json"));
+    let mut all = vec![
+        "identify",
+        "--data",
+        data.to_str().expect("utf-8 path"),
+        "--output",
+        "end_acceleration",
+        "--model-out",
+        out.to_str().expect("utf-8 path"),
+        "--report",
+        report.to_str().expect("utf-8 path"),
+    ];
+    all.extend_from_slice(args);
+    let (ok, _, err) = flexarm(&all);
+    assert!(ok, "identify {args:?} failed: {err}");
+    let text = std::fs::read_to_string(&out).expect("the model file");
+    // The CLI ends its files with a newline.
+    text.strip_suffix('\n')
+        .expect("a final newline")
+        .to_string()
+}
+
+fn small_ga(order: usize) -> ArxGaConfig {
+    ArxGaConfig {
+        ga: GaConfig {
+            population: 20,
+            generations: 15,
+            ..GaConfig::default()
+        },
+        order,
+        ..ArxGaConfig::default()
+    }
+}
+
+#[test]
+fn the_cli_writes_the_model_file_of_the_job_runner_for_every_method() {
+    let dir = std::env::temp_dir().join(format!("flexarm-jobs-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("a temporary folder");
+    let path = data_file(&dir);
+    let data = read(&path);
+    let lags = Lags::new(3, 3, 1);
+    let mlp = MlpConfig {
+        lags,
+        starts: 2,
+        epochs: 15,
+        free_run_epochs: 4,
+        ..MlpConfig::default()
+    };
+    let rbf = RbfConfig {
+        lags,
+        ..RbfConfig::default()
+    };
+    let cases: Vec<(&str, Vec<&str>, JobKind)> = vec![
+        (
+            "ls",
+            vec!["--method", "ls", "--ny", "3", "--nu", "3"],
+            JobKind::Ls(lags),
+        ),
+        (
+            "mlp",
+            vec![
+                "--method",
+                "mlp",
+                "--ny",
+                "3",
+                "--nu",
+                "3",
+                "--starts",
+                "2",
+                "--epochs",
+                "15",
+                "--free-run-epochs",
+                "4",
+            ],
+            JobKind::Mlp(mlp),
+        ),
+        (
+            "rbf",
+            vec!["--method", "rbf", "--ny", "3", "--nu", "3"],
+            JobKind::Rbf(rbf),
+        ),
+        (
+            "ga",
+            vec![
+                "--method",
+                "ga",
+                "--order",
+                "3",
+                "--population",
+                "20",
+                "--generations",
+                "15",
+            ],
+            JobKind::Ga(small_ga(3)),
+        ),
+        (
+            "ga-orders",
+            vec![
+                "--method",
+                "ga",
+                "--order",
+                "3",
+                "--lowest-order",
+                "2",
+                "--population",
+                "20",
+                "--generations",
+                "15",
+            ],
+            JobKind::GaOrders {
+                cfg: small_ga(3),
+                lowest: 2,
+            },
+        ),
+    ];
+    let mut methods = Vec::new();
+    for (name, args, kind) in cases {
+        methods.push(kind.method());
+        let cli = cli_file(&dir, &path, name, &args);
+        let job = job_file(&data, kind);
+        assert!(
+            cli == job,
+            "{name}: the CLI's model file differs from the job's:\n{cli}\n---\n{job}"
+        );
+    }
+    for m in [Method::Ls, Method::Mlp, Method::Rbf, Method::Ga] {
+        assert!(methods.contains(&m), "{m} is compared");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_lowest_order_above_the_order_is_refused_naming_the_option() {
+    let (ok, _, err) = flexarm(&[
+        "identify",
+        "--data",
+        "no-such-file.csv",
+        "--output",
+        "end_acceleration",
+        "--method",
+        "ga",
+        "--order",
+        "3",
+        "--lowest-order",
+        "abc",
+    ]);
+    assert!(!ok);
+    assert!(err.contains("--lowest-order"), "{err}");
+}
