@@ -101,6 +101,22 @@ fn small_ga(order: usize) -> ArxGaConfig {
     }
 }
 
+/// The options of [`small_ga`] of order 3, then `extra`.
+fn ga_args<'a>(extra: &[&'a str]) -> Vec<&'a str> {
+    let mut args = vec![
+        "--method",
+        "ga",
+        "--order",
+        "3",
+        "--population",
+        "20",
+        "--generations",
+        "15",
+    ];
+    args.extend_from_slice(extra);
+    args
+}
+
 #[test]
 fn the_cli_writes_the_model_file_of_the_job_runner_for_every_method() {
     let dir = std::env::temp_dir().join(format!("flexarm-jobs-{}", std::process::id()));
@@ -148,34 +164,10 @@ fn the_cli_writes_the_model_file_of_the_job_runner_for_every_method() {
             vec!["--method", "rbf", "--ny", "3", "--nu", "3"],
             JobKind::Rbf(rbf),
         ),
-        (
-            "ga",
-            vec![
-                "--method",
-                "ga",
-                "--order",
-                "3",
-                "--population",
-                "20",
-                "--generations",
-                "15",
-            ],
-            JobKind::Ga(small_ga(3)),
-        ),
+        ("ga", ga_args(&[]), JobKind::Ga(small_ga(3))),
         (
             "ga-orders",
-            vec![
-                "--method",
-                "ga",
-                "--order",
-                "3",
-                "--lowest-order",
-                "2",
-                "--population",
-                "20",
-                "--generations",
-                "15",
-            ],
+            ga_args(&["--lowest-order", "2"]),
             JobKind::GaOrders {
                 cfg: small_ga(3),
                 lowest: 2,

@@ -1,6 +1,8 @@
 //! Signals: hub-torque excitations ([`excitation`]), causal anti-alias
 //! resampling of FD output to the identification sample period
-//! ([`resample`]), spectra and statistics.
+//! ([`resample`]), spectra ([`spectrum`]: Welch PSD, periodogram; [`peaks`]:
+//! their strongest peaks and the analytic mode a peak shows; [`frf`]: the
+//! nonparametric frequency response and coherence) and statistics.
 
 pub mod excitation;
 pub mod resample;
@@ -8,5 +10,6 @@ pub mod resample;
 pub use excitation::{Excitation, ExcitationKind};
 pub use resample::{AntiAlias, resample};
 pub mod frf;
+pub mod peaks;
 pub mod spectrum;
 pub mod stats;

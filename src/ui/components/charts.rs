@@ -8,7 +8,8 @@ use std::cell::RefCell;
 use std::rc::Rc;
 
 use crate::engine::data::{DataSet, signal_label, signal_unit};
-use crate::engine::signal::spectrum::{Peak, Scale, SpectrumAnalyzer, WelchConfig, power_db};
+use crate::engine::signal::peaks::Peak;
+use crate::engine::signal::spectrum::{Scale, SpectrumAnalyzer, WelchConfig, power_db};
 use crate::engine::signal::stats::minmax_decimate;
 use crate::ui::memo_cache::{Cache, record_key};
 use crate::ui::plot::{Line, LinePlot, PALETTE};

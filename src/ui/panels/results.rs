@@ -8,7 +8,8 @@ use leptos::prelude::*;
 
 use crate::engine::data::{DataSet, ImportOptions, signal_label};
 use crate::engine::ident::settings::{DATA_FIELDS, field};
-use crate::engine::signal::spectrum::{MODE_MATCH_REL, Scale, matching_mode, power_db};
+use crate::engine::signal::peaks::{MODE_MATCH_REL, matching_mode};
+use crate::engine::signal::spectrum::{Scale, power_db};
 use crate::engine::signal::stats::stats;
 use crate::engine::sim::simulate::Simulation;
 use crate::ui::browser;

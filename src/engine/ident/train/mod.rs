@@ -51,6 +51,7 @@
 //! `max_fail` validation failures (one-step phase only).
 
 pub mod config;
+mod epochs;
 pub mod fit;
 mod gram;
 pub mod init;

@@ -5,7 +5,7 @@
 
 use std::ops::Range;
 
-use nalgebra::{Cholesky, DMatrix, DVector};
+use nalgebra::{DMatrix, DVector};
 
 use crate::engine::ident::arx::ArxModel;
 use crate::engine::ident::input::IdentError;
@@ -67,55 +67,55 @@ impl StartSpec {
 /// An MLP being trained. Owns the normalised regressors and the network.
 #[derive(Debug)]
 pub struct MlpTrainer {
-    cfg: MlpConfig,
-    net: Net,
-    buf: NetBuffers,
-    reg: Regressors,
-    n_train: usize,
-    params: Vec<f64>,
-    trial: Vec<f64>,
-    best: Vec<f64>,
-    best_score: f64,
+    pub(super) cfg: MlpConfig,
+    pub(super) net: Net,
+    pub(super) buf: NetBuffers,
+    pub(super) reg: Regressors,
+    pub(super) n_train: usize,
+    pub(super) params: Vec<f64>,
+    pub(super) trial: Vec<f64>,
+    pub(super) best: Vec<f64>,
+    pub(super) best_score: f64,
     /// Epoch of the kept weights (0: the initial ones).
-    best_epoch: usize,
-    free_run_sse: f64,
+    pub(super) best_epoch: usize,
+    pub(super) free_run_sse: f64,
     /// Free-run predictions of every estimation row (normalised), reused.
-    free_run: Vec<f64>,
+    pub(super) free_run: Vec<f64>,
     /// One regressor row, reused by the free run.
-    x_row: Vec<f64>,
-    fails: usize,
-    row: Vec<f64>,
+    pub(super) x_row: Vec<f64>,
+    pub(super) fails: usize,
+    pub(super) row: Vec<f64>,
     /// Parameters kept at their start (empty: none).
-    frozen: Vec<bool>,
+    pub(super) frozen: Vec<bool>,
     /// `∂ŷ/∂x` of one row (free-run phase).
-    dx: Vec<f64>,
+    pub(super) dx: Vec<f64>,
     /// Free-run phase: the last `ny` total derivatives `dŷ/dp`, a ring.
-    sens: Vec<f64>,
+    pub(super) sens: Vec<f64>,
     /// LM: `1/√diag(JᵀJ)` of the epoch.
-    scale: Vec<f64>,
+    pub(super) scale: Vec<f64>,
     /// The upper triangle of JᵀJ (p × p; LM only).
-    gram: Gram,
+    pub(super) gram: Gram,
     /// Jᵀr.
-    grad: Vec<f64>,
+    pub(super) grad: Vec<f64>,
     /// The damped system, reused (its storage comes back from `unpack`).
-    a: DMatrix<f64>,
-    rhs: DVector<f64>,
-    mu: f64,
-    epoch: usize,
+    pub(super) a: DMatrix<f64>,
+    pub(super) rhs: DVector<f64>,
+    pub(super) mu: f64,
+    pub(super) epoch: usize,
     /// The epoch at which the current phase ends.
-    epoch_limit: usize,
+    pub(super) epoch_limit: usize,
     /// Epochs of the one-step phase (the free-run phase follows them).
-    one_step_epochs: usize,
-    phase: Training,
-    selection: Selection,
-    start: usize,
-    sse: f64,
-    val_sse: f64,
-    history: Vec<f64>,
-    stopped: Option<StopReason>,
+    pub(super) one_step_epochs: usize,
+    pub(super) phase: Training,
+    pub(super) selection: Selection,
+    pub(super) start: usize,
+    pub(super) sse: f64,
+    pub(super) val_sse: f64,
+    pub(super) history: Vec<f64>,
+    pub(super) stopped: Option<StopReason>,
     // Optimiser state of RPROP (step sizes, previous gradient) and Adam (moments).
-    s1: Vec<f64>,
-    s2: Vec<f64>,
+    pub(super) s1: Vec<f64>,
+    pub(super) s2: Vec<f64>,
 }
 
 /// SSE of `rows` for the parameters `p`.
@@ -378,7 +378,7 @@ impl MlpTrainer {
     }
 
     /// The training criterion of the current phase for the parameters `p`.
-    fn train_sse(&mut self, trial: bool) -> f64 {
+    pub(super) fn train_sse(&mut self, trial: bool) -> f64 {
         let p = if trial { &self.trial } else { &self.params };
         match self.phase {
             Training::OneStep => sse_of(&self.net, &self.reg, 0..self.n_train, p, &mut self.buf),
@@ -401,185 +401,6 @@ impl MlpTrainer {
 
     fn train_sse_of_params(&mut self) -> f64 {
         self.train_sse(false)
-    }
-
-    /// Adds the current `row` (a Jacobian row) with residual `e` to `grad`
-    /// and, if `with_jtj`, to `JᵀJ` ([`Gram`]).
-    fn add_row(&mut self, e: f64, with_jtj: bool) {
-        for (g, j) in self.grad.iter_mut().zip(&self.row) {
-            *g += j * e;
-        }
-        if with_jtj {
-            self.gram.add(&self.row);
-        }
-    }
-
-    /// One pass over the training rows: SSE, `Jᵀr` into `grad`, and (if
-    /// `with_jtj`) the upper triangle of `JᵀJ`. Allocation-free.
-    ///
-    /// Free-run phase: the regressor's output lags are the run's own past
-    /// predictions, so the total derivative chains through them
-    /// (real-time recurrent learning, exact for the whole run):
-    ///
-    /// ```text
-    /// dŷ_k/dp = ∂f/∂p |_k + Σ_{j < min(ny, k)} ∂f/∂x_j |_k · dŷ_{k−1−j}/dp
-    /// ```
-    fn accumulate(&mut self, with_jtj: bool) -> f64 {
-        let np = self.net.n_params();
-        let ny = self.cfg.lags.ny;
-        self.grad.fill(0.0);
-        if with_jtj {
-            self.gram.clear();
-        }
-        let free = self.phase == Training::FreeRun;
-        let mut sse = 0.0;
-        for r in 0..self.n_train {
-            self.x_row.copy_from_slice(self.reg.row(r));
-            let fed = if free { ny.min(r) } else { 0 };
-            for j in 0..fed {
-                self.x_row[j] = self.free_run[r - 1 - j];
-            }
-            let yhat =
-                self.net
-                    .jacobian_row(&self.params, &self.x_row, &mut self.buf, &mut self.row);
-            for (d, &f) in self.row.iter_mut().zip(&self.frozen) {
-                if f {
-                    *d = 0.0;
-                }
-            }
-            if free && ny > 0 {
-                self.net
-                    .input_gradient(&self.params, &self.buf, &mut self.dx);
-                for j in 0..fed {
-                    let g = self.dx[j];
-                    let slot = (r - 1 - j) % ny;
-                    for (d, s) in self
-                        .row
-                        .iter_mut()
-                        .zip(&self.sens[slot * np..(slot + 1) * np])
-                    {
-                        *d += g * s;
-                    }
-                }
-                let slot = r % ny;
-                self.sens[slot * np..(slot + 1) * np].copy_from_slice(&self.row);
-                self.free_run[r] = yhat;
-            }
-            let e = yhat - self.reg.target[r];
-            sse += e * e;
-            self.add_row(e, with_jtj);
-        }
-        if with_jtj {
-            self.gram.finish();
-        }
-        if sse.is_finite() { sse } else { f64::INFINITY }
-    }
-
-    /// LM with Marquardt's scaling: tries `(JᵀJ + μ·diag(JᵀJ)) Δp = −Jᵀr`
-    /// with growing μ until the SSE falls. Scaling the damping by the
-    /// curvature of each parameter makes the step invariant to the scale of
-    /// its Jacobian column (a floor of 1e-12 of the largest diagonal keeps
-    /// the system definite for parameters the data do not reach yet).
-    /// Returns the stop reason if μ ran past `mu_max`.
-    fn lm_epoch(&mut self) -> Option<StopReason> {
-        let np = self.net.n_params();
-        let d_max = (0..np).map(|i| self.gram.at(i, i)).fold(0.0, f64::max);
-        let floor = (1e-12 * d_max).max(1e-300);
-        // Solved in the scaled variables z = D^½ Δp (D = diag(JᵀJ), floored):
-        // (D^-½ JᵀJ D^-½ + μI) z = −D^-½ Jᵀr, the same step with a unit
-        // diagonal, so Cholesky sees no spread of column scales.
-        for i in 0..np {
-            self.scale[i] = 1.0 / self.gram.at(i, i).max(floor).sqrt();
-        }
-        loop {
-            // Column-major; Cholesky reads the lower triangle only.
-            let a = self.a.as_mut_slice();
-            for i in 0..np {
-                let si = self.scale[i];
-                for j in i..np {
-                    a[i * np + j] = self.gram.at(i, j) * si * self.scale[j];
-                }
-                a[i * np + i] += self.mu;
-                self.rhs[i] = -self.grad[i] * si;
-            }
-            let m = std::mem::replace(&mut self.a, DMatrix::zeros(0, 0));
-            let solved = match Cholesky::new(m) {
-                Some(ch) => {
-                    ch.solve_mut(&mut self.rhs);
-                    self.a = ch.unpack();
-                    true
-                }
-                None => {
-                    // Rare (μ tiny against a rank-deficient JᵀJ): rebuild the buffer.
-                    self.a = DMatrix::zeros(np, np);
-                    false
-                }
-            };
-            if solved {
-                for (((t, p), d), s) in self
-                    .trial
-                    .iter_mut()
-                    .zip(&self.params)
-                    .zip(self.rhs.iter())
-                    .zip(&self.scale)
-                {
-                    *t = p + d * s;
-                }
-                let trial_sse = self.train_sse(true);
-                if trial_sse < self.sse {
-                    std::mem::swap(&mut self.params, &mut self.trial);
-                    self.sse = trial_sse;
-                    self.mu = (self.mu * self.cfg.mu_dec).max(1e-20);
-                    return None;
-                }
-            }
-            self.mu *= self.cfg.mu_inc;
-            if self.mu > self.cfg.mu_max {
-                return Some(StopReason::MuMax);
-            }
-        }
-    }
-    /// iRprop−: sign-based per-weight steps; a sign change shrinks the step
-    /// and skips that weight's update for this epoch.
-    fn rprop_epoch(&mut self) {
-        const INC: f64 = 1.2;
-        const DEC: f64 = 0.5;
-        const D_MAX: f64 = 50.0;
-        const D_MIN: f64 = 1e-9;
-        for k in 0..self.params.len() {
-            let g = self.grad[k];
-            let prod = g * self.s2[k];
-            let mut gk = g;
-            if prod > 0.0 {
-                self.s1[k] = (self.s1[k] * INC).min(D_MAX);
-            } else if prod < 0.0 {
-                self.s1[k] = (self.s1[k] * DEC).max(D_MIN);
-                gk = 0.0;
-            }
-            if gk != 0.0 {
-                self.params[k] -= gk.signum() * self.s1[k];
-            }
-            self.s2[k] = gk;
-        }
-    }
-
-    /// Adam, full batch, bias-corrected moments (β₁ = 0.9, β₂ = 0.999).
-    fn adam_epoch(&mut self) {
-        const B1: f64 = 0.9;
-        const B2: f64 = 0.999;
-        const EPS: f64 = 1e-8;
-        let t = (self.epoch - self.one_step_epochs) as i32;
-        let c1 = 1.0 - B1.powi(t);
-        let c2 = 1.0 - B2.powi(t);
-        let lr = self.cfg.learning_rate;
-        for k in 0..self.params.len() {
-            let g = 2.0 * self.grad[k];
-            self.s1[k] = B1 * self.s1[k] + (1.0 - B1) * g;
-            self.s2[k] = B2 * self.s2[k] + (1.0 - B2) * g * g;
-            let mh = self.s1[k] / c1;
-            let vh = self.s2[k] / c2;
-            self.params[k] -= lr * mh / (vh.sqrt() + EPS);
-        }
     }
 
     /// Runs ONE epoch and reports it. After a stop, further calls do no work
