@@ -52,8 +52,11 @@ pub fn Chart(
     // in that piece too. `data-drawn` counts the draws (tests wait for the
     // first).
     let drawn = RwSignal::new(0u32);
+    // The last draw's time (plot built and drawn), for tests/bench/page.mjs.
+    let draw_ms = RwSignal::new(0.0_f64);
     scheduler::deferred(label, move || {
         let Some(el) = canvas.get() else { return };
+        let started = browser::now_ms();
         let mut p = plot.get().unwrap_or_default();
         let extent = data_extent(&p);
         // New data (another signal, another run) resets the zoom: before
@@ -73,6 +76,7 @@ pub fn Chart(
         if let Err(e) = p.draw(&el) {
             web_sys::console::warn_1(&e.into());
         }
+        draw_ms.set(browser::now_ms() - started);
         drawn.update(|n| *n += 1);
     });
     Effect::new(move |_| match range.get() {
@@ -133,6 +137,7 @@ pub fn Chart(
         <div class="plot-box">
             <canvas class="plot" class:pickable=on_pick.is_some() role="img" aria-label=label node_ref=canvas width=width height=height
                 data-drawn=move || drawn.get().to_string()
+                data-draw-ms=move || format!("{:.1}", draw_ms.get())
                 on:pointerdown=on_down on:pointerup=on_up></canvas>
             <div class="plot-tools">
                 {zoom.then(|| view! {

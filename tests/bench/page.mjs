@@ -5,7 +5,8 @@
 // visit to the simulated result (a fresh context: no service worker, no
 // cache, no storage), Simulate, every Results signal, the default NN
 // training, the default GA run, a 6-value sweep, live mode and the
-// Validation section with three models. Per step it prints the longest
+// Validation section with three models (and each Results chart's last draw
+// time, `data-draw-ms`). Per step it prints the longest
 // main-thread task (PerformanceObserver `longtask`, which reports tasks of
 // 50 ms and more, plus the longest gap between animation frames, which
 // bounds every task) and the step's time, with the load average before and
@@ -142,6 +143,10 @@ async function run(browser, rate) {
     }
   }, rows);
   notes.results_slices = (await slices(page)) - s0;
+  // Each chart's last draw (data-draw-ms: the plot built and drawn), with
+  // the last signal's 5 s of data at n = 20; the 3D surface among them.
+  notes.results_draw_ms = await page.locator("canvas[data-draw-ms]").evaluateAll((cs) =>
+    Object.fromEntries(cs.map((c) => [c.getAttribute("aria-label"), Number(c.dataset.drawMs)])));
 
   await page.getByRole("tab", { name: "NN model" }).click();
   await page.getByRole("button", { name: "Generate data set" }).click();

@@ -279,7 +279,8 @@ fn Motion3d() -> impl IntoView {
         draw_ms.set(Some(browser::now_ms() - started));
     });
     view! {
-        <canvas class="plot" role="img" aria-label="3D motion" node_ref=canvas width="900" height="520"></canvas>
+        <canvas class="plot" role="img" aria-label="3D motion" node_ref=canvas width="900" height="520"
+            data-draw-ms=move || format!("{:.1}", draw_ms.get().unwrap_or(0.0))></canvas>
         <div class="plot-tools">
             <label>"Azimuth (°) " <input type="number" min="-180" max="180" step="5" class="w4" prop:value=move || azimuth.get().to_string()
                 on:change=move |ev| { if let Ok(v) = event_target_value(&ev).parse::<f64>() { azimuth.set(v.clamp(-180.0, 180.0)) } }/></label>
