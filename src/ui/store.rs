@@ -134,7 +134,12 @@ pub fn write(state: AppState) {
         doc.stamp = Some(next);
         match browser::save(state::STORAGE_KEY, &doc.to_json()) {
             Ok(()) => BASE.with(|b| b.set(revision)),
-            Err(e) => refused = Some(format!("The session was not kept: {e}.")),
+            Err(e) => {
+                refused = Some(match refused {
+                    Some(data) => format!("{data} The rest was not kept either: {e}."),
+                    None => format!("The session was not kept: {e}."),
+                })
+            }
         }
     }
     SEEN.with(|s| *s.borrow_mut() = merged.iter().map(|t| model_id(t)).collect());

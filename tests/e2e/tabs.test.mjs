@@ -87,3 +87,38 @@ test("two tabs each change the form and train a model; a third has both and says
   assert.deepEqual(errors, []);
   await context.close();
 });
+
+test("storage full: the notice says what was not kept and offers Export session beside it", async () => {
+  const b = await getBrowser();
+  const context = await b.newContext({ acceptDownloads: true, viewport: { width: 1280, height: 900 } });
+  const errors = [];
+  const page = await open(context, errors);
+  await page.getByRole("status").filter({ hasText: "Simulated" }).waitFor({ timeout: 30000 });
+  await page.waitForFunction(() => localStorage.getItem("flexarm.session") !== null);
+  // Fill the origin's storage, then free 64 KB: room for the session
+  // (form, settings), not for a data set of hundreds of KB.
+  await page.evaluate(() => {
+    let i = 0;
+    for (let size = 1 << 20; size >= 1 << 16; size >>= 1) {
+      const chunk = "x".repeat(size);
+      for (;;) {
+        try { localStorage.setItem(`filler-${i++}`, chunk); } catch { break; }
+      }
+    }
+    localStorage.removeItem(`filler-${i - 2}`);
+  });
+  await generateData(page, "NN model");
+  const notice = page.getByRole("alert").filter({ hasText: "not kept" });
+  await notice.waitFor({ timeout: 30000 });
+  const text = await notice.textContent();
+  // It names the part not kept, and what was.
+  assert.match(text, /The data set '.*' was not kept \(browser storage is full/, text);
+  assert.match(text, /the form, settings and models were/, text);
+  const [download] = await Promise.all([
+    page.waitForEvent("download"),
+    notice.getByRole("button", { name: "Export session" }).click(),
+  ]);
+  assert.equal(download.suggestedFilename(), "flexarm-session.json");
+  assert.deepEqual(errors, []);
+  await context.close();
+});
