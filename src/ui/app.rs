@@ -11,6 +11,7 @@ use wasm_bindgen::prelude::*;
 
 use crate::engine::signal::ExcitationKind;
 use crate::page::session::Session;
+use crate::page::simulation;
 
 use super::browser;
 use super::components::file_import::{FileImport, Imported};
@@ -255,7 +256,8 @@ fn SessionTools() -> impl IntoView {
     let state = expect_context::<AppState>();
     let export = move |_| export_session(state);
     let on_import = Callback::new(move |(_, text): Imported| {
-        match text.and_then(|t| Session::from_json(&t, state::is_field).map_err(|e| e.to_string()))
+        match text
+            .and_then(|t| Session::from_json(&t, simulation::is_field).map_err(|e| e.to_string()))
         {
             Ok(session) => {
                 apply_session(state, session);
@@ -296,7 +298,7 @@ fn export_session(state: AppState) {
 
 /// Replaces the state with a session's (already validated) contents.
 pub fn apply_session(state: AppState, session: Session) {
-    let mut texts = state::default_texts();
+    let mut texts = simulation::default_texts();
     texts.extend(session.fields);
     state.texts.set(texts);
     state.excitation.set(
@@ -332,7 +334,7 @@ fn restore(state: AppState) -> bool {
     let Some(json) = browser::load(state::STORAGE_KEY) else {
         return false;
     };
-    match Session::from_json(&json, state::is_field) {
+    match Session::from_json(&json, simulation::is_field) {
         Ok(mut session) => {
             if session.data.is_none() {
                 session.data = saved_data(state);

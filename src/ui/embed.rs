@@ -22,8 +22,9 @@ use wasm_bindgen::prelude::*;
 use crate::engine::control::Figures;
 use crate::engine::signal::ExcitationKind;
 use crate::page::frame::Frame;
+use crate::page::simulation;
 use crate::ui::components::charts::psd;
-use crate::ui::state::{self, AppState, Tab};
+use crate::ui::state::{AppState, Tab};
 
 /// The contract's version, in every object message.
 pub const VERSION: u32 = 1;
@@ -53,7 +54,7 @@ impl FrameView {
 
 /// Whether `key` can be locked: a Simulation form field or the excitation.
 pub fn lockable(key: &str) -> bool {
-    key == "excitation" || state::is_field(key)
+    key == simulation::EXCITATION || simulation::is_field(key)
 }
 
 /// Applies the frame keys: the sections and the open tab among them, the
@@ -95,7 +96,7 @@ fn hold_locks(state: AppState, lock: &[String], given: &[(String, String)]) {
     if lock.is_empty() {
         return;
     }
-    let defaults = state::default_texts();
+    let defaults = simulation::default_texts();
     let in_link = |k: &str| given.iter().any(|(g, _)| g == k);
     let mut texts = Vec::new();
     let mut kind = None;

@@ -11,6 +11,7 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use super::canvas_backend::PageCanvas;
 use crate::engine::signal::stats::decimate_polyline;
+use crate::page::view::ColourMap;
 use web_sys::HtmlCanvasElement;
 
 /// Okabe–Ito colours, in the order lines are given them.
@@ -324,17 +325,6 @@ impl LinePlot {
         }
         root.present().map_err(err)?;
         Ok(())
-    }
-}
-
-crate::engine::core::choice::choice! {
-    /// Colour maps for the 3D surface.
-    #[derive(Default)]
-    pub enum ColourMap: "colour map" {
-        #[default]
-        Viridis = "Viridis" => "Viridis",
-        Cividis = "Cividis" => "Cividis",
-        Grey = "Grey" => "Grey",
     }
 }
 

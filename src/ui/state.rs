@@ -9,11 +9,12 @@ use leptos::prelude::*;
 
 use crate::engine::data::DataSet;
 use crate::engine::signal::ExcitationKind;
-use crate::engine::sim::params::{self, FieldError, Setup};
+use crate::engine::sim::params::{FieldError, Setup};
 use crate::engine::sim::simulate::Simulation;
 use crate::engine::validation::Evaluation;
 use crate::page::query;
 use crate::page::session::{ModelText, Session};
+use crate::page::simulation::default_texts;
 
 use super::browser;
 
@@ -271,62 +272,44 @@ impl AppState {
         self.excitation.set(ExcitationKind::default());
     }
 
-    /// Sets fields from `?key=value` pairs (CLI option names: those of
-    /// `flexarm simulate`; the sections' settings by `page::query`:
-    /// `flexarm control`'s for the Control section, `flexarm identify`'s
-    /// after `nn-` / `ga-` for the NN and GA sections); returns the keys
-    /// that are not parameters and the refused choices, for the caller to
-    /// report.
+    /// Sets the form, the excitation, the tab and the kept settings from
+    /// a link's `?key=value` pairs (read by `page::query`: the form's
+    /// fields by `flexarm simulate`'s names, the sections' settings by
+    /// their rows' link names); returns the refused values and the keys
+    /// that are not parameters, for the caller to report.
     pub fn apply_query(&self, pairs: &[(String, String)]) -> Vec<String> {
-        let mut unknown = Vec::new();
-        let mut sections = Vec::new();
-        for (k, v) in pairs {
-            if k == "embed" {
-                self.embed.set(v != "0");
-            } else if k == "excitation" {
-                // The choice's own refusal, as the other sections' choices
-                // and `--excitation` word it.
-                match v.parse::<ExcitationKind>() {
-                    Ok(kind) => self.excitation.set(kind),
-                    Err(e) => unknown.push(e.to_string()),
-                }
-            } else if k == "tab" {
-                if let Some(tab) = Tab::ALL.iter().find(|t| t.id() == v) {
-                    self.tab.set(*tab);
-                }
-            } else if params::field(k).is_some() {
-                // Raw text as given: the form shows any error beside the field.
-                self.set_text(k, query::cut(v));
-            } else {
-                sections.push((k.clone(), v.clone()));
-            }
-        }
+        let mut refused = Vec::new();
+        let mut texts = self.texts.get_untracked();
         let mut settings = self.settings.get_untracked();
-        let rest = query::apply(&mut settings, &sections, &mut unknown);
-        if rest.len() < sections.len() {
+        let link = query::read(pairs, &mut texts, &mut settings, &mut refused);
+        if let Some(embed) = link.embed {
+            self.embed.set(embed);
+        }
+        if let Some(kind) = link.excitation {
+            self.excitation.set(kind);
+        }
+        if let Some(tab) = link
+            .tab
+            .and_then(|v| Tab::ALL.into_iter().find(|t| t.id() == v))
+        {
+            self.tab.set(tab);
+        }
+        if self.texts.with_untracked(|t| *t != texts) {
+            self.texts.set(texts);
+        }
+        if self.settings.with_untracked(|m| *m != settings) {
             self.settings.set(settings);
         }
-        for (k, _) in rest {
-            unknown.push(format!("'{k}' is not a parameter"));
-        }
-        unknown
+        refused
     }
 
-    /// The current settings as a shareable query (only fields that differ from the preset).
+    /// The current settings as a shareable query (only what differs from
+    /// the preset and the sections' defaults).
     pub fn share_query(&self) -> Vec<(String, String)> {
-        let defaults = default_texts();
-        let mut out: Vec<(String, String)> = self.texts.with(|t| {
-            t.iter()
-                .filter(|(k, v)| defaults.get(*k) != Some(*v))
-                .map(|(k, v)| (k.clone(), v.clone()))
-                .collect()
-        });
-        let kind = self.excitation.get();
-        if kind != ExcitationKind::default() {
-            out.push(("excitation".into(), kind.key().into()));
-        }
-        self.settings.with(|m| out.extend(query::share(m)));
-        out
+        self.texts.with(|t| {
+            self.settings
+                .with(|m| query::write(t, self.excitation.get(), m))
+        })
     }
 
     /// The whole state as a session document.
@@ -388,27 +371,4 @@ impl Default for AppState {
     fn default() -> Self {
         Self::new()
     }
-}
-
-/// The preset's raw text for every field.
-pub fn default_texts() -> BTreeMap<String, String> {
-    // Inserted one by one: `collect` into a map compiles a sort of its own.
-    let mut texts = BTreeMap::new();
-    for f in params::FIELDS {
-        texts.insert(f.key.to_string(), format_default(f.default, f.integer));
-    }
-    texts
-}
-
-fn format_default(v: f64, integer: bool) -> String {
-    if integer {
-        format!("{}", v as i64)
-    } else {
-        format!("{v}")
-    }
-}
-
-/// Known form keys (for session files).
-pub fn is_field(key: &str) -> bool {
-    params::field(key).is_some()
 }

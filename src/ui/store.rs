@@ -41,7 +41,11 @@ pub fn tab_id() -> String {
 
 /// The stored session, if there is one this build reads.
 fn stored() -> Option<Session> {
-    Session::from_json(&browser::load(state::STORAGE_KEY)?, state::is_field).ok()
+    Session::from_json(
+        &browser::load(state::STORAGE_KEY)?,
+        crate::page::simulation::is_field,
+    )
+    .ok()
 }
 
 fn texts(models: &[ModelText]) -> Vec<String> {

@@ -18,7 +18,8 @@ use wasm_bindgen::prelude::*;
 use web_sys::{MessageEvent, Worker, WorkerOptions, WorkerType};
 
 use crate::engine::jobs::JobEvent;
-use crate::engine::sweep::{MAX_WORKERS, SweepPlan, SweepPoint, SweepTask};
+use crate::engine::sweep::{SweepPlan, SweepPoint, SweepTask};
+use crate::page::sweep::MAX_WORKERS;
 
 /// A sweep in progress (or the last one's outcome), kept in the state so it
 /// survives switching sections.

@@ -99,20 +99,6 @@ pub const DATA_FIELDS: &[Setting] = &[
     ),
 ];
 
-/// The length of the page's "Generate data set" run (NN and GA sections),
-/// named after `flexarm simulate --duration`; not a `flexarm identify`
-/// option (identify reads a file).
-pub const DATA_DURATION: Setting = row(
-    "duration",
-    "Data duration",
-    "s",
-    0.5,
-    120.0,
-    false,
-    15.0,
-    "length of the composite-PRBS run that generates a data set",
-);
-
 /// The recommended lags ny = nu of each simulated output at the default 5 ms
 /// sample period: adequate to the modes in band (two poles per in-band
 /// mode, two for the rigid body, some for the anti-alias filter; least

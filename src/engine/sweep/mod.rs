@@ -63,28 +63,6 @@ pub const SWEEP_FIELDS: &[Setting] = &[
     ),
 ];
 
-/// The page's first sweep: the parameter's key and the range's text.
-pub const DEFAULT_PARAM: &str = "payload";
-pub const DEFAULT_FROM: &str = "0";
-pub const DEFAULT_TO: &str = "0.1";
-
-/// Most job workers the page splits a sweep over, whatever the browser
-/// reports (`flexarm sweep` runs a thread per core).
-pub const MAX_WORKERS: usize = 8;
-
-/// The page's "Workers" field: empty (no default here, NaN) = one per
-/// logical core, at most [`MAX_WORKERS`]. Not a `flexarm sweep` option.
-pub const WORKERS: Setting = row(
-    "workers",
-    "Workers",
-    "",
-    1.0,
-    MAX_WORKERS as f64,
-    true,
-    f64::NAN,
-    "job workers of a sweep; empty = one per core",
-);
-
 /// The row `key` of [`SWEEP_FIELDS`].
 pub fn sweep_field(key: &str) -> &'static Setting {
     field(SWEEP_FIELDS, key)

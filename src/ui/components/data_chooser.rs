@@ -9,12 +9,11 @@ use leptos::prelude::*;
 
 use crate::engine::data::signal_label;
 use crate::engine::ident::input::split_index;
-use crate::engine::ident::settings::{DATA_DURATION, DATA_FIELDS, field};
 use crate::engine::signal::ExcitationKind;
 use crate::engine::sim::simulate::Simulation;
-use crate::page::query::{DEFAULT_INPUT, DEFAULT_OUTPUT};
+use crate::page::data::DataRows;
 use crate::ui::components::charts::period_text;
-use crate::ui::components::fields::{NumberSetting, field_of, keep_choice, keep_text};
+use crate::ui::components::fields::{NumberSetting, field_of, kept_choice, kept_number};
 use crate::ui::components::models::Problem;
 use crate::ui::runs::run_sliced;
 use crate::ui::state::AppState;
@@ -34,31 +33,16 @@ pub struct DataChoice {
 }
 
 impl DataChoice {
-    pub fn new() -> Self {
+    /// The choice of a section, bound to its rows (kept under
+    /// `section.data.*`).
+    pub fn kept(state: AppState, rows: &'static DataRows) -> Self {
         DataChoice {
-            input: RwSignal::new(DEFAULT_INPUT.into()),
-            output: RwSignal::new(DEFAULT_OUTPUT.into()),
+            input: kept_choice(state, &rows.input),
+            output: kept_choice(state, &rows.output),
             output_picked: RwSignal::new(0),
-            fraction: NumberSetting::of(field(DATA_FIELDS, "split")),
-            duration: NumberSetting::of(&DATA_DURATION),
+            fraction: kept_number(state, &rows.fraction),
+            duration: kept_number(state, &rows.duration),
         }
-    }
-
-    /// This choice, kept under `section.data.*` (see [`keep_text`]).
-    pub fn kept(self, state: AppState, section: &str) -> Self {
-        keep_choice(state, format!("{section}.data.input"), self.input);
-        keep_choice(state, format!("{section}.data.output"), self.output);
-        keep_text(
-            state,
-            format!("{section}.data.fraction"),
-            self.fraction.text,
-        );
-        keep_text(
-            state,
-            format!("{section}.data.duration"),
-            self.duration.text,
-        );
-        self
     }
 
     /// The problem to identify, or why there is none.
@@ -86,12 +70,6 @@ impl DataChoice {
             output,
             split,
         })
-    }
-}
-
-impl Default for DataChoice {
-    fn default() -> Self {
-        Self::new()
     }
 }
 

@@ -1,5 +1,8 @@
 //! Form fields bound to the state's raw text, validated as they are edited:
-//! the message stands beside the field and names its unit and range.
+//! the message stands beside the field and names its unit and range. A
+//! section's field is bound to its row of `page`'s tables ([`kept_number`],
+//! [`kept_choice`], [`kept_text`], [`kept_pair`]): the row gives its key
+//! and its first value, so the view writes neither.
 
 use leptos::prelude::*;
 
@@ -9,6 +12,7 @@ use crate::engine::core::choice::Choice;
 use crate::engine::core::settings::Setting;
 use crate::engine::signal::ExcitationKind;
 use crate::engine::sim::params;
+use crate::page::kept::Kept;
 use crate::ui::state::AppState;
 
 /// The visible label of a parameter, with its unit (e.g. "Length (m)").
@@ -96,10 +100,6 @@ pub struct NumberSetting {
 /// value now (when the section is shown again, after a reload or a session
 /// import) and keeps each edit. Two effects keep the pair equal; each writes
 /// only a changed value, so they do not chase each other.
-pub fn keep_text(state: AppState, key: impl Into<String>, text: RwSignal<String>) {
-    keep_text_at(state, key.into(), text);
-}
-
 // Not generic, so that its effects are compiled once, not once per caller's
 // key type (page wasm size).
 fn keep_text_at(state: AppState, key: String, text: RwSignal<String>) {
@@ -127,13 +127,13 @@ fn keep_text_at(state: AppState, key: String, text: RwSignal<String>) {
 /// A value a choice keeps as its JSON text (what `serde_json` writes for it:
 /// `"lm"`, `true`, `3`), read back without a JSON deserializer per type:
 /// each one cost about 1.5 KB of the page's wasm, for ~20 selects.
-pub trait Kept: Serialize + PartialEq + Send + Sync + Sized + 'static {
+pub trait KeptValue: Serialize + PartialEq + Send + Sync + Sized + 'static {
     /// The value `json` is the JSON text of, if any.
     fn from_kept(json: &str) -> Option<Self>;
 }
 
 /// The JSON text of a kept value.
-fn kept_text<T: Serialize>(value: &T) -> String {
+fn json_of<T: Serialize>(value: &T) -> String {
     serde_json::to_string(value).unwrap_or_default()
 }
 
@@ -142,7 +142,7 @@ fn unquote(json: &str) -> Option<String> {
     serde_json::from_str::<String>(json).ok()
 }
 
-impl Kept for String {
+impl KeptValue for String {
     fn from_kept(json: &str) -> Option<String> {
         unquote(json)
     }
@@ -150,7 +150,7 @@ impl Kept for String {
 
 macro_rules! kept_by_parse {
     ($($t:ty),*) => {$(
-        impl Kept for $t {
+        impl KeptValue for $t {
             fn from_kept(json: &str) -> Option<$t> {
                 json.parse().ok()
             }
@@ -160,23 +160,30 @@ macro_rules! kept_by_parse {
 kept_by_parse!(bool, usize, f64);
 
 /// Every choice enum is kept by its key (its JSON text).
-impl<T: Choice> Kept for T {
+impl<T: Choice> KeptValue for T {
     fn from_kept(json: &str) -> Option<T> {
         unquote(json)?.parse().ok()
     }
 }
 
-/// [`keep_text`] for a choice, kept as its JSON text (`"lm"`, `true`, `3`);
-/// a kept value this build cannot read leaves the choice as it is.
-pub fn keep_choice<T: Kept>(state: AppState, key: impl Into<String>, choice: RwSignal<T>) {
-    let text = RwSignal::new(choice.with_untracked(kept_text));
-    keep_text_at(state, key.into(), text);
+/// A choice bound to its row: at first the row's first value, then the
+/// kept one (its JSON text: `"lm"`, `true`, `3`); a kept value this build
+/// cannot read leaves the choice as it is.
+///
+/// # Panics
+/// When the row's first value is not a `T` (a table that does not fit its
+/// field; `page`'s tests read every first value).
+pub fn kept_choice<T: KeptValue>(state: AppState, row: &'static Kept) -> RwSignal<T> {
+    let first = T::from_kept(&row.first_text()).expect("a row's first value is its field's");
+    let choice = RwSignal::new(first);
+    let text = RwSignal::new(choice.with_untracked(json_of));
+    keep_text_at(state, row.kept_key(), text);
     if let Some(v) = T::from_kept(&text.get_untracked()) {
         choice.set(v);
     }
     link_text(
         text,
-        Box::new(move || choice.with(kept_text)),
+        Box::new(move || choice.with(json_of)),
         Box::new(move |t| {
             if let Some(v) = T::from_kept(t)
                 && choice.with_untracked(|c| *c != v)
@@ -185,6 +192,60 @@ pub fn keep_choice<T: Kept>(state: AppState, key: impl Into<String>, choice: RwS
             }
         }),
     );
+    choice
+}
+
+/// A raw text bound to its row (the sweep's range, the 3D view's times):
+/// at first the row's first text, then the kept one.
+pub fn kept_text(state: AppState, row: &'static Kept) -> RwSignal<String> {
+    let text = RwSignal::new(row.first_text());
+    keep_text_at(state, row.kept_key(), text);
+    text
+}
+
+/// A number field bound to its row: the row's setting (optional when the
+/// row is), at first its default, then the kept text.
+pub fn kept_number(state: AppState, row: &'static Kept) -> NumberSetting {
+    kept_number_from(state, row, None)
+}
+
+/// [`kept_number`] showing `first` before anything is kept (the NN lags:
+/// those recommended for the section's output).
+///
+/// # Panics
+/// When the row is no number's (a table that does not fit its field).
+pub fn kept_number_from(
+    state: AppState,
+    row: &'static Kept,
+    first: Option<String>,
+) -> NumberSetting {
+    let spec = row.setting().expect("a number's row");
+    let setting = if row.optional() {
+        NumberSetting::optional(spec)
+    } else {
+        NumberSetting::of(spec)
+    };
+    if let Some(t) = first {
+        setting.text.set(t);
+    }
+    keep_text_at(state, row.kept_key(), setting.text);
+    setting
+}
+
+/// The two fields of a pair's row (the GA's bounds), each kept under its
+/// own key.
+///
+/// # Panics
+/// When the row is no pair's.
+pub fn kept_pair(state: AppState, row: &'static Kept) -> [NumberSetting; 2] {
+    let (crate::page::kept::Kind::Pair((rows, _)), Some(second)) = (row.kind, row.second_key())
+    else {
+        panic!("a pair's row")
+    };
+    let [lo, hi] = [NumberSetting::of(&rows[0]), NumberSetting::of(&rows[1])];
+    keep_text_at(state, row.kept_key(), lo.text);
+    keep_text_at(state, second, hi.text);
+    [lo, hi]
 }
 
 /// Keeps `text` equal to `read()` and hands every new `text` to `write`;
@@ -204,12 +265,6 @@ fn link_text(
 }
 
 impl NumberSetting {
-    /// This setting, kept under `key` (see [`keep_text`]).
-    pub fn kept(self, state: AppState, key: impl Into<String>) -> Self {
-        keep_text(state, key, self.text);
-        self
-    }
-
     pub fn new(
         label: &'static str,
         unit: &'static str,

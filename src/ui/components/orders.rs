@@ -179,8 +179,8 @@ pub fn OrderSelection(choice: DataChoice, order: NumberSetting) -> impl IntoView
     let use_for_nn = move |_| {
         if let Some(k) = ga_order() {
             state.settings.update(|m| {
-                m.insert("nn.ny".into(), k.to_string());
-                m.insert("nn.nu".into(), k.to_string());
+                m.insert(crate::page::nn::NY.kept_key(), k.to_string());
+                m.insert(crate::page::nn::NU.kept_key(), k.to_string());
             });
             status.set(format!("NN lags set to ny = nu = {k} (NN model section)."));
         }

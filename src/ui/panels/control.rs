@@ -13,14 +13,15 @@ use leptos::prelude::*;
 use crate::engine::control::forms::{FORM_KEYS, control_from_text};
 use crate::engine::control::{
     ClosedLoop, ControlConfig, ControlError, ControlRun, EndFeedback, Figures, ReferenceKind,
-    ShaperKind, control_field,
+    ShaperKind,
 };
 use crate::engine::core::settings::refusal;
 use crate::engine::data::DataSet;
+use crate::page::control as rows;
 use crate::ui::browser;
 use crate::ui::chart::Chart;
 use crate::ui::components::charts::decimated;
-use crate::ui::components::fields::{NumberSetting, field_of, keep_choice};
+use crate::ui::components::fields::{field_of, kept_choice, kept_number};
 use crate::ui::plot::{Line, LinePlot, PALETTE};
 use crate::ui::slices::run_in_slices;
 use crate::ui::state::AppState;
@@ -134,15 +135,7 @@ pub fn ControlPanel() -> impl IntoView {
     let state = expect_context::<AppState>();
     // The form's numbers, in the engine form's order (FORM_KEYS); the
     // shaper frequency is optional: empty = the analytic default.
-    let fields = FORM_KEYS.map(|key| {
-        let row = control_field(key).expect("a row of CONTROL_FIELDS");
-        let s = if key == "shaper-frequency" {
-            NumberSetting::optional(row)
-        } else {
-            NumberSetting::of(row)
-        };
-        s.kept(state, format!("control.{key}"))
-    });
+    let fields = rows::FIELDS.each_ref().map(|row| kept_number(state, row));
     let [
         kp,
         kd,
@@ -155,12 +148,9 @@ pub fn ControlPanel() -> impl IntoView {
         end_gain,
         settle,
     ] = fields;
-    let reference = RwSignal::new(ReferenceKind::Smooth);
-    keep_choice(state, "control.reference", reference);
-    let shaper = RwSignal::new(ShaperKind::None);
-    keep_choice(state, "control.shaper", shaper);
-    let end_feedback = RwSignal::new(EndFeedback::None);
-    keep_choice(state, "control.end-feedback", end_feedback);
+    let reference = kept_choice::<ReferenceKind>(state, &rows::REFERENCE);
+    let shaper = kept_choice::<ShaperKind>(state, &rows::SHAPER);
+    let end_feedback = kept_choice::<EndFeedback>(state, &rows::END_FEEDBACK);
 
     let current = RwSignal::new(None::<Arc<Design>>);
     let kept = RwSignal::new(None::<Arc<Design>>);

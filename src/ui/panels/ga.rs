@@ -7,15 +7,15 @@ use leptos::prelude::*;
 
 use crate::engine::core::settings::refusal;
 use crate::engine::ga::forms::ga_from_text;
-use crate::engine::ga::settings::{BOUNDS, LOWEST_ORDER, ga_field};
 use crate::engine::ga::{ArxGaConfig, GaConfig};
 use crate::engine::ident::Method;
 use crate::engine::ident::arx::{Coding, Fitness};
 use crate::engine::jobs::JobKind;
+use crate::page::ga as rows;
 use crate::ui::chart::Chart;
 use crate::ui::components::confirm::Confirm;
 use crate::ui::components::data_chooser::{DataChoice, DataChooser};
-use crate::ui::components::fields::{NumberSetting, SettingField, field_of, keep_choice};
+use crate::ui::components::fields::{SettingField, field_of, kept_choice, kept_number, kept_pair};
 use crate::ui::components::models::{self, JobView, Slot};
 use crate::ui::components::orders::OrderSelection;
 use crate::ui::plot::{Line, LinePlot, PALETTE};
@@ -26,31 +26,22 @@ pub fn GaPanel() -> impl IntoView {
     let state = expect_context::<AppState>();
     // Load the job worker while the user sets up the run (see ui::jobs).
     crate::ui::jobs::prewarm();
-    let choice = DataChoice::new().kept(state, "ga");
-    let d = ArxGaConfig::default();
-    let row = |key: &str| NumberSetting::of(ga_field(key));
-    let population = row("population").kept(state, "ga.population");
-    let generations = row("generations").kept(state, "ga.generations");
-    let gap = row("generation-gap").kept(state, "ga.gap");
-    let precision = row("precision").kept(state, "ga.precision");
-    let order = row("order").kept(state, "ga.order");
+    let choice = DataChoice::kept(state, &rows::DATA);
+    let population = kept_number(state, &rows::POPULATION);
+    let generations = kept_number(state, &rows::GENERATIONS);
+    let gap = kept_number(state, &rows::GAP);
+    let precision = kept_number(state, &rows::PRECISION);
+    let order = kept_number(state, &rows::ORDER);
     // Coefficient coding only: whitened coordinates in units of ‖y‖.
-    let lo = NumberSetting::of(&BOUNDS[0]).kept(state, "ga.wlo");
-    let hi = NumberSetting::of(&BOUNDS[1]).kept(state, "ga.whi");
-    let seed = row("seed").kept(state, "ga.seed");
-    let coding = RwSignal::new(d.coding);
-    keep_choice(state, "ga.coding", coding);
-    let fitness = RwSignal::new(d.fitness);
-    keep_choice(state, "ga.objective", fitness);
-    let refine = RwSignal::new(d.refine);
-    keep_choice(state, "ga.refine", refine);
-    let ls_start = RwSignal::new(d.ls_start);
-    keep_choice(state, "ga.ls_start", ls_start);
-    let gray = RwSignal::new(d.ga.gray);
-    keep_choice(state, "ga.gray", gray);
-    let scan = RwSignal::new(false);
-    keep_choice(state, "ga.scan", scan);
-    let lowest = NumberSetting::of(&LOWEST_ORDER).kept(state, "ga.lowest");
+    let [lo, hi] = kept_pair(state, &rows::BOUNDS);
+    let seed = kept_number(state, &rows::SEED);
+    let coding = kept_choice::<Coding>(state, &rows::CODING);
+    let fitness = kept_choice::<Fitness>(state, &rows::FITNESS);
+    let refine = kept_choice::<bool>(state, &rows::REFINE);
+    let ls_start = kept_choice::<bool>(state, &rows::LS_START);
+    let gray = kept_choice::<bool>(state, &rows::GRAY);
+    let scan = kept_choice::<bool>(state, &rows::SCAN);
+    let lowest = kept_number(state, &rows::LOWEST);
     let problem_error = RwSignal::new(None::<String>);
 
     // The fields' text goes through the engine's form, as `flexarm identify

@@ -12,7 +12,7 @@
 use leptos::prelude::*;
 
 use crate::ui::browser;
-use crate::ui::components::fields::keep_choice;
+use crate::ui::components::fields::kept_choice;
 use crate::ui::runs::run_simulation;
 use crate::ui::state::AppState;
 
@@ -24,8 +24,7 @@ pub const SETTLE_MS: i32 = 15;
 #[component]
 pub fn LiveSwitch() -> impl IntoView {
     let state = expect_context::<AppState>();
-    let live = RwSignal::new(false);
-    keep_choice(state, "simulation.live", live);
+    let live = kept_choice::<bool>(state, &crate::page::view::LIVE);
     // A run is waiting to start: later changes join it (it reads the form
     // when it starts).
     let pending = StoredValue::new(false);

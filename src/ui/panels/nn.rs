@@ -7,49 +7,37 @@ use leptos::prelude::*;
 
 use crate::engine::core::settings::refusal;
 use crate::engine::ident::forms::{mlp_from_text, rbf_from_text};
-use crate::engine::ident::settings::{
-    LAG_FIELDS, MLP_FIELDS, NEURONS, RBF_FIELDS, field, recommended_lags,
-};
+use crate::engine::ident::settings::{NEURONS, recommended_lags};
 use crate::engine::ident::{
     Activation, CentreSelection, InitKind, MlpConfig, RbfConfig, Selection, TrainerKind, Training,
 };
 use crate::engine::jobs::JobKind;
+use crate::page::nn::{self as rows, NetKind};
 use crate::ui::components::confirm::Confirm;
 use crate::ui::components::data_chooser::{DataChoice, DataChooser};
-use crate::ui::components::fields::{NumberSetting, SettingField, field_of, keep_choice};
+use crate::ui::components::fields::{
+    SettingField, field_of, kept_choice, kept_number, kept_number_from,
+};
 use crate::ui::components::models::{self, JobView, Slot};
 use crate::ui::state::{AppState, Tab};
-
-crate::engine::core::choice::choice! {
-    /// The network the section trains.
-    enum NetKind: "network type" {
-        Mlp = "mlp" => "Multilayer perceptron",
-        Rbf = "rbf" => "Radial basis functions",
-    }
-}
 
 #[component]
 pub fn NnPanel() -> impl IntoView {
     let state = expect_context::<AppState>();
     // Load the job worker while the user sets up the training (see ui::jobs).
     crate::ui::jobs::prewarm();
-    let choice = DataChoice::new().kept(state, "nn");
-    let defaults = MlpConfig::default();
+    let choice = DataChoice::kept(state, &rows::DATA);
     // Lags adequate to the modes in band for each simulated output (two poles
     // per in-band mode, two for the rigid body, some for the anti-alias
     // filter; measured in tests/integration/identification.rs): the first
     // values, and the new ones whenever the user picks another output (not
     // when a kept or imported choice is restored, which brings its own lags).
-    let start = choice.output.with_untracked(|o| recommended_lags(o));
-    let lag = |key: &str| NumberSetting::of(field(LAG_FIELDS, key));
-    let recommended = |s: NumberSetting| {
-        if let Some(k) = start {
-            s.text.set(k.to_string());
-        }
-        s
-    };
-    let ny = recommended(lag("ny")).kept(state, "nn.ny");
-    let nu = recommended(lag("nu")).kept(state, "nn.nu");
+    let start = choice
+        .output
+        .with_untracked(|o| recommended_lags(o))
+        .map(|k| k.to_string());
+    let ny = kept_number_from(state, &rows::NY, start.clone());
+    let nu = kept_number_from(state, &rows::NU, start);
     Effect::new(move |previous: Option<u32>| {
         let picks = choice.output_picked.get();
         if previous.is_some_and(|p| p != picks)
@@ -60,48 +48,33 @@ pub fn NnPanel() -> impl IntoView {
         }
         picks
     });
-    let delay = lag("delay").kept(state, "nn.delay");
+    let delay = kept_number(state, &rows::DELAY);
     // The MLP defaults are `MlpConfig::default()`, run by `MlpFit`: 5 tanh
     // neurons, LM, one-step then free-run training of the least-squares
     // start (also fine-tuned as a linear model, as is the output-error ARX)
     // and 2 random starts, the winner on the validation rows' free run,
-    // least squares as the floor.
+    // least squares as the floor (the rows' defaults are its,
+    // page::query's tests check them).
     // With the recommended lags they free-run the default arm data better
     // than least squares (tests/integration/identification.rs).
-    let kind = RwSignal::new(NetKind::Mlp);
-    keep_choice(state, "nn.kind", kind);
-    let layers = RwSignal::new(3usize);
-    keep_choice(state, "nn.layers", layers);
-    let neurons =
-        [1, 2, 3].map(|i| NumberSetting::of(&NEURONS[i - 1]).kept(state, format!("nn.neurons{i}")));
-    let activations = [
-        RwSignal::new(Activation::Tanh),
-        RwSignal::new(Activation::Tanh),
-        RwSignal::new(Activation::Tanh),
-    ];
-    for (i, a) in activations.into_iter().enumerate() {
-        keep_choice(state, format!("nn.activation{}", i + 1), a);
-    }
-    let trainer = RwSignal::new(defaults.trainer);
-    keep_choice(state, "nn.trainer", trainer);
-    let init = RwSignal::new(defaults.init);
-    keep_choice(state, "nn.init", init);
-    let selection_score = RwSignal::new(defaults.selection);
-    keep_choice(state, "nn.selection", selection_score);
-    let training = RwSignal::new(defaults.training);
-    keep_choice(state, "nn.training", training);
-    let mlp = |key: &str| NumberSetting::of(field(MLP_FIELDS, key));
-    let starts = mlp("starts").kept(state, "nn.starts");
-    let epochs = mlp("epochs").kept(state, "nn.epochs");
-    let max_fail = mlp("max-fail").kept(state, "nn.max_fail");
-    let seed = mlp("seed").kept(state, "nn.seed");
-    let rbf_defaults = RbfConfig::default();
-    let centres = NumberSetting::of(field(RBF_FIELDS, "centres")).kept(state, "nn.centres");
-    let selection = RwSignal::new(rbf_defaults.selection);
-    keep_choice(state, "nn.centre_selection", selection);
-    let rbf_linear = RwSignal::new(rbf_defaults.linear);
-    keep_choice(state, "nn.rbf_linear", rbf_linear);
-    let width = NumberSetting::of(field(RBF_FIELDS, "width")).kept(state, "nn.width");
+    let kind = kept_choice::<NetKind>(state, &rows::KIND);
+    let layers = kept_choice::<usize>(state, &rows::LAYERS);
+    let neurons = rows::NEURONS.each_ref().map(|row| kept_number(state, row));
+    let activations = rows::ACTIVATIONS
+        .each_ref()
+        .map(|row| kept_choice::<Activation>(state, row));
+    let trainer = kept_choice::<TrainerKind>(state, &rows::TRAINER);
+    let init = kept_choice::<InitKind>(state, &rows::INIT);
+    let selection_score = kept_choice::<Selection>(state, &rows::SELECTION);
+    let training = kept_choice::<Training>(state, &rows::TRAINING);
+    let starts = kept_number(state, &rows::STARTS);
+    let epochs = kept_number(state, &rows::EPOCHS);
+    let max_fail = kept_number(state, &rows::MAX_FAIL);
+    let seed = kept_number(state, &rows::SEED);
+    let centres = kept_number(state, &rows::CENTRES);
+    let selection = kept_choice::<CentreSelection>(state, &rows::CENTRE_SELECTION);
+    let rbf_linear = kept_choice::<bool>(state, &rows::RBF_LINEAR);
+    let width = kept_number(state, &rows::WIDTH);
     let problem_error = RwSignal::new(None::<String>);
 
     // The fields' text goes through the engine's forms, as `flexarm

@@ -12,23 +12,23 @@ use crate::engine::signal::peaks::{MODE_MATCH_REL, matching_mode};
 use crate::engine::signal::spectrum::{Scale, power_db};
 use crate::engine::signal::stats::stats;
 use crate::engine::sim::simulate::Simulation;
+use crate::page::view as rows;
+use crate::page::view::ColourMap;
 use crate::ui::browser;
 use crate::ui::chart::Chart;
 use crate::ui::components::analysis::AnalysisCharts;
 use crate::ui::components::charts::{period_text, spectrum_plot, time_plot};
-use crate::ui::components::fields::{keep_choice, keep_text};
+use crate::ui::components::fields::{kept_choice, kept_text};
 use crate::ui::components::file_import::{FileImport, Imported};
-use crate::ui::plot::{self, ColourMap, LinePlot, SurfacePlot};
+use crate::ui::plot::{self, LinePlot, SurfacePlot};
 use crate::ui::scheduler;
 use crate::ui::state::AppState;
 
 #[component]
 pub fn ResultsPanel() -> impl IntoView {
     let state = expect_context::<AppState>();
-    let signal_name = RwSignal::new("end_deflection".to_string());
-    keep_choice(state, "results.signal", signal_name);
-    let scale = RwSignal::new(Scale::Decibel);
-    keep_choice(state, "results.scale", scale);
+    let signal_name = kept_choice::<String>(state, &rows::SIGNAL);
+    let scale = kept_choice::<Scale>(state, &rows::SCALE);
     let import_period = RwSignal::new(String::new());
     let import_message = RwSignal::new(None::<(bool, String)>);
 
@@ -226,18 +226,12 @@ const SURFACE_ROWS: usize = 90;
 fn Motion3d() -> impl IntoView {
     let state = expect_context::<AppState>();
     let canvas = NodeRef::<leptos::html::Canvas>::new();
-    let azimuth = RwSignal::new(35.0_f64);
-    keep_choice(state, "results.3d.azimuth", azimuth);
-    let elevation = RwSignal::new(25.0_f64);
-    keep_choice(state, "results.3d.elevation", elevation);
-    let colours = RwSignal::new(ColourMap::Viridis);
-    keep_choice(state, "results.3d.colours", colours);
-    let elastic = RwSignal::new(false);
-    keep_choice(state, "results.3d.elastic", elastic);
-    let t_from = RwSignal::new("0".to_string());
-    keep_text(state, "results.3d.from", t_from);
-    let t_to = RwSignal::new(String::new());
-    keep_text(state, "results.3d.to", t_to);
+    let azimuth = kept_choice::<f64>(state, &rows::AZIMUTH);
+    let elevation = kept_choice::<f64>(state, &rows::ELEVATION);
+    let colours = kept_choice::<ColourMap>(state, &rows::COLOURS);
+    let elastic = kept_choice::<bool>(state, &rows::ELASTIC);
+    let t_from = kept_text(state, &rows::SURFACE_FROM);
+    let t_to = kept_text(state, &rows::SURFACE_TO);
     let draw_ms = RwSignal::new(None::<f64>);
     let sim = move || {
         if state.data_imported.get() {
@@ -346,10 +340,8 @@ fn ArmAnimation() -> impl IntoView {
     let canvas = NodeRef::<leptos::html::Canvas>::new();
     let frame = RwSignal::new(0usize);
     let playing = RwSignal::new(false);
-    let speed = RwSignal::new(0.25_f64);
-    keep_choice(state, "results.animation.speed", speed);
-    let magnify = RwSignal::new(10.0_f64);
-    keep_choice(state, "results.animation.magnify", magnify);
+    let speed = kept_choice::<f64>(state, &rows::SPEED);
+    let magnify = kept_choice::<f64>(state, &rows::MAGNIFY);
     let sim = move || {
         if state.data_imported.get() {
             None

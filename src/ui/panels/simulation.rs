@@ -13,7 +13,7 @@ use crate::engine::sim::arm::{FdSolver, natural_frequencies};
 use crate::ui::browser;
 use crate::ui::chart::Chart;
 use crate::ui::components::charts::{spectrum_plot, time_plot};
-use crate::ui::components::fields::{ParamField, keep_choice};
+use crate::ui::components::fields::{ParamField, kept_choice};
 use crate::ui::panels::live::LiveSwitch;
 use crate::ui::runs::{cancel_simulation, run_simulation};
 use crate::ui::state::AppState;
@@ -68,8 +68,7 @@ fn measure_fd_speed(state: AppState) -> Result<String, String> {
 #[component]
 pub fn SimulationPanel() -> impl IntoView {
     let state = expect_context::<AppState>();
-    let output = RwSignal::new(5usize); // end deflection
-    keep_choice(state, "simulation.output", output);
+    let output = kept_choice::<usize>(state, &crate::page::view::OUTPUT);
     let invalid = move || state.setup.with(|s| s.is_err());
     let excitation_locked =
         use_context::<crate::ui::embed::FrameView>().is_some_and(|f| f.is_locked("excitation"));

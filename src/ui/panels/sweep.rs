@@ -17,12 +17,12 @@ use leptos::prelude::*;
 
 use crate::engine::sim::params::FieldError;
 use crate::engine::sweep::{
-    DEFAULT_FROM, DEFAULT_PARAM, DEFAULT_SWEEP_MODES, DEFAULT_TO, MAX_WORKERS, SweepParam,
-    SweepPlan, SweepPoint, SweepResult, SweepText, WORKERS, sweep_field,
+    DEFAULT_SWEEP_MODES, SweepParam, SweepPlan, SweepPoint, SweepResult, SweepText, sweep_field,
 };
+use crate::page::sweep::{self as rows, MAX_WORKERS};
 use crate::ui::browser;
 use crate::ui::chart::Chart;
-use crate::ui::components::fields::{NumberSetting, field_of, keep_text};
+use crate::ui::components::fields::{field_of, kept_number, kept_text};
 use crate::ui::plot::{Line, LinePlot, PALETTE};
 use crate::ui::state::AppState;
 use crate::ui::sweep_pool::{self, OnPoint, SweepJob};
@@ -283,21 +283,16 @@ fn redrawn_rows<R>(
 #[component]
 pub fn SweepPanel() -> impl IntoView {
     let state = expect_context::<AppState>();
-    // Kept as sweep.<key>, as page::query::SWEEP names them in a link.
-    let text = |key: &str, first: String| {
-        let t = RwSignal::new(first);
-        keep_text(state, format!("sweep.{key}"), t);
-        t
-    };
-    let param_text = text("param", DEFAULT_PARAM.into());
-    let from = text("from", DEFAULT_FROM.into());
-    let to = text("to", DEFAULT_TO.into());
-    let steps = text("steps", sweep_field("steps").default_text());
-    let modes = text("modes", String::new());
+    // Raw text, as the rows of page::sweep keep and link it.
+    let param_text = kept_text(state, &rows::PARAM);
+    let from = kept_text(state, &rows::FROM);
+    let to = kept_text(state, &rows::TO);
+    let steps = kept_text(state, &rows::STEPS);
+    let modes = kept_text(state, &rows::MODES);
     let modes_row = sweep_field("modes");
     let modes_label = format!("{} (empty: {})", modes_row.label, modes_row.default_text());
     let auto = sweep_pool::default_workers();
-    let workers = NumberSetting::optional(&WORKERS).kept(state, "sweep.workers");
+    let workers = kept_number(state, &rows::WORKERS);
     let plan: Checked = Memo::new(move |_| {
         let Ok(setup) = state.setup.get() else {
             return Err(vec![FieldError {

@@ -12,13 +12,13 @@ use crate::engine::ident::{AnyModel, Method, ModelFile};
 use crate::engine::model::predict::k_step_ahead;
 use crate::engine::signal::spectrum::power_db;
 use crate::engine::signal::stats::stats;
-use crate::engine::validation::predict::HORIZON;
 use crate::engine::validation::{Correlation, LEVEL, RULE};
+use crate::page::view::{self as rows, Prediction};
 use crate::ui::chart::Chart;
 use crate::ui::components::analysis::analysis_plots;
 use crate::ui::components::charts::psd;
 use crate::ui::components::data_chooser::MODEL_OUTPUTS;
-use crate::ui::components::fields::{NumberSetting, field_of, keep_choice};
+use crate::ui::components::fields::{field_of, kept_choice, kept_number};
 use crate::ui::plot::{Line, LinePlot, PALETTE};
 use crate::ui::state::{AppState, TrainedModel};
 
@@ -31,17 +31,6 @@ struct Shown {
     split: usize,
 }
 
-crate::engine::core::choice::choice! {
-    /// What the plots predict; the keys are the names the page's sessions
-    /// have always kept.
-    enum Prediction: "prediction" {
-        Mpo = "Mpo" => "Model predicted output (MPO)",
-        Osa = "Osa" => "One-step-ahead (OSA)",
-        /// k steps ahead, k = the "Horizon (samples)" field.
-        KStep = "KStep" => "k steps ahead",
-    }
-}
-
 /// The model of a trained model's file (for k-step predictions and the
 /// frequency response), with its input column.
 fn model_of(m: &TrainedModel) -> Option<(AnyModel, String)> {
@@ -52,9 +41,8 @@ fn model_of(m: &TrainedModel) -> Option<(AnyModel, String)> {
 #[component]
 pub fn ValidationPanel() -> impl IntoView {
     let state = expect_context::<AppState>();
-    let prediction = RwSignal::new(Prediction::Mpo);
-    keep_choice(state, "validation.prediction", prediction);
-    let horizon = NumberSetting::of(&HORIZON).kept(state, "validation.horizon");
+    let prediction = kept_choice::<Prediction>(state, &rows::PREDICTION);
+    let horizon = kept_number(state, &rows::HORIZON);
     let selected = Memo::new(move |_| {
         let id = state.selected_model.get();
         state.models.with(|ms| {
