@@ -3,10 +3,9 @@
 //! settings and a session's `settings`, under `section.key`, e.g.
 //! `nn.max_fail`), with the name a link gives it, if any (`nn-max-fail`),
 //! what it holds and its first value ([`Kind`]). Each is declared once, in
-//! its section's file (`nn`, `ga`, `control`, `sweep`, `data`,
-//! `simulation`, `results`, `validation`); the panels bind to the row, the
-//! link (`query`) reads the same rows, so a key, a link name or a default
-//! is never written twice.
+//! its section's file (`nn`, `ga`, `control`, `sweep`, `data`, `view`);
+//! the panels bind to the row and the link (`query`) reads the same rows,
+//! so a key, a link name or a default is never written twice.
 //!
 //! A row's number is the engine's settings row ([`Setting`]: label, unit,
 //! range, default), its choices the engine's choice enums ([`ChoiceSet`]);

@@ -172,7 +172,7 @@ impl<T: Choice> KeptValue for T {
 ///
 /// # Panics
 /// When the row's first value is not a `T` (a table that does not fit its
-/// field; `page`'s tests read every first value).
+/// field; `page`'s tests read every first value as its kind's JSON).
 pub fn kept_choice<T: KeptValue>(state: AppState, row: &'static Kept) -> RwSignal<T> {
     let first = T::from_kept(&row.first_text()).expect("a row's first value is its field's");
     let choice = RwSignal::new(first);
