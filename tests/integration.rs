@@ -1,9 +1,11 @@
 //! Native integration tests, one binary. Modules:
 //! - fd: analytic limits, FD convergence to the analytic modes, stability, divergence, excitations
-//! - signal: spectra (Welch, Parseval, peaks), CSV round trip and refusal of malformed files
+//! - signal: spectra (Welch, Parseval, peaks), statistics
+//! - csv: CSV round trip, refusal of malformed files at the right line, no panic
 //! - import: headerless archive-format tables and ';'-separated CSV, refusals with line and reason
 //! - validation: metrics, OSA/MPO, correlation tests, LS ARX recovery, the identify report
 //! - nn: MLP/RBF, Jacobian, LM, NARX recovery
+//! - model_files: model files round trip exactly, old files import, bad ones are refused
 //! - ga: operators, convergence, ARX fitting against least squares
 //! - ga_models: pole coding oracles, stability, default-data and measured-arm figures
 //! - inputs: no panic from any user, URL or file text (property tests)
@@ -24,6 +26,8 @@ mod choices;
 mod common;
 #[path = "integration/control.rs"]
 mod control;
+#[path = "integration/csv.rs"]
+mod csv;
 #[path = "integration/fd.rs"]
 mod fd;
 #[path = "integration/ga.rs"]
@@ -40,6 +44,8 @@ mod inputs;
 mod jobs;
 #[path = "integration/layers.rs"]
 mod layers;
+#[path = "integration/model_files.rs"]
+mod model_files;
 #[path = "integration/nn.rs"]
 mod nn;
 #[path = "integration/settings.rs"]

@@ -76,7 +76,7 @@ pub static SURFACE_TO: Kept = unlinked(text(&RESULTS, "3d.to", &""));
 pub static SPEED: Kept = json(&RESULTS, "animation.speed", &"0.25");
 pub static MAGNIFY: Kept = json(&RESULTS, "animation.magnify", &"10.0");
 
-/// The horizon `k` of `validation::predict::k_step_ahead` as the
+/// The horizon `k` of `model::predict::k_step_ahead` as the
 /// Validation section sets it.
 pub const HORIZON_ROW: Setting = setting(
     "horizon",

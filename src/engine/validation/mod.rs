@@ -2,7 +2,7 @@
 //! seed eq. 14) predictions, fit metrics, the five correlation tests of seed
 //! eq. 17–18, and the `identify` report (docs/interfaces.md).
 //!
-//! - [`predict`]: the k-step horizon setting (the predictions are `model::predict`'s)
+//! - (the OSA, k-step and MPO predictions themselves are `model::predict`'s)
 //! - [`metrics`]: SSE, MSE, RRSE, fit %
 //! - [`correlation`]: the Billings–Voon tests
 //! - [`portmanteau`], [`chi2`]: their calibrated verdict (χ² per test, Holm)
@@ -29,7 +29,6 @@ pub mod chi2;
 pub mod correlation;
 pub mod metrics;
 pub mod portmanteau;
-pub mod predict;
 pub mod report;
 
 pub use correlation::{Correlation, CorrelationTest, correlation_tests, correlation_tests_with};
@@ -66,7 +65,7 @@ pub struct Evaluation {
     pub correlations: Vec<Correlation>,
     /// First test sample (clamped to the record length).
     pub split: usize,
-    /// Whether the free run was capped somewhere (see [`predict`]).
+    /// Whether the free run was capped somewhere (see `model::predict`).
     pub mpo_diverged: bool,
     /// First capped free-run sample, if any.
     pub mpo_diverged_at: Option<usize>,
