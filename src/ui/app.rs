@@ -125,6 +125,7 @@ pub fn App() -> impl IntoView {
                 <button on:click=move |_| activate_update()>"Update now"</button>
             </div>
         </Show>
+        <super::help::SkipLink/>
         <header class="app-header">
             <h1>"FlexArm Lab"</h1>
             <span class="tagline">"flexible manipulator simulation, identification and validation"</span>
@@ -148,7 +149,7 @@ pub fn App() -> impl IntoView {
         })}
         <Tabs/>
         <super::scheduler::Status/>
-        <main id="panel" role="tabpanel" aria-labelledby=move || format!("tab-{}", state.tab.get().id())>
+        <main id="panel" tabindex="-1" role="tabpanel" aria-labelledby=move || format!("tab-{}", state.tab.get().id())>
             {move || match state.tab.get() {
                 Tab::Simulation => view! { <panels::simulation::SimulationPanel/> }.into_any(),
                 Tab::Results => view! { <panels::results::ResultsPanel/> }.into_any(),
@@ -159,6 +160,7 @@ pub fn App() -> impl IntoView {
                 Tab::Sweep => view! { <panels::sweep::SweepPanel/> }.into_any(),
             }}
         </main>
+        <super::help::KeyboardHelp/>
         <footer>"FlexArm Lab runs entirely in your browser; nothing is sent anywhere. Rebuilt from SCEFMAS (University of Sheffield)."</footer>
     }
 }

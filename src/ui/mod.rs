@@ -5,7 +5,8 @@
 //! the browser's tabs share; `slices` runs long
 //! main-thread work a task at a time, `runs` the page's simulation runs over
 //! it; `browser` wraps storage, downloads, the URL and the clock; `embed`
-//! is the page in a course page's frame (sections, locks, host messages).
+//! is the page in a course page's frame (sections, locks, host messages),
+//! `help` its keyboard use (skip link, keyboard-help dialog).
 
 mod app;
 mod browser;
@@ -13,6 +14,7 @@ mod canvas_backend;
 mod chart;
 mod components;
 mod embed;
+mod help;
 mod jobs;
 mod memo_cache;
 mod panels;
