@@ -87,7 +87,9 @@ pub fn KeyboardHelp() -> impl IntoView {
     }
 }
 
-/// Whether the key goes to a field being typed in (where `?` is text).
+/// Whether the key goes to a field being typed in (where `?` is text): a
+/// text or number input, a text area or editable content. A focused button,
+/// box, slider or list still opens the help.
 fn typing(ev: &web_sys::KeyboardEvent) -> bool {
     let Some(el) = ev
         .target()
@@ -95,6 +97,18 @@ fn typing(ev: &web_sys::KeyboardEvent) -> bool {
     else {
         return false;
     };
-    let tag = el.tag_name().to_ascii_lowercase();
-    matches!(tag.as_str(), "input" | "textarea" | "select") || el.is_content_editable()
+    if el.is_content_editable() {
+        return true;
+    }
+    match el.tag_name().to_ascii_lowercase().as_str() {
+        "textarea" => true,
+        "input" => {
+            let kind = el.get_attribute("type").unwrap_or_default();
+            !matches!(
+                kind.to_ascii_lowercase().as_str(),
+                "checkbox" | "radio" | "range" | "button" | "submit" | "reset" | "file" | "color"
+            )
+        }
+        _ => false,
+    }
 }

@@ -174,3 +174,48 @@ test("a locked field holds against typing, a session import and Reset", async ()
   assert.deepEqual(watch.errors, []);
   await context.close();
 });
+
+test("the first Tab stop skips to the section; ? opens the keyboard help, Escape closes it and the focus returns", async () => {
+  const { context, page, watch } = await openPage();
+  await page.keyboard.press("Tab");
+  const skip = page.getByRole("link", { name: "Skip to the section" });
+  assert.equal(await skip.evaluate((e) => e === document.activeElement), true, "the first Tab stop");
+  await page.keyboard.press("Enter");
+  assert.equal(await page.evaluate(() => document.activeElement?.id), "panel");
+  const help = page.getByRole("dialog", { name: "Keyboard" });
+  // In a text field, ? is text (and makes the field invalid: Backspace puts it back).
+  const damping = page.getByLabel(/^Damping/);
+  const before = await damping.inputValue();
+  await damping.focus();
+  await page.keyboard.press("?");
+  assert.equal(await damping.inputValue(), before + "?");
+  assert.equal(await help.isVisible(), false);
+  await page.keyboard.press("Backspace");
+  // On a focused button, ? opens the help; Escape closes it and the focus goes back.
+  const simulateButton = page.getByRole("button", { name: "Simulate" });
+  await expectEnabled(simulateButton);
+  await simulateButton.focus();
+  assert.equal(await simulateButton.evaluate((e) => e === document.activeElement), true);
+  await page.keyboard.press("?");
+  await help.waitFor();
+  assert.ok((await help.textContent()).includes("Escape"));
+  await page.keyboard.press("Escape");
+  await help.waitFor({ state: "hidden" });
+  assert.equal(await simulateButton.evaluate((e) => e === document.activeElement), true, "the focus returns");
+  // On a focused list too, and its Close button shuts it.
+  const box = page.getByRole("combobox").first();
+  await box.focus();
+  await page.keyboard.press("Shift+?");
+  await help.waitFor();
+  await help.getByRole("button", { name: "Close" }).click();
+  await help.waitFor({ state: "hidden" });
+  assert.equal(await box.evaluate((e) => e === document.activeElement), true, "the focus returns to the list");
+  assert.deepEqual(watch.errors, []);
+  await context.close();
+});
+
+/** Waits until a button is enabled (a field's check runs as it changes). */
+async function expectEnabled(button) {
+  for (let i = 0; i < 50 && (await button.isDisabled()); i++) await new Promise((r) => setTimeout(r, 100));
+  assert.equal(await button.isDisabled(), false, "the button is enabled");
+}
