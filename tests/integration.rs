@@ -15,6 +15,7 @@
 //! - identification: LS ARX and MLP free runs on the default FD data
 //! - sweep: parameter sweeps (FD modes against the analytic ones), `flexarm sweep`
 //! - jobs: `flexarm identify` of every method writes the model file the job runner writes
+//! - prepare: `flexarm prepare` and `identify --prepare` apply the engine's recipe, bad recipes refused by step; `flexarm validate` on a fresh record; two records estimate as LS on their stacked regressors
 //! - layers: every `crate::` import of src/ follows the layer order, no import circle
 //! - common: helpers the modules share (running the CLI, an independent pole check)
 //! - calibration: Monte Carlo of the validation verdict's false-rejection rate and power, LS coefficient standard errors
@@ -48,6 +49,8 @@ mod layers;
 mod model_files;
 #[path = "integration/nn.rs"]
 mod nn;
+#[path = "integration/prepare.rs"]
+mod prepare;
 #[path = "integration/settings.rs"]
 mod settings;
 #[path = "integration/signal.rs"]

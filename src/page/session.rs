@@ -400,6 +400,7 @@ mod tests {
             sample_period: 0.005,
             source: "test".into(),
             name: "test.csv".into(),
+            prepared: String::new(),
         };
         let settings = BTreeMap::from([("nn.epochs".to_string(), "30".to_string())]);
         Session::new(fields, "random", Some(data), true, vec![], settings)

@@ -37,6 +37,7 @@ fn sample_set(rows: usize, seed: u64) -> DataSet {
         sample_period: [1e-3, 0.00037, 1.0 / 3.0, 2.5e-4][seed as usize % 4],
         source: "test".into(),
         name: "test".into(),
+        prepared: String::new(),
     }
 }
 
@@ -429,6 +430,7 @@ proptest! {
             sample_period: period,
             source: String::new(),
             name: String::new(),
+            prepared: String::new(),
         };
         let back = DataSet::from_csv(&d.to_csv(), &ImportOptions::default()).unwrap();
         prop_assert_eq!(back.sample_period.to_bits(), period.to_bits());

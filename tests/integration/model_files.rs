@@ -104,6 +104,7 @@ fn model_file_round_trip_is_exact() {
                     score: 1.0 / 3.0,
                     ls_score: 0.5,
                 }),
+                prepared: Some("detrend; decimate 2".into()),
             },
         );
         let text = file.to_json();

@@ -28,6 +28,10 @@ mod cli {
         Control(super::control::ControlArgs),
         /// Analytic and FD-measured modes against one parameter; JSON.
         Sweep(super::sweep::SweepArgs),
+        /// Prepare a data file by a recipe (detrend, filter, decimate, delay); CSV.
+        Prepare(super::prepare::PrepareArgs),
+        /// Validate a model file on new data (its recipe applied); JSON report.
+        Validate(super::validate::ValidateArgs),
     }
 
     pub fn main() -> std::process::ExitCode {
@@ -38,6 +42,8 @@ mod cli {
             Command::Identify(a) => super::identify::run(a),
             Command::Control(a) => super::control::run(a),
             Command::Sweep(a) => super::sweep::run(a),
+            Command::Prepare(a) => super::prepare::run(a),
+            Command::Validate(a) => super::validate::run(a),
         };
         match result {
             Ok(()) => std::process::ExitCode::SUCCESS,
@@ -58,9 +64,13 @@ mod identify;
 #[cfg(not(target_arch = "wasm32"))]
 mod modes;
 #[cfg(not(target_arch = "wasm32"))]
+mod prepare;
+#[cfg(not(target_arch = "wasm32"))]
 mod simulate;
 #[cfg(not(target_arch = "wasm32"))]
 mod sweep;
+#[cfg(not(target_arch = "wasm32"))]
+mod validate;
 
 #[cfg(not(target_arch = "wasm32"))]
 fn main() -> std::process::ExitCode {

@@ -235,6 +235,7 @@ impl ClosedLoop {
                 sample_period: self.record_steps as f64 * dt,
                 source,
                 name: "closed-loop run".into(),
+                prepared: String::new(),
             },
             saturated: self.saturated_updates > 0,
             figures,

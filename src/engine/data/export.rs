@@ -2,7 +2,9 @@
 //! `t = k·sample_period`, `,` separated, `.` decimal point, `\n` line ends.
 //! Numbers are printed in the shortest form that parses back to the same
 //! bits (plain `{}` notation, or `{:e}` for magnitudes below 1e-5 or from
-//! 1e16 on), so export → import is exact.
+//! 1e16 on), so export → import is exact. Prepared data
+//! ([`DataSet::prepared`]) open with the line `# prepared: RECIPE`, which the
+//! importer reads back.
 
 use std::fmt;
 
@@ -41,6 +43,11 @@ impl DataSet {
         let cols = self.names.len().min(self.columns.len());
         let rows = self.columns[..cols].iter().map(Vec::len).min().unwrap_or(0);
         let mut out = String::with_capacity((rows + 1) * (cols + 1) * 22);
+        if !self.prepared.is_empty() {
+            out.push_str(super::PREPARED_COMMENT);
+            out.push_str(&self.prepared);
+            out.push('\n');
+        }
         out.push('t');
         for name in &self.names[..cols] {
             out.push(',');
@@ -103,6 +110,7 @@ mod tests {
             sample_period: 0.25,
             source: String::new(),
             name: String::new(),
+            prepared: String::new(),
         };
         assert_eq!(
             d.to_csv(),
@@ -118,6 +126,7 @@ mod tests {
             sample_period: 1.0,
             source: String::new(),
             name: String::new(),
+            prepared: String::new(),
         };
         assert_eq!(empty.to_csv(), "t\n");
     }

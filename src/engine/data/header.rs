@@ -289,6 +289,7 @@ pub(super) fn read(text: &str, sep: Separator, opts: &ImportOptions) -> Result<D
         sample_period,
         source,
         name: String::new(),
+        prepared: String::new(),
     })
 }
 

@@ -39,6 +39,7 @@
 
 mod export;
 mod header;
+pub mod prepare;
 mod syntax;
 pub mod table;
 mod time;
@@ -112,6 +113,12 @@ pub struct DataSet {
     /// existed (see [`DataSet::display_name`]).
     #[serde(default)]
     pub name: String,
+    /// The preparation recipe applied to these data
+    /// ([`prepare::Recipe`]'s canonical text, e.g. "detrend; decimate 2"),
+    /// written in the CSV's `# prepared:` line; empty for data as measured
+    /// or simulated (and in files written before it existed).
+    #[serde(default, skip_serializing_if = "String::is_empty")]
+    pub prepared: String,
 }
 
 impl DataSet {
@@ -244,6 +251,15 @@ impl DataSet {
             )));
         }
         let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+        let (text, prepared) = leading_comments(text)?;
+        let text = text.as_ref();
+        let mut data = DataSet::read_body(text, opts)?;
+        data.prepared = prepared;
+        Ok(data)
+    }
+
+    /// The header (or first row) and the rows, after the leading comments.
+    fn read_body(text: &str, opts: &ImportOptions) -> Result<DataSet, CsvError> {
         let Some((first, line)) = syntax::first_content_line(text) else {
             return Err(whole("file is empty"));
         };
@@ -259,6 +275,43 @@ impl DataSet {
             header::read(text, sep, opts)
         }
     }
+}
+
+/// The comment line that records a preparation recipe (docs/interfaces.md §2.1).
+pub const PREPARED_COMMENT: &str = "# prepared: ";
+
+/// Leading `#` lines (before the header or the first row) are comments;
+/// they are blanked in place, so every later line keeps its number. A
+/// `# prepared: RECIPE` line gives the recipe the data were prepared with
+/// (its canonical text; a recipe that does not read is refused at its line).
+fn leading_comments(text: &str) -> Result<(std::borrow::Cow<'_, str>, String), CsvError> {
+    let mut prepared = String::new();
+    let mut end = None;
+    for (number, line) in syntax::numbered_lines(text) {
+        let trimmed = line.trim();
+        if trimmed.is_empty() {
+            continue;
+        }
+        let Some(comment) = trimmed.strip_prefix('#') else {
+            break;
+        };
+        if let Some(recipe) = comment.trim_start().strip_prefix("prepared:") {
+            let recipe = prepare::Recipe::parse(recipe)
+                .map_err(|e| at(number, format!("the '# prepared:' recipe: {e}")))?;
+            prepared = recipe.to_string();
+        }
+        end = Some(line.as_ptr() as usize + line.len() - text.as_ptr() as usize);
+    }
+    let Some(end) = end else {
+        return Ok((std::borrow::Cow::Borrowed(text), prepared));
+    };
+    // Each comment's text becomes nothing; its line end stays.
+    let mut blanked: String = text[..end]
+        .chars()
+        .filter(|c| matches!(c, '\n' | '\r'))
+        .collect();
+    blanked.push_str(&text[end..]);
+    Ok((std::borrow::Cow::Owned(blanked), prepared))
 }
 
 #[cfg(test)]
@@ -294,5 +347,35 @@ mod tests {
             (None, 20_000_000, 1_000_000)
         );
         assert_eq!(quoted(&"x".repeat(50)).chars().count(), 43);
+    }
+
+    #[test]
+    fn the_prepared_line_round_trips_and_keeps_line_numbers() {
+        let rows: String = (0..12).map(|k| format!("{k},1,{k}\n")).collect();
+        let text = format!("# a note\r\n{PREPARED_COMMENT}Detrend;  decimate 2\nt,u,y\n{rows}");
+        let d = DataSet::from_csv(&text, &ImportOptions::default()).unwrap();
+        assert_eq!((d.prepared.as_str(), d.len()), ("detrend; decimate 2", 12));
+        assert!(
+            d.to_csv()
+                .starts_with("# prepared: detrend; decimate 2\nt,u,y\n")
+        );
+        assert_eq!(
+            DataSet::from_csv(&d.to_csv(), &ImportOptions::default()).unwrap(),
+            d
+        );
+        // A bad row is still reported at its own line.
+        let bad = text.replace("5,1,5", "5,x,5");
+        let e = DataSet::from_csv(&bad, &ImportOptions::default()).unwrap_err();
+        assert_eq!(e.to_string(), "line 9: column 'u' is not a number: 'x'");
+        let e = DataSet::from_csv("# prepared: decimate 1\nt,u,y\n", &ImportOptions::default());
+        assert_eq!(
+            e.unwrap_err().to_string(),
+            "line 1: the '# prepared:' recipe: step 1 'decimate 1': decimation factor must be a whole number in 2..=100, got '1'"
+        );
+        // Without the line, nothing changes.
+        let plain =
+            DataSet::from_csv(&format!("t,u,y\n{rows}"), &ImportOptions::default()).unwrap();
+        assert_eq!(plain.prepared, "");
+        assert!(plain.to_csv().starts_with("t,u,y\n"));
     }
 }

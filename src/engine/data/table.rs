@@ -117,5 +117,6 @@ pub(super) fn read(
         columns,
         sample_period,
         name: String::new(),
+        prepared: String::new(),
     })
 }

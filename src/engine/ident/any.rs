@@ -204,6 +204,12 @@ pub struct ModelMeta {
     /// ARX was kept); absent for other methods and in older files.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub winner: Option<Winner>,
+    /// The preparation recipe of the data it was identified on
+    /// (`engine::data::prepare::Recipe`'s text, e.g. "detrend; decimate 2"),
+    /// which validation applies to new data; absent for data used as
+    /// measured or simulated, and in older files.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub prepared: Option<String>,
 }
 
 impl ModelMeta {
@@ -226,6 +232,7 @@ impl ModelMeta {
             history: Vec::new(),
             estimation_end: Some(estimation_end),
             data_set: Some(data.display_name().to_string()),
+            prepared: (!data.prepared.is_empty()).then(|| data.prepared.clone()),
             ..ModelMeta::default()
         }
     }

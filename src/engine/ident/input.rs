@@ -488,6 +488,7 @@ mod tests {
             sample_period: 0.01,
             source: String::new(),
             name: String::new(),
+            prepared: String::new(),
         };
         let c = Columns::choose(&data, "torque", "hub_angle", 0.5).unwrap();
         assert_eq!((c.u[0], c.y[0], c.split), (1.0, 2.0, 5));

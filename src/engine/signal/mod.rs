@@ -1,10 +1,12 @@
 //! Signals: hub-torque excitations ([`excitation`]), causal anti-alias
 //! resampling of FD output to the identification sample period
-//! ([`resample`]), spectra ([`spectrum`]: Welch PSD, periodogram; [`peaks`]:
+//! ([`resample`]), zero-phase Butterworth filtering of records
+//! ([`filter`]), spectra ([`spectrum`]: Welch PSD, periodogram; [`peaks`]:
 //! their strongest peaks and the analytic mode a peak shows; [`frf`]: the
 //! nonparametric frequency response and coherence) and statistics.
 
 pub mod excitation;
+pub mod filter;
 pub mod resample;
 
 pub use excitation::{Excitation, ExcitationKind};

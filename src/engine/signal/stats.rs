@@ -19,6 +19,9 @@
 //! points about to be drawn: at most four points per pixel column (the
 //! first, lowest, highest and last), whatever the record's length, so a
 //! 60 s record draws as fast as a 5 s one and looks the same.
+//!
+//! [`detrend`] removes a record's least-squares line (the data
+//! preparation step `detrend`, `engine::data::prepare`).
 
 use serde::{Deserialize, Serialize};
 
@@ -162,6 +165,28 @@ pub fn decimate_polyline(
     }
     if end_in < points.len() {
         out.push(points[end_in]);
+    }
+}
+
+/// Removes the least-squares line `a + b·k` from `x` in place:
+/// `b = Σ(k − k̄)(x − x̄) / Σ(k − k̄)²`, `a = x̄ − b·k̄`, `k̄ = (n−1)/2`.
+pub fn detrend(x: &mut [f64]) {
+    let n = x.len();
+    if n < 2 {
+        x.iter_mut().for_each(|v| *v = 0.0);
+        return;
+    }
+    let kbar = (n - 1) as f64 / 2.0;
+    let mean = x.iter().sum::<f64>() / n as f64;
+    let (mut sxy, mut sxx) = (0.0, 0.0);
+    for (k, v) in x.iter().enumerate() {
+        let dk = k as f64 - kbar;
+        sxy += dk * (v - mean);
+        sxx += dk * dk;
+    }
+    let slope = sxy / sxx;
+    for (k, v) in x.iter_mut().enumerate() {
+        *v -= mean + slope * (k as f64 - kbar);
     }
 }
 
@@ -321,5 +346,22 @@ mod tests {
         assert_eq!(out, zigzag);
         decimate_polyline(&pts, (5.0, 5.0), 10, &mut out);
         assert_eq!(out, pts);
+    }
+
+    #[test]
+    fn detrend_removes_an_exact_line() {
+        let line: Vec<f64> = (0..1000).map(|k| 3.25 - 0.0125 * k as f64).collect();
+        let wiggle: Vec<f64> = (0..1000).map(|k| ((k * 7919) % 13) as f64 - 6.0).collect();
+        let mut x: Vec<f64> = line.iter().zip(&wiggle).map(|(a, b)| a + b).collect();
+        let mut w = wiggle.clone();
+        detrend(&mut w);
+        detrend(&mut x);
+        // The line is gone exactly: x detrended equals the wiggle detrended.
+        for (a, b) in x.iter().zip(&w) {
+            assert!((a - b).abs() < 1e-11, "{a} vs {b}");
+        }
+        let mut pure = line.clone();
+        detrend(&mut pure);
+        assert!(pure.iter().all(|v| v.abs() < 1e-11));
     }
 }

@@ -270,6 +270,7 @@ impl Simulator {
                 sample_period: period,
                 source,
                 name,
+                prepared: String::new(),
             },
             surface: self.surface,
             fd_dt: dt,

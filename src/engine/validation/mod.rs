@@ -7,6 +7,8 @@
 //! - [`correlation`]: the Billings–Voon tests
 //! - [`portmanteau`], [`chi2`]: their calibrated verdict (χ² per test, Holm)
 //! - [`report`]: the JSON report of `flexarm identify` and the page
+//! - [`fresh`]: a model file validated on new data (`flexarm validate`,
+//!   the page's "Validate on"), prepared by the model's recipe
 //!
 //! [`evaluate`] is the whole procedure of the seed: the record is split at
 //! `split` (samples `0..split` estimate, `split..` test);
@@ -27,6 +29,7 @@
 
 pub mod chi2;
 pub mod correlation;
+pub mod fresh;
 pub mod metrics;
 pub mod portmanteau;
 pub mod report;

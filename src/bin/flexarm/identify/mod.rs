@@ -24,7 +24,7 @@ mod problem;
 
 use std::path::{Path, PathBuf};
 
-use flexarm::engine::data::{DataSet, ImportOptions};
+use flexarm::engine::data::DataSet;
 use flexarm::engine::ident::arx::fit_least_squares;
 use flexarm::engine::ident::arx::uncertainty::arx_coefficient_errors;
 use flexarm::engine::ident::input::Columns;
@@ -37,6 +37,7 @@ use flexarm::engine::model::{Lags, Predictor};
 use flexarm::engine::validation::{Report, evaluate};
 
 use crate::args::help_of;
+use crate::prepare;
 use ga::GaArgs;
 use nn::NnArgs;
 use problem::{ModelArgs, Problem, report};
@@ -69,6 +70,11 @@ pub struct IdentifyArgs {
     pub max_lag: Option<String>,
     #[arg(long, value_name = "S", allow_hyphen_values = true, help = period_help())]
     pub sample_period: Option<String>,
+    /// Prepare the data first by this recipe ("detrend; decimate 2"; see
+    /// `flexarm prepare --help`), after any the file records; the model
+    /// file records the whole recipe.
+    #[arg(long, value_name = "RECIPE")]
+    pub prepare: Option<String>,
     /// Write the JSON report here instead of stdout.
     #[arg(long, value_name = "FILE")]
     pub report: Option<PathBuf>,
@@ -217,28 +223,23 @@ pub fn run(args: IdentifyArgs) -> Result<(), String> {
     // Every option is checked before the data are read, each refusal on
     // its own line.
     let (config, options) = (method_config(&args, kind), data_options(&args));
-    let ((lags, method), options) = match (config, options) {
-        (Ok(c), Ok(o)) => (c, o),
-        (Err(a), Err(b)) => return Err(format!("{a}\n{b}")),
-        (Err(e), _) | (_, Err(e)) => return Err(e),
+    let recipe = args.prepare.as_deref().map(prepare::recipe).transpose();
+    let errors: Vec<String> = [
+        config.as_ref().err(),
+        options.as_ref().err(),
+        recipe.as_ref().err(),
+    ]
+    .into_iter()
+    .flatten()
+    .cloned()
+    .collect();
+    let (Ok((lags, method)), Ok(options), Ok(recipe)) = (config, options, recipe) else {
+        return Err(errors.join("\n"));
     };
-    let text = std::fs::read_to_string(&args.data).map_err(|e| {
-        format!(
-            "option '--data': cannot read '{}': {e}",
-            args.data.display()
-        )
-    })?;
-    let import = ImportOptions {
-        sample_period: options.sample_period,
-        ..ImportOptions::default()
-    };
-    let mut data = DataSet::from_csv(&text, &import)
-        .map_err(|e| format!("option '--data': '{}': {e}", args.data.display()))?;
-    data.source = format!("{} ({})", args.data.display(), data.source);
-    data.name = args.data.file_name().map_or_else(
-        || args.data.display().to_string(),
-        |n| n.to_string_lossy().into_owned(),
-    );
+    let mut data = prepare::read_data(&args.data, options.sample_period)?;
+    if let Some(recipe) = &recipe {
+        data = prepare::apply(recipe, &data, &args.input)?;
+    }
     let problem = problem(&args, &data, lags, options.split)?;
 
     let (model_text, file) = fit(&problem, method)?;
@@ -264,25 +265,33 @@ pub fn run(args: IdentifyArgs) -> Result<(), String> {
             .ok()
             .and_then(|m| arx_coefficient_errors(&m, problem.u, problem.y, 0..problem.split).ok());
     }
-    // Every linear model reports its stability margin.
-    if let Some(AnyModel::Arx(arx)) = out
-        .model
-        .clone()
-        .and_then(|v| AnyModel::from_json(&v.to_string()).ok())
-    {
-        out.max_pole_modulus = Some(arx.max_pole_modulus());
-    }
-
-    let report_text = serde_json::to_string_pretty(&out)
-        .map_err(|e| format!("cannot serialise the report: {e}"))?;
-    match &args.report {
-        Some(path) => write("--report", path, &report_text)?,
-        None => println!("{report_text}"),
-    }
+    out.max_pole_modulus = max_pole_modulus(&file.model);
+    put_report(&out, args.report.as_deref())?;
     if let Some(path) = &args.model_out {
         write("--model-out", path, &model_text)?;
     }
     Ok(())
+}
+
+/// Every linear model reports its stability margin.
+pub(crate) fn max_pole_modulus(model: &AnyModel) -> Option<f64> {
+    match model {
+        AnyModel::Arx(arx) => Some(arx.max_pole_modulus()),
+        _ => None,
+    }
+}
+
+/// Writes the report to `--report`, else to stdout.
+pub(crate) fn put_report(out: &Report, path: Option<&Path>) -> Result<(), String> {
+    let report_text = serde_json::to_string_pretty(out)
+        .map_err(|e| format!("cannot serialise the report: {e}"))?;
+    match path {
+        Some(path) => write("--report", path, &report_text),
+        None => {
+            println!("{report_text}");
+            Ok(())
+        }
+    }
 }
 
 fn write(option: &str, path: &Path, text: &str) -> Result<(), String> {

@@ -107,21 +107,72 @@ pub fn fit_least_squares(
     range: std::ops::Range<usize>,
 ) -> Result<ArxModel, IdentError> {
     let input = IdentInput::new(u, y, range.clone(), lags)?;
-    let params = lags.ny + lags.nu;
-    let rows = input.require_rows(params)?;
-    let first = input.first();
+    input.require_rows(lags.ny + lags.nu)?;
+    solve(
+        u,
+        y,
+        lags,
+        std::slice::from_ref(&(input.first()..range.end)),
+    )
+}
 
-    let mut phi = nalgebra::DMatrix::<f64>::zeros(rows, params);
-    let mut target = nalgebra::DVector::<f64>::zeros(rows);
+/// Least-squares ARX fit on several segments of one record at once, each
+/// its own experiment: segment `s` gives the rows `t` in
+/// `s.start + lags.start() .. s.end`, so no regressor reaches across a
+/// segment's start (records joined end to end, or disjoint estimation
+/// ranges of one record, each with its own initial conditions). The rows
+/// of every segment are stacked into one `Φ` and solved as
+/// [`fit_least_squares`] solves one range (which is this with the one
+/// segment `0..end` when `range.start = 0`).
+///
+/// # Errors
+/// As [`fit_least_squares`]: each segment is checked as its range is, and
+/// the stacked rows must number at least `ny + nu`.
+pub fn fit_least_squares_segments(
+    u: &[f64],
+    y: &[f64],
+    lags: Lags,
+    segments: &[std::ops::Range<usize>],
+) -> Result<ArxModel, IdentError> {
+    let mut rows = Vec::with_capacity(segments.len());
+    for s in segments {
+        IdentInput::new(u, y, s.clone(), lags)?;
+        rows.push((s.start + lags.start()).min(s.end)..s.end);
+    }
+    let (count, needed) = (rows.iter().map(|r| r.len()).sum(), lags.ny + lags.nu);
+    if count < needed {
+        return Err(IdentError::TooFewSamples {
+            rows: count,
+            needed,
+            first: rows.first().map_or(0, |r| r.start),
+        });
+    }
+    solve(u, y, lags, &rows)
+}
+
+/// The SVD least-squares solution over the target samples `rows` (each
+/// `t` with every regressor inside the data, at least `ny + nu` of them).
+fn solve(
+    u: &[f64],
+    y: &[f64],
+    lags: Lags,
+    rows: &[std::ops::Range<usize>],
+) -> Result<ArxModel, IdentError> {
+    let params = lags.ny + lags.nu;
+    let count: usize = rows.iter().map(|r| r.len()).sum();
+    let rows_iter = rows.iter().flat_map(|r| r.clone());
+    let mut phi = nalgebra::DMatrix::<f64>::zeros(count, params);
+    let mut target = nalgebra::DVector::<f64>::zeros(count);
     let mut y_past = vec![0.0; lags.ny];
     let mut u_past = vec![0.0; lags.nu];
-    for (r, t) in (first..range.end).enumerate() {
+    for (r, t) in rows_iter.enumerate() {
         lags.gather(y, u, t, &mut y_past, &mut u_past);
         for (c, v) in y_past.iter().chain(u_past.iter()).enumerate() {
             phi[(r, c)] = *v;
         }
         target[r] = y[t];
     }
+    let rows = count;
 
     // Column scaling: the SVD's rank test then compares like with like.
     let mut scale = vec![0.0; params];
