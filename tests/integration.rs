@@ -4,6 +4,7 @@
 //! - csv: CSV round trip, refusal of malformed files at the right line, no panic
 //! - import: headerless archive-format tables and ';'-separated CSV, refusals with line and reason
 //! - validation: metrics, OSA/MPO, correlation tests, LS ARX recovery, the identify report
+//! - modes: modes found against known systems and the FD scheme's, folding above Nyquist, error against horizon, the identify report
 //! - nn: MLP/RBF, Jacobian, LM, NARX recovery
 //! - model_files: model files round trip exactly, old files import, bad ones are refused
 //! - ga: operators, convergence, ARX fitting against least squares
@@ -47,6 +48,8 @@ mod jobs;
 mod layers;
 #[path = "integration/model_files.rs"]
 mod model_files;
+#[path = "integration/modes.rs"]
+mod modes;
 #[path = "integration/nn.rs"]
 mod nn;
 #[path = "integration/prepare.rs"]

@@ -2,7 +2,7 @@
 //! system, every pole-coded chromosome is stable, the whitened classic
 //! reaches least squares on the default arm data, the old free-run
 //! divergence stays fixed, no order 2–16 model diverges, memetic refinement
-//! shows in the history. The DaISy measured-arm checks are `#[ignore]`d
+//! shows in the history, the order-10 GA finds the FD scheme's modes. The DaISy measured-arm checks are `#[ignore]`d
 //! (data not in the repository): `FLEXARM_DAISY=… cargo test --release
 //! --test integration ga_models -- --ignored`.
 //!
@@ -207,6 +207,28 @@ fn free_run_at_order_6_no_longer_diverges() {
         }
     }
     assert!(good >= 4, "only {good}/5 seeds free-run at ≥ 85 %");
+}
+
+#[test]
+#[cfg_attr(debug_assertions, ignore = "numeric-heavy: cargo test --release")]
+fn ga_of_order_10_finds_the_fd_scheme_s_modes() {
+    // Issue 27: the default GA of order 10 returns modes 1–3 within 0.2 %
+    // of the FD scheme's own (11.799, 31.977, 57.344 Hz at n = 20), seed 1
+    // (the CLI's default).
+    use flexarm::engine::sim::arm::ArmParams;
+    use flexarm::engine::validation::modes::{arx_modes, modes_table, physics};
+    let d = default_data();
+    let u = d.column("torque").unwrap();
+    let y = d.column("end_acceleration").unwrap();
+    let dt = d.sample_period;
+    let (g, _) = ga(u, y, u.len() / 2, &seeded(1, 10));
+    let phys = physics(&ArmParams::sheffield(), 20, 0.25, dt).unwrap();
+    let t = modes_table(Some(&phys), &[arx_modes(&g.model(), dt, u.len())], dt);
+    for row in &t.rows[..3] {
+        let m = row.models[0].expect("modes 1-3 are found");
+        assert!(m.error.abs() < 2e-3, "mode {}: {m:?}", row.number);
+        assert!(m.mode.damping.abs() < 0.01, "mode {}: {m:?}", row.number);
+    }
 }
 
 /// The GA's defaults (poles, free run, LS start, refinement) against least

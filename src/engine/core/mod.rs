@@ -10,13 +10,15 @@
 //! - the numerics several areas share, once: [`lsq`] (allocation-free
 //!   Householder QR least squares, Cholesky solves), [`lm`] (a bounded
 //!   Levenberg–Marquardt over any [`lm::Residuals`]), [`poly`] (polynomial
-//!   roots and the Schur–Cohn stability test)
+//!   roots and the Schur–Cohn stability test), [`modes`] (a sampled pole's
+//!   continuous mode: Hz, damping, the rigid body, aliasing)
 
 pub mod choice;
 pub mod file_header;
 pub mod lm;
 pub mod lsq;
 pub mod maths;
+pub mod modes;
 pub mod poly;
 pub mod settings;
 pub mod stable_sort;

@@ -9,6 +9,8 @@
 //! - [`report`]: the JSON report of `flexarm identify` and the page
 //! - [`fresh`]: a model file validated on new data (`flexarm validate`,
 //!   the page's "Validate on"), prepared by the model's recipe
+//! - [`modes`]: a linear model's modes against the FD scheme's and the
+//!   analytic ones ("Modes found"); [`horizon`]: RRSE against horizon
 //!
 //! [`evaluate`] is the whole procedure of the seed: the record is split at
 //! `split` (samples `0..split` estimate, `split..` test);
@@ -30,7 +32,9 @@
 pub mod chi2;
 pub mod correlation;
 pub mod fresh;
+pub mod horizon;
 pub mod metrics;
+pub mod modes;
 pub mod portmanteau;
 pub mod report;
 

@@ -12,8 +12,15 @@
 //!                             "p_value", "passed", "applicable",
 //!                             "lags", "values"}}},
 //!  "history": [...], "model": {...}?,
-//!  "coefficients": {"a", "a_se", "b", "b_se", "sigma", "dof", "covariance"}?}
+//!  "coefficients": {"a", "a_se", "b", "b_se", "sigma", "dof", "covariance"}?,
+//!  "modes": [{"frequency_hz", "damping", "kind", "poles"}]?,
+//!  "horizon_rrse": {"1", "2", "5", "10", "20", "50", "inf"}?}
 //! ```
+//!
+//! `modes` (linear models): the rigid body, then one entry per complex pole
+//! pair ascending ([`super::modes`]); `horizon_rrse`: the test RRSE per
+//! prediction horizon, `"1"` the one-step and `"inf"` the free run
+//! ([`super::horizon`]).
 //!
 //! `passed` per test: not rejected by the rule (`rule`, at family-wise
 //! `level` 0.05; [`super::portmanteau`]); `statistic` is the portmanteau Q
@@ -28,7 +35,9 @@
 
 use serde::{Deserialize, Deserializer, Serialize};
 
+use super::horizon::HorizonRrse;
 use super::metrics::f64_or_nan;
+use super::modes::ModeEntry;
 use super::{Correlation, CorrelationTest, Evaluation, Metrics, PartMetrics};
 use crate::engine::ident::Method;
 use crate::engine::ident::arx::uncertainty::CoefficientErrors;
@@ -178,6 +187,13 @@ pub struct Report {
     /// Standard errors of a least-squares ARX model's coefficients.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub coefficients: Option<CoefficientErrors>,
+    /// A linear model's modes: the rigid body, then its complex pairs
+    /// ascending (continuous-time equivalents at the sample period).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub modes: Option<Vec<ModeEntry>>,
+    /// Test RRSE per prediction horizon (`"1"` … `"inf"`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub horizon_rrse: Option<HorizonRrse>,
 }
 
 fn yes() -> bool {
@@ -259,6 +275,8 @@ impl Report {
             max_pole_modulus: None,
             model: None,
             coefficients: None,
+            modes: None,
+            horizon_rrse: None,
         }
     }
 }

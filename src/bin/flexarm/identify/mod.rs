@@ -16,7 +16,10 @@
 //! validated [`Problem`] and its job request), `nn` (mlp, rbf) and `ga`,
 //! which depend on `problem` only; this file reads the data, builds the
 //! problem and runs the job. Every refusal names the option, its unit and
-//! range.
+//! range. After the report, stderr gets the summary (each fit with its
+//! horizon) and, for a linear model, the modes table
+//! (`engine::validation::modes`): with `--physics` beside the analytic and
+//! FD modes of the arm the data were simulated with.
 
 mod ga;
 mod nn;
@@ -34,10 +37,16 @@ use flexarm::engine::ident::settings::{
 use flexarm::engine::ident::{AnyModel, IdentError, Method, ModelFile};
 use flexarm::engine::jobs::{Job, JobError, JobEvent, JobKind};
 use flexarm::engine::model::{Lags, Predictor};
+use flexarm::engine::validation::horizon::{DEFAULT_HORIZONS, horizon_rrse, parse_horizons};
+use flexarm::engine::validation::modes::{
+    Physics, arx_modes, mode_entries, modes_table, physics, table_text,
+};
 use flexarm::engine::validation::{Report, evaluate};
 
 use crate::args::help_of;
 use crate::prepare;
+use flexarm::engine::signal::ExcitationKind;
+use flexarm::engine::sim::params::{self, Setup};
 use ga::GaArgs;
 use nn::NnArgs;
 use problem::{ModelArgs, Problem, report};
@@ -87,6 +96,58 @@ pub struct IdentifyArgs {
     /// Options of the ga method.
     #[command(flatten)]
     pub ga: Box<GaArgs>,
+    /// Prediction horizons of the report's horizon_rrse, in samples, 'inf'
+    /// for the free run [1..=100000 or inf, comma separated, default
+    /// 1,2,5,10,20,50,inf]
+    #[arg(long, value_name = "LIST", allow_hyphen_values = true)]
+    pub horizons: Option<String>,
+    /// The data are a `flexarm simulate` run: list the analytic and the FD
+    /// scheme's modes beside the model's. The run's ARM and SIM options as
+    /// KEY=VALUE pairs, comma separated (e.g. payload=0.01,segments=40;
+    /// none: the preset)
+    #[arg(long, value_name = "SETTINGS", num_args = 0..=1, default_missing_value = "")]
+    pub physics: Option<String>,
+}
+
+/// The simulation `--physics` names (checked before the data are read).
+fn physics_setup(args: &IdentifyArgs) -> Result<Option<Setup>, String> {
+    let Some(text) = &args.physics else {
+        return Ok(None);
+    };
+    let mut pairs = Vec::new();
+    for item in text.split(',').map(str::trim).filter(|t| !t.is_empty()) {
+        let Some((k, v)) = item.split_once('=') else {
+            return Err(format!(
+                "--physics: settings must be KEY=VALUE pairs (e.g. payload=0.01,segments=40), got '{item}'"
+            ));
+        };
+        let k = k.trim();
+        if params::field(k).is_none() {
+            return Err(format!(
+                "--physics: '{k}' is no option of flexarm simulate (e.g. length, payload, segments, stability)"
+            ));
+        }
+        pairs.push((k.to_string(), v.trim().to_string()));
+    }
+    let setup = Setup::from_text(
+        |k| pairs.iter().find(|(p, _)| p == k).map(|(_, v)| v.clone()),
+        ExcitationKind::default(),
+    )
+    .map_err(|e| {
+        e.iter()
+            .map(|e| format!("--physics: {}: {}", e.key, e.message))
+            .collect::<Vec<_>>()
+            .join("\n")
+    })?;
+    Ok(Some(setup))
+}
+
+/// The arm's modes of `setup` at the data's sample period `dt`.
+fn physics_of(setup: Option<&Setup>, dt: f64) -> Result<Option<Physics>, String> {
+    setup
+        .map(|s| physics(&s.arm, s.sim.segments, s.sim.stability, dt))
+        .transpose()
+        .map_err(|e| format!("--physics: {e}"))
 }
 
 /// Checks the method's options (before any data are read: a refused
@@ -222,6 +283,11 @@ pub fn run(args: IdentifyArgs) -> Result<(), String> {
         .map_err(|e| format!("option '--method': {e}"))?;
     // Every option is checked before the data are read, each refusal on
     // its own line.
+    let horizons = match &args.horizons {
+        None => DEFAULT_HORIZONS.to_vec(),
+        Some(t) => parse_horizons(t).map_err(|e| format!("--horizons: {e}"))?,
+    };
+    let simulated = physics_setup(&args)?;
     let (config, options) = (method_config(&args, kind), data_options(&args));
     let recipe = args.prepare.as_deref().map(prepare::recipe).transpose();
     let errors: Vec<String> = [
@@ -266,9 +332,38 @@ pub fn run(args: IdentifyArgs) -> Result<(), String> {
             .and_then(|m| arx_coefficient_errors(&m, problem.u, problem.y, 0..problem.split).ok());
     }
     out.max_pole_modulus = max_pole_modulus(&file.model);
+    let horizon = horizon_rrse(&file.model, problem.u, problem.y, problem.split, &horizons);
+    out.horizon_rrse = Some(horizon.clone());
+    let dt = data.sample_period;
+    let samples = problem.u.len();
+    // Every linear model reports its modes.
+    let mut table = None;
+    if let AnyModel::Arx(arx) = &file.model {
+        let modes = arx_modes(arx, dt, samples);
+        out.modes = Some(mode_entries(&modes));
+        let phys = physics_of(simulated.as_ref(), dt)?;
+        table = Some(table_text(
+            &modes_table(phys.as_ref(), &[modes], dt),
+            &[kind.key()],
+        ));
+    }
+
     put_report(&out, args.report.as_deref())?;
     if let Some(path) = &args.model_out {
         write("--model-out", path, &model_text)?;
+    }
+    // Every fit names its horizon: figures of different horizons are not
+    // comparable.
+    let fits: Vec<String> = horizon
+        .0
+        .iter()
+        .map(|(h, rrse)| format!("{:.2} % ({})", 100.0 * (1.0 - rrse), h.label()))
+        .collect();
+    eprintln!("flexarm: {kind}: test fit {}", fits.join(", "));
+    if let Some(t) = table {
+        eprint!("{t}");
+    } else {
+        eprintln!("flexarm: {kind}: a network has no poles: no modes table");
     }
     Ok(())
 }

@@ -240,10 +240,10 @@ fn solve_banded(band: &mut [[f64; 5]], rhs: &mut [f64]) -> f64 {
 /// [`FdSolver::profile`]. Starts at rest.
 #[derive(Clone, Debug)]
 pub struct FdSolver {
-    n: usize,
+    pub(super) n: usize,
     length: f64,
-    dx: f64,
-    dt: f64,
+    pub(super) dx: f64,
+    pub(super) dt: f64,
     // Interior stencil with the damping term folded in:
     // y^{j+1} = k2 (y_{i+2}+y_{i-2}) + k1 (y_{i±1}) + k0 y_i + p1 (y^{j-1}_{i±1}) + p0 y^{j-1}_i
     k2: f64,
@@ -257,7 +257,7 @@ pub struct FdSolver {
     kappa: f64,
     /// `Δt²/I_h`, or 0 for a pinned hub without inertia.
     hub_gain: f64,
-    pinned: bool,
+    pub(super) pinned: bool,
     /// `EI/Δx²`, N·m/m² → the hub moment from `y_1 + y_{-1}`.
     ei_dx2: f64,
     /// `Δx²/EI`: the torque's ghost-point offset of a pinned hub.
@@ -265,9 +265,9 @@ pub struct FdSolver {
     // Levels j-1 (y0), j (y1, the output level), j+1 (y2, the newest), each
     // indexed by i+1 for i = -1..=n+2 (length n+4); s = hub slope per level.
     y0: Vec<f64>,
-    y1: Vec<f64>,
-    y2: Vec<f64>,
-    s: [f64; 3],
+    pub(super) y1: Vec<f64>,
+    pub(super) y2: Vec<f64>,
+    pub(super) s: [f64; 3],
     steps: u64,
 }
 

@@ -1,6 +1,7 @@
 //! The single-link flexible arm: its physical parameters, the simulation
 //! settings, the finite-difference solver ([`FdSolver`]) and the analytic
-//! natural frequencies ([`natural_frequencies`]).
+//! natural frequencies ([`natural_frequencies`]) and the scheme's own
+//! ([`scheme_modes`], the eigenvalues of its one-step transition matrix).
 //!
 //! Model (docs/physics.md): a pinned-free Euler-Bernoulli beam of length `L` with
 //! hub inertia `I_h` and tip payload `M_p`, driven by a hub torque `τ`:
@@ -16,11 +17,13 @@
 mod fd;
 mod modes;
 mod stencil;
+mod transition;
 
 pub use fd::{
     FdError, FdSolver, HUB_LIMIT_MARGIN, MAX_SEGMENTS, Outputs, hub_inertia_limit, stability_limit,
 };
 pub use modes::{MAX_MODES, eigenvalues, frequency_equation, natural_frequencies};
+pub use transition::{RIGID_BELOW_HZ, scheme_frequencies, scheme_modes};
 
 use serde::{Deserialize, Serialize};
 
