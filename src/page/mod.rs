@@ -4,11 +4,13 @@
 //! [`sweep`], [`data`] (the NN and GA sections' data chooser) and [`view`]
 //! (the views' own values), the Simulation form ([`simulation`])), the
 //! URL query read from and written to those tables ([`query`]) and the
-//! session document the page stores and exports ([`session`]). Plain Rust
+//! session document the page stores and exports ([`session`]), and how
+//! large a chart's text is at the size it is shown ([`chart_text`]). Plain Rust
 //! over the engine, compiled on every target so it is unit-tested
 //! natively; `ui` (the Leptos view) binds its fields to these rows and
 //! writes no key or default of its own. The engine never imports `page`.
 
+pub mod chart_text;
 pub mod control;
 pub mod data;
 pub mod frame;

@@ -1,17 +1,19 @@
 //! The chart component: a canvas with an accessible name, drawn from a
 //! [`LinePlot`] whenever it changes, with zoom (drag across the plot, or the
 //! range fields), reset and PNG export.
+//!
+//! Each draw sizes the canvas and its text for the CSS width it is shown at
+//! (`plot::fit`, `page::chart_text`), and a change of that width (a phone
+//! turned, a window resized) redraws it. The canvas carries what the draw
+//! used for the tests: `data-text-px` (its smallest text, CSS px) and
+//! `data-plot-left` / `data-plot-right` (the plot area's edges, canvas px).
 
 use leptos::prelude::*;
 
 use super::browser;
-use super::plot::LinePlot;
+use super::plot::{self, LinePlot, PLOT_LEFT, PLOT_RIGHT};
 use super::scheduler;
-
-/// Pixels of the canvas taken by the y labels (left) and the right margin:
-/// the same numbers [`LinePlot::draw`] uses, to map a drag to x values.
-const PLOT_LEFT: f64 = 76.0;
-const PLOT_RIGHT: f64 = 16.0;
+use crate::page::chart_text::ChartText;
 
 #[component]
 pub fn Chart(
@@ -54,9 +56,17 @@ pub fn Chart(
     let drawn = RwSignal::new(0u32);
     // The last draw's time (plot built and drawn), for tests/bench/page.mjs.
     let draw_ms = RwSignal::new(0.0_f64);
+    // The sizes of the last draw, and a count of the canvas's width changes.
+    let text = RwSignal::new(ChartText::nominal(width, height));
+    let resized = width_changes(canvas);
     scheduler::deferred(label, move || {
         let Some(el) = canvas.get() else { return };
+        resized.track();
         let started = browser::now_ms();
+        let t = plot::fit(&el, width, height);
+        if text.get_untracked() != t {
+            text.set(t);
+        }
         let mut p = plot.get().unwrap_or_default();
         let extent = data_extent(&p);
         // New data (another signal, another run) resets the zoom: before
@@ -73,7 +83,7 @@ pub fn Chart(
         if let Some(r) = range.get() {
             p.x_range = Some(r);
         }
-        if let Err(e) = p.draw(&el) {
+        if let Err(e) = p.draw(&el, &t) {
             web_sys::console::warn_1(&e.into());
         }
         draw_ms.set(browser::now_ms() - started);
@@ -96,7 +106,9 @@ pub fn Chart(
         let scale = el.width() as f64 / rect.width().max(1.0);
         let px = (client_x - rect.left()) * scale;
         let (a, b) = range.get_untracked().or(last_extent.get_value())?;
-        let frac = (px - PLOT_LEFT) / (el.width() as f64 - PLOT_LEFT - PLOT_RIGHT);
+        let t = text.get_untracked();
+        let (left, right) = (t.px(PLOT_LEFT), t.px(PLOT_RIGHT));
+        let frac = (px - left) / (el.width() as f64 - left - right);
         Some(a + frac.clamp(0.0, 1.0) * (b - a))
     };
     let on_down = move |ev: web_sys::PointerEvent| {
@@ -138,6 +150,9 @@ pub fn Chart(
             <canvas class="plot" class:pickable=on_pick.is_some() role="img" aria-label=label node_ref=canvas width=width height=height
                 data-drawn=move || drawn.get().to_string()
                 data-draw-ms=move || format!("{:.1}", draw_ms.get())
+                data-text-px=move || format!("{:.2}", text.get().smallest_text_css())
+                data-plot-left=move || format!("{:.1}", text.get().px(PLOT_LEFT))
+                data-plot-right=move || format!("{:.1}", text.get().px(PLOT_RIGHT))
                 on:pointerdown=on_down on:pointerup=on_up></canvas>
             <div class="plot-tools">
                 {zoom.then(|| view! {
@@ -167,4 +182,36 @@ fn data_extent(p: &LinePlot) -> Option<(f64, f64)> {
         }
     }
     (lo < hi).then_some((lo, hi))
+}
+
+/// A trigger notified when `canvas`'s CSS width changes (a window resized,
+/// a phone turned; not its height, which the draw sets), for a draw to
+/// track. The observer is disconnected when the owner is cleaned up.
+pub fn width_changes(canvas: NodeRef<leptos::html::Canvas>) -> Trigger {
+    use wasm_bindgen::JsCast;
+    use wasm_bindgen::closure::Closure;
+    let changed = Trigger::new();
+    let watch = StoredValue::new_local(None::<(web_sys::ResizeObserver, Closure<dyn FnMut()>)>);
+    canvas.on_load(move |el| {
+        let last = std::cell::Cell::new(el.client_width());
+        let seen = el.clone();
+        let callback = Closure::<dyn FnMut()>::new(move || {
+            let w = seen.client_width();
+            if w != last.replace(w) {
+                changed.notify();
+            }
+        });
+        if let Ok(observer) = web_sys::ResizeObserver::new(callback.as_ref().unchecked_ref()) {
+            observer.observe(&el);
+            watch.set_value(Some((observer, callback)));
+        }
+    });
+    on_cleanup(move || {
+        watch.try_with_value(|w| {
+            if let Some((observer, _)) = w {
+                observer.disconnect();
+            }
+        });
+    });
+    changed
 }

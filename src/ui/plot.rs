@@ -4,6 +4,11 @@
 //!
 //! Colours are the Okabe–Ito palette, distinguishable with the common forms
 //! of colour blindness.
+//!
+//! Every draw takes a [`ChartText`] (`page::chart_text`): the canvas's size
+//! and the scale of its fonts, margins and label areas for the CSS width the
+//! chart is shown at ([`fit`] measures it and sizes the canvas), so a chart
+//! on a phone's column has the same text on the screen as on a desktop.
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -11,6 +16,7 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use super::canvas_backend::PageCanvas;
 use crate::engine::signal::stats::decimate_polyline;
+use crate::page::chart_text::{ChartText, PLOT_MARGIN_X, SMALLEST_TEXT};
 use crate::page::view::ColourMap;
 use web_sys::HtmlCanvasElement;
 
@@ -27,9 +33,11 @@ pub const PALETTE: [RGBColor; 7] = [
 
 const FONT: &str = "sans-serif";
 
-/// Pixels of a line plot's width outside its plotting area: the y label
-/// area (68), the left margin (8) and the right margin (16).
-const PLOT_MARGIN_X: usize = 92;
+/// Design pixels of a line plot's left edge to its plot area (the y label
+/// area, 68, and the margin, 8) and of its right margin: the chart
+/// component maps a click to x with them, scaled as drawn.
+pub const PLOT_LEFT: f64 = 76.0;
+pub const PLOT_RIGHT: f64 = 16.0;
 
 /// One line of a [`LinePlot`].
 #[derive(Clone, Debug, PartialEq)]
@@ -77,11 +85,86 @@ pub struct LinePlot {
     pub legend_lower_left: bool,
 }
 
+type Area = DrawingArea<PageCanvas, Shift>;
+
+/// The sizes to draw `canvas` with at its CSS width and the screen's pixel
+/// ratio, its nominal canvas being `width` × `height`; the canvas is
+/// resized to them (which clears it: a draw follows). A canvas not laid out
+/// (no width yet) keeps its nominal size.
+pub fn fit(canvas: &HtmlCanvasElement, width: u32, height: u32) -> ChartText {
+    let css_width = canvas.client_width() as f64;
+    let dpr = web_sys::window().map_or(1.0, |w| w.device_pixel_ratio());
+    let t = ChartText::at(width, height, css_width, dpr);
+    if canvas.width() != t.width {
+        canvas.set_width(t.width);
+    }
+    if canvas.height() != t.height {
+        canvas.set_height(t.height);
+    }
+    t
+}
+
+/// A font of `design` px (at least [`SMALLEST_TEXT`]) scaled as `t` draws.
+fn font(t: &ChartText, design: f64) -> (&'static str, f64) {
+    debug_assert!(
+        design >= SMALLEST_TEXT,
+        "a chart text under the smallest size"
+    );
+    (FONT, t.px(design))
+}
+
 /// The drawing area of a canvas, sized from its width/height attributes.
-fn area(canvas: &HtmlCanvasElement) -> Result<DrawingArea<PageCanvas, Shift>, String> {
+fn area(canvas: &HtmlCanvasElement) -> Result<Area, String> {
     let backend =
         PageCanvas::new(canvas).ok_or_else(|| "the canvas has no 2D context".to_string())?;
     Ok(backend.into_drawing_area())
+}
+
+/// Design size of a chart's title, px.
+const TITLE: f64 = 15.0;
+
+/// Under this CSS width a 3D chart's axis names go under the surface.
+const NARROW_CSS: f64 = 480.0;
+
+/// A title in `root`'s width less `margin` pixels each side: one line at
+/// its design size when it fits, else smaller (down to the smallest text
+/// size), else broken at spaces into lines of that size. Returns the font
+/// size in canvas pixels and the lines; every line but the last is drawn
+/// here, above the returned area (the last is the chart's caption, where
+/// plotters puts a one-line title).
+fn title_lines(
+    root: &Area,
+    title: &str,
+    t: &ChartText,
+    margin: f64,
+) -> Result<(f64, String, Area), String> {
+    let room = (root.dim_in_pixel().0 as f64 - 2.0 * margin).max(1.0);
+    let width = |text: &str, px: f64| -> Result<f64, String> {
+        let style: TextStyle = (FONT, px).into();
+        Ok(root.estimate_text_size(text, &style).map_err(err)?.0 as f64)
+    };
+    let mut px = t.px(TITLE);
+    let full = width(title, px)?;
+    if full <= room {
+        return Ok((px, title.to_string(), root.clone()));
+    }
+    px = (px * room / full).max(t.px(SMALLEST_TEXT));
+    let mut lines: Vec<String> = Vec::new();
+    for word in title.split(' ') {
+        match lines.last_mut() {
+            Some(line) if width(&format!("{line} {word}"), px)? <= room => {
+                line.push(' ');
+                line.push_str(word);
+            }
+            _ => lines.push(word.to_string()),
+        }
+    }
+    let last = lines.pop().unwrap_or_default();
+    let mut area = root.clone();
+    for line in &lines {
+        area = area.titled(line, (FONT, px)).map_err(err)?;
+    }
+    Ok((px, last, area))
 }
 
 fn err<E: std::fmt::Debug>(e: E) -> String {
@@ -145,8 +228,9 @@ pub fn tick(v: f64) -> String {
 }
 
 impl LinePlot {
-    /// Draws the chart into `canvas`; an empty plot shows `empty_text`.
-    pub fn draw(&self, canvas: &HtmlCanvasElement) -> Result<(), String> {
+    /// Draws the chart into `canvas` with the sizes `t`; an empty plot
+    /// says "No data yet".
+    pub fn draw(&self, canvas: &HtmlCanvasElement, t: &ChartText) -> Result<(), String> {
         let root = area(canvas)?;
         root.fill(&WHITE).map_err(err)?;
         let transform = |y: f64| -> Option<f64> {
@@ -164,8 +248,8 @@ impl LinePlot {
         let Some(data_x) = self.x_range.or_else(|| extent(all_x)) else {
             root.draw(&Text::new(
                 "No data yet",
-                (20, 30),
-                (FONT, 16).into_font().color(&RGBColor(86, 100, 111)),
+                (t.px(20.0) as i32, t.px(30.0) as i32),
+                font(t, 16.0).into_font().color(&RGBColor(86, 100, 111)),
             ))
             .map_err(err)?;
             root.present().map_err(err)?;
@@ -188,12 +272,13 @@ impl LinePlot {
             .y_range
             .or_else(|| extent(visible_y.chain(band_y)).map(|r| padded(r, 0.05)))
             .unwrap_or((-1.0, 1.0));
-        let mut chart = ChartBuilder::on(&root)
-            .margin(8)
-            .margin_right(16)
-            .caption(&self.title, (FONT, 15))
-            .x_label_area_size(38)
-            .y_label_area_size(68)
+        let (title_px, title, titled) = title_lines(&root, &self.title, t, t.px(12.0))?;
+        let mut chart = ChartBuilder::on(&titled)
+            .margin(t.px_u32(8.0))
+            .margin_right(t.px_u32(PLOT_RIGHT))
+            .caption(&title, (FONT, title_px))
+            .x_label_area_size(t.px_u32(38.0))
+            .y_label_area_size(t.px_u32(PLOT_LEFT - 8.0))
             .build_cartesian_2d(x0..x1, y0..y1)
             .map_err(err)?;
         let log = self.log_y;
@@ -203,8 +288,10 @@ impl LinePlot {
             .y_desc(&self.y_label)
             .x_label_formatter(&|v| tick(*v))
             .y_label_formatter(&|v| if log { log_tick(*v) } else { tick(*v) })
-            .label_style((FONT, 12))
-            .axis_desc_style((FONT, 13))
+            .x_labels(t.x_labels)
+            .y_labels(t.y_labels)
+            .label_style(font(t, 12.0))
+            .axis_desc_style(font(t, 13.0))
             .light_line_style(RGBColor(236, 240, 243))
             .draw()
             .map_err(err)?;
@@ -234,7 +321,7 @@ impl LinePlot {
                 .map_err(err)?;
             // A label in the right fifth of the plot ends at its line, so
             // it is not cut off at the edge.
-            let style = (FONT, 11).into_font().color(&RGBColor(86, 100, 111));
+            let style = font(t, 11.0).into_font().color(&RGBColor(86, 100, 111));
             let style = if *x > x0 + 0.8 * (x1 - x0) {
                 style.pos(Pos::new(HPos::Right, VPos::Top))
             } else {
@@ -249,7 +336,7 @@ impl LinePlot {
         // most four points per column: first, min, max, last), so a long
         // record costs what a short one does and looks the same.
         let columns = (canvas.width() as usize)
-            .saturating_sub(PLOT_MARGIN_X)
+            .saturating_sub(t.px_u32(PLOT_MARGIN_X) as usize)
             .max(1);
         let mut decimated = Vec::new();
         for line in &self.lines {
@@ -319,7 +406,7 @@ impl LinePlot {
                 })
                 .background_style(WHITE.mix(0.85))
                 .border_style(RGBColor(200, 200, 200))
-                .label_font((FONT, 12))
+                .label_font(font(t, 12.0))
                 .draw()
                 .map_err(err)?;
         }
@@ -379,21 +466,59 @@ pub struct SurfacePlot<'a> {
 }
 
 impl SurfacePlot<'_> {
-    pub fn draw(&self, canvas: &HtmlCanvasElement) -> Result<(), String> {
+    /// The axes' names, drawn as plain text under the surface (plotters'
+    /// 3D axes carry no descriptions).
+    fn axis_names(&self) -> [String; 3] {
+        [
+            "x: position (m)".into(),
+            "t: time (s)".into(),
+            format!("vertical: {}", self.z_label),
+        ]
+    }
+
+    pub fn draw(&self, canvas: &HtmlCanvasElement, t: &ChartText) -> Result<(), String> {
         let root = area(canvas)?;
         root.fill(&WHITE).map_err(err)?;
         let (nx, nt) = (self.x.len(), self.t.len());
         if nx < 2 || nt < 2 || self.z.len() != nx * nt {
-            root.draw(&Text::new("No data yet", (20, 30), (FONT, 16)))
-                .map_err(err)?;
+            root.draw(&Text::new(
+                "No data yet",
+                (t.px(20.0) as i32, t.px(30.0) as i32),
+                font(t, 16.0),
+            ))
+            .map_err(err)?;
             return root.present().map_err(err);
         }
+        // The axes' names on one line as designed, over the bottom margin;
+        // where that line is wider than the canvas (a phone), one name a
+        // line under the surface, which is drawn above them.
+        let note = font(t, 12.0).into_font().color(&RGBColor(60, 70, 80));
+        let names = self.axis_names();
+        let one_line = names.join("   ");
+        let (w, h) = root.dim_in_pixel();
+        let inset = t.px(12.0);
+        let fits = root.estimate_text_size(&one_line, &note).map_err(err)?.0 as f64
+            <= w as f64 - 2.0 * inset;
+        let lines: Vec<String> = if fits { vec![one_line] } else { names.to_vec() };
+        // On a narrow chart the names would cover the axes' numbers: they go
+        // under the surface there too.
+        let over = fits && w as f64 * t.css_per_px >= NARROW_CSS;
+        let line_h = t.px(16.0);
+        let whole = root.clone();
+        let (root, names_at) = if over {
+            (root.clone(), h as f64 - t.px(18.0))
+        } else {
+            let text_h = line_h * lines.len() as f64 + t.px(6.0);
+            let (upper, _) = root.split_vertically(h.saturating_sub(text_h.ceil() as u32));
+            (upper, h as f64 - text_h + t.px(2.0))
+        };
         let (z0, z1) = padded(extent(self.z.iter().copied()).unwrap_or((-1.0, 1.0)), 0.02);
         let (x0, x1) = (self.x[0], self.x[nx - 1]);
         let (t0, t1) = (self.t[0], self.t[nt - 1]);
-        let mut chart = ChartBuilder::on(&root)
-            .margin(10)
-            .caption(&self.title, (FONT, 15))
+        let (title_px, title, titled) = title_lines(&root, &self.title, t, t.px(10.0))?;
+        let mut chart = ChartBuilder::on(&titled)
+            .margin(t.px_u32(10.0))
+            .caption(&title, (FONT, title_px))
             .build_cartesian_3d(x0..x1, z0..z1, t0..t1)
             .map_err(err)?;
         chart.with_projection(|mut pb| {
@@ -404,7 +529,10 @@ impl SurfacePlot<'_> {
         });
         chart
             .configure_axes()
-            .label_style((FONT, 11))
+            .x_labels(t.x_labels)
+            .y_labels(t.y_labels)
+            .z_labels(t.x_labels)
+            .label_style(font(t, 11.0))
             .x_formatter(&|v| tick(*v))
             .y_formatter(&|v| tick(*v))
             .z_formatter(&|v| tick(*v))
@@ -431,21 +559,20 @@ impl SurfacePlot<'_> {
             }
         }
         chart.draw_series(quads).map_err(err)?;
-        // Axis names as plain text: plotters' 3D axes carry no descriptions.
-        let style = (FONT, 12).into_font().color(&RGBColor(60, 70, 80));
-        root.draw(&Text::new(
-            format!("x: position (m)   t: time (s)   vertical: {}", self.z_label),
-            (12, root.dim_in_pixel().1 as i32 - 18),
-            style,
-        ))
-        .map_err(err)?;
-        root.present().map_err(err)
+        for (k, line) in lines.iter().enumerate() {
+            let y = names_at + k as f64 * line_h;
+            whole
+                .draw(&Text::new(line.as_str(), (inset as i32, y as i32), &note))
+                .map_err(err)?;
+        }
+        whole.present().map_err(err)
     }
 }
 
 /// Top view of the arm at one instant: the rigid line at θ and the bent arm.
 pub fn draw_arm(
     canvas: &HtmlCanvasElement,
+    t: &ChartText,
     x: &[f64],
     total: &[f64],
     theta: f64,
@@ -457,10 +584,10 @@ pub fn draw_arm(
     let length = x.last().copied().unwrap_or(1.0).max(1e-9);
     let r = length * 1.15;
     let mut chart = ChartBuilder::on(&root)
-        .margin(10)
-        .caption(format!("Top view at t = {time:.3} s"), (FONT, 15))
-        .x_label_area_size(30)
-        .y_label_area_size(50)
+        .margin(t.px_u32(10.0))
+        .caption(format!("Top view at t = {time:.3} s"), font(t, TITLE))
+        .x_label_area_size(t.px_u32(30.0))
+        .y_label_area_size(t.px_u32(50.0))
         .build_cartesian_2d(-r * 0.3..r, -r * 0.65..r * 0.65)
         .map_err(err)?;
     chart
@@ -469,7 +596,10 @@ pub fn draw_arm(
         .y_desc("Y₀ (m)")
         .x_label_formatter(&|v| tick(*v))
         .y_label_formatter(&|v| tick(*v))
-        .label_style((FONT, 11))
+        .x_labels(t.x_labels)
+        .y_labels(t.y_labels)
+        .label_style(font(t, 11.0))
+        .axis_desc_style(font(t, 11.0))
         .light_line_style(RGBColor(240, 243, 246))
         .draw()
         .map_err(err)?;
@@ -515,7 +645,7 @@ pub fn draw_arm(
         .configure_series_labels()
         .position(SeriesLabelPosition::LowerRight)
         .background_style(WHITE.mix(0.85))
-        .label_font((FONT, 12))
+        .label_font(font(t, 12.0))
         .draw()
         .map_err(err)?;
     root.present().map_err(err)

@@ -10,12 +10,14 @@ import { openPage, closeBrowser, simulate, inkFraction, generateData } from "./h
 after(closeBrowser);
 
 /** Clicks the chart `name` at the x value `x` of a plot spanning `x0..x1`
- * (the plot area's margins are src/ui/chart.rs's PLOT_LEFT / PLOT_RIGHT). */
+ * (the plot area's edges in canvas pixels are the canvas's data-plot-left
+ * and data-plot-right: src/ui/chart.rs, scaled as drawn). */
 async function clickAtX(page, name, x, x0, x1) {
   const canvas = page.getByRole("img", { name, exact: true });
   const box = await canvas.boundingBox();
-  const width = await canvas.evaluate((c) => c.width);
-  const px = 76 + ((x - x0) / (x1 - x0)) * (width - 76 - 16);
+  const [width, left, right] = await canvas.evaluate((c) =>
+    [c.width, Number(c.dataset.plotLeft), Number(c.dataset.plotRight)]);
+  const px = left + ((x - x0) / (x1 - x0)) * (width - left - right);
   await page.mouse.click(box.x + (px * box.width) / width, box.y + box.height / 2);
 }
 

@@ -12,10 +12,11 @@ use crate::engine::signal::peaks::{MODE_MATCH_REL, matching_mode};
 use crate::engine::signal::spectrum::{Scale, power_db};
 use crate::engine::signal::stats::stats;
 use crate::engine::sim::simulate::Simulation;
+use crate::page::chart_text::ChartText;
 use crate::page::view as rows;
 use crate::page::view::ColourMap;
 use crate::ui::browser;
-use crate::ui::chart::Chart;
+use crate::ui::chart::{Chart, width_changes};
 use crate::ui::components::analysis::AnalysisCharts;
 use crate::ui::components::charts::{period_text, spectrum_plot, time_plot};
 use crate::ui::components::fields::{kept_choice, kept_text};
@@ -222,6 +223,10 @@ fn StatsTable(signal_name: RwSignal<String>) -> impl IntoView {
 /// Largest number of time rows drawn in the 3D surface (the data keep all rows).
 const SURFACE_ROWS: usize = 90;
 
+/// Nominal canvas of the 3D surface and of the arm's top view (their
+/// design size; `plot::fit` sizes them for the screen).
+const SURFACE_SIZE: (u32, u32) = (900, 520);
+
 #[component]
 fn Motion3d() -> impl IntoView {
     let state = expect_context::<AppState>();
@@ -233,6 +238,8 @@ fn Motion3d() -> impl IntoView {
     let t_from = kept_text(state, &rows::SURFACE_FROM);
     let t_to = kept_text(state, &rows::SURFACE_TO);
     let draw_ms = RwSignal::new(None::<f64>);
+    let text = RwSignal::new(ChartText::nominal(SURFACE_SIZE.0, SURFACE_SIZE.1));
+    let resized = width_changes(canvas);
     let sim = move || {
         if state.data_imported.get() {
             None
@@ -243,7 +250,12 @@ fn Motion3d() -> impl IntoView {
     // Drawn as a piece of the page's work queue, after the section paints.
     scheduler::deferred("3D motion", move || {
         let Some(el) = canvas.get() else { return };
+        resized.track();
         let started = browser::now_ms();
+        let sizes = plot::fit(&el, SURFACE_SIZE.0, SURFACE_SIZE.1);
+        if text.get_untracked() != sizes {
+            text.set(sizes);
+        }
         let sim = sim();
         let (x, t, z) = sim
             .as_ref()
@@ -267,14 +279,15 @@ fn Motion3d() -> impl IntoView {
             elevation: elevation.get().to_radians(),
             colours: colours.get(),
         };
-        if let Err(e) = p.draw(&el) {
+        if let Err(e) = p.draw(&el, &sizes) {
             web_sys::console::warn_1(&e.into());
         }
         draw_ms.set(Some(browser::now_ms() - started));
     });
     view! {
-        <canvas class="plot" role="img" aria-label="3D motion" node_ref=canvas width="900" height="520"
-            data-draw-ms=move || format!("{:.1}", draw_ms.get().unwrap_or(0.0))></canvas>
+        <canvas class="plot" role="img" aria-label="3D motion" node_ref=canvas width=SURFACE_SIZE.0 height=SURFACE_SIZE.1
+            data-draw-ms=move || format!("{:.1}", draw_ms.get().unwrap_or(0.0))
+            data-text-px=move || format!("{:.2}", text.get().smallest_text_css())></canvas>
         <div class="plot-tools">
             <label>"Azimuth (°) " <input type="number" min="-180" max="180" step="5" class="w4" prop:value=move || azimuth.get().to_string()
                 on:change=move |ev| { if let Ok(v) = event_target_value(&ev).parse::<f64>() { azimuth.set(v.clamp(-180.0, 180.0)) } }/></label>
@@ -350,10 +363,17 @@ fn ArmAnimation() -> impl IntoView {
         }
     };
     let rows = move || sim().map_or(0, |s| s.surface.times.len());
+    let text = RwSignal::new(ChartText::nominal(SURFACE_SIZE.0, SURFACE_SIZE.1));
+    let resized = width_changes(canvas);
     scheduler::deferred("Arm animation", move || {
         let Some(el) = canvas.get() else { return };
+        resized.track();
+        let t = plot::fit(&el, SURFACE_SIZE.0, SURFACE_SIZE.1);
+        if text.get_untracked() != t {
+            text.set(t);
+        }
         let Some(s) = sim() else {
-            let _ = LinePlot::default().draw(&el);
+            let _ = LinePlot::default().draw(&el, &t);
             return;
         };
         let sf = &s.surface;
@@ -371,7 +391,7 @@ fn ArmAnimation() -> impl IntoView {
                 c.get(k.min(c.len().saturating_sub(1))).copied()
             })
             .unwrap_or(0.0);
-        if let Err(e) = plot::draw_arm(&el, &sf.x, total, theta, sf.times[j], magnify.get()) {
+        if let Err(e) = plot::draw_arm(&el, &t, &sf.x, total, theta, sf.times[j], magnify.get()) {
             web_sys::console::warn_1(&e.into());
         }
     });
@@ -431,7 +451,8 @@ fn ArmAnimation() -> impl IntoView {
         }
     };
     view! {
-        <canvas class="plot" role="img" aria-label="Arm animation" node_ref=canvas width="900" height="520"></canvas>
+        <canvas class="plot" role="img" aria-label="Arm animation" node_ref=canvas width=SURFACE_SIZE.0 height=SURFACE_SIZE.1
+            data-text-px=move || format!("{:.2}", text.get().smallest_text_css())></canvas>
         <div class="plot-tools">
             <button on:click=toggle disabled=move || rows() < 2>{move || if playing.get() { "Pause" } else { "Play" }}</button>
             <label>"Speed " <select on:change=move |ev| { if let Ok(v) = event_target_value(&ev).parse::<f64>() { speed.set(v) } }>
