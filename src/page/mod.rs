@@ -5,12 +5,15 @@
 //! (the views' own values), the Simulation form ([`simulation`])), the
 //! URL query read from and written to those tables ([`query`]) and the
 //! session document the page stores and exports ([`session`]), and how
-//! large a chart's text is at the size it is shown ([`chart_text`]). Plain Rust
+//! large a chart's text is at the size it is shown ([`chart_size`]) and what
+//! its text alternative says ([`chart_figures`]), and how much of the 3D
+//! surface is drawn ([`surface_mesh`]). Plain Rust
 //! over the engine, compiled on every target so it is unit-tested
 //! natively; `ui` (the Leptos view) binds its fields to these rows and
 //! writes no key or default of its own. The engine never imports `page`.
 
-pub mod chart_text;
+pub mod chart_figures;
+pub mod chart_size;
 pub mod control;
 pub mod data;
 pub mod frame;
@@ -20,6 +23,7 @@ pub mod nn;
 pub mod query;
 pub mod session;
 pub mod simulation;
+pub mod surface_mesh;
 pub mod sweep;
 pub mod view;
 

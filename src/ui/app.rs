@@ -130,7 +130,7 @@ pub fn App() -> impl IntoView {
             <h1>"FlexArm Lab"</h1>
             <span class="tagline">"flexible manipulator simulation, identification and validation"</span>
             <span class="spacer"></span>
-            <SessionTools/>
+            <super::header_menu::ToolsMenu><SessionTools/></super::header_menu::ToolsMenu>
         </header>
         <RunningJobs/>
         {move || state.overtaken.get().map(|other| view! {

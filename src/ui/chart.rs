@@ -3,7 +3,7 @@
 //! range fields), reset and PNG export.
 //!
 //! Each draw sizes the canvas and its text for the CSS width it is shown at
-//! (`plot::fit`, `page::chart_text`), and a change of that width (a phone
+//! (`plot::fit`, `page::chart_size`), and a change of that width (a phone
 //! turned, a window resized) redraws it. The canvas carries what the draw
 //! used for the tests: `data-text-px` (its smallest text, CSS px) and
 //! `data-plot-left` / `data-plot-right` (the plot area's edges, canvas px).
@@ -13,7 +13,7 @@ use leptos::prelude::*;
 use super::browser;
 use super::plot::{self, LinePlot, PLOT_LEFT, PLOT_RIGHT};
 use super::scheduler;
-use crate::page::chart_text::ChartText;
+use crate::page::chart_size::ChartSize;
 
 #[component]
 pub fn Chart(
@@ -57,8 +57,12 @@ pub fn Chart(
     // The last draw's time (plot built and drawn), for tests/bench/page.mjs.
     let draw_ms = RwSignal::new(0.0_f64);
     // The sizes of the last draw, and a count of the canvas's width changes.
-    let text = RwSignal::new(ChartText::nominal(width, height));
+    let text = RwSignal::new(ChartSize::nominal(width, height));
     let resized = width_changes(canvas);
+    // The text alternative of what was last drawn (its figures), the
+    // canvas's accessible description (`description_id`).
+    let figures = RwSignal::new(String::new());
+    let figures_id = description_id();
     scheduler::deferred(label, move || {
         let Some(el) = canvas.get() else { return };
         resized.track();
@@ -68,6 +72,10 @@ pub fn Chart(
             text.set(t);
         }
         let mut p = plot.get().unwrap_or_default();
+        let described = p.text_alternative();
+        if figures.get_untracked() != described {
+            figures.set(described);
+        }
         let extent = data_extent(&p);
         // New data (another signal, another run) resets the zoom: before
         // the zoom is read, so setting it does not wake this piece again.
@@ -148,12 +156,14 @@ pub fn Chart(
     view! {
         <div class="plot-box">
             <canvas class="plot" class:pickable=on_pick.is_some() role="img" aria-label=label node_ref=canvas width=width height=height
+                aria-describedby=figures_id.clone()
                 data-drawn=move || drawn.get().to_string()
                 data-draw-ms=move || format!("{:.1}", draw_ms.get())
                 data-text-px=move || format!("{:.2}", text.get().smallest_text_css())
                 data-plot-left=move || format!("{:.1}", text.get().px(PLOT_LEFT))
                 data-plot-right=move || format!("{:.1}", text.get().px(PLOT_RIGHT))
                 on:pointerdown=on_down on:pointerup=on_up></canvas>
+            <p class="sr-only" id=figures_id>{move || figures.get()}</p>
             <div class="plot-tools">
                 {zoom.then(|| view! {
                     <label>"Zoom start " <input type="number" step="any" prop:value=move || from_text.get()
@@ -168,6 +178,18 @@ pub fn Chart(
             </div>
         </div>
     }
+}
+
+/// A page-unique id for a chart's description element, which
+/// `aria-describedby` names. The element is visually hidden (`sr-only`),
+/// not `hidden`: Chromium computes a description from hidden text once and
+/// does not follow its changes (a new chart's figures were never read).
+pub fn description_id() -> String {
+    thread_local! {
+        static NEXT: std::cell::Cell<u32> = const { std::cell::Cell::new(0) };
+    }
+    let n = NEXT.with(|c| c.replace(c.get() + 1));
+    format!("chart-figures-{n}")
 }
 
 fn data_extent(p: &LinePlot) -> Option<(f64, f64)> {

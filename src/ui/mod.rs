@@ -1,12 +1,14 @@
 //! The Leptos page over the engine (wasm32 only). `state` owns the engine
 //! objects the page shows; `panels` are the sections, built of the shared
-//! `components`; `plot` and `chart` draw (on `canvas_backend`); `jobs` and
+//! `components`; `plot`, `surface` (the 3D and top views) and `chart` draw (on
+//! `canvas_backend`); `jobs` and
 //! `worker` are the two ends of the job workers; `store` the stored session
 //! the browser's tabs share; `slices` runs long
 //! main-thread work a task at a time, `runs` the page's simulation runs over
 //! it; `browser` wraps storage, downloads, the URL and the clock; `embed`
 //! is the page in a course page's frame (sections, locks, host messages),
-//! `help` its keyboard use (skip link, keyboard-help dialog).
+//! `help` its keyboard use (skip link, keyboard-help dialog), `header_menu`
+//! the header's tools folded into one button at phone width.
 
 mod app;
 mod browser;
@@ -14,6 +16,7 @@ mod canvas_backend;
 mod chart;
 mod components;
 mod embed;
+mod header_menu;
 mod help;
 mod jobs;
 mod memo_cache;
@@ -24,6 +27,7 @@ mod scheduler;
 mod slices;
 mod state;
 mod store;
+mod surface;
 mod sweep_pool;
 pub mod worker;
 

@@ -5,7 +5,7 @@
 //! Colours are the Okabe–Ito palette, distinguishable with the common forms
 //! of colour blindness.
 //!
-//! Every draw takes a [`ChartText`] (`page::chart_text`): the canvas's size
+//! Every draw takes a [`ChartSize`] (`page::chart_size`): the canvas's size
 //! and the scale of its fonts, margins and label areas for the CSS width the
 //! chart is shown at ([`fit`] measures it and sizes the canvas), so a chart
 //! on a phone's column has the same text on the screen as on a desktop.
@@ -16,8 +16,8 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use super::canvas_backend::PageCanvas;
 use crate::engine::signal::stats::decimate_polyline;
-use crate::page::chart_text::{ChartText, PLOT_MARGIN_X, SMALLEST_TEXT};
-use crate::page::view::ColourMap;
+use crate::page::chart_figures::{LineFigures, Series, describe_lines};
+use crate::page::chart_size::{ChartSize, PLOT_MARGIN_X, SMALLEST_TEXT};
 use web_sys::HtmlCanvasElement;
 
 /// Okabe–Ito colours, in the order lines are given them.
@@ -31,7 +31,7 @@ pub const PALETTE: [RGBColor; 7] = [
     RGBColor(0, 0, 0),       // black
 ];
 
-const FONT: &str = "sans-serif";
+pub(super) const FONT: &str = "sans-serif";
 
 /// Design pixels of a line plot's left edge to its plot area (the y label
 /// area, 68, and the margin, 8) and of its right margin: the chart
@@ -83,18 +83,21 @@ pub struct LinePlot {
     /// The legend in the lower left corner instead of the upper right (for
     /// falling curves, whose upper right holds the markers' labels).
     pub legend_lower_left: bool,
+    /// Figures for the chart's text alternative that its lines do not
+    /// name (a spectrum's peaks, a prediction's fit), one sentence each.
+    pub notes: Vec<String>,
 }
 
-type Area = DrawingArea<PageCanvas, Shift>;
+pub(super) type Area = DrawingArea<PageCanvas, Shift>;
 
 /// The sizes to draw `canvas` with at its CSS width and the screen's pixel
 /// ratio, its nominal canvas being `width` × `height`; the canvas is
 /// resized to them (which clears it: a draw follows). A canvas not laid out
 /// (no width yet) keeps its nominal size.
-pub fn fit(canvas: &HtmlCanvasElement, width: u32, height: u32) -> ChartText {
+pub fn fit(canvas: &HtmlCanvasElement, width: u32, height: u32) -> ChartSize {
     let css_width = canvas.client_width() as f64;
     let dpr = web_sys::window().map_or(1.0, |w| w.device_pixel_ratio());
-    let t = ChartText::at(width, height, css_width, dpr);
+    let t = ChartSize::at(width, height, css_width, dpr);
     if canvas.width() != t.width {
         canvas.set_width(t.width);
     }
@@ -105,7 +108,7 @@ pub fn fit(canvas: &HtmlCanvasElement, width: u32, height: u32) -> ChartText {
 }
 
 /// A font of `design` px (at least [`SMALLEST_TEXT`]) scaled as `t` draws.
-fn font(t: &ChartText, design: f64) -> (&'static str, f64) {
+pub(super) fn font(t: &ChartSize, design: f64) -> (&'static str, f64) {
     debug_assert!(
         design >= SMALLEST_TEXT,
         "a chart text under the smallest size"
@@ -114,17 +117,17 @@ fn font(t: &ChartText, design: f64) -> (&'static str, f64) {
 }
 
 /// The drawing area of a canvas, sized from its width/height attributes.
-fn area(canvas: &HtmlCanvasElement) -> Result<Area, String> {
+pub(super) fn area(canvas: &HtmlCanvasElement) -> Result<Area, String> {
     let backend =
         PageCanvas::new(canvas).ok_or_else(|| "the canvas has no 2D context".to_string())?;
     Ok(backend.into_drawing_area())
 }
 
 /// Design size of a chart's title, px.
-const TITLE: f64 = 15.0;
+pub(super) const TITLE: f64 = 15.0;
 
 /// Under this CSS width a 3D chart's axis names go under the surface.
-const NARROW_CSS: f64 = 480.0;
+pub(super) const NARROW_CSS: f64 = 480.0;
 
 /// A title in `root`'s width less `margin` pixels each side: one line at
 /// its design size when it fits, else smaller (down to the smallest text
@@ -132,10 +135,10 @@ const NARROW_CSS: f64 = 480.0;
 /// size in canvas pixels and the lines; every line but the last is drawn
 /// here, above the returned area (the last is the chart's caption, where
 /// plotters puts a one-line title).
-fn title_lines(
+pub(super) fn title_lines(
     root: &Area,
     title: &str,
-    t: &ChartText,
+    t: &ChartSize,
     margin: f64,
 ) -> Result<(f64, String, Area), String> {
     let room = (root.dim_in_pixel().0 as f64 - 2.0 * margin).max(1.0);
@@ -167,11 +170,11 @@ fn title_lines(
     Ok((px, last, area))
 }
 
-fn err<E: std::fmt::Debug>(e: E) -> String {
+pub(super) fn err<E: std::fmt::Debug>(e: E) -> String {
     format!("drawing failed: {e:?}")
 }
 
-fn extent(values: impl Iterator<Item = f64>) -> Option<(f64, f64)> {
+pub(super) fn extent(values: impl Iterator<Item = f64>) -> Option<(f64, f64)> {
     let mut lo = f64::INFINITY;
     let mut hi = f64::NEG_INFINITY;
     for v in values.filter(|v| v.is_finite()) {
@@ -182,7 +185,7 @@ fn extent(values: impl Iterator<Item = f64>) -> Option<(f64, f64)> {
 }
 
 /// Widens a degenerate or tight range so the chart has room.
-fn padded((lo, hi): (f64, f64), frac: f64) -> (f64, f64) {
+pub(super) fn padded((lo, hi): (f64, f64), frac: f64) -> (f64, f64) {
     let span = hi - lo;
     if span <= f64::EPSILON * hi.abs().max(1.0) {
         let d = if lo == 0.0 { 1.0 } else { lo.abs() * 0.1 };
@@ -228,9 +231,31 @@ pub fn tick(v: f64) -> String {
 }
 
 impl LinePlot {
+    /// The chart's text alternative (`page::chart_figures`): its title,
+    /// ranges, each line's extremes, markers, band and notes.
+    pub fn text_alternative(&self) -> String {
+        describe_lines(&LineFigures {
+            title: &self.title,
+            x_label: &self.x_label,
+            y_label: &self.y_label,
+            series: self
+                .lines
+                .iter()
+                .chain(&self.dots)
+                .map(|l| Series {
+                    label: &l.label,
+                    points: &l.points,
+                })
+                .collect(),
+            markers: &self.markers,
+            band: self.band,
+            notes: &self.notes,
+        })
+    }
+
     /// Draws the chart into `canvas` with the sizes `t`; an empty plot
     /// says "No data yet".
-    pub fn draw(&self, canvas: &HtmlCanvasElement, t: &ChartText) -> Result<(), String> {
+    pub fn draw(&self, canvas: &HtmlCanvasElement, t: &ChartSize) -> Result<(), String> {
         let root = area(canvas)?;
         root.fill(&WHITE).map_err(err)?;
         let transform = |y: f64| -> Option<f64> {
@@ -413,240 +438,4 @@ impl LinePlot {
         root.present().map_err(err)?;
         Ok(())
     }
-}
-
-impl ColourMap {
-    /// Colour of `v` in 0..=1 (piecewise-linear through a few anchors).
-    pub fn colour(self, v: f64) -> RGBColor {
-        const VIRIDIS: [(u8, u8, u8); 5] = [
-            (68, 1, 84),
-            (59, 82, 139),
-            (33, 145, 140),
-            (94, 201, 98),
-            (253, 231, 37),
-        ];
-        const CIVIDIS: [(u8, u8, u8); 5] = [
-            (0, 32, 77),
-            (65, 77, 107),
-            (124, 123, 120),
-            (188, 175, 111),
-            (255, 234, 70),
-        ];
-        const GREY: [(u8, u8, u8); 2] = [(30, 30, 30), (235, 235, 235)];
-        let anchors: &[(u8, u8, u8)] = match self {
-            ColourMap::Viridis => &VIRIDIS,
-            ColourMap::Cividis => &CIVIDIS,
-            ColourMap::Grey => &GREY,
-        };
-        let v = if v.is_finite() {
-            v.clamp(0.0, 1.0)
-        } else {
-            0.0
-        };
-        let pos = v * (anchors.len() - 1) as f64;
-        let i = (pos.floor() as usize).min(anchors.len() - 2);
-        let f = pos - i as f64;
-        let mix = |a: u8, b: u8| (a as f64 + (b as f64 - a as f64) * f).round() as u8;
-        let (a, b) = (anchors[i], anchors[i + 1]);
-        RGBColor(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
-    }
-}
-
-/// A surface z(x, t) on a regular grid, row-major `[t][x]`.
-pub struct SurfacePlot<'a> {
-    pub title: String,
-    pub x: &'a [f64],
-    pub t: &'a [f64],
-    pub z: &'a [f64],
-    pub z_label: String,
-    /// View angles in radians.
-    pub azimuth: f64,
-    pub elevation: f64,
-    pub colours: ColourMap,
-}
-
-impl SurfacePlot<'_> {
-    /// The axes' names, drawn as plain text under the surface (plotters'
-    /// 3D axes carry no descriptions).
-    fn axis_names(&self) -> [String; 3] {
-        [
-            "x: position (m)".into(),
-            "t: time (s)".into(),
-            format!("vertical: {}", self.z_label),
-        ]
-    }
-
-    pub fn draw(&self, canvas: &HtmlCanvasElement, t: &ChartText) -> Result<(), String> {
-        let root = area(canvas)?;
-        root.fill(&WHITE).map_err(err)?;
-        let (nx, nt) = (self.x.len(), self.t.len());
-        if nx < 2 || nt < 2 || self.z.len() != nx * nt {
-            root.draw(&Text::new(
-                "No data yet",
-                (t.px(20.0) as i32, t.px(30.0) as i32),
-                font(t, 16.0),
-            ))
-            .map_err(err)?;
-            return root.present().map_err(err);
-        }
-        // The axes' names on one line as designed, over the bottom margin;
-        // where that line is wider than the canvas (a phone), one name a
-        // line under the surface, which is drawn above them.
-        let note = font(t, 12.0).into_font().color(&RGBColor(60, 70, 80));
-        let names = self.axis_names();
-        let one_line = names.join("   ");
-        let (w, h) = root.dim_in_pixel();
-        let inset = t.px(12.0);
-        let fits = root.estimate_text_size(&one_line, &note).map_err(err)?.0 as f64
-            <= w as f64 - 2.0 * inset;
-        let lines: Vec<String> = if fits { vec![one_line] } else { names.to_vec() };
-        // On a narrow chart the names would cover the axes' numbers: they go
-        // under the surface there too.
-        let over = fits && w as f64 * t.css_per_px >= NARROW_CSS;
-        let line_h = t.px(16.0);
-        let whole = root.clone();
-        let (root, names_at) = if over {
-            (root.clone(), h as f64 - t.px(18.0))
-        } else {
-            let text_h = line_h * lines.len() as f64 + t.px(6.0);
-            let (upper, _) = root.split_vertically(h.saturating_sub(text_h.ceil() as u32));
-            (upper, h as f64 - text_h + t.px(2.0))
-        };
-        let (z0, z1) = padded(extent(self.z.iter().copied()).unwrap_or((-1.0, 1.0)), 0.02);
-        let (x0, x1) = (self.x[0], self.x[nx - 1]);
-        let (t0, t1) = (self.t[0], self.t[nt - 1]);
-        let (title_px, title, titled) = title_lines(&root, &self.title, t, t.px(10.0))?;
-        let mut chart = ChartBuilder::on(&titled)
-            .margin(t.px_u32(10.0))
-            .caption(&title, (FONT, title_px))
-            .build_cartesian_3d(x0..x1, z0..z1, t0..t1)
-            .map_err(err)?;
-        chart.with_projection(|mut pb| {
-            pb.yaw = self.azimuth;
-            pb.pitch = self.elevation;
-            pb.scale = 0.82;
-            pb.into_matrix()
-        });
-        chart
-            .configure_axes()
-            .x_labels(t.x_labels)
-            .y_labels(t.y_labels)
-            .z_labels(t.x_labels)
-            .label_style(font(t, 11.0))
-            .x_formatter(&|v| tick(*v))
-            .y_formatter(&|v| tick(*v))
-            .z_formatter(&|v| tick(*v))
-            .light_grid_style(RGBColor(230, 234, 238))
-            .max_light_lines(3)
-            .draw()
-            .map_err(err)?;
-        // Quads drawn back to front as plotters emits them; each takes the
-        // colour of its mean height.
-        let span = (z1 - z0).max(f64::MIN_POSITIVE);
-        let mut quads = Vec::with_capacity((nx - 1) * (nt - 1));
-        for j in 0..nt - 1 {
-            for i in 0..nx - 1 {
-                let z = |jj: usize, ii: usize| self.z[jj * nx + ii];
-                let corners = [
-                    (self.x[i], z(j, i), self.t[j]),
-                    (self.x[i + 1], z(j, i + 1), self.t[j]),
-                    (self.x[i + 1], z(j + 1, i + 1), self.t[j + 1]),
-                    (self.x[i], z(j + 1, i), self.t[j + 1]),
-                ];
-                let mean = corners.iter().map(|c| c.1).sum::<f64>() / 4.0;
-                let colour = self.colours.colour((mean - z0) / span);
-                quads.push(Polygon::new(corners.to_vec(), colour.filled()));
-            }
-        }
-        chart.draw_series(quads).map_err(err)?;
-        for (k, line) in lines.iter().enumerate() {
-            let y = names_at + k as f64 * line_h;
-            whole
-                .draw(&Text::new(line.as_str(), (inset as i32, y as i32), &note))
-                .map_err(err)?;
-        }
-        whole.present().map_err(err)
-    }
-}
-
-/// Top view of the arm at one instant: the rigid line at θ and the bent arm.
-pub fn draw_arm(
-    canvas: &HtmlCanvasElement,
-    t: &ChartText,
-    x: &[f64],
-    total: &[f64],
-    theta: f64,
-    time: f64,
-    deflection_scale: f64,
-) -> Result<(), String> {
-    let root = area(canvas)?;
-    root.fill(&WHITE).map_err(err)?;
-    let length = x.last().copied().unwrap_or(1.0).max(1e-9);
-    let r = length * 1.15;
-    let mut chart = ChartBuilder::on(&root)
-        .margin(t.px_u32(10.0))
-        .caption(format!("Top view at t = {time:.3} s"), font(t, TITLE))
-        .x_label_area_size(t.px_u32(30.0))
-        .y_label_area_size(t.px_u32(50.0))
-        .build_cartesian_2d(-r * 0.3..r, -r * 0.65..r * 0.65)
-        .map_err(err)?;
-    chart
-        .configure_mesh()
-        .x_desc("X₀ (m)")
-        .y_desc("Y₀ (m)")
-        .x_label_formatter(&|v| tick(*v))
-        .y_label_formatter(&|v| tick(*v))
-        .x_labels(t.x_labels)
-        .y_labels(t.y_labels)
-        .label_style(font(t, 11.0))
-        .axis_desc_style(font(t, 11.0))
-        .light_line_style(RGBColor(240, 243, 246))
-        .draw()
-        .map_err(err)?;
-    let (c, s) = (theta.cos(), theta.sin());
-    // The moving frame rotates with θ; the elastic part w = y − xθ is drawn
-    // perpendicular to the rigid line, magnified by `deflection_scale`.
-    let rigid = vec![(0.0, 0.0), (length * c, length * s)];
-    let bent: Vec<(f64, f64)> = x
-        .iter()
-        .zip(total)
-        .map(|(&xi, &yi)| {
-            let w = (yi - xi * theta) * deflection_scale;
-            (xi * c - w * s, xi * s + w * c)
-        })
-        .collect();
-    chart
-        .draw_series(DashedLineSeries::new(
-            rigid,
-            6,
-            4,
-            RGBColor(120, 130, 140).stroke_width(2),
-        ))
-        .map_err(err)?
-        .label("rigid line at θ")
-        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], RGBColor(120, 130, 140)));
-    let tip = *bent.last().unwrap_or(&(0.0, 0.0));
-    chart
-        .draw_series(LineSeries::new(bent, PALETTE[0].stroke_width(4)))
-        .map_err(err)?
-        .label(if deflection_scale == 1.0 {
-            "arm".to_string()
-        } else {
-            format!("arm (deflection ×{deflection_scale:.0})")
-        })
-        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], PALETTE[0].stroke_width(3)));
-    chart
-        .draw_series([
-            Circle::new((0.0, 0.0), 8, PALETTE[4].filled()),
-            Circle::new(tip, 6, PALETTE[1].filled()),
-        ])
-        .map_err(err)?;
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::LowerRight)
-        .background_style(WHITE.mix(0.85))
-        .label_font(font(t, 12.0))
-        .draw()
-        .map_err(err)?;
-    root.present().map_err(err)
 }

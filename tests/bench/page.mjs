@@ -6,7 +6,7 @@
 // cache, no storage), Simulate, every Results signal, the default NN
 // training, the default GA run, a 6-value sweep, live mode and the
 // Validation section with three models (and each Results chart's last draw
-// time, `data-draw-ms`). Per step it prints the longest
+// time, `data-draw-ms`, for the default 5 s record and for a 60 s one). Per step it prints the longest
 // main-thread task (PerformanceObserver `longtask`, which reports tasks of
 // 50 ms and more, plus the longest gap between animation frames, which
 // bounds every task) and the step's time, with the load average before and
@@ -147,6 +147,34 @@ async function run(browser, rate) {
   // the last signal's 5 s of data at n = 20; the 3D surface among them.
   notes.results_draw_ms = await page.locator("canvas[data-draw-ms]").evaluateAll((cs) =>
     Object.fromEntries(cs.map((c) => [c.getAttribute("aria-label"), Number(c.dataset.drawMs)])));
+
+  // A 60 s record (twelve times the default's samples): each Results
+  // chart's last draw again, to set beside the 5 s figures above (charts
+  // decimate to their canvas's pixel columns, so the two should match).
+  await page.getByRole("tab", { name: "Simulation" }).click();
+  const duration = page.locator("#field-duration");
+  const d0 = await duration.inputValue();
+  await duration.fill("60");
+  await step(page, "60 s record: Simulate", async () => {
+    await page.getByRole("button", { name: "Simulate" }).click();
+    await waitStatus(page, /^Simulated 60 s/);
+  }, rows);
+  await page.getByRole("tab", { name: "Results" }).click();
+  await settled(page);
+  // Redraw every chart once more with the last signal, as for 5 s.
+  await step(page, "60 s record: switching every Results signal", async () => {
+    for (const s of signals) {
+      await page.selectOption("#results-signal", s);
+      await settled(page);
+    }
+  }, rows);
+  notes.results_draw_ms_60s = await page.locator("canvas[data-draw-ms]").evaluateAll((cs) =>
+    Object.fromEntries(cs.map((c) => [c.getAttribute("aria-label"), Number(c.dataset.drawMs)])));
+  await page.getByRole("tab", { name: "Simulation" }).click();
+  await duration.fill(d0);
+  await page.getByRole("button", { name: "Simulate" }).click();
+  await waitStatus(page, /^Simulated 5 s/);
+  await settled(page);
 
   await page.getByRole("tab", { name: "NN model" }).click();
   await page.getByRole("button", { name: "Generate data set" }).click();

@@ -1,7 +1,7 @@
 // Issue 26, "a phone is a course device too": at 390 × 844 CSS px every
 // chart of Simulation, Results, NN model, GA model and Validation draws its
 // text at 11 CSS px or more (the canvas's data-text-px: the smallest text
-// of its last draw, from page::chart_text, the sizes the drawing used), fits
+// of its last draw, from page::chart_size, the sizes the drawing used), fits
 // the screen's width and is tall enough to read; the Simulation form's
 // sliders are long enough to drag. FLEXARM_SHOTS=dir saves a screenshot of
 // each section there (to look at; nothing is compared).
@@ -31,6 +31,8 @@ async function charts(page) {
 
 async function checkSection(page, section, expected) {
   const found = await charts(page);
+  const wide = await page.evaluate(() => document.documentElement.scrollWidth);
+  assert.ok(wide <= 390, `${section}: the page is ${wide} px wide (sideways scroll)`);
   const names = found.map((c) => c.name);
   for (const n of expected) assert.ok(names.includes(n), `${section}: chart ${n} among ${names}`);
   for (const c of found) {
@@ -90,4 +92,51 @@ test("at 1280 px the charts keep their design sizes", async () => {
   }
   assert.deepEqual(watch.errors, []);
   await context.close();
+});
+
+// The header's tools at phone width: one "Tools" button, a disclosure that
+// Enter opens, whose tools Tab reaches, and that Escape closes with the
+// focus back on the button; a click opens and closes it too. On a
+// desktop there is no such button and the tools are in line.
+test("at 390 px the header folds its tools into one Tools button (keyboard: Enter, Tab, Escape)", async () => {
+  const { context, page, watch } = await openPage("", PHONE);
+  const tools = page.getByRole("button", { name: "Tools" });
+  const exportButton = page.getByRole("button", { name: "Export session" });
+  assert.equal(await tools.getAttribute("aria-expanded"), "false");
+  assert.equal(await exportButton.isVisible(), false, "the tools are folded");
+  const header = await page.locator("header").boundingBox();
+  assert.ok(header.height <= 60, `the header is one line (${header.height} px tall)`);
+
+  await tools.focus();
+  await page.keyboard.press("Enter");
+  assert.equal(await tools.getAttribute("aria-expanded"), "true");
+  const controlled = await tools.getAttribute("aria-controls");
+  assert.ok(await page.locator(`#${controlled}`).isVisible(), "the button controls the shown tools");
+  for (const name of ["Copy link", "Export session", "Import session", "Reset to preset"]) {
+    const b = await page.getByRole("navigation", { name: "Session" }).getByRole("button", { name, exact: true }).boundingBox();
+    assert.ok(b && b.x >= 0 && b.x + b.width <= 390, `${name} is on the screen: ${JSON.stringify(b)}`);
+  }
+  await page.keyboard.press("Tab");
+  assert.equal(await page.evaluate(() => document.activeElement.textContent.trim()), "Copy link", "Tab goes into the tools");
+  if (process.env.FLEXARM_SHOTS) {
+    await page.screenshot({ path: path.join(process.env.FLEXARM_SHOTS, "phone-tools-open.png") });
+  }
+  await page.keyboard.press("Escape");
+  assert.equal(await tools.getAttribute("aria-expanded"), "false");
+  assert.equal(await exportButton.isVisible(), false, "Escape folded the tools");
+  assert.equal(await page.evaluate(() => document.activeElement.textContent.trim()), "Tools", "the focus is back on the button");
+  // Escape closed the menu only: no keyboard-help dialog opened.
+  assert.equal(await page.getByRole("dialog").count(), 0);
+
+  await tools.click();
+  assert.ok(await exportButton.isVisible());
+  await tools.click();
+  assert.equal(await exportButton.isVisible(), false);
+  assert.deepEqual(watch.errors, []);
+  await context.close();
+
+  const desktop = await openPage();
+  assert.equal(await desktop.page.getByRole("button", { name: "Tools" }).count(), 0, "no Tools button on a desktop");
+  assert.ok(await desktop.page.getByRole("button", { name: "Export session" }).isVisible());
+  await desktop.context.close();
 });

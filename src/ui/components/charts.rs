@@ -11,6 +11,7 @@ use crate::engine::data::{DataSet, signal_label, signal_unit};
 use crate::engine::signal::peaks::Peak;
 use crate::engine::signal::spectrum::{Scale, SpectrumAnalyzer, WelchConfig, power_db};
 use crate::engine::signal::stats::minmax_decimate;
+use crate::page::chart_figures::number;
 use crate::ui::memo_cache::{Cache, record_key};
 use crate::ui::plot::{Line, LinePlot, PALETTE};
 
@@ -140,6 +141,16 @@ pub fn spectrum_plot(
         Scale::Linear => format!("PSD ({unit}²/Hz)"),
         Scale::Decibel => format!("PSD (dB re 1 {unit}²/Hz)"),
     };
+    // The peaks for the text alternative, as the Results table lists them.
+    let notes = if peaks.is_empty() {
+        Vec::new()
+    } else {
+        let list: Vec<String> = peaks
+            .iter()
+            .map(|p| format!("{} Hz ({} dB)", number(p.freq), number(power_db(p.level))))
+            .collect();
+        vec![format!("Peaks: {}", list.join(", "))]
+    };
     let markers = modes
         .iter()
         .enumerate()
@@ -155,6 +166,7 @@ pub fn spectrum_plot(
             y_label,
             lines,
             markers,
+            notes,
             ..Default::default()
         },
         peaks,

@@ -12,18 +12,21 @@ use crate::engine::signal::peaks::{MODE_MATCH_REL, matching_mode};
 use crate::engine::signal::spectrum::{Scale, power_db};
 use crate::engine::signal::stats::stats;
 use crate::engine::sim::simulate::Simulation;
-use crate::page::chart_text::ChartText;
+use crate::page::chart_figures::describe_surface;
+use crate::page::chart_size::ChartSize;
+use crate::page::surface_mesh;
 use crate::page::view as rows;
 use crate::page::view::ColourMap;
 use crate::ui::browser;
-use crate::ui::chart::{Chart, width_changes};
+use crate::ui::chart::{Chart, description_id, width_changes};
 use crate::ui::components::analysis::AnalysisCharts;
 use crate::ui::components::charts::{period_text, spectrum_plot, time_plot};
 use crate::ui::components::fields::{kept_choice, kept_text};
 use crate::ui::components::file_import::{FileImport, Imported};
-use crate::ui::plot::{self, LinePlot, SurfacePlot};
+use crate::ui::plot::{self, LinePlot};
 use crate::ui::scheduler;
 use crate::ui::state::AppState;
+use crate::ui::surface::{self, SurfacePlot};
 
 #[component]
 pub fn ResultsPanel() -> impl IntoView {
@@ -220,9 +223,6 @@ fn StatsTable(signal_name: RwSignal<String>) -> impl IntoView {
     }
 }
 
-/// Largest number of time rows drawn in the 3D surface (the data keep all rows).
-const SURFACE_ROWS: usize = 90;
-
 /// Nominal canvas of the 3D surface and of the arm's top view (their
 /// design size; `plot::fit` sizes them for the screen).
 const SURFACE_SIZE: (u32, u32) = (900, 520);
@@ -238,8 +238,12 @@ fn Motion3d() -> impl IntoView {
     let t_from = kept_text(state, &rows::SURFACE_FROM);
     let t_to = kept_text(state, &rows::SURFACE_TO);
     let draw_ms = RwSignal::new(None::<f64>);
-    let text = RwSignal::new(ChartText::nominal(SURFACE_SIZE.0, SURFACE_SIZE.1));
+    // The drawn mesh's instants and positions.
+    let mesh_drawn = RwSignal::new((0usize, 0usize));
+    let text = RwSignal::new(ChartSize::nominal(SURFACE_SIZE.0, SURFACE_SIZE.1));
     let resized = width_changes(canvas);
+    let figures = RwSignal::new(String::new());
+    let figures_id = description_id();
     let sim = move || {
         if state.data_imported.get() {
             None
@@ -259,8 +263,17 @@ fn Motion3d() -> impl IntoView {
         let sim = sim();
         let (x, t, z) = sim
             .as_ref()
-            .map(|s| surface_rows(s, elastic.get(), &t_from.get(), &t_to.get()))
+            .map(|s| {
+                surface_rows(
+                    s,
+                    elastic.get(),
+                    &t_from.get(),
+                    &t_to.get(),
+                    el.client_width() as f64,
+                )
+            })
             .unwrap_or_default();
+        mesh_drawn.set((t.len(), x.len()));
         let p = SurfacePlot {
             title: if elastic.get() {
                 "Elastic deflection w(x, t)".into()
@@ -279,6 +292,10 @@ fn Motion3d() -> impl IntoView {
             elevation: elevation.get().to_radians(),
             colours: colours.get(),
         };
+        let described = describe_surface(&p.title, &p.z_label, p.x, p.t, p.z);
+        if figures.get_untracked() != described {
+            figures.set(described);
+        }
         if let Err(e) = p.draw(&el, &sizes) {
             web_sys::console::warn_1(&e.into());
         }
@@ -286,8 +303,10 @@ fn Motion3d() -> impl IntoView {
     });
     view! {
         <canvas class="plot" role="img" aria-label="3D motion" node_ref=canvas width=SURFACE_SIZE.0 height=SURFACE_SIZE.1
+            aria-describedby=figures_id.clone()
             data-draw-ms=move || format!("{:.1}", draw_ms.get().unwrap_or(0.0))
             data-text-px=move || format!("{:.2}", text.get().smallest_text_css())></canvas>
+        <p class="sr-only" id=figures_id>{move || figures.get()}</p>
         <div class="plot-tools">
             <label>"Azimuth (°) " <input type="number" min="-180" max="180" step="5" class="w4" prop:value=move || azimuth.get().to_string()
                 on:change=move |ev| { if let Ok(v) = event_target_value(&ev).parse::<f64>() { azimuth.set(v.clamp(-180.0, 180.0)) } }/></label>
@@ -304,16 +323,20 @@ fn Motion3d() -> impl IntoView {
             <button on:click=move |_| { if let Some(el) = canvas.get() { let _ = browser::download_canvas_png(&el, "3d-motion.png"); } }>"PNG" <span class="sr-only">" of 3D motion"</span></button>
         </div>
         <p class="muted">{move || if sim().is_none() { "The 3D motion needs an FD simulation (measured data carry no surface).".to_string() } else {
-            format!("Drawn in {:.0} ms; decimated to at most {SURFACE_ROWS} time rows for drawing.", draw_ms.get().unwrap_or(0.0)) }}</p>
+            let (rows, cols) = mesh_drawn.get();
+            format!("Drawn in {:.0} ms: {rows} instants × {cols} positions, the mesh decimated to what the chart shows (each time run's largest deflection kept).", draw_ms.get().unwrap_or(0.0)) }}</p>
     }
 }
 
-/// The surface's rows within the chosen time range, decimated for drawing.
+/// The surface within the chosen time range, its mesh decimated to what a
+/// chart `css_width` CSS px wide shows (`page::surface_mesh`): the kept
+/// positions, times and values, row-major.
 fn surface_rows(
     sim: &Simulation,
     elastic: bool,
     from: &str,
     to: &str,
+    css_width: f64,
 ) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
     let s = &sim.surface;
     let nx = s.x.len();
@@ -336,15 +359,15 @@ fn surface_rows(
     if rows.len() < 2 || nx < 2 {
         return Default::default();
     }
-    let stride = rows.len().div_ceil(SURFACE_ROWS).max(1);
     let source = if elastic { &s.elastic } else { &s.total };
-    let picked: Vec<usize> = rows.iter().copied().step_by(stride).collect();
-    let t: Vec<f64> = picked.iter().map(|&j| s.times[j]).collect();
-    let mut z = Vec::with_capacity(picked.len() * nx);
-    for &j in &picked {
-        z.extend_from_slice(&source[j * nx..(j + 1) * nx]);
+    let kept = surface_mesh::mesh(source, nx, &rows, css_width);
+    let x: Vec<f64> = kept.cols.iter().map(|&i| s.x[i]).collect();
+    let t: Vec<f64> = kept.rows.iter().map(|&j| s.times[j]).collect();
+    let mut z = Vec::with_capacity(kept.rows.len() * kept.cols.len());
+    for &j in &kept.rows {
+        z.extend(kept.cols.iter().map(|&i| source[j * nx + i]));
     }
-    (s.x.clone(), t, z)
+    (x, t, z)
 }
 
 #[component]
@@ -363,8 +386,10 @@ fn ArmAnimation() -> impl IntoView {
         }
     };
     let rows = move || sim().map_or(0, |s| s.surface.times.len());
-    let text = RwSignal::new(ChartText::nominal(SURFACE_SIZE.0, SURFACE_SIZE.1));
+    let text = RwSignal::new(ChartSize::nominal(SURFACE_SIZE.0, SURFACE_SIZE.1));
     let resized = width_changes(canvas);
+    let figures = RwSignal::new(String::new());
+    let figures_id = description_id();
     scheduler::deferred("Arm animation", move || {
         let Some(el) = canvas.get() else { return };
         resized.track();
@@ -373,6 +398,7 @@ fn ArmAnimation() -> impl IntoView {
             text.set(t);
         }
         let Some(s) = sim() else {
+            figures.set("No data yet.".into());
             let _ = LinePlot::default().draw(&el, &t);
             return;
         };
@@ -391,7 +417,14 @@ fn ArmAnimation() -> impl IntoView {
                 c.get(k.min(c.len().saturating_sub(1))).copied()
             })
             .unwrap_or(0.0);
-        if let Err(e) = plot::draw_arm(&el, &t, &sf.x, total, theta, sf.times[j], magnify.get()) {
+        figures.set(surface::arm_text_alternative(
+            &sf.x,
+            total,
+            theta,
+            sf.times[j],
+        ));
+        if let Err(e) = surface::draw_arm(&el, &t, &sf.x, total, theta, sf.times[j], magnify.get())
+        {
             web_sys::console::warn_1(&e.into());
         }
     });
@@ -452,7 +485,9 @@ fn ArmAnimation() -> impl IntoView {
     };
     view! {
         <canvas class="plot" role="img" aria-label="Arm animation" node_ref=canvas width=SURFACE_SIZE.0 height=SURFACE_SIZE.1
+            aria-describedby=figures_id.clone()
             data-text-px=move || format!("{:.2}", text.get().smallest_text_css())></canvas>
+        <p class="sr-only" id=figures_id>{move || figures.get()}</p>
         <div class="plot-tools">
             <button on:click=toggle disabled=move || rows() < 2>{move || if playing.get() { "Pause" } else { "Play" }}</button>
             <label>"Speed " <select on:change=move |ev| { if let Ok(v) = event_target_value(&ev).parse::<f64>() { speed.set(v) } }>

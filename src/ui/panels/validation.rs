@@ -12,7 +12,9 @@ use crate::engine::ident::{AnyModel, Method, ModelFile};
 use crate::engine::model::predict::k_step_ahead;
 use crate::engine::signal::spectrum::power_db;
 use crate::engine::signal::stats::stats;
+use crate::engine::validation::metrics::metrics;
 use crate::engine::validation::{Correlation, LEVEL, RULE};
+use crate::page::chart_figures::number;
 use crate::page::view::{self as rows, Prediction};
 use crate::ui::chart::Chart;
 use crate::ui::components::analysis::analysis_plots;
@@ -106,6 +108,13 @@ pub fn ValidationPanel() -> impl IntoView {
                 Line::new(which(), norm(&yhat), PALETTE[1]),
             ],
             markers: vec![(split as f64 * dt, " test part →".into())],
+            notes: vec![format!(
+                "Fit of the {} output on the test part: {} %",
+                which(),
+                number(
+                    metrics(&y[split.min(y.len())..], &yhat[split.min(yhat.len())..]).fit_percent
+                )
+            )],
             ..Default::default()
         })
     });

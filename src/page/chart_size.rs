@@ -5,7 +5,7 @@
 //! time plot) shown one to one: 12 px tick labels, 13 px axis names, 15 px
 //! titles, 11 px marker labels. The canvas is stretched to its column's CSS
 //! width, so at 390 px of screen a 900-pixel canvas shows at about 330 CSS
-//! px and its 12-pixel labels at 4.4 CSS px. [`ChartText::at`] takes the
+//! px and its 12-pixel labels at 4.4 CSS px. [`ChartSize::at`] takes the
 //! chart's CSS width and the device pixel ratio and returns what to draw
 //! with:
 //!
@@ -21,7 +21,7 @@
 //!   spacing on a narrow chart.
 //!
 //! Pure arithmetic, tested natively; `ui::plot` draws with it and the
-//! chart component shows [`ChartText::smallest_text_css`] as the canvas's
+//! chart component shows [`ChartSize::smallest_text_css`] as the canvas's
 //! `data-text-px` (what the phone-width browser test reads).
 
 /// The smallest design size of any chart text (marker labels, the 3D
@@ -46,9 +46,11 @@ pub const PLOT_MARGIN_X: f64 = 92.0;
 pub const PLOT_MARGIN_Y: f64 = 80.0;
 
 /// CSS px between two tick labels along x (a label is up to 6 characters,
-/// some 40 px at 12 px, and mostly 1 to 4) and along y (a line of text and a gap).
+/// some 40 px at 12 px, and mostly 1 to 4) and along y (a 12-px line of
+/// text and a gap: the design's ten labels on a time plot's 220-pixel
+/// plot area).
 const X_TICK_SPACING: f64 = 50.0;
-const Y_TICK_SPACING: f64 = 28.0;
+const Y_TICK_SPACING: f64 = 22.0;
 
 /// Plotters' default number of labels per axis: what a chart at its
 /// nominal size or wider shows.
@@ -57,7 +59,7 @@ const MIN_TICKS: usize = 2;
 
 /// The sizes one draw of a chart uses (see the module docs).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct ChartText {
+pub struct ChartSize {
     /// The canvas's width and height to draw at, canvas pixels.
     pub width: u32,
     pub height: u32,
@@ -70,11 +72,11 @@ pub struct ChartText {
     pub y_labels: usize,
 }
 
-impl ChartText {
+impl ChartSize {
     /// The chart as designed: its nominal canvas shown one to one (also
     /// what a chart not laid out yet, of no CSS width, is drawn with).
-    pub fn nominal(width: u32, height: u32) -> ChartText {
-        ChartText {
+    pub fn nominal(width: u32, height: u32) -> ChartSize {
+        ChartSize {
             width: width.max(1),
             height: height.max(1),
             scale: 1.0,
@@ -86,9 +88,9 @@ impl ChartText {
 
     /// The sizes for a chart of nominal canvas `width` × `height` shown
     /// `css_width` CSS px wide on a screen of `device_pixel_ratio`.
-    pub fn at(width: u32, height: u32, css_width: f64, device_pixel_ratio: f64) -> ChartText {
+    pub fn at(width: u32, height: u32, css_width: f64, device_pixel_ratio: f64) -> ChartSize {
         if !(css_width.is_finite() && css_width >= 1.0) {
-            return ChartText::nominal(width, height);
+            return ChartSize::nominal(width, height);
         }
         let (nw, nh) = (width.max(1) as f64, height.max(1) as f64);
         let dpr = if device_pixel_ratio.is_finite() && device_pixel_ratio > 0.0 {
@@ -107,7 +109,7 @@ impl ChartText {
         let ticks = |length: f64, spacing: f64| {
             ((length / spacing).floor().max(0.0) as usize).clamp(MIN_TICKS, MAX_TICKS)
         };
-        ChartText {
+        ChartSize {
             width: px_width as u32,
             height: (css_height * px_per_css).round().max(1.0) as u32,
             scale,
@@ -149,7 +151,7 @@ mod tests {
     #[test]
     fn phone_width_text_is_at_least_eleven_css_px() {
         for dpr in [1.0, 2.0, 3.0] {
-            let t = ChartText::at(900, 300, 330.0, dpr);
+            let t = ChartSize::at(900, 300, 330.0, dpr);
             assert!(t.smallest_text_css() >= 11.0 - 1e-9, "{t:?}");
             let css_h = t.height as f64 * t.css_per_px;
             assert!((css_h - 200.0).abs() < 1.0, "{css_h}");
@@ -164,10 +166,10 @@ mod tests {
     #[test]
     fn at_nominal_width_the_design_is_kept() {
         assert_eq!(
-            ChartText::at(900, 300, 900.0, 1.0),
-            ChartText::nominal(900, 300)
+            ChartSize::at(900, 300, 900.0, 1.0),
+            ChartSize::nominal(900, 300)
         );
-        let wide = ChartText::at(900, 300, 1000.0, 1.0);
+        let wide = ChartSize::at(900, 300, 1000.0, 1.0);
         assert_eq!((wide.width, wide.height, wide.scale), (1000, 333, 1.0));
         assert_eq!(wide.x_labels, MAX_TICKS);
     }
@@ -176,10 +178,10 @@ mod tests {
     /// the same aspect, text at its design size in CSS px.
     #[test]
     fn desktop_half_column_keeps_the_aspect_and_design_sizes() {
-        let t = ChartText::at(900, 300, 584.0, 1.0);
+        let t = ChartSize::at(900, 300, 584.0, 1.0);
         assert_eq!((t.width, t.height), (900, 308));
         assert!((t.css(12.0) - 12.0).abs() < 1e-9);
-        let t2 = ChartText::at(900, 300, 584.0, 2.0);
+        let t2 = ChartSize::at(900, 300, 584.0, 2.0);
         assert_eq!(t2.width, 1168);
         assert!((t2.css(12.0) - 12.0).abs() < 1e-9);
         assert_eq!(t.x_labels, t2.x_labels);
@@ -191,13 +193,13 @@ mod tests {
     fn no_width_or_bad_ratio_falls_back() {
         for w in [0.0, -5.0, f64::NAN, f64::INFINITY] {
             assert_eq!(
-                ChartText::at(900, 520, w, 1.0),
-                ChartText::nominal(900, 520)
+                ChartSize::at(900, 520, w, 1.0),
+                ChartSize::nominal(900, 520)
             );
         }
         assert_eq!(
-            ChartText::at(900, 300, 450.0, f64::NAN),
-            ChartText::at(900, 300, 450.0, 1.0)
+            ChartSize::at(900, 300, 450.0, f64::NAN),
+            ChartSize::at(900, 300, 450.0, 1.0)
         );
     }
 
@@ -205,11 +207,11 @@ mod tests {
     /// canvas's width is bounded whatever the screen.
     #[test]
     fn bounds() {
-        let t = ChartText::at(360, 150, 200.0, 1.0);
+        let t = ChartSize::at(360, 150, 200.0, 1.0);
         assert!(
             (t.height as f64 * t.css_per_px - 150.0).abs() < 1.0,
             "{t:?}"
         );
-        assert_eq!(ChartText::at(900, 300, 2000.0, 4.0).width, 1800);
+        assert_eq!(ChartSize::at(900, 300, 2000.0, 4.0).width, 1800);
     }
 }
