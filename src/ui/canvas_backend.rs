@@ -11,6 +11,14 @@
 //! and the font's ascent plus descent (the height of a line of the span
 //! when the font has no line gap, as DejaVu Sans, the usual sans-serif of
 //! Linux; otherwise a pixel or two less), rounded as the span's were.
+//!
+//! Filled polygons (the 3D surface's quads, some thousand a draw) are
+//! batched: consecutive polygons of one colour become one path filled
+//! once, and the fill colour is set only when it changes. Each colour
+//! change was a string formatted in wasm, decoded in JavaScript and parsed
+//! by the canvas, and each fill a rasterisation pass; in drawing order,
+//! so the painter's order of the quads is kept. Any other drawing call,
+//! and `present`, fills what is pending first.
 
 use plotters::prelude::DrawingBackend;
 use plotters_backend::{
@@ -26,6 +34,11 @@ type Error = DrawingErrorKind<<CanvasBackend as DrawingBackend>::ErrorType>;
 pub struct PageCanvas {
     inner: CanvasBackend,
     context: CanvasRenderingContext2d,
+    /// The colour of the open path of polygons not filled yet, if any.
+    pending: Option<BackendColor>,
+    /// The context's fill colour as last set here (`None` once another
+    /// call may have changed it).
+    fill: Option<BackendColor>,
 }
 
 impl PageCanvas {
@@ -35,7 +48,33 @@ impl PageCanvas {
         Some(PageCanvas {
             inner: CanvasBackend::with_canvas_object(canvas.clone())?,
             context,
+            pending: None,
+            fill: None,
         })
+    }
+
+    /// Fills the pending polygons, before any other drawing.
+    fn flush(&mut self) {
+        if self.pending.take().is_some() {
+            self.context.fill();
+        }
+    }
+
+    /// Flushes and forgets the fill colour: for a call of the inner
+    /// backend, which sets its own.
+    fn before_inner(&mut self) {
+        self.flush();
+        self.fill = None;
+    }
+}
+
+fn same(a: BackendColor, b: BackendColor) -> bool {
+    a.rgb == b.rgb && a.alpha == b.alpha
+}
+
+impl Drop for PageCanvas {
+    fn drop(&mut self) {
+        self.flush();
     }
 }
 
@@ -51,10 +90,12 @@ impl DrawingBackend for PageCanvas {
     }
 
     fn present(&mut self) -> Result<(), Error> {
+        self.flush();
         self.inner.present()
     }
 
     fn draw_pixel(&mut self, point: BackendCoord, color: BackendColor) -> Result<(), Error> {
+        self.before_inner();
         self.inner.draw_pixel(point, color)
     }
 
@@ -64,6 +105,7 @@ impl DrawingBackend for PageCanvas {
         to: BackendCoord,
         style: &S,
     ) -> Result<(), Error> {
+        self.before_inner();
         self.inner.draw_line(from, to, style)
     }
 
@@ -74,6 +116,7 @@ impl DrawingBackend for PageCanvas {
         style: &S,
         fill: bool,
     ) -> Result<(), Error> {
+        self.before_inner();
         self.inner.draw_rect(upper_left, bottom_right, style, fill)
     }
 
@@ -82,6 +125,7 @@ impl DrawingBackend for PageCanvas {
         path: I,
         style: &S,
     ) -> Result<(), Error> {
+        self.before_inner();
         self.inner.draw_path(path, style)
     }
 
@@ -92,6 +136,7 @@ impl DrawingBackend for PageCanvas {
         style: &S,
         fill: bool,
     ) -> Result<(), Error> {
+        self.before_inner();
         self.inner.draw_circle(center, radius, style, fill)
     }
 
@@ -100,7 +145,31 @@ impl DrawingBackend for PageCanvas {
         vert: I,
         style: &S,
     ) -> Result<(), Error> {
-        self.inner.fill_polygon(vert, style)
+        let colour = style.color();
+        if colour.alpha == 0.0 {
+            return Ok(());
+        }
+        let mut vert = vert.into_iter();
+        let Some(start) = vert.next() else {
+            return Ok(());
+        };
+        if !self.pending.is_some_and(|p| same(p, colour)) {
+            self.flush();
+            if !self.fill.is_some_and(|f| same(f, colour)) {
+                let (r, g, b) = colour.rgb;
+                self.context
+                    .set_fill_style_str(&format!("rgba({r},{g},{b},{})", colour.alpha));
+                self.fill = Some(colour);
+            }
+            self.context.begin_path();
+            self.pending = Some(colour);
+        }
+        self.context.move_to(f64::from(start.0), f64::from(start.1));
+        for p in vert {
+            self.context.line_to(f64::from(p.0), f64::from(p.1));
+        }
+        self.context.close_path();
+        Ok(())
     }
 
     fn draw_text<S: BackendTextStyle>(
@@ -109,6 +178,7 @@ impl DrawingBackend for PageCanvas {
         style: &S,
         pos: BackendCoord,
     ) -> Result<(), Error> {
+        self.before_inner();
         self.inner.draw_text(text, style, pos)
     }
 
