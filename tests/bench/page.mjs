@@ -5,8 +5,9 @@
 // visit to the simulated result (a fresh context: no service worker, no
 // cache, no storage), Simulate, every Results signal, the default NN
 // training, the default GA run, a 6-value sweep, live mode and the
-// Validation section with three models (and each Results chart's last draw
-// time, `data-draw-ms`, for the default 5 s record and for a 60 s one). Per step it prints the longest
+// Validation section with three models (and each Results chart's draw
+// time, `data-draw-ms`, min and median of 15 redraws, for the default 5 s
+// record and for a 60 s one). Per step it prints the longest
 // main-thread task (PerformanceObserver `longtask`, which reports tasks of
 // 50 ms and more, plus the longest gap between animation frames, which
 // bounds every task) and the step's time, with the load average before and
@@ -81,6 +82,31 @@ async function step(page, name, body, rows) {
   rows.push({ step: name, ms: t1 - t0, longTask: task, frameGap: gap });
 }
 
+/** Each Results chart's draw time (`data-draw-ms`: the plot built and
+ * drawn) over `n` redraws, min and median: the window is narrowed and
+ * widened by 10 px in turn, which redraws every chart (each follows its
+ * CSS width). The minimum is the figure least disturbed by other work on
+ * the machine. */
+async function drawTimes(page, n = 15) {
+  const seen = {};
+  for (let i = 0; i < n; i++) {
+    await page.setViewportSize({ width: i % 2 ? 1280 : 1270, height: 900 });
+    await page.waitForTimeout(50);
+    await settled(page);
+    const ms = await page.locator("canvas[data-draw-ms]").evaluateAll((cs) =>
+      cs.map((c) => [c.getAttribute("aria-label"), Number(c.dataset.drawMs)]));
+    for (const [name, v] of ms) (seen[name] ||= []).push(v);
+  }
+  await page.setViewportSize({ width: 1280, height: 900 });
+  await settled(page);
+  const out = {};
+  for (const [name, vs] of Object.entries(seen)) {
+    vs.sort((a, b) => a - b);
+    out[name] = { min: vs[0], median: vs[Math.floor(vs.length / 2)] };
+  }
+  return out;
+}
+
 const slices = (page) => page.evaluate(() => Number(document.querySelector(".work-status")?.dataset.slices || 0));
 
 async function waitStatus(page, re, timeout = 180000) {
@@ -145,8 +171,7 @@ async function run(browser, rate) {
   notes.results_slices = (await slices(page)) - s0;
   // Each chart's last draw (data-draw-ms: the plot built and drawn), with
   // the last signal's 5 s of data at n = 20; the 3D surface among them.
-  notes.results_draw_ms = await page.locator("canvas[data-draw-ms]").evaluateAll((cs) =>
-    Object.fromEntries(cs.map((c) => [c.getAttribute("aria-label"), Number(c.dataset.drawMs)])));
+  notes.results_draw_ms = await drawTimes(page);
 
   // A 60 s record (twelve times the default's samples): each Results
   // chart's last draw again, to set beside the 5 s figures above (charts
@@ -168,8 +193,7 @@ async function run(browser, rate) {
       await settled(page);
     }
   }, rows);
-  notes.results_draw_ms_60s = await page.locator("canvas[data-draw-ms]").evaluateAll((cs) =>
-    Object.fromEntries(cs.map((c) => [c.getAttribute("aria-label"), Number(c.dataset.drawMs)])));
+  notes.results_draw_ms_60s = await drawTimes(page);
   await page.getByRole("tab", { name: "Simulation" }).click();
   await duration.fill(d0);
   await page.getByRole("button", { name: "Simulate" }).click();
