@@ -77,7 +77,10 @@ fn extremes(points: &[(f64, f64)]) -> Option<((f64, f64), (f64, f64))> {
 
 /// The text alternative of a line chart (see the module docs).
 pub fn describe_lines(f: &LineFigures) -> String {
-    let mut out = vec![sentence(f.title)];
+    let mut out: Vec<String> = (!f.title.trim().is_empty())
+        .then(|| sentence(f.title))
+        .into_iter()
+        .collect();
     let xs = f
         .series
         .iter()
@@ -281,6 +284,17 @@ mod tests {
             notes: &[],
         });
         assert_eq!(text, "Time response. No data yet.");
+        // A chart not drawn yet has no title either.
+        let untitled = describe_lines(&LineFigures {
+            title: "",
+            x_label: "",
+            y_label: "",
+            series: Vec::new(),
+            markers: &[],
+            band: None,
+            notes: &[],
+        });
+        assert_eq!(untitled, "No data yet.");
     }
 
     /// The surface's extremes are found with their position and time

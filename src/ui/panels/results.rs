@@ -261,38 +261,37 @@ fn Motion3d() -> impl IntoView {
             text.set(sizes);
         }
         let sim = sim();
-        let (x, t, z) = sim
+        let (title, z_label) = if elastic.get() {
+            ("Elastic deflection w(x, t)", "w (m)")
+        } else {
+            ("Total displacement y(x, t)", "y (m)")
+        };
+        let Surface { x, t, z, described } = sim
             .as_ref()
             .map(|s| {
                 surface_rows(
                     s,
                     elastic.get(),
-                    &t_from.get(),
-                    &t_to.get(),
+                    (&t_from.get(), &t_to.get()),
                     el.client_width() as f64,
+                    (title, z_label),
                 )
             })
-            .unwrap_or_default();
+            .unwrap_or_else(|| Surface {
+                described: describe_surface(title, z_label, &[], &[], &[]),
+                ..Default::default()
+            });
         mesh_drawn.set((t.len(), x.len()));
         let p = SurfacePlot {
-            title: if elastic.get() {
-                "Elastic deflection w(x, t)".into()
-            } else {
-                "Total displacement y(x, t)".into()
-            },
+            title: title.into(),
             x: &x,
             t: &t,
             z: &z,
-            z_label: if elastic.get() {
-                "w (m)".into()
-            } else {
-                "y (m)".into()
-            },
+            z_label: z_label.into(),
             azimuth: azimuth.get().to_radians(),
             elevation: elevation.get().to_radians(),
             colours: colours.get(),
         };
-        let described = describe_surface(&p.title, &p.z_label, p.x, p.t, p.z);
         if figures.get_untracked() != described {
             figures.set(described);
         }
@@ -328,16 +327,28 @@ fn Motion3d() -> impl IntoView {
     }
 }
 
-/// The surface within the chosen time range, its mesh decimated to what a
-/// chart `css_width` CSS px wide shows (`page::surface_mesh`): the kept
-/// positions, times and values, row-major.
+/// The 3D surface to draw: the kept positions, times and values (row-major)
+/// and the text alternative of the whole chosen range.
+#[derive(Default)]
+struct Surface {
+    x: Vec<f64>,
+    t: Vec<f64>,
+    z: Vec<f64>,
+    described: String,
+}
+
+/// The surface within the chosen time range `(from, to)` (raw field text),
+/// its mesh decimated to what a chart `css_width` CSS px wide shows
+/// (`page::surface_mesh`); its text alternative states the range's own
+/// extremes, every instant and position of it (the mesh keeps each run's
+/// largest |z|, not every signed extreme).
 fn surface_rows(
     sim: &Simulation,
     elastic: bool,
-    from: &str,
-    to: &str,
+    (from, to): (&str, &str),
     css_width: f64,
-) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+    (title, z_label): (&str, &str),
+) -> Surface {
     let s = &sim.surface;
     let nx = s.x.len();
     let t_end = s.times.last().copied().unwrap_or(0.0);
@@ -353,21 +364,34 @@ fn surface_rows(
         .ok()
         .filter(|v| v.is_finite() && *v > from)
         .unwrap_or(t_end);
-    let rows: Vec<usize> = (0..s.times.len())
-        .filter(|&j| s.times[j] >= from && s.times[j] <= to)
-        .collect();
-    if rows.len() < 2 || nx < 2 {
-        return Default::default();
-    }
+    // The recorded instants ascend: the range is one run of rows.
+    let first = s.times.partition_point(|&t| t < from);
+    let end = s.times.partition_point(|&t| t <= to);
     let source = if elastic { &s.elastic } else { &s.total };
+    if end < first + 2 || nx < 2 || source.len() < end * nx {
+        return Surface {
+            described: describe_surface(title, z_label, &[], &[], &[]),
+            ..Default::default()
+        };
+    }
+    let rows: Vec<usize> = (first..end).collect();
     let kept = surface_mesh::mesh(source, nx, &rows, css_width);
-    let x: Vec<f64> = kept.cols.iter().map(|&i| s.x[i]).collect();
-    let t: Vec<f64> = kept.rows.iter().map(|&j| s.times[j]).collect();
     let mut z = Vec::with_capacity(kept.rows.len() * kept.cols.len());
     for &j in &kept.rows {
         z.extend(kept.cols.iter().map(|&i| source[j * nx + i]));
     }
-    (x, t, z)
+    Surface {
+        x: kept.cols.iter().map(|&i| s.x[i]).collect(),
+        t: kept.rows.iter().map(|&j| s.times[j]).collect(),
+        z,
+        described: describe_surface(
+            title,
+            z_label,
+            &s.x,
+            &s.times[first..end],
+            &source[first * nx..end * nx],
+        ),
+    }
 }
 
 #[component]
