@@ -33,6 +33,16 @@ async function checkSection(page, section, expected) {
   const found = await charts(page);
   const wide = await page.evaluate(() => document.documentElement.scrollWidth);
   assert.ok(wide <= 390, `${section}: the page is ${wide} px wide (sideways scroll)`);
+  // Nor is any control cut off at its card's edge (a wide table may
+  // scroll inside its card; a field, a list or a button may not).
+  const cut = await page.evaluate(() => [...document.querySelectorAll("main input, main select, main button, main canvas")]
+    .filter((e) => {
+      const card = e.closest(".card");
+      const r = e.getBoundingClientRect();
+      return card && r.width > 0 && !e.closest("table") && r.right > card.getBoundingClientRect().right + 0.5;
+    })
+    .map((e) => e.id || e.getAttribute("aria-label") || e.textContent.trim()));
+  assert.deepEqual(cut, [], `${section}: controls past their card's edge`);
   const names = found.map((c) => c.name);
   for (const n of expected) assert.ok(names.includes(n), `${section}: chart ${n} among ${names}`);
   for (const c of found) {
