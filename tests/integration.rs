@@ -1,5 +1,6 @@
 //! Native integration tests, one binary. Modules:
 //! - fd: analytic limits, FD convergence to the analytic modes, stability, divergence, excitations
+//! - hub: hub friction and drive limits against their oracles (energy, stopping, rigid deceleration, exact maps)
 //! - signal: spectra (Welch, Parseval, peaks), statistics
 //! - csv: CSV round trip, refusal of malformed files at the right line, no panic
 //! - import: headerless archive-format tables and ';'-separated CSV, refusals with line and reason
@@ -36,6 +37,8 @@ mod fd;
 mod ga;
 #[path = "integration/ga_models.rs"]
 mod ga_models;
+#[path = "integration/hub.rs"]
+mod hub;
 #[path = "integration/identification.rs"]
 mod identification;
 #[path = "integration/import.rs"]

@@ -10,6 +10,7 @@ use leptos::prelude::*;
 use crate::engine::data::DataSet;
 use crate::engine::signal::ExcitationKind;
 use crate::engine::sim::params::{FieldError, Setup};
+use crate::engine::sim::preset::Preset;
 use crate::engine::sim::simulate::Simulation;
 use crate::engine::validation::Evaluation;
 use crate::page::query;
@@ -268,7 +269,17 @@ impl AppState {
 
     /// Resets the form to the Sheffield preset.
     pub fn reset_to_preset(&self) {
-        self.texts.set(default_texts());
+        self.load_preset(Preset::Sheffield);
+    }
+
+    /// Sets the form to `preset`: every field's default, then the preset's
+    /// own values (`flexarm --preset` gives the same arm).
+    pub fn load_preset(&self, preset: Preset) {
+        let mut texts = default_texts();
+        for (key, text) in preset.fields() {
+            texts.insert(key.to_string(), text.to_string());
+        }
+        self.texts.set(texts);
         self.excitation.set(ExcitationKind::default());
     }
 

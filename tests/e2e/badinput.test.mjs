@@ -31,6 +31,10 @@ const FIELDS = [
   ["amplitude", "", /amplitude \(N·m\)/i],
   ["seed", "-5", /seed/i],
   ["seed", "1.5", /seed/i],
+  ["coulomb-friction", "-0.01", /coulomb friction \(N·m\)/i],
+  ["viscous-friction", "abc", /viscous friction \(N·m·s\)/i],
+  ["motor-torque-limit", "200", /motor torque limit \(N·m\)/i],
+  ["dead-zone", "NaN", /dead zone \(N·m\)/i],
 ];
 
 test(`${FIELDS.length} bad field values are refused beside the field`, async () => {
@@ -56,6 +60,8 @@ const URLS = [
   ["?length=abc", async (page) => assert.match(await page.locator("#error-length").textContent(), /length \(m\)/i)],
   ["?colour=red", async (page) => assert.match(await page.getByRole("alert").first().textContent(), /'colour' is not a parameter/)],
   ["?excitation=sine", async (page) => assert.match(await page.getByRole("alert").first().textContent(), /excitation must be one of prbs, random, bang-bang, got 'sine'/)],
+  ["?hub-inertia=0&coulomb-friction=0.01", async (page) =>
+    assert.match(await page.locator("#error-coulomb-friction").textContent(), /coulomb friction \(N·m\) must be 0 with hub inertia 0/)],
   ["?segments=-3&stability=9", async (page) => {
     assert.match(await page.locator("#error-segments").textContent(), /segments/i);
   }],

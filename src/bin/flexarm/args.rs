@@ -8,6 +8,7 @@ use flexarm::engine::core::settings::Setting;
 use flexarm::engine::signal::ExcitationKind;
 use flexarm::engine::sim::arm::ArmParams;
 use flexarm::engine::sim::params::{self, FieldError, Setup};
+use flexarm::engine::sim::preset::Preset;
 
 /// "Beam length from the hub axis to the tip [m, 0.05..=5, default 0.96]".
 fn help(key: &str) -> String {
@@ -51,6 +52,17 @@ pub struct ArmArgs {
     pub youngs_modulus: Option<String>,
     #[arg(long, value_name = "KG_M3", allow_hyphen_values = true, help = help("density"))]
     pub density: Option<String>,
+    /// The arm the other options default to: sheffield (linear), sheffield-friction (with hub friction, dead zone and torque limit; illustrative values) [default sheffield]
+    #[arg(long, value_name = "PRESET", allow_hyphen_values = true)]
+    pub preset: Option<String>,
+    #[arg(long = "coulomb-friction", value_name = "N_M", allow_hyphen_values = true, help = help("coulomb-friction"))]
+    pub coulomb_friction: Option<String>,
+    #[arg(long = "viscous-friction", value_name = "N_M_S", allow_hyphen_values = true, help = help("viscous-friction"))]
+    pub viscous_friction: Option<String>,
+    #[arg(long = "motor-torque-limit", value_name = "N_M", allow_hyphen_values = true, help = help("motor-torque-limit"))]
+    pub motor_torque_limit: Option<String>,
+    #[arg(long = "dead-zone", value_name = "N_M", allow_hyphen_values = true, help = help("dead-zone"))]
+    pub dead_zone: Option<String>,
 }
 
 /// SIM options.
@@ -93,13 +105,43 @@ impl ArmArgs {
             "damping" => self.damping.clone(),
             "youngs-modulus" => self.youngs_modulus.clone(),
             "density" => self.density.clone(),
+            "coulomb-friction" => self.coulomb_friction.clone(),
+            "viscous-friction" => self.viscous_friction.clone(),
+            "motor-torque-limit" => self.motor_torque_limit.clone(),
+            "dead-zone" => self.dead_zone.clone(),
             _ => None,
         }
     }
 
-    /// The arm alone (per-field checks only).
+    /// The preset the fields default to.
+    pub fn preset(&self) -> Result<Preset, String> {
+        match &self.preset {
+            None => Ok(Preset::default()),
+            Some(t) => t.parse().map_err(|e| format!("--preset: {e}")),
+        }
+    }
+
+    /// The arm alone (per-field checks only). The preset and the hub's
+    /// fields are checked too, though the linear arm's analytic modes do
+    /// not depend on them.
     pub fn arm(&self) -> Result<ArmParams, String> {
-        Setup::arm_from_text(|k| self.text(k)).map_err(|e| report(&e))
+        self.preset()?;
+        let hub_errors: Vec<FieldError> = params::HUB_KEYS
+            .iter()
+            .filter_map(|&k| {
+                let f = params::field(k).expect("known key");
+                f.parse(&self.text(k)?).err()
+            })
+            .collect();
+        let arm = Setup::arm_from_text(|k| self.text(k));
+        match (arm, hub_errors.is_empty()) {
+            (Ok(arm), true) => Ok(arm),
+            (Ok(_), false) => Err(report(&hub_errors)),
+            (Err(mut e), _) => {
+                e.extend(hub_errors);
+                Err(report(&e))
+            }
+        }
     }
 }
 
@@ -143,8 +185,14 @@ pub fn setup(arm: &ArmArgs, sim: &SimArgs, exc: &ExcitationArgs) -> Result<Setup
             .parse::<ExcitationKind>()
             .map_err(|e| format!("--excitation: {e}"))?,
     };
+    let preset = arm.preset()?;
     Setup::from_text(
-        |k| arm.text(k).or_else(|| sim.text(k)).or_else(|| exc.text(k)),
+        |k| {
+            arm.text(k)
+                .or_else(|| sim.text(k))
+                .or_else(|| exc.text(k))
+                .or_else(|| preset.text(k).map(String::from))
+        },
         kind,
     )
     .map_err(|e| report(&e))

@@ -47,6 +47,7 @@ impl ClosedLoop {
     pub fn new(setup: &Setup, cfg: &ControlConfig) -> Result<ClosedLoop, ControlError> {
         cfg.validate()?;
         let solver = FdSolver::new(&setup.arm, setup.sim.segments, setup.sim.stability)
+            .and_then(|s| s.with_hub(&setup.hub))
             .map_err(ControlError::Fd)?;
         let dt = solver.dt();
         let control_steps = decimation_factor(dt, cfg.control_period);

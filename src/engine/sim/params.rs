@@ -12,12 +12,18 @@
 //! - `hub-inertia`: 0 or above the explicit hub row limit ([`arm::hub_inertia_limit`]);
 //! - `sample-period`: 0 or at least one FD step, at most the duration, at
 //!   most [`MAX_ROWS`] rows;
-//! - `duration`: at most [`MAX_POINT_UPDATES`] FD point updates (segments × steps).
+//! - `duration`: at most [`MAX_POINT_UPDATES`] FD point updates (segments × steps);
+//! - `coulomb-friction`, `viscous-friction`: 0 when `hub-inertia` is 0 (a bare
+//!   pin has no hub for friction to act on).
+//!
+//! The last four rows are the hub's nonlinearities ([`Hub`], docs/physics.md
+//! §7), all 0 (off) by default; [`super::preset::Preset`] gives other
+//! defaults for them.
 
 use crate::engine::core::settings::{Setting, SettingError, num, row as spec};
 use crate::engine::signal::excitation::{DEFAULT_AMPLITUDE, DEFAULT_PULSE_WIDTH, DEFAULT_SEED};
 use crate::engine::signal::{Excitation, ExcitationKind};
-use crate::engine::sim::arm::{self, ArmParams, SimParams};
+use crate::engine::sim::arm::{self, ArmParams, Hub, SimParams};
 use serde::{Deserialize, Serialize};
 
 /// Most output rows a run may produce (memory guard).
@@ -181,6 +187,54 @@ pub const FIELDS: &[FieldSpec] = &[
         DEFAULT_SEED as f64,
         "seed of the PRBS registers and the random torque",
     ),
+    spec(
+        "coulomb-friction",
+        "Coulomb friction",
+        "N·m",
+        0.0,
+        10.0,
+        false,
+        0.0,
+        "Coulomb (dry) hub friction: holds the still hub up to this moment, opposes the sliding one; 0 = none",
+    ),
+    spec(
+        "viscous-friction",
+        "Viscous friction",
+        "N·m·s",
+        0.0,
+        10.0,
+        false,
+        0.0,
+        "viscous hub friction per rad/s of hub velocity; 0 = none",
+    ),
+    spec(
+        "motor-torque-limit",
+        "Motor torque limit",
+        "N·m",
+        0.0,
+        100.0,
+        false,
+        0.0,
+        "the motor's torque saturates at ± this; 0 = no limit",
+    ),
+    spec(
+        "dead-zone",
+        "Dead zone",
+        "N·m",
+        0.0,
+        10.0,
+        false,
+        0.0,
+        "the drive gives no torque for commands within ± this, and the command less it beyond; 0 = none",
+    ),
+];
+
+/// The keys of the hub's nonlinearities in [`FIELDS`], in [`Hub`]'s order.
+pub const HUB_KEYS: [&str; 4] = [
+    "coulomb-friction",
+    "viscous-friction",
+    "motor-torque-limit",
+    "dead-zone",
 ];
 
 /// The field called `key`.
@@ -204,6 +258,10 @@ pub struct Setup {
     pub arm: ArmParams,
     pub sim: SimParams,
     pub excitation: Excitation,
+    /// The hub's friction and drive limits (none by default; not written
+    /// when none, so a linear arm's JSON is what it always was).
+    #[serde(default, skip_serializing_if = "Hub::is_linear")]
+    pub hub: Hub,
 }
 
 impl Setup {
@@ -251,6 +309,12 @@ impl Setup {
                 amplitude: get("amplitude"),
                 pulse_width: get("pulse-width"),
                 seed: get("seed") as u64,
+            },
+            hub: Hub {
+                coulomb_friction: get("coulomb-friction"),
+                viscous_friction: get("viscous-friction"),
+                torque_limit: get("motor-torque-limit"),
+                dead_zone: get("dead-zone"),
             },
         };
         // Cross-field checks use other fields' values; skip them when those
@@ -301,6 +365,20 @@ impl Setup {
                     num(sim.stability),
                     num(arm.hub_inertia)
                 )));
+            }
+        }
+        if arm.hub_inertia == 0.0 {
+            for (key, value) in [
+                ("coulomb-friction", self.hub.coulomb_friction),
+                ("viscous-friction", self.hub.viscous_friction),
+            ] {
+                if value > 0.0 && !skip.contains(&key) {
+                    errors.push(spec(key).error(format!(
+                        "{} must be 0 with hub inertia 0 (a bare pin has no hub for friction to act on), got {}",
+                        arm::friction_label(key),
+                        num(value)
+                    )));
+                }
             }
         }
         let dt = self.fd_dt();
@@ -408,109 +486,14 @@ impl Setup {
             "amplitude" => e.amplitude,
             "pulse-width" => e.pulse_width,
             "seed" => e.seed as f64,
+            "coulomb-friction" => self.hub.coulomb_friction,
+            "viscous-friction" => self.hub.viscous_friction,
+            "motor-torque-limit" => self.hub.torque_limit,
+            "dead-zone" => self.hub.dead_zone,
             _ => return None,
         })
     }
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-    use std::collections::HashMap;
-
-    fn from(pairs: &[(&str, &str)]) -> Result<Setup, Vec<FieldError>> {
-        let map: HashMap<String, String> = pairs
-            .iter()
-            .map(|(k, v)| (k.to_string(), v.to_string()))
-            .collect();
-        Setup::from_text(|k| map.get(k).cloned(), ExcitationKind::Prbs)
-    }
-
-    #[test]
-    fn defaults_are_the_sheffield_preset() {
-        let s = from(&[]).unwrap();
-        assert_eq!(s, Setup::default());
-        assert_eq!(s.arm, ArmParams::sheffield());
-        for f in FIELDS {
-            assert_eq!(s.value(f.key), Some(f.default), "{}", f.key);
-            assert!(f.min <= f.default && f.default <= f.max, "{}", f.key);
-        }
-    }
-
-    #[test]
-    fn round_trip_through_value() {
-        let s = from(&[
-            ("length", "0.8"),
-            ("payload", "0.02"),
-            ("segments", "40"),
-            ("seed", "7"),
-        ])
-        .unwrap();
-        let again =
-            Setup::from_text(|k| s.value(k).map(|v| v.to_string()), ExcitationKind::Prbs).unwrap();
-        assert_eq!(s, again);
-        assert_eq!(s.arm.length, 0.8);
-        assert_eq!(s.sim.segments, 40);
-        assert_eq!(s.excitation.seed, 7);
-    }
-
-    #[test]
-    fn per_field_messages() {
-        let e = from(&[("length", "abc")]).unwrap_err();
-        assert_eq!(e.len(), 1);
-        assert_eq!(e[0].key, "length");
-        assert_eq!(
-            e[0].to_string(),
-            "length (m) must be a number in 0.05..=5, got 'abc'"
-        );
-        let e = from(&[("segments", "3.5")]).unwrap_err();
-        assert_eq!(
-            e[0].to_string(),
-            "segments must be a whole number in 4..=200, got '3.5'"
-        );
-        let e = from(&[("youngs-modulus", "inf"), ("payload", "NaN")]).unwrap_err();
-        assert_eq!(
-            e[0].to_string(),
-            "payload (kg) must be a number in 0..=10, got 'NaN'"
-        );
-        assert_eq!(
-            e[1].to_string(),
-            "young's modulus (Pa) must be a number in 1e6..=1e12, got 'inf'"
-        );
-        let e = from(&[("pulse-width", "")]).unwrap_err();
-        assert_eq!(
-            e[0].to_string(),
-            "pulse width (s) must be a number in 1e-4..=10, got ''"
-        );
-    }
-
-    #[test]
-    fn stability_bound_with_damping() {
-        let e = from(&[("damping", "0.5")]).unwrap_err();
-        assert_eq!(e.len(), 1);
-        assert_eq!(e[0].key, "stability");
-        let limit = arm::stability_limit(&ArmParams {
-            damping: 0.5,
-            ..ArmParams::sheffield()
-        });
-        assert!(e[0].message.contains(&format!("{limit:.6}")), "{}", e[0]);
-        assert!(from(&[("damping", "0.5"), ("stability", &format!("{limit}"))]).is_ok());
-    }
-
-    #[test]
-    fn hub_row_limit_and_sample_period() {
-        let e = from(&[("hub-inertia", "1e-6")]).unwrap_err();
-        assert_eq!(e[0].key, "hub-inertia");
-        assert!(
-            e[0].message
-                .starts_with("hub inertia (kg·m²) must be 0 or at least"),
-            "{}",
-            e[0]
-        );
-        assert!(from(&[("hub-inertia", "0")]).is_ok());
-        let e = from(&[("sample-period", "1e-4")]).unwrap_err();
-        assert_eq!(e[0].key, "sample-period");
-        assert!(e[0].message.contains("FD step 2.4"), "{}", e[0]);
-        assert!(from(&[("sample-period", "0")]).is_ok());
-    }
-}
+mod tests;

@@ -148,7 +148,8 @@ pub struct Simulator {
 impl Simulator {
     /// Prepares the run (the solver, the torque, the buffers); takes no step.
     pub fn new(setup: &Setup) -> Result<Simulator, SimError> {
-        let solver = FdSolver::new(&setup.arm, setup.sim.segments, setup.sim.stability)?;
+        let solver = FdSolver::new(&setup.arm, setup.sim.segments, setup.sim.stability)?
+            .with_hub(&setup.hub)?;
         let dt = solver.dt();
         let n = solver.segments();
         let factor = decimation_factor(dt, setup.sim.sample_period);
@@ -245,7 +246,7 @@ impl Simulator {
         let (setup, dt, n) = (&self.setup, self.solver.dt(), self.solver.segments());
         let period = self.factor as f64 * dt;
         let e = &setup.excitation;
-        let source = format!(
+        let mut source = format!(
             "FD simulation: {} s, n = {n}, λ = {}, Δt = {dt:.4e} s, sample period {period:.4e} s; {} torque held over the sample period, amplitude {} N·m, pulse width {} s ({:.4e} s used), seed {}",
             setup.sim.duration,
             setup.sim.stability,
@@ -255,6 +256,14 @@ impl Simulator {
             held_pulse_width(e.pulse_width, dt, self.factor),
             e.seed
         );
+        let hub = &setup.hub;
+        if !hub.is_linear() {
+            // The torque column is the command; say what the hub made of it.
+            source.push_str(&format!(
+                "; hub: Coulomb friction {} N·m, viscous friction {} N·m·s, motor torque limit {} N·m, dead zone {} N·m (the torque column is the command, before the drive)",
+                hub.coulomb_friction, hub.viscous_friction, hub.torque_limit, hub.dead_zone
+            ));
+        }
         // Short enough for a table cell; what tells two runs apart most often.
         let name = format!(
             "simulation ({} seed {}, {} s, payload {} kg)",

@@ -286,9 +286,12 @@ pub struct SweepPoint {
 /// hide it). At the step rate nothing aliases: the explicit scheme is
 /// stable only while every FD mode has `ωΔt < 2`, i.e. `f < 1/(πΔt)`,
 /// below the Nyquist frequency `1/(2Δt)`. The sample period therefore
-/// plays no part in a sweep.
+/// plays no part in a sweep. The hub's friction and drive limits, when the
+/// setup has them, act as in any run (a hub that friction holds rings as a
+/// clamped beam, above the analytic pinned modes).
 pub fn measure(setup: &Setup, modes: usize) -> Result<SweepPoint, FdError> {
-    let mut solver = FdSolver::new(&setup.arm, setup.sim.segments, setup.sim.stability)?;
+    let mut solver =
+        FdSolver::new(&setup.arm, setup.sim.segments, setup.sim.stability)?.with_hub(&setup.hub)?;
     let dt = solver.dt();
     let steps = ((setup.sim.duration / dt + 1e-9).floor() as usize + 1).max(2);
     let kick = broadband(setup).generate(dt, 2);

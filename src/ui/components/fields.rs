@@ -50,7 +50,13 @@ pub fn ParamField(
     let state = expect_context::<AppState>();
     let id = format!("field-{key}");
     let err_id = format!("error-{key}");
-    let help = params::field(key).map(|s| s.help).unwrap_or_default();
+    // The help and the valid range (unit in the label), as a tooltip.
+    let help = params::field(key)
+        .map(|s| {
+            let valid = format!("{}; valid {} {}", s.help, s.range(), s.unit);
+            valid.trim_end().to_string()
+        })
+        .unwrap_or_default();
     let error = move || state.field_error(key);
     // Locked by the link (`lock=`): read-only, and held by `embed`.
     let locked = use_context::<crate::ui::embed::FrameView>().is_some_and(|f| f.is_locked(key));

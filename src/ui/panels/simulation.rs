@@ -10,6 +10,7 @@ use crate::engine::data::{SIGNAL_LABELS, SIGNALS};
 use crate::engine::signal::ExcitationKind;
 use crate::engine::signal::spectrum::Scale;
 use crate::engine::sim::arm::{FdSolver, natural_frequencies};
+use crate::engine::sim::preset::Preset;
 use crate::ui::browser;
 use crate::ui::chart::Chart;
 use crate::ui::components::charts::{spectrum_plot, time_plot};
@@ -110,6 +111,13 @@ pub fn SimulationPanel() -> impl IntoView {
                         <ParamField key="density"/>
                     </fieldset>
                     <fieldset>
+                        <legend>"Hub and drive"</legend>
+                        <ParamField key="coulomb-friction"/>
+                        <ParamField key="viscous-friction"/>
+                        <ParamField key="motor-torque-limit"/>
+                        <ParamField key="dead-zone"/>
+                    </fieldset>
+                    <fieldset>
                         <legend>"Simulation"</legend>
                         <ParamField key="duration"/>
                         <ParamField key="segments"/>
@@ -139,6 +147,8 @@ pub fn SimulationPanel() -> impl IntoView {
                         <button type="button" on:click=move |_| cancel_simulation(state)
                             disabled=move || state.sim_progress.with(|p| p.is_none())>"Cancel simulation"</button>
                         <button type="button" on:click=move |_| state.reset_to_preset()>"Reset to preset"</button>
+                        <button type="button" title="The Sheffield arm with hub friction, a dead zone and a torque limit (illustrative values)"
+                            on:click=move |_| state.load_preset(Preset::SheffieldFriction)>"Friction preset"</button>
                         <LiveSwitch/>
                     </div>
                     <Show when=move || state.sim_progress.with(|p| p.is_some())>

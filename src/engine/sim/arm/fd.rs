@@ -21,8 +21,14 @@
 //! `I_h` above the explicit hub row's own limit ([`hub_inertia_limit`]).
 //! Outputs are central differences of the levels `j-1, j, j+1`, so they
 //! describe the level one step behind the newest one.
+//!
+//! The hub's friction and drive limits ([`Hub`], off by default) enter the
+//! hub row only: the drive maps the torque, friction shrinks the hub's
+//! slope increment ([`super::hub::friction_increment`]); the
+//! [`FdSolver::energy`] of the scheme ([`energy`]) is what they dissipate.
 
 use super::ArmParams;
+use super::hub::{Hub, friction_increment};
 use super::stencil::Stencil;
 use crate::engine::core::settings::OutOfRange;
 use std::fmt;
@@ -60,6 +66,14 @@ pub enum FdError {
         /// The smallest stable positive `I_h` at these segments and λ, kg·m².
         limit: f64,
     },
+    /// Hub friction on a hub without inertia (a bare pin has no hub row
+    /// for friction to act on).
+    FrictionWithoutHub {
+        /// The key of the friction field that is set, e.g. "coulomb-friction".
+        field: &'static str,
+        /// Its value.
+        value: f64,
+    },
     /// Non-finite or runaway values appeared.
     Diverged {
         /// The 1-based FD step that produced them.
@@ -81,6 +95,11 @@ impl fmt::Display for FdError {
                 f,
                 "hub inertia (kg·m²) must be 0 or at least {limit:.4e} at these segments and stability factor (explicit hub row limit), got {value}"
             ),
+            FdError::FrictionWithoutHub { field, value } => write!(
+                f,
+                "{} must be 0 with hub inertia 0 (a bare pin has no hub for friction to act on), got {value}",
+                friction_label(field)
+            ),
             FdError::Diverged { step, time } => write!(
                 f,
                 "the simulation diverged at FD step {step} (t = {time:.6} s): non-finite or runaway values"
@@ -90,6 +109,15 @@ impl fmt::Display for FdError {
 }
 
 impl std::error::Error for FdError {}
+
+/// "coulomb friction (N·m)" for its key: the refusal's wording of the field.
+pub fn friction_label(key: &str) -> &'static str {
+    if key == "viscous-friction" {
+        "viscous friction (N·m·s)"
+    } else {
+        "coulomb friction (N·m)"
+    }
+}
 
 impl From<OutOfRange> for FdError {
     fn from(e: OutOfRange) -> FdError {
@@ -258,6 +286,16 @@ pub struct FdSolver {
     /// `Δt²/I_h`, or 0 for a pinned hub without inertia.
     hub_gain: f64,
     pub(super) pinned: bool,
+    /// The hub's friction and drive (off: the linear arm's exact step).
+    hub: Hub,
+    /// `(Δt²/I_h)·F_c` and `Δt·b/I_h`: the friction's weights in slope
+    /// increments ([`friction_increment`]).
+    friction_a: f64,
+    friction_beta: f64,
+    /// `I_h`, kg·m², and `m`, kg/m: the scheme's energy weights (the
+    /// payload's is in `kappa`).
+    hub_inertia: f64,
+    mass: f64,
     /// `EI/Δx²`, N·m/m² → the hub moment from `y_1 + y_{-1}`.
     ei_dx2: f64,
     /// `Δx²/EI`: the torque's ghost-point offset of a pinned hub.
@@ -351,6 +389,11 @@ impl FdSolver {
                 dt * dt / arm.hub_inertia
             },
             pinned,
+            hub: Hub::default(),
+            friction_a: 0.0,
+            friction_beta: 0.0,
+            hub_inertia: arm.hub_inertia,
+            mass: m,
             ei_dx2: ei / (dx * dx),
             dx2_ei: dx * dx / ei,
             y0: vec![0.0; n + 4],
@@ -359,6 +402,42 @@ impl FdSolver {
             s: [0.0; 3],
             steps: 0,
         })
+    }
+
+    /// The solver with the hub's friction and drive limits `hub` (docs/
+    /// physics.md §7). Refuses negative or non-finite values, and friction
+    /// on a hub without inertia ([`FdError::FrictionWithoutHub`]).
+    pub fn with_hub(mut self, hub: &Hub) -> Result<FdSolver, FdError> {
+        let fields = [
+            ("coulomb friction", "N·m", hub.coulomb_friction),
+            ("viscous friction", "N·m·s", hub.viscous_friction),
+            ("motor torque limit", "N·m", hub.torque_limit),
+            ("dead zone", "N·m", hub.dead_zone),
+        ];
+        for (field, unit, v) in fields {
+            OutOfRange::new(field, unit, v, 0.0, f64::MAX).check()?;
+        }
+        if self.pinned {
+            for (field, value) in [
+                ("coulomb-friction", hub.coulomb_friction),
+                ("viscous-friction", hub.viscous_friction),
+            ] {
+                if value > 0.0 {
+                    return Err(FdError::FrictionWithoutHub { field, value });
+                }
+            }
+        }
+        self.hub = *hub;
+        if !self.pinned {
+            self.friction_a = self.hub_gain * hub.coulomb_friction;
+            self.friction_beta = self.dt * hub.viscous_friction / self.hub_inertia;
+        }
+        Ok(self)
+    }
+
+    /// The hub's friction and drive limits.
+    pub fn hub(&self) -> &Hub {
+        &self.hub
     }
 
     /// FD time step Δt, s.
@@ -394,9 +473,11 @@ impl FdSolver {
         self.steps.saturating_sub(1) as f64 * self.dt
     }
 
-    /// Advances one FD step with hub torque `torque` (N·m) applied at the
-    /// newest level. O(n), no allocation.
+    /// Advances one FD step with hub torque `torque` (N·m) commanded at the
+    /// newest level (through the [`Hub`]'s drive when it has one). O(n), no
+    /// allocation.
     pub fn step(&mut self, torque: f64) -> Result<(), FdError> {
+        let torque = self.hub.drive(torque);
         let n = self.n;
         let len = n + 4;
         let (k2, k1, k0, p1, p0) = (self.k2, self.k1, self.k0, self.p1, self.p0);
@@ -431,8 +512,20 @@ impl FdSolver {
                 x[0] = -x[2] - torque * self.dx2_ei;
                 (x[2] - x[0]) / (2.0 * self.dx)
             } else {
-                let s_new = 2.0 * self.s[2] - self.s[1]
-                    + self.hub_gain * (torque + self.ei_dx2 * (c[2] + c[0]));
+                let push = self.hub_gain * (torque + self.ei_dx2 * (c[2] + c[0]));
+                let s_new = if self.friction_a > 0.0 || self.friction_beta > 0.0 {
+                    let d_minus = self.s[2] - self.s[1];
+                    let d = friction_increment(
+                        d_minus,
+                        d_minus + push,
+                        self.friction_a,
+                        self.friction_beta,
+                    );
+                    self.s[2] + d
+                } else {
+                    // The linear arm's row, as it always was (same bits).
+                    2.0 * self.s[2] - self.s[1] + push
+                };
                 x[0] = x[2] - 2.0 * self.dx * s_new;
                 s_new
             };
@@ -497,71 +590,6 @@ impl FdSolver {
     }
 }
 
+mod energy;
 #[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn dt_matches_physics_md() {
-        // docs/physics.md: 0.24 ms at n = 20, λ = 0.25; 15 µs at n = 80.
-        let arm = ArmParams::sheffield();
-        let s = FdSolver::new(&arm, 20, 0.25).unwrap();
-        assert!((s.dt() - 2.436e-4).abs() < 2e-7, "{}", s.dt());
-        let s = FdSolver::new(&arm, 80, 0.25).unwrap();
-        assert!((s.dt() - 1.52e-5).abs() < 1e-7, "{}", s.dt());
-    }
-
-    #[test]
-    fn rest_stays_at_rest() {
-        let mut s = FdSolver::new(&ArmParams::sheffield(), 20, 0.25).unwrap();
-        s.step_n(&[0.0; 1000]).unwrap();
-        assert_eq!(s.outputs(), Outputs::default());
-    }
-
-    #[test]
-    fn first_step_acceleration_is_torque_over_hub_inertia() {
-        // At t = 0 only the hub row sees the torque: θ̈ = τ/I_h exactly.
-        let arm = ArmParams::sheffield();
-        let mut s = FdSolver::new(&arm, 20, 0.25).unwrap();
-        s.step(0.3).unwrap();
-        let o = s.outputs();
-        assert_eq!(s.time(), 0.0);
-        let expect = 0.3 / arm.hub_inertia;
-        assert!((o.hub_acceleration - expect).abs() < 1e-9 * expect);
-    }
-
-    #[test]
-    fn rigid_body_limit_for_a_stiff_arm() {
-        // A very stiff arm turns as one body: θ̈ = τ / (I_h + mL³/3 + M_p L²).
-        let arm = ArmParams {
-            youngs_modulus: 71e12,
-            payload: 0.02,
-            ..ArmParams::sheffield()
-        };
-        let mut s = FdSolver::new(&arm, 10, 0.25).unwrap();
-        let steps = (0.2 / s.dt()) as usize;
-        s.step_n(&vec![0.1; steps]).unwrap();
-        let t = s.time();
-        let expect = 0.5 * 0.1 / arm.rigid_inertia() * t * t;
-        let got = s.hub_angle();
-        assert!((got - expect).abs() < 0.01 * expect, "{got} vs {expect}");
-    }
-
-    #[test]
-    fn stability_limit_without_and_with_damping() {
-        let arm = ArmParams::sheffield();
-        assert_eq!(stability_limit(&arm), 0.25);
-        let damped = ArmParams {
-            damping: 0.5,
-            ..arm
-        };
-        let lim = stability_limit(&damped);
-        let s = FdSolver::new(&damped, 20, lim).unwrap();
-        let (c, d) = s.constants();
-        assert!((c + d / 2.0 - 0.25).abs() < 1e-12, "{c} {d}");
-        assert!(matches!(
-            FdSolver::new(&damped, 20, lim * 1.001),
-            Err(FdError::Unstable { .. })
-        ));
-    }
-}
+mod tests;

@@ -1,7 +1,8 @@
 //! The single-link flexible arm: its physical parameters, the simulation
 //! settings, the finite-difference solver ([`FdSolver`]) and the analytic
 //! natural frequencies ([`natural_frequencies`]) and the scheme's own
-//! ([`scheme_modes`], the eigenvalues of its one-step transition matrix).
+//! ([`scheme_modes`], the eigenvalues of its one-step transition matrix);
+//! the hub's friction and drive limits ([`Hub`], off by default).
 //!
 //! Model (docs/physics.md): a pinned-free Euler-Bernoulli beam of length `L` with
 //! hub inertia `I_h` and tip payload `M_p`, driven by a hub torque `τ`:
@@ -15,13 +16,16 @@
 //! `I = width·thickness³/12` (m⁴). All quantities are SI.
 
 mod fd;
+mod hub;
 mod modes;
 mod stencil;
 mod transition;
 
 pub use fd::{
-    FdError, FdSolver, HUB_LIMIT_MARGIN, MAX_SEGMENTS, Outputs, hub_inertia_limit, stability_limit,
+    FdError, FdSolver, HUB_LIMIT_MARGIN, MAX_SEGMENTS, Outputs, friction_label, hub_inertia_limit,
+    stability_limit,
 };
+pub use hub::{Hub, friction_increment};
 pub use modes::{MAX_MODES, eigenvalues, frequency_equation, natural_frequencies};
 pub use transition::{RIGID_BELOW_HZ, scheme_frequencies, scheme_modes};
 
