@@ -1,5 +1,6 @@
 //! Native integration tests, one binary. Modules:
 //! - fd: analytic limits, FD convergence to the analytic modes, stability, divergence, excitations
+//! - frols_reference: FROLS against SysIdentPy's terms, ERR and parameters on a known polynomial system
 //! - hub: hub friction and drive limits against their oracles (energy, stopping, rigid deceleration, exact maps)
 //! - signal: spectra (Welch, Parseval, peaks), statistics
 //! - csv: CSV round trip, refusal of malformed files at the right line, no panic
@@ -33,6 +34,8 @@ mod control;
 mod csv;
 #[path = "integration/fd.rs"]
 mod fd;
+#[path = "integration/frols_reference.rs"]
+mod frols_reference;
 #[path = "integration/ga.rs"]
 mod ga;
 #[path = "integration/ga_models.rs"]

@@ -1,7 +1,8 @@
 //! The NN section's kept settings (kept as `nn.*`, linked as `nn-*`,
 //! `flexarm identify`'s option names): the lags, the network type, the
 //! MLP's layers, neurons and activations per hidden layer, trainer, starts
-//! and epochs, the RBF network's centres and width, and the section's
+//! and epochs, the RBF network's centres and width, the polynomial NARX
+//! model's degree, terms and criterion (FROLS), and the section's
 //! data chooser ([`DATA`]). The hidden layers are a count (`layers`, 3 to
 //! 5 with input and output) and one neuron count and activation per
 //! hidden layer (`hidden-1`, `activation-1`, …), where the CLI writes the
@@ -9,16 +10,19 @@
 
 use super::data::{self, DataRows};
 use super::kept::{Kept, Kind, Section, choice, fixed, kept, number, row};
+use crate::engine::ident::frols::FROLS_FIELDS;
 use crate::engine::ident::settings::{LAG_FIELDS, MLP_FIELDS, NEURONS as NEURON_ROWS, RBF_FIELDS};
 use crate::engine::ident::{
-    Activation, CentreSelection, InitKind, Selection, TrainerKind, Training,
+    Activation, CentreSelection, Criterion, InitKind, Selection, TrainerKind, Training,
 };
 
 crate::engine::core::choice::choice! {
-    /// The network the section trains.
+    /// The model the section trains: a network, or the polynomial NARX
+    /// model of FROLS (the other nonlinear model a course meets).
     pub enum NetKind: "network type" {
         Mlp = "mlp" => "Multilayer perceptron",
         Rbf = "rbf" => "Radial basis functions",
+        Poly = "frols" => "Polynomial NARX (FROLS)",
     }
 }
 
@@ -29,10 +33,14 @@ pub static SECTION: Section = Section {
 
 pub static DATA: DataRows = data::rows(&SECTION);
 
-/// The network type (the CLI's `--method mlp|rbf`, [`NetKind`]'s keys),
+/// The model type (the CLI's `--method mlp|rbf|frols`, [`NetKind`]'s keys),
 /// the layer count, and whether the RBF network is pure Gaussian (the page
 /// keeps whether its linear terms are there, the CLI names their absence).
-const METHOD: &[(&str, &str)] = &[("mlp", "\"mlp\""), ("rbf", "\"rbf\"")];
+const METHOD: &[(&str, &str)] = &[
+    ("mlp", "\"mlp\""),
+    ("rbf", "\"rbf\""),
+    ("frols", "\"frols\""),
+];
 const LAYER_COUNTS: &[(&str, &str)] = &[("3", "3"), ("4", "4"), ("5", "5")];
 const PURE_GAUSSIAN: &[(&str, &str)] = &[("false", "true"), ("true", "false")];
 
@@ -122,10 +130,21 @@ pub static CENTRE_SELECTION: Kept = choice(
 );
 pub static RBF_LINEAR: Kept = fixed(&SECTION, "rbf_linear", "pure-gaussian", &PURE_GAUSSIAN);
 pub static WIDTH: Kept = number(&SECTION, "width", row(RBF_FIELDS, "width"));
+pub static DEGREE: Kept = number(&SECTION, "degree", row(FROLS_FIELDS, "degree"));
+/// FROLS's number of terms: 0 lets the criterion choose.
+pub static TERMS: Kept = number(&SECTION, "terms", row(FROLS_FIELDS, "terms"));
+pub static MAX_TERMS: Kept = number(&SECTION, "max_terms", row(FROLS_FIELDS, "max-terms"));
+pub static CRITERION: Kept = choice(
+    &SECTION,
+    "criterion",
+    "criterion",
+    &Criterion::CHOICES,
+    Criterion::Aic.key(),
+);
 
 /// The section's rows (its data chooser's apart, [`DATA`]), in the order
 /// a link lists them.
-pub static ROWS: [&Kept; 23] = [
+pub static ROWS: [&Kept; 27] = [
     &NY,
     &NU,
     &DELAY,
@@ -149,6 +168,10 @@ pub static ROWS: [&Kept; 23] = [
     &CENTRE_SELECTION,
     &RBF_LINEAR,
     &WIDTH,
+    &DEGREE,
+    &TERMS,
+    &MAX_TERMS,
+    &CRITERION,
 ];
 
 /// The data chooser's rows of the section.

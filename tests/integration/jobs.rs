@@ -1,5 +1,5 @@
 //! One code path for identification: `flexarm identify` of every method
-//! (ls, mlp, rbf, ga, and the GA's best of attempted orders) runs the
+//! (ls, mlp, rbf, ga, the GA's best of attempted orders, frols) runs the
 //! `engine::jobs::Job` the page's worker runs. Each case runs the CLI
 //! binary on a data file and the `Job` runner directly on a request built
 //! here from the same file (the configuration written out, not read
@@ -9,7 +9,9 @@
 use crate::common::flexarm;
 use flexarm::engine::data::{DataSet, ImportOptions};
 use flexarm::engine::ga::{ArxGaConfig, GaConfig};
-use flexarm::engine::ident::{Method, MlpConfig, ModelMeta, RbfConfig};
+use flexarm::engine::ident::{
+    Criterion, FrolsConfig, Method, MlpConfig, ModelMeta, RbfConfig, TermCount,
+};
 use flexarm::engine::jobs::{Job, JobEvent, JobKind, JobRequest};
 use flexarm::engine::model::Lags;
 use std::path::{Path, PathBuf};
@@ -166,6 +168,42 @@ fn the_cli_writes_the_model_file_of_the_job_runner_for_every_method() {
         ),
         ("ga", ga_args(&[]), JobKind::Ga(small_ga(3))),
         (
+            "frols",
+            vec![
+                "--method",
+                "frols",
+                "--ny",
+                "3",
+                "--nu",
+                "3",
+                "--degree",
+                "2",
+                "--criterion",
+                "bic",
+                "--max-terms",
+                "12",
+            ],
+            JobKind::Frols(FrolsConfig {
+                lags,
+                degree: 2,
+                terms: TermCount::Criterion {
+                    criterion: Criterion::Bic,
+                    max: 12,
+                },
+            }),
+        ),
+        (
+            "frols-terms",
+            vec![
+                "--method", "frols", "--ny", "3", "--nu", "3", "--terms", "5",
+            ],
+            JobKind::Frols(FrolsConfig {
+                lags,
+                degree: 2,
+                terms: TermCount::Fixed(5),
+            }),
+        ),
+        (
             "ga-orders",
             ga_args(&["--lowest-order", "2"]),
             JobKind::GaOrders {
@@ -184,7 +222,13 @@ fn the_cli_writes_the_model_file_of_the_job_runner_for_every_method() {
             "{name}: the CLI's model file differs from the job's:\n{cli}\n---\n{job}"
         );
     }
-    for m in [Method::Ls, Method::Mlp, Method::Rbf, Method::Ga] {
+    for m in [
+        Method::Ls,
+        Method::Mlp,
+        Method::Rbf,
+        Method::Ga,
+        Method::Frols,
+    ] {
         assert!(methods.contains(&m), "{m} is compared");
     }
     let _ = std::fs::remove_dir_all(&dir);
@@ -207,4 +251,39 @@ fn a_lowest_order_above_the_order_is_refused_naming_the_option() {
     ]);
     assert!(!ok);
     assert!(err.contains("--lowest-order"), "{err}");
+}
+
+#[test]
+fn frols_options_are_refused_naming_the_option() {
+    let base = [
+        "identify",
+        "--data",
+        "no-such-file.csv",
+        "--output",
+        "end_acceleration",
+        "--method",
+        "frols",
+    ];
+    let run = |extra: &[&str]| {
+        let mut args = base.to_vec();
+        args.extend_from_slice(extra);
+        let (ok, _, err) = flexarm(&args);
+        assert!(!ok, "{extra:?}");
+        err
+    };
+    let err = run(&["--degree", "4"]);
+    assert!(
+        err.contains("--degree: polynomial degree must be a whole number in 1..=3, got '4'"),
+        "{err}"
+    );
+    let err = run(&["--criterion", "hqc"]);
+    assert!(
+        err.contains("--criterion: criterion must be one of aic, bic, fpe, got 'hqc'"),
+        "{err}"
+    );
+    let err = run(&["--terms", "3", "--criterion", "bic"]);
+    assert!(err.contains("not both"), "{err}");
+    // Options fine: the data file is what is refused.
+    let err = run(&["--terms", "3"]);
+    assert!(err.contains("option '--data'"), "{err}");
 }

@@ -8,6 +8,7 @@ use flexarm::engine::ident::{
     Activation, AnyModel, CentreSelection, InitKind, MlpConfig, MlpModel, MlpTrainer, ModelFile,
     ModelMeta, Normalisation, RbfConfig, Selection, TrainerKind, Training, Winner, fit_rbf,
 };
+use flexarm::engine::ident::{Criterion, FrolsConfig, TermCount, fit_frols};
 use flexarm::engine::model::{Lags, Predictor};
 
 use super::nn::{LAGS_11, narx_system};
@@ -35,9 +36,24 @@ fn sample_models() -> Vec<AnyModel> {
         0..600,
     )
     .unwrap();
+    let poly = fit_frols(
+        &u,
+        &y,
+        &FrolsConfig {
+            lags: Lags::new(2, 2, 1),
+            degree: 2,
+            terms: TermCount::Criterion {
+                criterion: Criterion::Bic,
+                max: 8,
+            },
+        },
+        0..600,
+    )
+    .unwrap();
     vec![
         AnyModel::Mlp(tr.model()),
         AnyModel::Rbf(rbf),
+        AnyModel::Poly(poly),
         AnyModel::Arx(ArxModel {
             lags: LAGS_11,
             a: vec![0.5],
@@ -68,6 +84,13 @@ fn all_numbers(m: &AnyModel) -> Vec<f64> {
             v
         }
         AnyModel::Arx(m) => m.a.iter().chain(&m.b).copied().collect(),
+        AnyModel::Poly(m) => m
+            .theta
+            .iter()
+            .chain(&m.err)
+            .chain(&m.curve)
+            .copied()
+            .collect(),
     }
 }
 

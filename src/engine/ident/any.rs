@@ -1,4 +1,4 @@
-//! Any identified model ([`AnyModel`]: ARX, MLP or RBF) and the model file
+//! Any identified model ([`AnyModel`]: ARX, MLP, RBF or polynomial NARX) and the model file
 //! a user exports and imports ([`ModelFile`], JSON):
 //!
 //! ```text
@@ -19,6 +19,7 @@ use crate::engine::core::choice::choice;
 use crate::engine::core::file_header::Header;
 use crate::engine::data::DataSet;
 use crate::engine::ident::arx::ArxModel;
+use crate::engine::ident::frols::PolyModel;
 use crate::engine::ident::input::IdentError;
 use crate::engine::ident::mlp::MlpModel;
 use crate::engine::ident::narx::MAX_WIDTH;
@@ -43,6 +44,8 @@ pub enum AnyModel {
     Mlp(MlpModel),
     /// NARX radial-basis-function network.
     Rbf(RbfModel),
+    /// Polynomial NARX (FROLS), `{"kind": "poly", ...}`.
+    Poly(PolyModel),
 }
 
 /// The `kind` tag of a model object, read on its own.
@@ -57,6 +60,7 @@ enum ModelKind {
     Arx,
     Mlp,
     Rbf,
+    Poly,
 }
 
 impl AnyModel {
@@ -73,15 +77,17 @@ impl AnyModel {
             ModelKind::Arx => AnyModel::Arx(serde_json::from_str(text)?),
             ModelKind::Mlp => AnyModel::Mlp(serde_json::from_str(text)?),
             ModelKind::Rbf => AnyModel::Rbf(serde_json::from_str(text)?),
+            ModelKind::Poly => AnyModel::Poly(serde_json::from_str(text)?),
         })
     }
 
-    /// "arx", "mlp" or "rbf".
+    /// "arx", "mlp", "rbf" or "poly".
     pub fn kind(&self) -> &'static str {
         match self {
             AnyModel::Arx(_) => "arx",
             AnyModel::Mlp(_) => "mlp",
             AnyModel::Rbf(_) => "rbf",
+            AnyModel::Poly(_) => "poly",
         }
     }
 
@@ -117,6 +123,7 @@ impl AnyModel {
             }
             AnyModel::Mlp(m) => m.validate(),
             AnyModel::Rbf(m) => m.validate(),
+            AnyModel::Poly(m) => m.validate(),
         }
     }
 }
@@ -127,6 +134,7 @@ impl Predictor for AnyModel {
             AnyModel::Arx(m) => m.lags(),
             AnyModel::Mlp(m) => m.lags(),
             AnyModel::Rbf(m) => m.lags(),
+            AnyModel::Poly(m) => m.lags(),
         }
     }
 
@@ -135,6 +143,7 @@ impl Predictor for AnyModel {
             AnyModel::Arx(m) => m.predict(y_past, u_past),
             AnyModel::Mlp(m) => m.predict(y_past, u_past),
             AnyModel::Rbf(m) => m.predict(y_past, u_past),
+            AnyModel::Poly(m) => m.predict(y_past, u_past),
         }
     }
 }
@@ -149,6 +158,9 @@ choice! {
         Rbf = "rbf" => "RBF",
         /// GA-fitted ARX.
         Ga = "ga" => "GA",
+        /// Polynomial NARX by FROLS (forward regression with the error
+        /// reduction ratio).
+        Frols = "frols" => "Polynomial NARX (FROLS)",
         /// Least-squares ARX, the reference (the default only fills a
         /// hand-written file without `method`: written files always have one).
         #[default]
@@ -167,7 +179,7 @@ impl Method {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, Default)]
 #[serde(default)]
 pub struct ModelMeta {
-    /// Identification method (`"ls"`, `"ga"`, `"mlp"`, `"rbf"` in the file).
+    /// Identification method (`"ls"`, `"ga"`, `"mlp"`, `"rbf"`, `"frols"` in the file).
     pub method: Method,
     /// Output column name.
     pub output: String,

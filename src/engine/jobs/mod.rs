@@ -18,7 +18,9 @@ use std::fmt;
 use serde::{Deserialize, Serialize};
 
 use crate::engine::ga::ArxGaConfig;
-use crate::engine::ident::{IdentError, Method, MlpConfig, ModelMeta, RbfConfig, Training};
+use crate::engine::ident::{
+    FrolsConfig, IdentError, Method, MlpConfig, ModelMeta, RbfConfig, Training,
+};
 use crate::engine::model::Lags;
 
 pub mod runner;
@@ -39,6 +41,8 @@ pub enum JobKind {
         cfg: ArxGaConfig,
         lowest: usize,
     },
+    /// Polynomial NARX by FROLS (one step).
+    Frols(FrolsConfig),
 }
 
 impl JobKind {
@@ -49,6 +53,7 @@ impl JobKind {
             JobKind::Mlp(_) => Method::Mlp,
             JobKind::Rbf(_) => Method::Rbf,
             JobKind::Ga(_) | JobKind::GaOrders { .. } => Method::Ga,
+            JobKind::Frols(_) => Method::Frols,
         }
     }
 
@@ -59,6 +64,7 @@ impl JobKind {
             JobKind::Mlp(cfg) => cfg.lags,
             JobKind::Rbf(cfg) => cfg.lags,
             JobKind::Ga(cfg) | JobKind::GaOrders { cfg, .. } => cfg.lags(),
+            JobKind::Frols(cfg) => cfg.lags,
         }
     }
 }

@@ -9,7 +9,7 @@ use std::ops::Range;
 use super::{JobError, JobEvent, JobKind, JobRequest, Stage};
 use crate::engine::ga::{ArxGa, OrderSearch};
 use crate::engine::ident::arx::{ArxObjective, fit_least_squares};
-use crate::engine::ident::{AnyModel, IdentInput, MlpFit, ModelFile, fit_rbf};
+use crate::engine::ident::{AnyModel, IdentInput, MlpFit, ModelFile, fit_frols, fit_rbf};
 use crate::engine::model::predict::one_step_ahead;
 use crate::engine::model::{Lags, Predictor};
 
@@ -19,6 +19,7 @@ enum Runner {
     Rbf,
     Ga(Box<ArxGa>),
     GaOrders(Box<OrderSearch>),
+    Frols,
 }
 
 /// A job being run one step at a time.
@@ -55,6 +56,7 @@ impl Job {
                 (Runner::Mlp(Box::new(t)), total)
             }
             JobKind::Rbf(_) => (Runner::Rbf, 1),
+            JobKind::Frols(_) => (Runner::Frols, 1),
             JobKind::Ga(cfg) => {
                 let g = ArxGa::new(u, y, range, cfg)?;
                 (Runner::Ga(Box::new(g)), cfg.ga.generations)
@@ -174,6 +176,20 @@ impl Job {
                     note,
                 }
             }
+            Runner::Frols => {
+                let JobKind::Frols(cfg) = &req.kind else {
+                    unreachable!("a FROLS runner runs a FROLS request")
+                };
+                let m = fit_frols(&req.u, &req.y, cfg, range.clone())?;
+                let note = format!("{} terms: {}", m.terms.len(), m.equation());
+                let model = AnyModel::Poly(m);
+                let sse = osa_sse(&model, req, range);
+                Outcome::Model {
+                    model,
+                    history: vec![sse],
+                    note,
+                }
+            }
             Runner::Ga(g) => {
                 let s = g.step();
                 if g.done() {
@@ -221,7 +237,7 @@ impl Job {
         self.finished = true;
         let ls_sse = lags_ls(&self.request, model.lags(), range);
         let mut meta = self.request.meta.clone();
-        if !matches!(self.runner, Runner::Rbf) {
+        if !matches!(self.runner, Runner::Rbf | Runner::Frols) {
             meta.history = history.clone();
         }
         if let (JobKind::Mlp(cfg), Runner::Mlp(t)) = (&self.request.kind, &self.runner) {

@@ -14,13 +14,20 @@
 //!  "history": [...], "model": {...}?,
 //!  "coefficients": {"a", "a_se", "b", "b_se", "sigma", "dof", "covariance"}?,
 //!  "modes": [{"frequency_hz", "damping", "kind", "poles"}]?,
-//!  "horizon_rrse": {"1", "2", "5", "10", "20", "50", "inf"}?}
+//!  "horizon_rrse": {"1", "2", "5", "10", "20", "50", "inf"}?,
+//!  "polynomial": {"equation", "degree", "criterion"?, "curve",
+//!                 "err_sum", "terms": [{"term", "parameter", "err"}]}?}
 //! ```
 //!
 //! `modes` (linear models): the rigid body, then one entry per complex pole
 //! pair ascending ([`super::modes`]); `horizon_rrse`: the test RRSE per
 //! prediction horizon, `"1"` the one-step and `"inf"` the free run
 //! ([`super::horizon`]).
+//!
+//! `polynomial`: for `frols`, the chosen terms in the order FROLS chose
+//! them, each with its parameter and error reduction ratio, their ERR sum
+//! (the explained fraction of the estimation output's energy), the model as
+//! an equation, and the criterion per number of terms that chose how many.
 //!
 //! `passed` per test: not rejected by the rule (`rule`, at family-wise
 //! `level` 0.05; [`super::portmanteau`]); `statistic` is the portmanteau Q
@@ -41,6 +48,7 @@ use super::modes::ModeEntry;
 use super::{Correlation, CorrelationTest, Evaluation, Metrics, PartMetrics};
 use crate::engine::ident::Method;
 use crate::engine::ident::arx::uncertainty::CoefficientErrors;
+use crate::engine::ident::frols::{Criterion, PolyModel};
 use crate::engine::model::Lags;
 
 /// Metrics of one part of the record in the report.
@@ -194,6 +202,58 @@ pub struct Report {
     /// Test RRSE per prediction horizon (`"1"` … `"inf"`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub horizon_rrse: Option<HorizonRrse>,
+    /// A polynomial NARX model's terms, equation and criterion curve.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub polynomial: Option<PolyReport>,
+}
+
+/// One chosen term of a polynomial NARX model.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct TermReport {
+    /// "y(k-1)u(k-1)^2".
+    pub term: String,
+    /// Its parameter θ, data units.
+    pub parameter: f64,
+    /// Its error reduction ratio when chosen.
+    pub err: f64,
+}
+
+/// The `polynomial` section of the report (module notes).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PolyReport {
+    /// "y(k) = 0.5 y(k-1) + …".
+    pub equation: String,
+    /// The candidates' degree.
+    pub degree: usize,
+    /// The criterion that chose the number of terms (none: it was given).
+    #[serde(default)]
+    pub criterion: Option<Criterion>,
+    /// The criterion for 1, 2, … terms.
+    #[serde(default)]
+    pub curve: Vec<f64>,
+    /// Σ ERR of the chosen terms.
+    pub err_sum: f64,
+    /// The chosen terms.
+    pub terms: Vec<TermReport>,
+}
+
+impl From<&PolyModel> for PolyReport {
+    fn from(m: &PolyModel) -> Self {
+        PolyReport {
+            equation: m.equation(),
+            degree: m.degree,
+            criterion: m.criterion,
+            curve: m.curve.clone(),
+            err_sum: m.err.iter().sum(),
+            terms: (0..m.terms.len())
+                .map(|i| TermReport {
+                    term: m.term_name(i),
+                    parameter: m.theta[i],
+                    err: m.err[i],
+                })
+                .collect(),
+        }
+    }
 }
 
 fn yes() -> bool {
@@ -277,6 +337,7 @@ impl Report {
             coefficients: None,
             modes: None,
             horizon_rrse: None,
+            polynomial: None,
         }
     }
 }

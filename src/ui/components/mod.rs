@@ -4,7 +4,8 @@
 //! chooser of the NN and GA sections ([`data_chooser`]), the file-import
 //! button of data, sessions and model files ([`file_import`]), trained models
 //! with their job view ([`models`]), the GA section's order selection
-//! chart ([`orders`]). A component depends on the state and the engine, never on a
+//! chart ([`orders`]), the polynomial NARX model's terms, equation and
+//! criterion curve ([`poly`]). A component depends on the state and the engine, never on a
 //! section (`panels`), so sections do not import each other.
 
 pub mod analysis;
@@ -15,3 +16,4 @@ pub mod fields;
 pub mod file_import;
 pub mod models;
 pub mod orders;
+pub mod poly;

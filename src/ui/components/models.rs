@@ -40,11 +40,18 @@ pub fn model_name(file: &ModelFile) -> String {
             format!("MLP {}", sizes.join("-"))
         }
         AnyModel::Rbf(_) => format!("RBF ny={} nu={}", lags.ny, lags.nu),
+        AnyModel::Poly(m) => format!(
+            "Polynomial NARX degree {} ({} terms) ny={} nu={}",
+            m.degree,
+            m.terms.len(),
+            lags.ny,
+            lags.nu
+        ),
     };
     let method = match file.meta.method {
         Method::Ga => "GA ",
         Method::Ls => "LS ",
-        Method::Mlp | Method::Rbf => "",
+        Method::Mlp | Method::Rbf | Method::Frols => "",
     };
     format!("{method}{shape} · {}", file.meta.output)
 }
@@ -164,7 +171,7 @@ pub fn start_job(state: AppState, slot: Slot, kind: JobKind, problem: Problem) {
     };
     let total = match &request.kind {
         JobKind::Mlp(c) => c.epoch_budget(),
-        JobKind::Ls(_) | JobKind::Rbf(_) => 1,
+        JobKind::Ls(_) | JobKind::Rbf(_) | JobKind::Frols(_) => 1,
         JobKind::Ga(c) => c.ga.generations,
         JobKind::GaOrders { cfg, lowest } => {
             (cfg.order + 1).saturating_sub(*lowest) * cfg.ga.generations

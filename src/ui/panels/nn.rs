@@ -1,17 +1,22 @@
 //! The NN model section (the seed's NN Modeling GUI): data set, NARX lags,
 //! MLP (3, 4 or 5 layers, neurons and activation per layer, trainer) or RBF
-//! network, "Train network" in the worker with a live SSE curve, Cancel,
-//! model export/import and the way on to validation.
+//! network, or a polynomial NARX model chosen by FROLS (degree, terms or
+//! criterion; its terms table, equation and criterion curve in
+//! [`crate::ui::components::poly`]), "Train network" in the worker with a
+//! live SSE curve, Cancel, model export/import and the way on to validation.
 
 use leptos::prelude::*;
 
 use crate::engine::core::settings::refusal;
 use crate::engine::ident::forms::{mlp_from_text, rbf_from_text};
-use crate::engine::ident::settings::{NEURONS, recommended_lags};
+use crate::engine::ident::frols::{FrolsConfig, frols_from_text};
+use crate::engine::ident::settings::{NEURONS, lags_from_text, recommended_lags};
 use crate::engine::ident::{
-    Activation, CentreSelection, InitKind, MlpConfig, RbfConfig, Selection, TrainerKind, Training,
+    Activation, CentreSelection, Criterion, InitKind, Method, MlpConfig, RbfConfig, Selection,
+    TrainerKind, Training,
 };
 use crate::engine::jobs::JobKind;
+use crate::engine::model::Lags;
 use crate::page::nn::{self as rows, NetKind};
 use crate::ui::components::confirm::Confirm;
 use crate::ui::components::data_chooser::{DataChoice, DataChooser};
@@ -19,6 +24,7 @@ use crate::ui::components::fields::{
     SettingField, field_of, kept_choice, kept_number, kept_number_from,
 };
 use crate::ui::components::models::{self, JobView, Slot};
+use crate::ui::components::poly::PolyView;
 use crate::ui::state::{AppState, Tab};
 
 #[component]
@@ -75,6 +81,10 @@ pub fn NnPanel() -> impl IntoView {
     let selection = kept_choice::<CentreSelection>(state, &rows::CENTRE_SELECTION);
     let rbf_linear = kept_choice::<bool>(state, &rows::RBF_LINEAR);
     let width = kept_number(state, &rows::WIDTH);
+    let degree = kept_number(state, &rows::DEGREE);
+    let terms = kept_number(state, &rows::TERMS);
+    let max_terms = kept_number(state, &rows::MAX_TERMS);
+    let criterion = kept_choice::<Criterion>(state, &rows::CRITERION);
     let problem_error = RwSignal::new(None::<String>);
 
     // The fields' text goes through the engine's forms, as `flexarm
@@ -94,6 +104,9 @@ pub fn NnPanel() -> impl IntoView {
                 "seed" => seed,
                 "centres" => centres,
                 "width" => width,
+                "degree" => degree,
+                "terms" => terms,
+                "max-terms" => max_terms,
                 "hidden" => {
                     let sizes: Vec<String> = neurons[..hidden_layers]
                         .iter()
@@ -132,6 +145,20 @@ pub fn NnPanel() -> impl IntoView {
                     rbf_from_text(&text, &base).map_err(|e| refusal(&e))?,
                 ))
             }
+            NetKind::Poly => {
+                // Both checked, so every refused field is reported at once.
+                let lags = lags_from_text(&text);
+                let any_lags = lags.clone().unwrap_or(Lags::new(1, 1, 1));
+                let cfg = frols_from_text(&text, any_lags, criterion.get());
+                match (lags, cfg) {
+                    (Ok(lags), Ok(cfg)) => Ok(JobKind::Frols(FrolsConfig { lags, ..cfg })),
+                    (Err(mut a), Err(b)) => {
+                        a.extend(b);
+                        Err(refusal(&a))
+                    }
+                    (Err(e), _) | (_, Err(e)) => Err(refusal(&e)),
+                }
+            }
         }
     };
     let running = move || state.nn_job.with(|p| p.running);
@@ -164,9 +191,10 @@ pub fn NnPanel() -> impl IntoView {
         }
     });
     let has_nn_model = move || {
-        state
-            .models
-            .with(|m| m.iter().any(|m| m.method.is_network()))
+        state.models.with(|m| {
+            m.iter()
+                .any(|m| m.method.is_network() || m.method == Method::Frols)
+        })
     };
     let activation_select = move |i: usize| {
         let id = format!("activation-{}", i + 1);
@@ -200,6 +228,7 @@ pub fn NnPanel() -> impl IntoView {
                         <select id="net-kind" on:change=move |ev| if let Ok(k) = event_target_value(&ev).parse() { kind.set(k) }>
                             <option value=NetKind::Mlp.key() selected=move || kind.get() == NetKind::Mlp>{NetKind::Mlp.label()}</option>
                             <option value=NetKind::Rbf.key() selected=move || kind.get() == NetKind::Rbf>{NetKind::Rbf.label()}</option>
+                            <option value=NetKind::Poly.key() selected=move || kind.get() == NetKind::Poly>{NetKind::Poly.label()}</option>
                         </select>
                     </div>
                     <Show when=move || kind.get() == NetKind::Mlp>
@@ -268,7 +297,23 @@ pub fn NnPanel() -> impl IntoView {
                         </div>
                         {field_of(width, "rbf-width")}
                     </Show>
-                    {field_of(seed, "nn-seed")}
+                    <Show when=move || kind.get() == NetKind::Poly>
+                        <p class="muted">"Every monomial up to the degree in the lagged values is a candidate; forward regression takes the one of largest error reduction ratio (ERR) at a time. The number of terms is the criterion's minimum unless you give it."</p>
+                        {field_of(degree, "frols-degree")}
+                        {field_of(terms, "frols-terms")}
+                        {field_of(max_terms, "frols-max-terms")}
+                        <div class="field">
+                            <label for="criterion">"Information criterion"</label>
+                            <select id="criterion" on:change=move |ev| { if let Ok(c) = event_target_value(&ev).parse::<Criterion>() { criterion.set(c) } }>
+                                {Criterion::ALL.iter().map(|&c| view! {
+                                    <option value=c.key() selected=move || criterion.get() == c>{c.label()}</option>
+                                }).collect_view()}
+                            </select>
+                        </div>
+                    </Show>
+                    <Show when=move || kind.get() != NetKind::Poly>
+                        {field_of(seed, "nn-seed")}
+                    </Show>
                 </fieldset>
                 <div class="actions">
                     <button class="primary" on:click=train disabled=move || !ready()>"Train network"</button>
@@ -283,6 +328,7 @@ pub fn NnPanel() -> impl IntoView {
             <div class="card">
                 <h2>"Training"</h2>
                 <JobView which=Slot::Nn label="Training progress" curve_label="Training error"/>
+                <PolyView/>
                 <models::ModelFiles/>
             </div>
         </section>

@@ -21,6 +21,7 @@
 //! (`engine::validation::modes`): with `--physics` beside the analytic and
 //! FD modes of the arm the data were simulated with.
 
+mod frols;
 mod ga;
 mod nn;
 mod problem;
@@ -47,6 +48,7 @@ use crate::args::help_of;
 use crate::prepare;
 use flexarm::engine::signal::ExcitationKind;
 use flexarm::engine::sim::params::{self, Setup};
+use frols::FrolsArgs;
 use ga::GaArgs;
 use nn::NnArgs;
 use problem::{ModelArgs, Problem, report};
@@ -63,9 +65,10 @@ pub struct IdentifyArgs {
     /// Output column to model, e.g. end_acceleration.
     #[arg(long, value_name = "COLUMN")]
     pub output: String,
-    /// Identification method: mlp, rbf (NARX networks), ga (GA-fitted ARX)
-    /// or ls (least-squares ARX, the reference).
-    #[arg(long, value_name = "METHOD", value_parser = ["mlp", "rbf", "ga", "ls"])]
+    /// Identification method: mlp, rbf (NARX networks), ga (GA-fitted ARX),
+    /// frols (polynomial NARX by forward regression with the error reduction
+    /// ratio) or ls (least-squares ARX, the reference).
+    #[arg(long, value_name = "METHOD", value_parser = ["mlp", "rbf", "ga", "frols", "ls"])]
     pub method: String,
     /// Input column (column1, column2, … in a headerless table).
     #[arg(long, value_name = "COLUMN", default_value = "torque")]
@@ -96,6 +99,9 @@ pub struct IdentifyArgs {
     /// Options of the ga method.
     #[command(flatten)]
     pub ga: Box<GaArgs>,
+    /// Options of the frols method.
+    #[command(flatten)]
+    pub frols: Box<FrolsArgs>,
     /// Prediction horizons of the report's horizon_rrse, in samples, 'inf'
     /// for the free run [1..=100000 or inf, comma separated, default
     /// 1,2,5,10,20,50,inf]
@@ -163,12 +169,20 @@ fn method_config(args: &IdentifyArgs, method: Method) -> Result<(Lags, JobKind),
     let lags = lags_from_text(&|k| m.text(k)).map_err(|e| report(&e));
     let kind = match method {
         Method::Ga => ga::config(&args.ga, m).map(Some),
-        // ls is deterministic: --seed is not used, but still a seed.
+        // ls and frols are deterministic: --seed is not used, but still a seed.
         _ => match m.text("seed").map(|t| NETWORK_SEED.parse(&t)) {
             Some(Err(e)) => Err(report(&[e])),
             _ => Ok(None),
         },
     };
+    if method == Method::Frols {
+        // The FROLS options need the lags; each of the three reports its own.
+        return match (lags, kind) {
+            (Ok(lags), Ok(_)) => Ok((lags, frols::config(&args.frols, lags)?)),
+            (Err(a), Err(b)) => Err(format!("{a}\n{b}")),
+            (Err(e), _) | (_, Err(e)) => Err(e),
+        };
+    }
     match (lags, kind) {
         (Ok(lags), Ok(kind)) => Ok((lags, kind.unwrap_or(JobKind::Ls(lags)))),
         (Err(a), Err(b)) => Err(format!("{a}\n{b}")),
@@ -330,6 +344,9 @@ pub fn run(args: IdentifyArgs) -> Result<(), String> {
         out.coefficients = fit_least_squares(problem.u, problem.y, lags, 0..problem.split)
             .ok()
             .and_then(|m| arx_coefficient_errors(&m, problem.u, problem.y, 0..problem.split).ok());
+    }
+    if let AnyModel::Poly(poly) = &file.model {
+        out.polynomial = Some(poly.into());
     }
     out.max_pole_modulus = max_pole_modulus(&file.model);
     let horizon = horizon_rrse(&file.model, problem.u, problem.y, problem.split, &horizons);
