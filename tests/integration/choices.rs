@@ -6,13 +6,14 @@
 
 use flexarm::engine::control::{EndFeedback, ReferenceKind, ShaperKind};
 use flexarm::engine::core::choice::Choice;
-use flexarm::engine::ident::Method;
 use flexarm::engine::ident::arx::objective::{Coding, Fitness};
 use flexarm::engine::ident::narx::Activation;
 use flexarm::engine::ident::rbf::CentreSelection;
 use flexarm::engine::ident::train::{InitKind, Selection, TrainerKind, Training};
+use flexarm::engine::ident::{Criterion, Method};
 use flexarm::engine::signal::ExcitationKind;
 use flexarm::engine::signal::spectrum::Scale;
+use flexarm::engine::sim::preset::Preset;
 use flexarm::engine::sweep::SweepParam;
 use flexarm::engine::validation::CorrelationTest;
 
@@ -28,7 +29,9 @@ fn allowed_texts_are_written_from_the_keys() {
             "poles (stable pole coding), coefficients (the classic ARX coefficients)",
         ),
         (CentreSelection::ALLOWED, "kmeans, ols"),
-        (Method::ALLOWED, "mlp, rbf, ga, ls"),
+        (Method::ALLOWED, "mlp, rbf, ga, frols, ls"),
+        (Criterion::ALLOWED, "aic, bic, fpe"),
+        (Preset::ALLOWED, "sheffield, sheffield-friction"),
         (Activation::ALLOWED, "tanh, logistic, linear"),
         (TrainerKind::ALLOWED, "lm, rprop, adam"),
         (InitKind::ALLOWED, "ls, random"),
@@ -80,6 +83,8 @@ fn every_choice_is_its_key_in_json() {
     json_is_the_key::<Scale>();
     json_is_the_key::<CorrelationTest>();
     json_is_the_key::<SweepParam>();
+    json_is_the_key::<Criterion>();
+    json_is_the_key::<Preset>();
 }
 
 /// The names serde derived before the keys wrote them, which files and
