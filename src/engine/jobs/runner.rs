@@ -181,7 +181,11 @@ impl Job {
                     unreachable!("a FROLS runner runs a FROLS request")
                 };
                 let m = fit_frols(&req.u, &req.y, cfg, range.clone())?;
-                let note = format!("{} terms: {}", m.terms.len(), m.equation());
+                // The equation is long: the page shows it beside the terms table.
+                let note = match m.criterion {
+                    Some(c) => format!("{} terms by {}", m.terms.len(), c.key().to_uppercase()),
+                    None => format!("{} terms as given", m.terms.len()),
+                };
                 let model = AnyModel::Poly(m);
                 let sse = osa_sse(&model, req, range);
                 Outcome::Model {

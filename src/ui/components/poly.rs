@@ -76,10 +76,10 @@ pub fn PolyView() -> impl IntoView {
             view! {
                 <h3>"Polynomial NARX model"</h3>
                 <p class="equation" aria-label="Model equation"><code>{m.equation()}</code></p>
-                <table class="data" aria-label="Polynomial NARX terms">
+                <table class="data poly-terms" aria-label="Polynomial NARX terms">
                     <thead><tr><th>"#"</th><th>"Term"</th><th>"Parameter"</th><th>"ERR"</th></tr></thead>
                     <tbody>{rows}</tbody>
-                    <tfoot><tr><td></td><td>"Σ ERR (explained fraction)"</td><td></td><td>{format!("{explained:.6}")}</td></tr></tfoot>
+                    <tfoot><tr><td></td><td colspan="2">"Σ ERR (explained fraction)"</td><td>{format!("{explained:.6}")}</td></tr></tfoot>
                 </table>
                 {has_curve.then(|| view! {
                     <Chart label="Criterion per number of terms" plot=plot file="frols-criterion" height=240/>
