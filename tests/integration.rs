@@ -18,6 +18,7 @@
 //! - identification: LS ARX and MLP free runs on the default FD data
 //! - sweep: parameter sweeps (FD modes against the analytic ones), `flexarm sweep`
 //! - jobs: `flexarm identify` of every method writes the model file the job runner writes
+//! - excitation: `flexarm simulate` with a multisine (its lines exactly at the chosen harmonics) and chirps, bad bands refused
 //! - prepare: `flexarm prepare` and `identify --prepare` apply the engine's recipe, bad recipes refused by step; `flexarm validate` on a fresh record; two records estimate as LS on their stacked regressors
 //! - layers: every `crate::` import of src/ follows the layer order, no import circle
 //! - common: helpers the modules share (running the CLI, an independent pole check)
@@ -32,6 +33,8 @@ mod common;
 mod control;
 #[path = "integration/csv.rs"]
 mod csv;
+#[path = "integration/excitation.rs"]
+mod excitation;
 #[path = "integration/fd.rs"]
 mod fd;
 #[path = "integration/frols_reference.rs"]

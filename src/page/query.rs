@@ -459,7 +459,7 @@ mod tests {
         assert_eq!(
             refused,
             [
-                "excitation must be one of prbs, random, bang-bang, got 'sine'",
+                "excitation must be one of prbs, random, bang-bang, chirp, log-chirp, multisine, got 'sine'",
                 "nn-trainer must be one of lm, rprop, adam, got 'sgd'",
                 "'colour' is not a parameter",
             ]

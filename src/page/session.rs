@@ -319,10 +319,19 @@ impl Session {
                 ));
             }
         }
-        if !matches!(self.excitation.as_str(), "prbs" | "random" | "bang-bang") {
+        if self
+            .excitation
+            .parse::<crate::engine::signal::ExcitationKind>()
+            .is_err()
+        {
+            let keys: Vec<&str> = crate::engine::signal::ExcitationKind::ALL
+                .iter()
+                .map(|k| k.key())
+                .collect();
             return invalid(format!(
-                "excitation '{}' is not one of prbs, random, bang-bang",
-                self.excitation
+                "excitation '{}' is not one of {}",
+                self.excitation,
+                keys.join(", ")
             ));
         }
         if let Some(data) = &self.data {

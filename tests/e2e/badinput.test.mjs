@@ -59,7 +59,7 @@ test(`${FIELDS.length} bad field values are refused beside the field`, async () 
 const URLS = [
   ["?length=abc", async (page) => assert.match(await page.locator("#error-length").textContent(), /length \(m\)/i)],
   ["?colour=red", async (page) => assert.match(await page.getByRole("alert").first().textContent(), /'colour' is not a parameter/)],
-  ["?excitation=sine", async (page) => assert.match(await page.getByRole("alert").first().textContent(), /excitation must be one of prbs, random, bang-bang, got 'sine'/)],
+  ["?excitation=sine", async (page) => assert.match(await page.getByRole("alert").first().textContent(), /excitation must be one of prbs, random, bang-bang, chirp, log-chirp, multisine, got 'sine'/)],
   ["?hub-inertia=0&coulomb-friction=0.01", async (page) =>
     assert.match(await page.locator("#error-coulomb-friction").textContent(), /coulomb friction \(N·m\) must be 0 with hub inertia 0/)],
   ["?segments=-3&stability=9", async (page) => {

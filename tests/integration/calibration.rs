@@ -83,6 +83,7 @@ fn input(kind: Input, rng: &mut Xoshiro256PlusPlus, seed: u64) -> Vec<f64> {
             amplitude: 1.0,
             pulse_width: 2.0,
             seed,
+            ..Excitation::default()
         }
         .generate(1.0, SAMPLES),
     }

@@ -145,6 +145,7 @@ fn fd_mode_errors(arm: &ArmParams, n: usize) -> [f64; 3] {
         amplitude: 0.1,
         pulse_width: 0.001,
         seed: 0,
+        ..Excitation::default()
     }
     .generate(dt, steps);
     let mut w = Vec::with_capacity(steps);
@@ -333,6 +334,7 @@ fn excitations_are_deterministic_per_seed() {
             amplitude: 0.2,
             pulse_width: 0.003,
             seed: 42,
+            ..Excitation::default()
         };
         let a = e.generate(2.4e-4, 50_000);
         let b = e.generate(2.4e-4, 50_000);
@@ -341,8 +343,14 @@ fn excitations_are_deterministic_per_seed() {
             "{kind:?}"
         );
         let other = Excitation { seed: 43, ..e }.generate(2.4e-4, 50_000);
-        if kind == ExcitationKind::BangBang {
-            assert_eq!(a, other, "bang-bang does not use the seed");
+        if matches!(
+            kind,
+            ExcitationKind::BangBang
+                | ExcitationKind::Chirp
+                | ExcitationKind::LogChirp
+                | ExcitationKind::Multisine
+        ) {
+            assert_eq!(a, other, "{kind:?} does not use the seed");
         } else {
             assert_ne!(a, other, "{kind:?}: another seed must give another signal");
         }
@@ -447,7 +455,7 @@ fn cli_errors_name_option_unit_and_range() {
         ),
         (
             &["simulate", "--excitation", "sine"],
-            "flexarm: --excitation: excitation must be one of prbs, random, bang-bang, got 'sine'\n",
+            "flexarm: --excitation: excitation must be one of prbs, random, bang-bang, chirp, log-chirp, multisine, got 'sine'\n",
         ),
         (
             &["modes", "--count", "0"],

@@ -83,7 +83,8 @@ pub struct SimArgs {
 #[derive(clap::Args, Debug, Clone, Default)]
 #[command(next_help_heading = "Excitation")]
 pub struct ExcitationArgs {
-    /// Hub torque signal: prbs (composite PRBS), random, bang-bang [default prbs]
+    /// Hub torque signal: prbs (composite PRBS), random, bang-bang, chirp
+    /// (linear), log-chirp, multisine (Schroeder phases) [default prbs]
     #[arg(long, value_name = "KIND", allow_hyphen_values = true)]
     pub excitation: Option<String>,
     #[arg(long, value_name = "N_M", allow_hyphen_values = true, help = help("amplitude"))]
@@ -92,6 +93,14 @@ pub struct ExcitationArgs {
     pub pulse_width: Option<String>,
     #[arg(long, value_name = "N", allow_hyphen_values = true, help = help("seed"))]
     pub seed: Option<String>,
+    #[arg(long = "freq-low", value_name = "HZ", allow_hyphen_values = true, help = help("freq-low"))]
+    pub freq_low: Option<String>,
+    #[arg(long = "freq-high", value_name = "HZ", allow_hyphen_values = true, help = help("freq-high"))]
+    pub freq_high: Option<String>,
+    #[arg(long, value_name = "K", allow_hyphen_values = true, help = help("lines"))]
+    pub lines: Option<String>,
+    #[arg(long, value_name = "N", allow_hyphen_values = true, help = help("periods"))]
+    pub periods: Option<String>,
 }
 
 impl ArmArgs {
@@ -163,6 +172,10 @@ impl ExcitationArgs {
             "amplitude" => self.amplitude.clone(),
             "pulse-width" => self.pulse_width.clone(),
             "seed" => self.seed.clone(),
+            "freq-low" => self.freq_low.clone(),
+            "freq-high" => self.freq_high.clone(),
+            "lines" => self.lines.clone(),
+            "periods" => self.periods.clone(),
             _ => None,
         }
     }

@@ -21,12 +21,16 @@
 //!   held for one pulse width.
 //! - **Bang-bang** (docs/interfaces.md): +A on [0, w), −A on [w, 2w), then 0, with
 //!   `w` rounded to whole FD steps so the net impulse is exactly zero.
+//! - **Chirp** (linear or logarithmic) and **multisine** (Schroeder
+//!   phases): peak A in the [`Band`] of the excitation, designed by
+//!   `signal::design`.
 
 use rand::{RngExt, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;
 use serde::{Deserialize, Serialize};
 
 use crate::engine::core::choice::choice;
+use crate::engine::signal::design::{self, Band};
 
 choice! {
     /// Which excitation drives the hub.
@@ -39,6 +43,12 @@ choice! {
         Random = "random" => "Random",
         /// One positive then one negative pulse, then zero.
         BangBang = "bang-bang" => "Bang-bang",
+        /// A sine sweeping the band linearly over the run (`signal::design`).
+        Chirp = "chirp" => "Chirp (linear)",
+        /// A sine sweeping the band with equal time per octave.
+        LogChirp = "log-chirp" => "Chirp (logarithmic)",
+        /// Schroeder-phased lines at multiples of 1/period in the band.
+        Multisine = "multisine" => "Multisine",
     }
 }
 
@@ -65,6 +75,10 @@ pub struct Excitation {
     pub pulse_width: f64,
     /// Seed of the PRBS register states and of the random signal.
     pub seed: u64,
+    /// The chirp's and multisine's band, the multisine's lines and periods
+    /// (`signal::design`); unused by the others.
+    #[serde(default)]
+    pub band: Band,
 }
 
 impl Default for Excitation {
@@ -74,6 +88,7 @@ impl Default for Excitation {
             amplitude: DEFAULT_AMPLITUDE,
             pulse_width: DEFAULT_PULSE_WIDTH,
             seed: DEFAULT_SEED,
+            band: Band::default(),
         }
     }
 }
@@ -173,6 +188,19 @@ impl Excitation {
                     *u = if k < w { a } else { -a };
                 }
             }
+            ExcitationKind::Chirp | ExcitationKind::LogChirp => {
+                // A band the record cannot carry plays nothing (the form
+                // refuses it first, `sim::params`).
+                if self.band.check_chirp(dt, steps).is_ok() {
+                    let log = self.kind == ExcitationKind::LogChirp;
+                    out = design::chirp(&self.band, log, a, dt, steps);
+                }
+            }
+            ExcitationKind::Multisine => {
+                if let Ok(lines) = self.band.lines(dt, steps) {
+                    out = design::multisine(&lines, a, steps);
+                }
+            }
         }
         out
     }
@@ -223,6 +251,7 @@ mod tests {
             amplitude: 2.0,
             pulse_width: 0.003,
             seed: 0,
+            band: Band::default(),
         };
         let u = e.generate(0.001, 10);
         assert_eq!(u, vec![2.0, 2.0, 2.0, -2.0, -2.0, -2.0, 0.0, 0.0, 0.0, 0.0]);
@@ -235,6 +264,7 @@ mod tests {
             amplitude: 1.0,
             pulse_width: 0.004,
             seed: 9,
+            band: Band::default(),
         };
         let u = e.generate(0.001, 400);
         for chunk in u.chunks(4) {
@@ -256,7 +286,7 @@ mod tests {
         let err = "sine".parse::<ExcitationKind>().unwrap_err();
         assert_eq!(
             err.to_string(),
-            "excitation must be one of prbs, random, bang-bang, got 'sine'"
+            "excitation must be one of prbs, random, bang-bang, chirp, log-chirp, multisine, got 'sine'"
         );
     }
 }

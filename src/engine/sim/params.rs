@@ -19,8 +19,12 @@
 //! The last four rows are the hub's nonlinearities ([`Hub`], docs/physics.md
 //! §7), all 0 (off) by default; [`super::preset::Preset`] gives other
 //! defaults for them.
+//! - `freq-high`, `lines`, `periods` (chirp and multisine only): the band
+//!   below the Nyquist frequency of the sample period, the lines the band
+//!   holds at the multisine's period (`signal::design::Band`).
 
 use crate::engine::core::settings::{Setting, SettingError, num, row as spec};
+use crate::engine::signal::design::{self, Band};
 use crate::engine::signal::excitation::{DEFAULT_AMPLITUDE, DEFAULT_PULSE_WIDTH, DEFAULT_SEED};
 use crate::engine::signal::{Excitation, ExcitationKind};
 use crate::engine::sim::arm::{self, ArmParams, Hub, SimParams};
@@ -188,6 +192,46 @@ pub const FIELDS: &[FieldSpec] = &[
         "seed of the PRBS registers and the random torque",
     ),
     spec(
+        "freq-low",
+        "Low frequency",
+        "Hz",
+        1e-3,
+        1e5,
+        false,
+        design::DEFAULT_LOW,
+        "chirp start / multisine band's low edge",
+    ),
+    spec(
+        "freq-high",
+        "High frequency",
+        "Hz",
+        1e-3,
+        1e5,
+        false,
+        design::DEFAULT_HIGH,
+        "chirp end / multisine band's high edge, below the Nyquist frequency of the sample period",
+    ),
+    spec(
+        "lines",
+        "Lines",
+        "",
+        1.0,
+        1000.0,
+        true,
+        design::DEFAULT_LINES as f64,
+        "multisine lines in the band (Schroeder phases)",
+    ),
+    spec(
+        "periods",
+        "Periods",
+        "",
+        1.0,
+        100.0,
+        true,
+        design::DEFAULT_PERIODS as f64,
+        "multisine periods in the run",
+    ),
+    spec(
         "coulomb-friction",
         "Coulomb friction",
         "N·m",
@@ -309,6 +353,12 @@ impl Setup {
                 amplitude: get("amplitude"),
                 pulse_width: get("pulse-width"),
                 seed: get("seed") as u64,
+                band: Band {
+                    low: get("freq-low"),
+                    high: get("freq-high"),
+                    lines: get("lines") as usize,
+                    periods: get("periods") as usize,
+                },
             },
             hub: Hub {
                 coulomb_friction: get("coulomb-friction"),
@@ -421,7 +471,34 @@ impl Setup {
                 }
             }
         }
+        let band_keys = ["freq-low", "freq-high", "lines", "periods"];
+        if !skip
+            .iter()
+            .any(|k| band_keys.contains(k) || *k == "sample-period" || *k == "duration")
+            && errors.is_empty()
+        {
+            let (dt, n) = self.excitation_grid();
+            let band = &self.excitation.band;
+            let checked = match self.excitation.kind {
+                ExcitationKind::Chirp | ExcitationKind::LogChirp => band.check_chirp(dt, n),
+                ExcitationKind::Multisine => band.lines(dt, n).map(|_| ()),
+                _ => Ok(()),
+            };
+            if let Err(e) = checked {
+                errors.push(spec(e.key).error(e.reason));
+            }
+        }
         errors
+    }
+
+    /// The grid the excitation is generated on: the sample period (whole
+    /// FD steps) and the rows of the run (`sim::simulate`).
+    pub fn excitation_grid(&self) -> (f64, usize) {
+        let dt = self.fd_dt();
+        let factor = crate::engine::signal::resample::decimation_factor(dt, self.sim.sample_period);
+        let period = factor as f64 * dt;
+        let rows = ((self.sim.duration / period + 1e-9).floor() as usize + 1).max(2);
+        (period, rows)
     }
 
     /// Only the arm fields (per-field checks, no FD limits): for the
@@ -490,6 +567,10 @@ impl Setup {
             "viscous-friction" => self.hub.viscous_friction,
             "motor-torque-limit" => self.hub.torque_limit,
             "dead-zone" => self.hub.dead_zone,
+            "freq-low" => e.band.low,
+            "freq-high" => e.band.high,
+            "lines" => e.band.lines as f64,
+            "periods" => e.band.periods as f64,
             _ => return None,
         })
     }

@@ -26,7 +26,7 @@
 
 use crate::engine::data::{DataSet, SIGNALS};
 use crate::engine::signal::resample::decimation_factor;
-use crate::engine::signal::{AntiAlias, Excitation};
+use crate::engine::signal::{AntiAlias, Excitation, ExcitationKind};
 use crate::engine::sim::arm::{FdError, FdSolver, natural_frequencies};
 use crate::engine::sim::params::Setup;
 use serde::{Deserialize, Serialize};
@@ -256,6 +256,18 @@ impl Simulator {
             held_pulse_width(e.pulse_width, dt, self.factor),
             e.seed
         );
+        // The designed inputs' band (their only settings beyond the peak).
+        let b = &e.band;
+        match e.kind {
+            ExcitationKind::Chirp | ExcitationKind::LogChirp => {
+                source.push_str(&format!(", band {}–{} Hz", b.low, b.high));
+            }
+            ExcitationKind::Multisine => source.push_str(&format!(
+                ", band {}–{} Hz, {} lines, {} periods",
+                b.low, b.high, b.lines, b.periods
+            )),
+            _ => {}
+        }
         let hub = &setup.hub;
         if !hub.is_linear() {
             // The torque column is the command; say what the hub made of it.

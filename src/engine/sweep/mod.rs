@@ -262,6 +262,7 @@ pub fn broadband(setup: &Setup) -> Excitation {
         amplitude: DEFAULT_AMPLITUDE,
         pulse_width: setup.fd_dt(),
         seed: DEFAULT_SEED,
+        ..Excitation::default()
     }
 }
 

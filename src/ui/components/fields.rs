@@ -36,6 +36,8 @@ fn pulse_label(kind: ExcitationKind) -> &'static str {
         ExcitationKind::Prbs => "PRBS clock period (s)",
         ExcitationKind::Random => "Random hold time (s)",
         ExcitationKind::BangBang => "Bang-bang pulse (s)",
+        // Hidden for the designed inputs, which have no pulse.
+        _ => "Pulse width (s)",
     }
 }
 

@@ -2,12 +2,16 @@
 //! simulation parameters (sliders beside length, hub inertia, payload and
 //! damping), the excitation, "Simulate" and the "Live" switch
 //! ([`super::live`]), the status line, a time plot and the spectrum of a
-//! chosen output and the analytic natural frequencies.
+//! chosen output and the analytic natural frequencies. Before a run, the
+//! excitation's spectrum against the analytic modes and the excitation
+//! check (the modes it excites, its crest factor); after it, whether the
+//! chosen output has a trend.
 
 use leptos::prelude::*;
 
-use crate::engine::data::{SIGNAL_LABELS, SIGNALS};
+use crate::engine::data::{DataSet, SIGNAL_LABELS, SIGNALS};
 use crate::engine::signal::ExcitationKind;
+use crate::engine::signal::advice::{TREND_FRACTION, check_input, describe, trend_share};
 use crate::engine::signal::spectrum::Scale;
 use crate::engine::sim::arm::{FdSolver, natural_frequencies};
 use crate::engine::sim::preset::Preset;
@@ -79,6 +83,66 @@ pub fn SimulationPanel() -> impl IntoView {
             .setup
             .with(|s| s.as_ref().ok().map(|s| natural_frequencies(&s.arm, 5)))
     });
+    // The designed inputs: a band instead of a pulse width.
+    let designed = move || {
+        matches!(
+            state.excitation.get(),
+            ExcitationKind::Chirp | ExcitationKind::LogChirp | ExcitationKind::Multisine
+        )
+    };
+    // Before simulating: the excitation as the run will play it (the
+    // sample-period grid), its spectrum against the analytic modes, and
+    // which modes it excites (`signal::advice`).
+    let excitation_preview = Memo::new(move |_| {
+        let setup = state.setup.get().ok()?;
+        let (dt, n) = setup.excitation_grid();
+        let u = setup.excitation.generate(dt, n);
+        let modes = natural_frequencies(&setup.arm, 5);
+        let check = check_input(&u, dt, &modes);
+        let text = format!(
+            "{} ({}, {} Hz sampling)",
+            describe(&check, &modes),
+            setup.excitation.kind.label(),
+            crate::engine::core::settings::num((1.0 / dt * 10.0).round() / 10.0)
+        );
+        let data = DataSet {
+            names: vec!["torque".into()],
+            columns: vec![u],
+            sample_period: dt,
+            source: String::new(),
+            name: String::new(),
+            prepared: String::new(),
+        };
+        let plot = spectrum_plot(&data, "torque", None, Scale::Decibel, &modes).0;
+        Some((plot, text))
+    });
+    let preview = Signal::derive(move || excitation_preview.get().map(|p| p.0));
+    let preview_check = Signal::derive(move || {
+        excitation_preview.with(|p| match p {
+            Some((_, text)) => format!("Excitation check: {text}"),
+            None => "Excitation check: fix the highlighted fields first.".into(),
+        })
+    });
+    // After the run: whether the chosen output drifts (detrend it first).
+    let output_check = Signal::derive(move || {
+        let sim = state.simulation.get()?;
+        let k = output.get();
+        let y = sim.data.column(SIGNALS[k])?;
+        let share = trend_share(y);
+        Some(if share > TREND_FRACTION {
+            format!(
+                "{} has a trend: its least-squares line explains {:.0} % of its variance. Detrend it (Data preparation) before identifying.",
+                SIGNAL_LABELS[k],
+                100.0 * share
+            )
+        } else {
+            format!(
+                "{} has no trend to remove (its line explains {:.0} % of its variance).",
+                SIGNAL_LABELS[k],
+                100.0 * share
+            )
+        })
+    });
     let plot = Signal::derive(move || {
         let sim = state.simulation.get()?;
         let k = output.get();
@@ -139,7 +203,17 @@ pub fn SimulationPanel() -> impl IntoView {
                             {excitation_locked.then(|| view! { <span class="locked-note" id="lock-excitation">"Set by your instructor"</span> })}
                         </div>
                         <ParamField key="amplitude"/>
-                        <ParamField key="pulse-width"/>
+                        <Show when=move || !designed()>
+                            <ParamField key="pulse-width"/>
+                        </Show>
+                        <Show when=designed>
+                            <ParamField key="freq-low"/>
+                            <ParamField key="freq-high"/>
+                        </Show>
+                        <Show when=move || state.excitation.get() == ExcitationKind::Multisine>
+                            <ParamField key="lines"/>
+                            <ParamField key="periods"/>
+                        </Show>
                         <ParamField key="seed"/>
                     </fieldset>
                     <div class="actions">
@@ -183,6 +257,10 @@ pub fn SimulationPanel() -> impl IntoView {
                 </div>
                 <Chart label="Time response" plot=plot file="time-response"/>
                 <Chart label="Spectrum" plot=spectrum file="spectrum" height=240/>
+                <p class="muted" aria-label="Trend check">{move || output_check.get()}</p>
+                <h3>"Excitation preview"</h3>
+                <Chart label="Torque spectrum (preview)" plot=preview file="torque-spectrum-preview" height=200 zoom=false/>
+                <p class="muted" aria-label="Experiment check">{move || preview_check.get()}</p>
                 <h3>"Analytic natural frequencies"</h3>
                 {move || match modes.get() {
                     Some(m) => view! {
