@@ -27,6 +27,9 @@ test("live mode: a dragged slider and a typed value re-simulate and redraw", asy
   // them that fast (each move waits for the page to handle it), every move
   // a new value (0 … 0.2 kg in 100 steps; 60 moves per crossing).
   const slider = page.locator("#slider-payload");
+  // Checking "Live" may have scrolled the page (it centres the switch):
+  // the mouse moves in the viewport, so bring the slider back into it.
+  await slider.scrollIntoViewIfNeeded();
   const box = await slider.boundingBox();
   const y = box.y + box.height / 2;
   const before = { time: await drawn(page, "Time response"), spectrum: await drawn(page, "Spectrum") };
