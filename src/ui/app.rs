@@ -29,12 +29,12 @@ pub fn App() -> impl IntoView {
     provide_context(state);
     let restored = restore(state);
     let mut pairs = browser::query_pairs();
-    // A test hook, never in a link a user gets (`ui::jobs::arm_test_trap`).
+    // Test hooks, never in a link a user gets (`ui::jobs::arm_test_trap`).
     pairs.retain(|(k, v)| {
-        if k != "test-trap" {
+        if k != "test-trap" && k != "test-silence" {
             return true;
         }
-        if let Err(e) = super::jobs::arm_test_trap(v) {
+        if let Err(e) = super::jobs::arm_test_trap(v, k == "test-silence") {
             state.error(e);
         }
         false

@@ -12,6 +12,14 @@
 //! reported to its job's `on_died` with the reason, and taken out of the
 //! pool; the next job gets a new one.
 //!
+//! A worker the browser stops without a word (no `error` event: a
+//! background worker frozen or killed) is found by its silence: a worker
+//! posts after every step of its job (its progress is its heartbeat), so
+//! one that has said nothing for [`SILENCE_MS`], and for ten times the
+//! longest gap between two of its job's messages, while the page itself
+//! kept running, is taken for dead: terminated and reported as "stopped
+//! answering" to its job's `on_died`.
+//!
 //! Why ahead of need: a new worker compiles the page's wasm, a few hundred
 //! ms of CPU; started with the job, on a 2-core machine it starved the
 //! page's own thread (frame gaps of 50-150 ms just after "Run GA").
@@ -24,6 +32,7 @@ use wasm_bindgen::JsCast;
 use wasm_bindgen::prelude::*;
 use web_sys::{MessageEvent, Worker, WorkerOptions, WorkerType};
 
+use super::browser;
 use crate::engine::jobs::{JobEvent, JobRequest};
 
 /// The section a job belongs to: one job of each runs at a time.
@@ -74,6 +83,17 @@ pub fn capacity() -> usize {
     by_cores.max(cores.min(sections)).min(sections)
 }
 
+/// Silence after which a working worker is taken for dead, ms: generous,
+/// so that a busy machine (a step of 1-2 s at 4× CPU slowdown under load)
+/// never raises it.
+const SILENCE_MS: f64 = 10_000.0;
+
+/// How often the watch looks, ms; a look that comes more than
+/// [`FROZEN_MS`] after the last one finds the page itself was stopped
+/// (a hidden tab, a laptop asleep): its workers' silence is not counted.
+const WATCH_MS: i32 = 1000;
+const FROZEN_MS: f64 = 3000.0;
+
 type Events = Rc<dyn Fn(JobEvent)>;
 type Died = Rc<dyn Fn(String)>;
 
@@ -94,6 +114,10 @@ struct Member {
     slot: Option<Slot>,
     /// The job given before `Ready`, posted then.
     pending: Option<JsValue>,
+    /// When the worker last posted, or its job was posted to it (ms).
+    heard: f64,
+    /// The longest gap between two messages of its current job (ms).
+    longest_gap: f64,
     _on_message: Closure<dyn FnMut(MessageEvent)>,
     _on_error: Closure<dyn FnMut(web_sys::ErrorEvent)>,
 }
@@ -106,12 +130,16 @@ struct Pool {
     /// Each section's running or waiting job.
     listeners: [Option<Listener>; 2],
     next_id: u64,
+    /// The silence watch's interval while a job runs, and its last look.
+    watch: Option<(i32, Closure<dyn FnMut()>)>,
+    looked: f64,
 }
 
 thread_local! {
     static POOL: Rc<RefCell<Pool>> = Rc::new(RefCell::new(Pool::default()));
-    /// Test hook: the next job of this section traps after this many steps.
-    static TRAP: Cell<Option<(Slot, u32)>> = const { Cell::new(None) };
+    /// Test hook: the next job of this section traps (or, `true`, goes
+    /// silent) after this many steps.
+    static TRAP: Cell<Option<(Slot, u32, bool)>> = const { Cell::new(None) };
 }
 
 /// Whether `slot` has a job (running or waiting).
@@ -123,7 +151,10 @@ pub fn busy(slot: Slot) -> bool {
 /// only when the page was opened with it): that section's next job makes
 /// its worker trap (a wasm `unreachable`, as an out-of-memory abort does)
 /// after `STEPS` steps, so tests can see a worker die mid-job.
-pub fn arm_test_trap(text: &str) -> Result<(), String> {
+///
+/// `silent` (`?test-silence=SECTION:STEPS`): the worker stops posting
+/// instead, with no error, as a worker the browser froze does.
+pub fn arm_test_trap(text: &str, silent: bool) -> Result<(), String> {
     let (section, steps) = text.split_once(':').unwrap_or((text, "1"));
     let slot = Slot::ALL
         .into_iter()
@@ -132,7 +163,7 @@ pub fn arm_test_trap(text: &str) -> Result<(), String> {
     let steps = steps
         .parse::<u32>()
         .map_err(|_| format!("test-trap steps must be a whole number, got '{steps}'"))?;
-    TRAP.with(|t| t.set(Some((slot, steps))));
+    TRAP.with(|t| t.set(Some((slot, steps, silent))));
     Ok(())
 }
 
@@ -190,11 +221,12 @@ pub fn start(
     }
     let message = serde_wasm_bindgen::to_value(request)
         .map_err(|e| format!("the job could not be sent: {e}"))?;
-    if let Some((s, steps)) = TRAP.with(Cell::get)
+    if let Some((s, steps, silent)) = TRAP.with(Cell::get)
         && s == slot
     {
         TRAP.with(|t| t.set(None));
         let _ = js_sys::Reflect::set(&message, &"testTrapAfter".into(), &steps.into());
+        let _ = js_sys::Reflect::set(&message, &"testTrapSilent".into(), &silent.into());
     }
     let pool = POOL.with(Rc::clone);
     pool.borrow_mut().listeners[slot.index()] = Some(Listener {
@@ -240,10 +272,79 @@ fn pump(pool: &Rc<RefCell<Pool>>) {
         };
         let m = &mut p.members[i];
         m.slot = Some(slot);
+        m.heard = browser::now_ms();
+        m.longest_gap = 0.0;
         if m.ready {
             let _ = m.worker.post_message(&message);
         } else {
             m.pending = Some(message);
+        }
+        drop(p);
+        watch(pool);
+    }
+}
+
+/// Starts the silence watch, if it is not running.
+fn watch(pool: &Rc<RefCell<Pool>>) {
+    if pool.borrow().watch.is_some() {
+        return;
+    }
+    let Some(window) = web_sys::window() else {
+        return;
+    };
+    let weak = Rc::downgrade(pool);
+    let look = Closure::<dyn FnMut()>::new(move || {
+        if let Some(pool) = weak.upgrade() {
+            look(&pool);
+        }
+    });
+    if let Ok(id) = window.set_interval_with_callback_and_timeout_and_arguments_0(
+        look.as_ref().unchecked_ref(),
+        WATCH_MS,
+    ) {
+        let mut p = pool.borrow_mut();
+        p.looked = browser::now_ms();
+        p.watch = Some((id, look));
+    }
+}
+
+/// One look of the watch: a working worker silent for too long is taken
+/// for dead; with no job left, the watch stops.
+fn look(pool: &Rc<RefCell<Pool>>) {
+    let now = browser::now_ms();
+    let (silent, idle) = {
+        let mut p = pool.borrow_mut();
+        let frozen = now - p.looked > FROZEN_MS;
+        p.looked = now;
+        let mut silent = Vec::new();
+        for m in p.members.iter_mut().filter(|m| m.slot.is_some() && m.ready) {
+            if frozen {
+                // The page was stopped, not the worker: its messages wait.
+                m.heard = now;
+            } else if now - m.heard > SILENCE_MS.max(10.0 * m.longest_gap) {
+                silent.push((m.id, now - m.heard));
+            }
+        }
+        (silent, p.members.iter().all(|m| m.slot.is_none()))
+    };
+    for (id, ms) in silent {
+        died(
+            pool,
+            id,
+            format!(
+                "the worker stopped answering (nothing from it for {:.0} s)",
+                ms / 1000.0
+            ),
+        );
+    }
+    if idle {
+        let watch = pool.borrow_mut().watch.take();
+        if let Some((id, look)) = watch {
+            if let Some(w) = web_sys::window() {
+                w.clear_interval_with_handle(id);
+            }
+            // Not dropped while it runs (this look is its call).
+            wasm_bindgen_futures::spawn_local(async move { drop(look) });
         }
     }
 }
@@ -297,6 +398,11 @@ fn spawn(pool: &Rc<RefCell<Pool>>) -> Result<Member, String> {
             let Some(m) = p.members.iter_mut().find(|m| m.id == id) else {
                 return;
             };
+            let now = browser::now_ms();
+            if m.slot.is_some() {
+                m.longest_gap = m.longest_gap.max(now - m.heard);
+            }
+            m.heard = now;
             match &event {
                 JobEvent::Ready => {
                     m.ready = true;
@@ -351,6 +457,8 @@ fn spawn(pool: &Rc<RefCell<Pool>>) -> Result<Member, String> {
         ready: false,
         slot: None,
         pending: None,
+        heard: browser::now_ms(),
+        longest_gap: 0.0,
         _on_message: on_message,
         _on_error: on_error,
     })

@@ -139,6 +139,10 @@ pub struct JobProgress {
     /// MLP: the start and phase being trained ("start 2 of 4, free-run phase").
     pub stage: String,
     pub started_ms: f64,
+    /// GA: the best model so far (a model file's JSON, from the job's
+    /// progress) and the generation it is of; kept among the models should
+    /// the worker die.
+    pub best_model: Option<(usize, String)>,
     /// The last outcome ("Trained in 840 ms", "Cancelled", an error).
     pub message: String,
     pub failed: bool,

@@ -52,6 +52,10 @@ pub fn start() {
         let trap_after = js_sys::Reflect::get(&ev.data(), &"testTrapAfter".into())
             .ok()
             .and_then(|v| v.as_f64());
+        let silent = js_sys::Reflect::get(&ev.data(), &"testTrapSilent".into())
+            .ok()
+            .and_then(|v| v.as_bool())
+            .unwrap_or(false);
         let request: JobRequest = match serde_wasm_bindgen::from_value(ev.data()) {
             Ok(r) => r,
             Err(e) => {
@@ -82,6 +86,11 @@ pub fn start() {
         let mut steps = 0.0;
         loop {
             if trap_after.is_some_and(|n| steps >= n) {
+                if silent {
+                    // What a worker the browser froze does: nothing more,
+                    // and no error (the job is dropped; the worker idles).
+                    return;
+                }
                 // What an out-of-memory abort does: a wasm `unreachable`,
                 // uncaught, an `error` event at the page's end.
                 std::process::abort();

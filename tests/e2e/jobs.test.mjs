@@ -110,3 +110,50 @@ test("a worker that dies mid-job is reported with Retry; the curve so far and th
   assert.deepEqual(watch.errors, []);
   await context.close();
 });
+
+// Issue 25: the GA's best model so far travels with its progress; a worker
+// that dies mid-run leaves it among the models, marked, and Retry runs the
+// same request again.
+test("a GA whose worker dies keeps its best model so far, marked; Retry succeeds", async () => {
+  const { context, page, watch } = await openPage("?test-trap=ga:15");
+  await simulate(page);
+  await generateData(page, "GA model");
+  await page.getByRole("button", { name: "Run GA" }).click();
+  const status = page.getByRole("status").filter({ hasText: "background worker stopped" });
+  await status.waitFor({ timeout: 60000 });
+  // Kept: listed as a model marked as the best so far of a stopped run.
+  const kept = models(page).locator("tbody tr").filter({ hasText: "(best so far, run stopped)" });
+  await kept.waitFor({ timeout: 30000 });
+  assert.match(await kept.textContent(), /GA ARX ny=\d+ nu=\d+/);
+  await page.getByText(/is kept: GA ARX .*\(best so far, run stopped\)\./).waitFor();
+  assert.match(await page.getByText(/^Best model so far: GA ARX/).textContent(), /at generation \d+$/);
+  await page.getByRole("button", { name: "Retry" }).click();
+  await page.getByText(/^Trained GA/).waitFor({ timeout: 120000 });
+  assert.equal(await models(page).locator("tbody tr").count(), 2, await models(page).textContent());
+  assert.equal(await page.getByText(/^Best model so far/).count(), 0, "not shown once the run finished");
+  assert.deepEqual(watch.errors, []);
+  await context.close();
+});
+
+// Issue 25: a worker the browser stops without a word (no error event) is
+// found by its silence: the section says it stopped answering, with Retry.
+// The hook makes the worker stop posting mid-job, as a frozen one does.
+test("a worker that goes silent mid-job is reported as not answering, with Retry", async () => {
+  const { context, page, watch } = await openPage("?test-silence=ga:10");
+  await simulate(page);
+  await generateData(page, "GA model");
+  await page.getByRole("button", { name: "Run GA" }).click();
+  // Progress arrived before the silence.
+  await page.getByText(/^Best model so far: GA ARX/).waitFor({ timeout: 60000 });
+  const status = page.getByRole("status").filter({ hasText: "worker stopped answering" });
+  await status.waitFor({ timeout: 90000 });
+  const text = await status.textContent();
+  assert.match(text, /after \d+ of \d+/, text);
+  assert.match(text, /settings and models are kept/, text);
+  assert.equal(await running(page).count(), 0, "nothing left running");
+  await models(page).locator("tbody tr").filter({ hasText: "(best so far, run stopped)" }).waitFor({ timeout: 30000 });
+  await page.getByRole("button", { name: "Retry" }).click();
+  await page.getByText(/^Trained GA/).waitFor({ timeout: 120000 });
+  assert.deepEqual(watch.errors, []);
+  await context.close();
+});

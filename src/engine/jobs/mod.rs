@@ -129,6 +129,12 @@ pub enum JobEvent {
         /// MLP: which start and phase the epoch trained.
         #[serde(default)]
         stage: Option<Stage>,
+        /// GA: the best model so far as a model file (JSON: the request's
+        /// metadata, the history so far), sent when it improved on the one
+        /// sent before (an order scan: the kept order's, when an order
+        /// ends), so a page whose worker dies keeps it; `None` otherwise.
+        #[serde(default)]
+        best_model: Option<String>,
     },
     /// The model file (JSON), its history, and the least-squares ARX SSE of
     /// the same lags on the estimation part (the bar a GA should reach).

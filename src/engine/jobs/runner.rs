@@ -8,7 +8,7 @@ use std::ops::Range;
 
 use super::{JobError, JobEvent, JobKind, JobRequest, Stage};
 use crate::engine::ga::{ArxGa, OrderSearch};
-use crate::engine::ident::arx::{ArxObjective, fit_least_squares};
+use crate::engine::ident::arx::{ArxModel, ArxObjective, fit_least_squares};
 use crate::engine::ident::{AnyModel, IdentInput, MlpFit, ModelFile, fit_frols, fit_rbf};
 use crate::engine::model::predict::one_step_ahead;
 use crate::engine::model::{Lags, Predictor};
@@ -28,6 +28,8 @@ pub struct Job {
     request: JobRequest,
     total: usize,
     finished: bool,
+    /// The SSE of the last best model sent with a progress event (GA).
+    best_sent: f64,
 }
 
 /// A step's outcome: an event to pass on, or a model to package.
@@ -81,6 +83,7 @@ impl Job {
             request,
             total,
             finished: false,
+            best_sent: f64::INFINITY,
         })
     }
 
@@ -128,8 +131,10 @@ impl Job {
                 best,
                 mean,
                 stage,
+                best_model: None,
             })
         };
+        let best_sent = &mut self.best_sent;
         Ok(match &mut self.runner {
             Runner::Ls(lags) => Outcome::Model {
                 model: AnyModel::Arx(fit_least_squares(&req.u, &req.y, *lags, range)?),
@@ -203,7 +208,18 @@ impl Job {
                         note: String::new(),
                     }
                 } else {
-                    progress(s.generation, s.best_sse, Some(s.mean_sse), None)
+                    let best_model = (s.best_sse < *best_sent).then(|| {
+                        *best_sent = s.best_sse;
+                        model_file(req, &g.model(), g.history())
+                    });
+                    Outcome::Event(JobEvent::Progress {
+                        done: s.generation,
+                        total,
+                        best: s.best_sse,
+                        mean: Some(s.mean_sse),
+                        stage: None,
+                        best_model,
+                    })
                 }
             }
             Runner::GaOrders(search) => {
@@ -222,7 +238,18 @@ impl Job {
                             ),
                         }
                     }
-                    _ => progress(s.done, s.best_sse, Some(s.mean_sse), None),
+                    // An order just ended: the kept order's model (kept by
+                    // AIC, so its SSE need not fall from one to the next).
+                    (_, best) => Outcome::Event(JobEvent::Progress {
+                        done: s.done,
+                        total,
+                        best: s.best_sse,
+                        mean: Some(s.mean_sse),
+                        stage: None,
+                        best_model: best
+                            .filter(|_| s.done % orders_step(req) == 0)
+                            .map(|(_, model, history)| model_file(req, model, history.to_vec())),
+                    }),
                 }
             }
         })
@@ -267,6 +294,22 @@ impl Job {
                 return e;
             }
         }
+    }
+}
+
+/// `model` (the GA's best so far) as a model file: the request's metadata
+/// with the history so far.
+fn model_file(req: &JobRequest, model: &ArxModel, history: Vec<f64>) -> String {
+    let mut meta = req.meta.clone();
+    meta.history = history;
+    ModelFile::new(AnyModel::Arx(model.clone()), meta).to_json()
+}
+
+/// Generations of one order of an order scan.
+fn orders_step(req: &JobRequest) -> usize {
+    match &req.kind {
+        JobKind::GaOrders { cfg, .. } => cfg.ga.generations.max(1),
+        _ => usize::MAX,
     }
 }
 

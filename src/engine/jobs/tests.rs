@@ -259,3 +259,78 @@ fn an_rbf_that_keeps_least_squares_says_so() {
     };
     assert!(m.weights.is_empty() && m.linear.len() == 3);
 }
+
+/// A GA job's progress carries the best model so far when it improved: a
+/// model file of the request's lags whose GA fitness is the event's best
+/// SSE, each better than the one before, so a page whose worker dies can
+/// keep it (docs/interfaces.md 4.3).
+#[test]
+fn ga_progress_carries_the_best_model_when_it_improves() {
+    use crate::engine::ident::arx::ArxObjective;
+    let (u, y) = second_order(400);
+    let cfg = ArxGaConfig {
+        ga: GaConfig {
+            population: 40,
+            generations: 30,
+            ..GaConfig::default()
+        },
+        order: 2,
+        ..ArxGaConfig::default()
+    };
+    let request = JobRequest {
+        kind: JobKind::Ga(cfg.clone()),
+        u: u.clone(),
+        y: y.clone(),
+        estimation: (0, 200),
+        meta: ModelMeta::default(),
+    };
+    let mut objective =
+        ArxObjective::new(&u, &y, 0..200, cfg.lags(), cfg.fitness, cfg.coding).expect("objective");
+    let mut job = Job::new(request).expect("starts");
+    let mut sent = Vec::new();
+    let mut bests = Vec::new();
+    let finished = loop {
+        match job.step() {
+            JobEvent::Progress {
+                done,
+                best,
+                best_model,
+                ..
+            } => {
+                bests.push(best);
+                if let Some(json) = best_model {
+                    let file = ModelFile::from_json(&json).expect("a model file");
+                    let AnyModel::Arx(m) = &file.model else {
+                        panic!("an ARX model");
+                    };
+                    assert_eq!(file.model.lags(), cfg.lags());
+                    assert_eq!(file.meta.history.len(), done, "the history so far");
+                    let sse = objective.sse_of(m).expect("scored");
+                    assert!(
+                        (sse - best).abs() <= 1e-9 * best.abs().max(1e-12),
+                        "generation {done}: the model's SSE {sse} is the best {best}"
+                    );
+                    sent.push((done, best));
+                }
+            }
+            other => break other,
+        }
+    };
+    assert!(
+        matches!(finished, JobEvent::Finished { .. }),
+        "{finished:?}"
+    );
+    assert_eq!(
+        sent.first().map(|s| s.0),
+        Some(1),
+        "the first generation's best is sent"
+    );
+    for w in sent.windows(2) {
+        assert!(w[1].1 < w[0].1, "sent only when it improved: {sent:?}");
+    }
+    // Every improvement is sent: the best after each generation is the last sent.
+    for (g, b) in bests.iter().enumerate() {
+        let last = sent.iter().rev().find(|s| s.0 <= g + 1).expect("one sent");
+        assert_eq!(last.1, *b, "generation {}", g + 1);
+    }
+}

@@ -187,7 +187,14 @@ pub fn start_job(state: AppState, slot: Slot, kind: JobKind, problem: Problem) {
     // Progress is coalesced: the worker posts one message per generation or
     // epoch, often several per frame; they are queued and applied in one
     // update (one redraw of the bar and the curve) per animation frame.
-    type Queued = (usize, usize, f64, Option<f64>, Option<Stage>);
+    type Queued = (
+        usize,
+        usize,
+        f64,
+        Option<f64>,
+        Option<Stage>,
+        Option<String>,
+    );
     let queued: Rc<RefCell<Vec<Queued>>> = Rc::default();
     let flush = {
         let queued = queued.clone();
@@ -199,7 +206,10 @@ pub fn start_job(state: AppState, slot: Slot, kind: JobKind, problem: Problem) {
             }
             progress.update(|p| {
                 p.waiting = false;
-                for (done, total, best, mean, stage) in items {
+                for (done, total, best, mean, stage, best_model) in items {
+                    if let Some(json) = best_model {
+                        p.best_model = Some((done, json));
+                    }
                     p.done = done;
                     p.total = total;
                     p.best.push(best);
@@ -215,9 +225,29 @@ pub fn start_job(state: AppState, slot: Slot, kind: JobKind, problem: Problem) {
         })
     };
     let flushed = flush.clone();
+    let kept_problem = problem.clone();
     let died = move |reason: String| {
         // What was received before the worker died goes on screen first.
         flushed();
+        // The GA's best model so far joins the models, marked (validated
+        // in a piece of the page's queue, as a finished job's model).
+        if let Some((generation, json)) = progress.with_untracked(|p| p.best_model.clone()) {
+            let data = kept_problem.data.clone();
+            scheduler::push(scheduler::key(), "the model's validation", move || {
+                if let Ok(mut m) = restore_model(state, &json, Some(data)) {
+                    m.name = format!("{} (best so far, run stopped)", m.name);
+                    m.train_ms = browser::now_ms() - started;
+                    let (id, name) = (m.id, m.name.clone());
+                    state.models.update(|ms| ms.push(Arc::new(m)));
+                    state.selected_model.set(Some(id));
+                    progress.update(|p| {
+                        p.message.push_str(&format!(
+                            " The best model so far (generation {generation}) is kept: {name}."
+                        ))
+                    });
+                }
+            });
+        }
         progress.update(|p| {
             p.running = false;
             p.waiting = false;
@@ -242,10 +272,11 @@ pub fn start_job(state: AppState, slot: Slot, kind: JobKind, problem: Problem) {
                 best,
                 mean,
                 stage,
+                best_model,
             } => {
                 let first = {
                     let mut q = queued.borrow_mut();
-                    q.push((done, total, best, mean, stage));
+                    q.push((done, total, best, mean, stage, best_model));
                     q.len() == 1
                 };
                 if first {
@@ -486,6 +517,14 @@ pub fn JobView(which: Slot, label: &'static str, curve_label: &'static str) -> i
                 p.message.clone()
             })}
         </p>
+        {move || progress.with(|p| p.best_model.as_ref().map(|(g, json)| (*g, json.clone()))).and_then(|(generation, json)| {
+            // The GA's best so far, while it runs and after its worker died.
+            let file = ModelFile::from_json(&json).ok()?;
+            let (running, died) = progress.with(|p| (p.running, p.died));
+            (running || died).then(|| view! {
+                <p class="muted">{format!("Best model so far: {} at generation {generation}", model_name(&file))}</p>
+            })
+        })}
         <Show when=move || progress.with(|p| p.died && !p.running)>
             <div class="actions">
                 <button on:click=move |_| retry_job(state, which)>"Retry"</button>
