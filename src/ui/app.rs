@@ -314,14 +314,15 @@ pub fn apply_session(state: AppState, session: Session) {
     state.sweep_result.set(session.sweep.map(Arc::new));
     let data = session.data.map(Arc::new);
     state.data.set(data.clone());
-    let models = session
-        .models
-        .iter()
-        .filter_map(|m| {
-            super::components::models::restore_model(state, m.text(), data.clone()).ok()
-        })
-        .map(Arc::new)
-        .collect::<Vec<_>>();
+    // Each validated in a piece of its own, after the first result's charts.
+    let models = super::components::validated::restore_models(
+        state,
+        session.models.iter().map(|m| m.text()),
+        data.clone(),
+    )
+    .into_iter()
+    .map(Arc::new)
+    .collect::<Vec<_>>();
     state.models.set(models);
     if !session.data_imported {
         // Re-run the simulation the data came from so every plot is back

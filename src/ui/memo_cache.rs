@@ -29,6 +29,14 @@ pub fn record_key(samples: &[&[f64]], dt: f64) -> u64 {
     h
 }
 
+/// FNV-1a over a text's bytes, from `seed` (another key: a model file's
+/// text over the record it is validated on).
+pub fn text_key(text: &str, seed: u64) -> u64 {
+    text.bytes().fold(seed ^ 0xcbf2_9ce4_8422_2325, |h, b| {
+        (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3)
+    })
+}
+
 /// Most recent first.
 pub struct Cache<T> {
     entries: RefCell<Vec<(u64, Rc<T>)>>,

@@ -107,6 +107,25 @@ pub fn push(key: u64, what: &'static str, run: impl FnOnce() + 'static) {
     post();
 }
 
+/// Queues `run` behind everything queued now: it runs once the pieces
+/// queued before it, and those queued while they run, are done (the page's
+/// second-priority work, e.g. what the first visit mounts after its first
+/// result is drawn).
+pub fn push_last(key: u64, what: &'static str, run: impl FnOnce() + 'static) {
+    QUEUE.with(|q| {
+        q.borrow_mut().pieces.retain(|p| p.key != key);
+        q.borrow_mut().pieces.insert(
+            0,
+            Piece {
+                key,
+                what,
+                run: Box::new(run),
+            },
+        )
+    });
+    post();
+}
+
 /// Drops the queued piece of `key`, if any.
 pub fn cancel(key: u64) {
     QUEUE.with(|q| q.borrow_mut().pieces.retain(|p| p.key != key));
@@ -336,6 +355,35 @@ pub fn deferred(what: &'static str, run: impl FnMut() + 'static) {
             sub.clear_sources(&sub);
         }
     });
+}
+
+/// Its children, mounted in a piece of the queue named `what` instead of
+/// with the component around it: a section of many parts (Validation:
+/// nine charts and a row per model) mounts a part a task, so no task is
+/// long however many parts it has. In document order, behind what is
+/// queued (the first part first, each part's own draws before the next
+/// part), or, with `first`, ahead of it (a row of the newest model before
+/// the older ones'). The state the children show is in signals, so a part
+/// mounted later shows what it would have shown at once.
+#[component]
+pub fn Later(
+    what: &'static str,
+    #[prop(optional)] first: bool,
+    children: ChildrenFn,
+) -> impl IntoView {
+    let shown = RwSignal::new(false);
+    let key = key();
+    // try_: the part may be gone (its section closed) when the piece runs.
+    let show = move || {
+        let _ = shown.try_set(true);
+    };
+    if first {
+        push(key, what, show);
+    } else {
+        push_last(key, what, show);
+    }
+    on_cleanup(move || cancel(key));
+    view! { <Show when=move || shown.get()>{children()}</Show> }
 }
 
 /// The status line of the queue: what is still being drawn, with the count

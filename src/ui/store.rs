@@ -22,7 +22,7 @@ use wasm_bindgen::prelude::*;
 
 use crate::page::session::{ModelText, Session, Stamp, merge_models, model_id};
 use crate::ui::browser;
-use crate::ui::components::models::restore_model;
+use crate::ui::components::validated::restore_models;
 use crate::ui::state::{self, AppState, Notice};
 
 thread_local! {
@@ -73,13 +73,12 @@ fn adopt(state: AppState, merged: &[String]) {
     let data = state.data.get_untracked();
     let mut kept = state.models.get_untracked();
     kept.retain(|m| ids.contains(&model_id(&m.file_json)));
-    for text in merged {
-        if !mine.contains(&model_id(text))
-            && let Ok(m) = restore_model(state, text, data.clone())
-        {
-            kept.push(Arc::new(m));
-        }
-    }
+    // Each new one validated in a piece of its own (ui::components::validated).
+    let new = merged
+        .iter()
+        .filter(|t| !mine.contains(&model_id(t)))
+        .map(|t| t.as_str());
+    kept.extend(restore_models(state, new, data).into_iter().map(Arc::new));
     state.models.set(kept);
 }
 

@@ -84,7 +84,10 @@ test("models name their data set; validation uses each model's own", async () =>
   const options = await page.getByLabel("Model", { exact: true }).locator("option").allTextContents();
   assert.match(options[0], /· simulation \(prbs/);
   assert.match(options[1], /· arm_like\.dat/);
-  const comparison = await page.getByRole("table", { name: "Model comparison" }).locator("tbody tr").allTextContents();
+  // Each row is built in a task of its own (ui::scheduler::Later): wait for both.
+  const rows = page.getByRole("table", { name: "Model comparison" }).locator("tbody tr");
+  await rows.nth(1).waitFor();
+  const comparison = await rows.allTextContents();
   assert.match(comparison[0], /simulation \(prbs/);
   assert.match(comparison[1], /arm_like\.dat/);
   // The simulation's model is validated on the simulation, not on the file now loaded.

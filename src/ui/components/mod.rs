@@ -5,7 +5,8 @@
 //! button of data, sessions and model files ([`file_import`]), trained models
 //! with their job view ([`models`]), the GA section's order selection
 //! chart ([`orders`]), the polynomial NARX model's terms, equation and
-//! criterion curve ([`poly`]). A component depends on the state and the engine, never on a
+//! criterion curve ([`poly`]), models validated once per data set, in
+//! pieces ([`validated`]). A component depends on the state and the engine, never on a
 //! section (`panels`), so sections do not import each other.
 
 pub mod analysis;
@@ -17,3 +18,4 @@ pub mod file_import;
 pub mod models;
 pub mod orders;
 pub mod poly;
+pub mod validated;

@@ -10,24 +10,16 @@ use std::sync::Arc;
 use leptos::prelude::*;
 
 use crate::engine::data::DataSet;
-use crate::engine::ident::arx::uncertainty::arx_coefficient_errors;
 use crate::engine::ident::{AnyModel, Method, ModelFile, ModelMeta, Training};
 use crate::engine::jobs::{JobEvent, JobKind, JobRequest, Stage};
-use crate::engine::validation::evaluate;
 use crate::ui::browser;
 use crate::ui::chart::Chart;
 use crate::ui::components::file_import::{FileImport, Imported};
+use crate::ui::components::validated::{data_set_of, evaluate_on, restore_model};
 use crate::ui::jobs;
 use crate::ui::plot::{Line, LinePlot, PALETTE};
 use crate::ui::scheduler;
 use crate::ui::state::{AppState, JobProgress, TrainedModel};
-
-/// Maximum lag of the correlation tests: the default of its row, as the
-/// CLI's `--max-lag`.
-fn max_lag() -> usize {
-    crate::engine::ident::settings::field(crate::engine::ident::settings::DATA_FIELDS, "max-lag")
-        .default as usize
-}
 
 /// A short human name of a model.
 pub fn model_name(file: &ModelFile) -> String {
@@ -54,57 +46,6 @@ pub fn model_name(file: &ModelFile) -> String {
         Method::Mlp | Method::Rbf | Method::Frols => "",
     };
     format!("{method}{shape} · {}", file.meta.output)
-}
-
-/// Validates a model on a data set that has its input and output columns.
-fn evaluate_on(
-    file: &ModelFile,
-    data: &DataSet,
-    split: usize,
-) -> Option<Arc<crate::engine::validation::Evaluation>> {
-    let u = data.column(&file.meta.input)?;
-    let y = data.column(&file.meta.output)?;
-    let mut ev = evaluate(&file.model, u, y, split, max_lag());
-    if let AnyModel::Arx(m) = &file.model {
-        ev.coefficients = arx_coefficient_errors(m, u, y, 0..split).ok();
-    }
-    Some(Arc::new(ev))
-}
-
-/// The data set a model file names, for tables ("unknown data set" in
-/// files written before models remembered it).
-pub fn data_set_of(file: &ModelFile) -> String {
-    file.meta
-        .data_set
-        .clone()
-        .unwrap_or_else(|| "unknown data set".into())
-}
-
-/// A model from a model file's JSON (session restore, "Import model"),
-/// validated on the loaded data set `data` if it has the model's columns.
-pub fn restore_model(
-    state: AppState,
-    json: &str,
-    data: Option<Arc<DataSet>>,
-) -> Result<TrainedModel, String> {
-    let file = ModelFile::from_json(json)?;
-    let evaluation = data.as_deref().and_then(|d| {
-        let split = file.meta.estimation_end.unwrap_or(d.len() / 2).min(d.len());
-        evaluate_on(&file, d, split)
-    });
-    Ok(TrainedModel {
-        id: state.take_model_id(),
-        name: model_name(&file),
-        method: file.meta.method,
-        output: file.meta.output.clone(),
-        history: file.meta.history.clone(),
-        file_json: json.to_string(),
-        data_set: data_set_of(&file),
-        validation_data: evaluation.as_ref().and(data),
-        evaluation,
-        ls_sse: None,
-        train_ms: 0.0,
-    })
 }
 
 pub use crate::ui::jobs::Slot;
@@ -391,7 +332,7 @@ fn prepare_model(
         method: file.meta.method,
         output: file.meta.output.clone(),
         history: file.meta.history.clone(),
-        evaluation: evaluate_on(&file, &problem.data, problem.split),
+        evaluation: evaluate_on(&file, json, &problem.data, problem.split),
         validation_data: Some(problem.data.clone()),
         data_set: data_set_of(&file),
         file_json: json.to_string(),

@@ -22,6 +22,7 @@ use crate::ui::components::charts::psd;
 use crate::ui::components::data_chooser::MODEL_OUTPUTS;
 use crate::ui::components::fields::{field_of, kept_choice, kept_number};
 use crate::ui::plot::{Line, LinePlot, PALETTE};
+use crate::ui::scheduler::Later;
 use crate::ui::state::{AppState, TrainedModel};
 
 /// What the plots of one model show: actual and predicted output, the
@@ -247,12 +248,15 @@ pub fn ValidationPanel() -> impl IntoView {
                     Some(d) => view! { <p class="error-text">{format!("Identified on {}; validated on the loaded data set {}, which is another one.", m.data_set, d.display_name())}</p> }.into_any(),
                 })}
             </div>
+            // Each chart mounted in a task of its own (then drawn in another):
+            // the section's first open was one task of half a second at 4×
+            // CPU slowdown (docs/performance.md).
             <div class="grid2">
-                <div class="card"><Chart label="Actual and predicted" plot=actual_plot file="actual-predicted"/></div>
-                <div class="card"><Chart label="Prediction error" plot=error_plot file="prediction-error"/></div>
-                <div class="card"><Chart label="Spectra compared" plot=spectra_plot file="spectra-compared" zoom=true/></div>
-                <div class="card"><Chart label="SSE history" plot=history_plot file="sse-history"/></div>
-                <div class="card"><Chart label="Model frequency response" plot=frf_plot file="model-frequency-response" zoom=true/></div>
+                <div class="card"><Later what="Actual and predicted"><Chart label="Actual and predicted" plot=actual_plot file="actual-predicted"/></Later></div>
+                <div class="card"><Later what="Prediction error"><Chart label="Prediction error" plot=error_plot file="prediction-error"/></Later></div>
+                <div class="card"><Later what="Spectra compared"><Chart label="Spectra compared" plot=spectra_plot file="spectra-compared" zoom=true/></Later></div>
+                <div class="card"><Later what="SSE history"><Chart label="SSE history" plot=history_plot file="sse-history"/></Later></div>
+                <div class="card"><Later what="Model frequency response"><Chart label="Model frequency response" plot=frf_plot file="model-frequency-response" zoom=true/></Later></div>
             </div>
             <div class="card">
                 <h2>"Correlation tests (test part, one-step-ahead residuals, 95 % bands)"</h2>
@@ -279,7 +283,7 @@ pub fn ValidationPanel() -> impl IntoView {
                             })
                         });
                         let label = ["φee correlation", "φue correlation", "φu²e correlation", "φu²e² correlation", "φe(eu) correlation"][i];
-                        view! { <div><Chart label=label plot=plot file=format!("correlation-{}", i + 1) width=460 height=320 zoom=false/></div> }
+                        view! { <div><Later what=label><Chart label=label plot=plot file=format!("correlation-{}", i + 1) width=460 height=320 zoom=false/></Later></div> }
                     }).collect_view()}
                 </div>
             </div>
@@ -325,7 +329,13 @@ fn ModelTable() -> impl IntoView {
                 <th>"φee"</th><th>"φue"</th><th>"φu²e"</th><th>"φu²e²"</th><th>"φe(eu)"</th><th>"ARX coefficients ± SE"</th><th>"Time (ms)"</th><th>"max |pole|"</th>
             </tr></thead>
             <tbody>
-                {move || state.models.get().into_iter().map(|m| {
+                // A row per model, each built in a task of its own, the newest
+                // model's first; a model joining adds its row only (keyed by
+                // the model's value too: one re-validated on other data is
+                // another row).
+                <For each=move || state.models.get() key=|m| (m.id, std::sync::Arc::as_ptr(m) as usize) let:m>
+                    <Later what="the model table" first=true>{
+                    let m = m.clone();
                     let cells = m.evaluation.as_ref().map(|e| {
                         let verdicts = e.correlations.iter().map(|c| view! {
                             <td class=if !c.applicable { "" } else if c.passed { "pass" } else { "fail" }>{if c.applicable { format!("{} p={}", if c.passed { "pass" } else { "fail" }, p_text(c.p_value)) } else { "n/a".to_string() }}</td>
@@ -348,10 +358,12 @@ fn ModelTable() -> impl IntoView {
                     view! { <tr>
                         <td>{m.name.clone()}</td><td>{m.data_set.clone()}</td><td>{signal_label(&m.output)}</td>
                         {cells}
+                        {(m.evaluation.is_none() && m.validation_data.is_some()).then(|| view! { <td colspan="12" class="muted">"being validated…"</td> })}
                         <td>{if m.train_ms > 0.0 { format!("{:.0}", m.train_ms) } else { "–".into() }}</td>
                         <td>{crate::ui::components::models::max_pole_text(&m)}</td>
                     </tr> }
-                }).collect_view()}
+                    }</Later>
+                </For>
             </tbody>
         </table>
     }
