@@ -48,6 +48,16 @@ pub fn App() -> impl IntoView {
     if !problems.is_empty() {
         state.error(format!("Link ignored: {}", problems.join("; ")));
     }
+    // What the open section does not need (the session tools, the running
+    // jobs line, the footer, the service worker) is mounted after the first
+    // result is drawn: on a cold visit every function the page calls first
+    // is compiled then, on the page's thread (docs/performance.md, "First
+    // visit"), so the less the first mount calls, the sooner the result.
+    let rest = RwSignal::new(false);
+    let mount_rest = move || {
+        let key = super::scheduler::key();
+        super::scheduler::push_last(key, "the session tools", move || rest.set(true));
+    };
     if !restored && state.setup.get_untracked().is_ok() {
         // First visit: the preset (or the link's settings) is simulated at
         // once, a task after mounting so the page paints first.
@@ -55,6 +65,22 @@ pub fn App() -> impl IntoView {
             browser::next_task().await;
             runs::run_simulation(state, true, true);
         });
+        // Behind the result's charts (queued when it arrives) or its failure.
+        Effect::new(move |done: Option<bool>| {
+            if done == Some(true) {
+                return true;
+            }
+            let over = state.simulation.with(|s| s.is_some())
+                || state
+                    .sim_status
+                    .with(|s| s.starts_with("Simulation stopped"));
+            if over {
+                mount_rest();
+            }
+            over
+        });
+    } else {
+        mount_rest();
     }
     if state.embed.get_untracked()
         && let Some(body) = web_sys::window()
@@ -116,7 +142,13 @@ pub fn App() -> impl IntoView {
         }
     });
     let update_ready = RwSignal::new(false);
-    register_service_worker(update_ready);
+    Effect::new(move |registered: Option<bool>| {
+        if registered == Some(true) || !rest.get() {
+            return registered.unwrap_or(false);
+        }
+        register_service_worker(update_ready);
+        true
+    });
 
     view! {
         <Show when=move || update_ready.get()>
@@ -130,9 +162,9 @@ pub fn App() -> impl IntoView {
             <h1>"FlexArm Lab"</h1>
             <span class="tagline">"flexible manipulator simulation, identification and validation"</span>
             <span class="spacer"></span>
-            <super::header_menu::ToolsMenu><SessionTools/></super::header_menu::ToolsMenu>
+            <super::header_menu::ToolsMenu><Show when=move || rest.get()><SessionTools/></Show></super::header_menu::ToolsMenu>
         </header>
-        <RunningJobs/>
+        <Show when=move || rest.get()><RunningJobs/></Show>
         {move || state.overtaken.get().map(|other| view! {
             <div class="message-banner info" role="alert" aria-label="Another tab">
                 <span>{format!("Another tab (tab {other}) saved a newer session. This tab's form and settings are no longer saved; its models still are, beside the other tab's.")}</span>
@@ -161,7 +193,9 @@ pub fn App() -> impl IntoView {
             }}
         </main>
         <super::help::KeyboardHelp/>
-        <footer>"FlexArm Lab runs entirely in your browser; nothing is sent anywhere. Rebuilt from SCEFMAS (University of Sheffield)."</footer>
+        <Show when=move || rest.get()>
+            <footer>"FlexArm Lab runs entirely in your browser; nothing is sent anywhere. Rebuilt from SCEFMAS (University of Sheffield)."</footer>
+        </Show>
     }
 }
 

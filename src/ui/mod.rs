@@ -31,7 +31,14 @@ mod surface;
 mod sweep_pool;
 pub mod worker;
 
-/// Mounts the app on the page's body.
+/// Mounts the app on the page's body, in place of the loading line that
+/// `www/index.html` paints while the module downloads and compiles.
 pub fn mount() {
     leptos::mount::mount_to_body(app::App);
+    if let Some(boot) = web_sys::window()
+        .and_then(|w| w.document())
+        .and_then(|d| d.get_element_by_id("boot"))
+    {
+        boot.remove();
+    }
 }

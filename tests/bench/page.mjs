@@ -4,19 +4,25 @@
 // the DevTools CPU throttling at each rate asked for, through: a cold first
 // visit to the simulated result (a fresh context: no service worker, no
 // cache, no storage), Simulate, every Results signal, the default NN
-// training, the default GA run, a 6-value sweep, live mode and the
+// training, the default GA run, a 6-value sweep, live mode, the
 // Validation section with three models (and each Results chart's draw
 // time, `data-draw-ms`, min and median of 15 redraws, for the default 5 s
-// record and for a 60 s one). Per step it prints the longest
+// record and for a 60 s one), then the NN training and the GA run started
+// together, the pair's time over the longer alone printed (issue 25). Per step it prints the longest
 // main-thread task (PerformanceObserver `longtask`, which reports tasks of
 // 50 ms and more, plus the longest gap between animation frames, which
 // bounds every task) and the step's time, with the load average before and
 // after.
 //
-//     node tests/bench/page.mjs http://127.0.0.1:8080/ [--rates 1,4] [--profile]
+//     node tests/bench/page.mjs http://127.0.0.1:8080/ [--rates 1,4] [--profile] [--trace] [--first]
 //
 // `--profile` also takes a CPU profile (CDP Profiler) of the cold first
-// visit at each rate and prints where its time goes, by function.
+// visit at each rate and prints where its time goes, by function;
+// `--trace` a DevTools trace of it, summed over the page's main thread
+// (the lazy compilation of wasm functions on their first call, script,
+// style and layout, paint), wall and thread time; `--first` stops after
+// the cold first visit. The cold visit lets the service worker register
+// (a fresh context: its cache is empty), as a student's first visit does.
 import os from "node:os";
 // playwright-core through the link scripts/test makes (tests/e2e/node_modules).
 import { chromium } from "../e2e/node_modules/playwright-core/index.mjs";
@@ -45,6 +51,21 @@ function recorder() {
       for (const e of list.getEntries()) b.tasks.push([e.startTime, e.duration]);
     }).observe({ type: "longtask", buffered: true });
   } catch (_) { /* no longtask support */ }
+  // The simulated result drawn: the status says "Simulated" and both charts
+  // of the Simulation section have drawn (data-drawn), stamped when the
+  // last of them changes, not when the queue's burst ends (what the page
+  // mounts after its first result is not part of it).
+  const drawn = () => {
+    const status = [...document.querySelectorAll('[role="status"]')].some((e) => /^Simulated 5 s/.test(e.textContent));
+    const charts = ["Time response", "Spectrum"].map((n) => document.querySelector(`canvas[aria-label="${n}"]`));
+    return status && charts.every((c) => c && c.dataset.drawn !== "0");
+  };
+  new MutationObserver((_, obs) => {
+    if (b.resultAt === undefined && drawn()) {
+      b.resultAt = performance.now();
+      obs.disconnect();
+    }
+  }).observe(document, { subtree: true, childList: true, attributes: true, characterData: true });
   let last = performance.now();
   const frame = (t) => {
     b.gaps.push([last, t - last]);
@@ -114,7 +135,7 @@ async function waitStatus(page, re, timeout = 180000) {
 }
 
 async function run(browser, rate) {
-  const context = await browser.newContext({ viewport: { width: 1280, height: 900 }, serviceWorkers: "block" });
+  const context = await browser.newContext({ viewport: { width: 1280, height: 900 } });
   await context.addInitScript(recorder);
   const page = await context.newPage();
   const cdp = await context.newCDPSession(page);
@@ -130,6 +151,16 @@ async function run(browser, rate) {
     await cdp.send("Profiler.setSamplingInterval", { interval: 200 });
     await cdp.send("Profiler.start");
   }
+  const trace = [];
+  let traced;
+  if (flag("--trace")) {
+    cdp.on("Tracing.dataCollected", (d) => trace.push(...d.value));
+    traced = new Promise((r) => cdp.once("Tracing.tracingComplete", r));
+    await cdp.send("Tracing.start", {
+      traceConfig: { includedCategories: ["devtools.timeline", "v8", "v8.wasm", "v8.execute", "loading", "toplevel", "blink.user_timing"] },
+      transferMode: "ReportEvents",
+    });
+  }
 
   // Cold first visit: navigation start to the simulated result drawn.
   await page.goto(URL_);
@@ -140,17 +171,26 @@ async function run(browser, rate) {
     const b = window.__bench;
     const wasm = performance.getEntriesByType("resource").find((e) => e.name.endsWith(".wasm"));
     const fcp = performance.getEntriesByName("first-contentful-paint")[0];
-    const drawn = performance.now();
+    const drawn = b.resultAt ?? performance.now();
     return {
       wasm_arrived_ms: wasm ? wasm.responseEnd : null,
       first_contentful_paint_ms: fcp ? fcp.startTime : null,
       result_drawn_ms: drawn,
-      longTask: Math.max(0, ...b.tasks.map(([, d]) => d)),
-      frameGap: Math.max(0, ...b.gaps.map(([, d]) => d)),
+      longTask: Math.max(0, ...b.tasks.filter(([t]) => t <= drawn).map(([, d]) => d)),
+      frameGap: Math.max(0, ...b.gaps.filter(([t]) => t <= drawn).map(([, d]) => d)),
     };
   });
   rows.push({ step: "cold first visit to the simulated result", ms: first.result_drawn_ms, longTask: first.longTask, frameGap: first.frameGap });
   notes.first_visit = first;
+  if (traced) {
+    await cdp.send("Tracing.end");
+    await traced;
+    notes.first_visit_main_thread = mainThread(trace, new globalThis.URL(URL_).host, first.result_drawn_ms);
+  }
+  if (flag("--first")) {
+    await context.close();
+    return { rows, notes, profile };
+  }
 
   await step(page, "Simulate", async () => {
     const before = await page.getByRole("status").filter({ hasText: /^Simulated/ }).textContent();
@@ -269,8 +309,63 @@ async function run(browser, rate) {
     }
   }, rows);
   notes.validation_slices = (await slices(page)) - v0;
+
+  // Issue 25: the default NN training and GA run started together, each in
+  // a worker of its own, against each alone (the steps above): the pair's
+  // time over the longer one (the aim on 2 cores: under 1.6).
+  await page.getByRole("tab", { name: "NN model" }).click();
+  await settled(page);
+  await step(page, "default NN training and GA run together", async () => {
+    await page.getByRole("button", { name: "Train network" }).click();
+    await page.getByRole("tab", { name: "GA model" }).click();
+    await page.getByRole("button", { name: "Run GA" }).click();
+    const running = page.getByRole("list", { name: "Running jobs" });
+    await running.getByText("GA run").waitFor();
+    await running.waitFor({ state: "detached", timeout: 300000 });
+  }, rows);
+  const ms = (name) => rows.find((r) => r.step === name).ms;
+  const [nn, ga, pair] = [ms("default NN training"), ms("default GA run"), ms("default NN training and GA run together")];
+  notes.pair = { nn_alone_ms: Math.round(nn), ga_alone_ms: Math.round(ga), pair_ms: Math.round(pair), pair_over_longer: Number((pair / Math.max(nn, ga)).toFixed(2)) };
   await context.close();
   return { rows, notes, profile };
+}
+
+/** The cold visit's main thread from a DevTools trace, navigation to the
+ * result drawn: per kind of work its count, wall time and thread time
+ * (ms; the thread time is the CPU the thread used, which the machine's
+ * load does not stretch). Nested events are counted once, by the kind of
+ * the outermost, but for the lazy compilation of wasm functions, which is
+ * also counted apart ("of which": it happens inside script). */
+function mainThread(events, host, endMs) {
+  const nav = events.find((e) => e.name === "navigationStart" && JSON.stringify(e.args || {}).includes(host));
+  if (!nav) return null;
+  const end = nav.ts + endMs * 1000;
+  const kinds = {
+    "wasm.CompileLazy": "of which lazy wasm compile", "v8.wasm.compileConsume": "streaming wasm compile",
+    "wasm.FinishStreaming": "streaming wasm compile", EvaluateScript: "script", "v8.compileModule": "script",
+    FunctionCall: "script", RunMicrotasks: "script", TimerFire: "script", FireAnimationFrame: "script", EventDispatch: "script",
+    UpdateLayoutTree: "style", Layout: "layout", PrePaint: "paint", Paint: "paint", Commit: "paint", Layerize: "paint",
+    ParseHTML: "parse HTML", MinorGC: "GC", MajorGC: "GC",
+  };
+  const mine = events.filter((e) => e.pid === nav.pid && e.tid === nav.tid && e.ph === "X" && e.ts >= nav.ts && e.ts <= end);
+  const sum = {};
+  const add = (k, e) => {
+    const r = (sum[k] ||= { n: 0, wall: 0, cpu: 0 });
+    r.n += 1;
+    r.wall += e.dur / 1000;
+    r.cpu += (e.tdur ?? e.dur) / 1000;
+  };
+  // Outermost first: a kind's events inside another counted kind are skipped.
+  const counted = mine.filter((e) => kinds[e.name]).sort((a, b) => a.ts - b.ts || b.dur - a.dur);
+  let until = 0;
+  for (const e of counted) {
+    if (e.ts < until && e.name !== "wasm.CompileLazy") continue;
+    if (e.name !== "wasm.CompileLazy") until = e.ts + e.dur;
+    add(kinds[e.name], e);
+  }
+  for (const e of mine.filter((e) => e.name === "ThreadControllerImpl::RunTask")) add("all tasks", e);
+  const r = (x) => Math.round(x);
+  return Object.fromEntries(Object.entries(sum).map(([k, v]) => [k, { n: v.n, wall_ms: r(v.wall), cpu_ms: r(v.cpu) }]));
 }
 
 /** Self time per function of a CDP CPU profile, largest first. */
