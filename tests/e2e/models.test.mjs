@@ -190,7 +190,7 @@ test("the Control section runs a PD move, draws it and overlays a shaped design"
   await page.getByLabel("Shaper", { exact: true }).selectOption({ index: 1 });
   await page.getByRole("button", { name: "Run controller" }).click();
   await page.getByText(/^Ran .* in \d+ ms/).waitFor();
-  const figures = await page.locator("table").last().textContent();
+  const figures = await page.getByRole("table", { name: "Controller figures" }).textContent();
   assert.match(figures, /Settling time/);
   const [download] = await Promise.all([
     page.waitForEvent("download"),
