@@ -10,7 +10,7 @@ use std::sync::Arc;
 use leptos::prelude::*;
 
 use crate::engine::data::DataSet;
-use crate::engine::ident::{AnyModel, Method, ModelFile, ModelMeta, Training};
+use crate::engine::ident::{AnyModel, ModelFile, ModelMeta, Training};
 use crate::engine::jobs::{JobEvent, JobKind, JobRequest, Stage};
 use crate::ui::browser;
 use crate::ui::chart::Chart;
@@ -21,32 +21,7 @@ use crate::ui::plot::{Line, LinePlot, PALETTE};
 use crate::ui::scheduler;
 use crate::ui::state::{AppState, JobProgress, TrainedModel};
 
-/// A short human name of a model.
-pub fn model_name(file: &ModelFile) -> String {
-    let lags = crate::engine::model::Predictor::lags(&file.model);
-    let shape = match &file.model {
-        AnyModel::Arx(_) => format!("ARX ny={} nu={}", lags.ny, lags.nu),
-        AnyModel::Mlp(m) => {
-            let net = m.net();
-            let sizes: Vec<String> = net.sizes().iter().map(|s| s.to_string()).collect();
-            format!("MLP {}", sizes.join("-"))
-        }
-        AnyModel::Rbf(_) => format!("RBF ny={} nu={}", lags.ny, lags.nu),
-        AnyModel::Poly(m) => format!(
-            "Polynomial NARX degree {} ({} terms) ny={} nu={}",
-            m.degree,
-            m.terms.len(),
-            lags.ny,
-            lags.nu
-        ),
-    };
-    let method = match file.meta.method {
-        Method::Ga => "GA ",
-        Method::Ls => "LS ",
-        Method::Mlp | Method::Rbf | Method::Frols => "",
-    };
-    format!("{method}{shape} · {}", file.meta.output)
-}
+pub use crate::ui::components::validated::model_name;
 
 pub use crate::ui::jobs::Slot;
 

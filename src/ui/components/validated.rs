@@ -13,9 +13,8 @@ use leptos::prelude::*;
 
 use crate::engine::data::DataSet;
 use crate::engine::ident::arx::uncertainty::arx_coefficient_errors;
-use crate::engine::ident::{AnyModel, ModelFile};
+use crate::engine::ident::{AnyModel, Method, ModelFile};
 use crate::engine::validation::{Evaluation, evaluate};
-use crate::ui::components::models::model_name;
 use crate::ui::memo_cache::{Cache, record_key, text_key};
 use crate::ui::scheduler;
 use crate::ui::state::{AppState, TrainedModel};
@@ -23,6 +22,33 @@ use crate::ui::state::{AppState, TrainedModel};
 thread_local! {
     /// Evaluations already computed, per (model file, record, split).
     static EVALUATIONS: Cache<Arc<Evaluation>> = const { Cache::new() };
+}
+
+/// A short human name of a model.
+pub fn model_name(file: &ModelFile) -> String {
+    let lags = crate::engine::model::Predictor::lags(&file.model);
+    let shape = match &file.model {
+        AnyModel::Arx(_) => format!("ARX ny={} nu={}", lags.ny, lags.nu),
+        AnyModel::Mlp(m) => {
+            let net = m.net();
+            let sizes: Vec<String> = net.sizes().iter().map(|s| s.to_string()).collect();
+            format!("MLP {}", sizes.join("-"))
+        }
+        AnyModel::Rbf(_) => format!("RBF ny={} nu={}", lags.ny, lags.nu),
+        AnyModel::Poly(m) => format!(
+            "Polynomial NARX degree {} ({} terms) ny={} nu={}",
+            m.degree,
+            m.terms.len(),
+            lags.ny,
+            lags.nu
+        ),
+    };
+    let method = match file.meta.method {
+        Method::Ga => "GA ",
+        Method::Ls => "LS ",
+        Method::Mlp | Method::Rbf | Method::Frols => "",
+    };
+    format!("{method}{shape} · {}", file.meta.output)
 }
 
 /// Maximum lag of the correlation tests: the default of its row, as the
