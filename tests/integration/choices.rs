@@ -22,7 +22,10 @@ use flexarm::engine::validation::CorrelationTest;
 #[test]
 fn allowed_texts_are_written_from_the_keys() {
     for (allowed, written) in [
-        (ExcitationKind::ALLOWED, "prbs, random, bang-bang"),
+        (
+            ExcitationKind::ALLOWED,
+            "prbs, random, bang-bang, chirp, log-chirp, multisine",
+        ),
         (Fitness::ALLOWED, "mpo (free-run), osa (one-step-ahead)"),
         (
             Coding::ALLOWED,

@@ -63,7 +63,15 @@ pub fn max_pole_modulus(a: &[f64]) -> f64 {
             lo = mid;
         }
     }
-    hi
+    // Poles closer to the circle than f64 can resolve pass at ρ = 1 and
+    // fail at every ρ below it, so the bisection never leaves hi = 1: the
+    // answer is then the largest f64 below 1, keeping "< 1 exactly when the
+    // test passes at 1" (a proptest found an order-15 case).
+    if hi == 1.0 && lo < 1.0 {
+        1.0_f64.next_down()
+    } else {
+        hi
+    }
 }
 
 /// Durand–Kerner iterations at most (clustered roots converge linearly).
@@ -155,6 +163,15 @@ mod tests {
                 "{r:?}"
             );
         }
+    }
+
+    #[test]
+    fn a_pole_one_ulp_inside_the_circle_is_inside() {
+        // z − x with x the largest f64 below 1: the test passes at ρ = 1 and
+        // fails at every f64 ρ below it, so only next_down(1) = x is right.
+        let x = 1.0_f64.next_down();
+        assert_eq!(max_pole_modulus(&[x]), x);
+        assert!(max_pole_modulus(&[1.0]) >= 1.0);
     }
 
     #[test]
