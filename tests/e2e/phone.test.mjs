@@ -147,6 +147,7 @@ test("at 390 px the header folds its tools into one Tools button (keyboard: Ente
 
   const desktop = await openPage();
   assert.equal(await desktop.page.getByRole("button", { name: "Tools" }).count(), 0, "no Tools button on a desktop");
-  assert.ok(await desktop.page.getByRole("button", { name: "Export session" }).isVisible());
+  // The session tools mount after the first result (issue 24's first visit): wait for them to show.
+  await desktop.page.getByRole("button", { name: "Export session" }).waitFor({ state: "visible" });
   await desktop.context.close();
 });
