@@ -27,6 +27,18 @@
 //! A. (Iterative peak-factor reduction would bring the second case to
 //! about 1.7; not done here.)
 //!
+//! The 1.9 is not a wrong phase for a band off the first harmonic. The
+//! lines are an arithmetic progression `h_lo + kΔ`, so the sum is a carrier
+//! at `h_lo·f₀` times Schroeder's sum over `k` at spacing `Δ·f₀`: the
+//! phases belong to the line's index `k`, which is what is used, and the
+//! envelope is Schroeder's own. A band-pass signal is that envelope on a
+//! carrier, whose real part peaks higher against its rms than a baseband
+//! sweep does, and 20 lines ripple more than 146 (20 lines from the first
+//! harmonic give 1.76). The other closed forms do no better: `−πk²/K`,
+//! `−πk(k−1)/K` and phases by the harmonic number `h` give 1.87–1.93 for
+//! the 20 lines from the 5th harmonic, and by `h` 3.3 from the 50th (the
+//! test `schroeder_phases_by_line_index_beat_the_other_closed_forms`).
+//!
 //! The crest factor `max |u| / rms(u)` is √2 for a sine (and a long chirp),
 //! 1 for a binary signal. Everything here is deterministic and the same on
 //! native and wasm (`core::maths`).
@@ -311,6 +323,57 @@ mod tests {
             im -= v * w.sin();
         }
         re.hypot(im)
+    }
+
+    /// One period's crest factor of lines `h` with phases `phase(k, h)`.
+    fn crest_of(h: &[usize], p: usize, phase: impl Fn(f64, f64) -> f64) -> f64 {
+        let one: Vec<f64> = (0..p)
+            .map(|j| {
+                let turn = |hk: usize| 2.0 * PI * ((hk * j) % p) as f64 / p as f64;
+                let k = |i: usize| i as f64;
+                h.iter()
+                    .enumerate()
+                    .map(|(i, &hk)| (turn(hk) + phase(k(i), hk as f64)).cos())
+                    .sum()
+            })
+            .collect();
+        crest_factor(&one)
+    }
+
+    #[test]
+    fn schroeder_phases_by_line_index_beat_the_other_closed_forms() {
+        // 20 consecutive lines from harmonics 5 and 50 of a 1000-row
+        // period: Schroeder's −πk(k+1)/K by the line's index k (module
+        // docs) against −πk²/K and the same formula by the harmonic
+        // number h. None of them is lower than Schroeder's by more than
+        // rounding; by h the band far from the first harmonic is worse.
+        let (p, n) = (1000, 20.0);
+        for first in [5usize, 50] {
+            let h: Vec<usize> = (first..first + 20).collect();
+            let top = (first + 19) as f64;
+            let schroeder = crest_of(&h, p, |k, _| -PI * k * (k + 1.0) / n);
+            let squared = crest_of(&h, p, |k, _| -PI * k * k / n);
+            let by_harmonic = crest_of(&h, p, |_, hk| -PI * hk * (hk + 1.0) / top);
+            assert!(
+                schroeder < 1.95 && schroeder > 1.8,
+                "from {first}: {schroeder}"
+            );
+            assert!(
+                squared > schroeder - 0.02,
+                "from {first}: {squared} vs {schroeder}"
+            );
+            assert!(
+                by_harmonic > schroeder - 0.02,
+                "from {first}: {by_harmonic}"
+            );
+            if first == 50 {
+                assert!(by_harmonic > 3.0, "{by_harmonic}");
+            }
+        }
+        // From the first harmonic the same 20 lines are lower, still over 1.7.
+        let base: Vec<usize> = (1..=20).collect();
+        let c = crest_of(&base, p, |k, _| -PI * k * (k + 1.0) / n);
+        assert!((1.7..1.8).contains(&c), "{c}");
     }
 
     #[test]
