@@ -219,8 +219,12 @@ pub fn start(
     if busy(slot) {
         cancel(slot);
     }
-    let message = serde_wasm_bindgen::to_value(request)
+    // `{request: JSON text}`: an object, so a test hook can add its fields.
+    let text = request
+        .to_json()
         .map_err(|e| format!("the job could not be sent: {e}"))?;
+    let message: JsValue = js_sys::Object::new().into();
+    let _ = js_sys::Reflect::set(&message, &"request".into(), &text.into());
     if let Some((s, steps, silent)) = TRAP.with(Cell::get)
         && s == slot
     {
@@ -349,11 +353,17 @@ fn look(pool: &Rc<RefCell<Pool>>) {
     }
 }
 
-/// A message of the job worker as the event it is (an unreadable one as
-/// `Failed`); the sweep's workers' too (`ui::sweep_pool`).
+/// A message of the job worker (JSON text, `ui::worker`) as the event it
+/// is (an unreadable one as `Failed`); the sweep's workers' too
+/// (`ui::sweep_pool`).
 #[inline(never)]
 pub fn decode(data: JsValue) -> JobEvent {
-    serde_wasm_bindgen::from_value(data).unwrap_or_else(|e| JobEvent::Failed {
+    let Some(text) = data.as_string() else {
+        return JobEvent::Failed {
+            message: "unreadable message from the worker: not text".into(),
+        };
+    };
+    JobEvent::from_json(&text).unwrap_or_else(|e| JobEvent::Failed {
         message: format!("unreadable message from the worker: {e}"),
     })
 }

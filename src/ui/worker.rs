@@ -15,15 +15,17 @@ use web_sys::{DedicatedWorkerGlobalScope, MessageEvent};
 use crate::engine::jobs::{Job, JobEvent, JobRequest};
 use crate::engine::sweep::SweepTask;
 
-/// Posts `event` (or, should it not serialise, a `Failed` saying so).
+/// Posts `event` as JSON text (or, should it not serialise, a `Failed`
+/// saying so).
 fn post(scope: &DedicatedWorkerGlobalScope, event: &JobEvent) {
-    let value = serde_wasm_bindgen::to_value(event).or_else(|_| {
-        serde_wasm_bindgen::to_value(&JobEvent::Failed {
+    let text = event.to_json().or_else(|_| {
+        JobEvent::Failed {
             message: "the worker could not send its answer".into(),
-        })
+        }
+        .to_json()
     });
-    if let Ok(v) = value {
-        let _ = scope.post_message(&v);
+    if let Ok(t) = text {
+        let _ = scope.post_message(&JsValue::from_str(&t));
     }
 }
 
@@ -56,7 +58,12 @@ pub fn start() {
             .ok()
             .and_then(|v| v.as_bool())
             .unwrap_or(false);
-        let request: JobRequest = match serde_wasm_bindgen::from_value(ev.data()) {
+        // The request is JSON text (`ui::jobs::start`).
+        let text = js_sys::Reflect::get(&ev.data(), &"request".into())
+            .ok()
+            .and_then(|v| v.as_string())
+            .unwrap_or_default();
+        let request = match JobRequest::from_json(&text) {
             Ok(r) => r,
             Err(e) => {
                 post(

@@ -8,6 +8,14 @@
 //! worker's other answers are events too: a sweep value it could not
 //! measure is `Failed`.
 //!
+//! Requests and events cross to and from the worker as JSON text
+//! ([`JobRequest::to_json`], [`JobEvent::from_json`]): the page reads and
+//! writes JSON already (model and session files), so the messages reuse
+//! those parsers instead of a second serde backend (docs/performance.md,
+//! "Room for issues 26-28"). JSON has no infinity: an SSE that
+//! is not finite (the trainers report it as +inf) is written `null` and
+//! read back as +inf.
+//!
 //! - this file: the request ([`JobKind`], [`JobRequest`]), the events
 //!   ([`JobEvent`], with the MLP's typed [`Stage`]) and [`JobError`]
 //! - [`runner`]: [`Job`], one epoch or generation per step, and the model
@@ -15,7 +23,7 @@
 
 use std::fmt;
 
-use serde::{Deserialize, Serialize};
+use serde::{Deserialize, Deserializer, Serialize};
 
 use crate::engine::ga::ArxGaConfig;
 use crate::engine::ident::{
@@ -84,6 +92,18 @@ pub struct JobRequest {
     pub meta: ModelMeta,
 }
 
+impl JobRequest {
+    /// The request as the page posts it to the worker.
+    pub fn to_json(&self) -> Result<String, serde_json::Error> {
+        serde_json::to_string(self)
+    }
+
+    /// A request the page posted.
+    pub fn from_json(text: &str) -> Result<JobRequest, serde_json::Error> {
+        serde_json::from_str(text)
+    }
+}
+
 /// Which start and phase of an MLP fit an epoch trained.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub struct Stage {
@@ -124,7 +144,13 @@ pub enum JobEvent {
     Progress {
         done: usize,
         total: usize,
+        #[serde(deserialize_with = "sse")]
         best: f64,
+        #[serde(
+            default,
+            skip_serializing_if = "Option::is_none",
+            deserialize_with = "optional_sse"
+        )]
         mean: Option<f64>,
         /// MLP: which start and phase the epoch trained.
         #[serde(default)]
@@ -140,13 +166,51 @@ pub enum JobEvent {
     /// the same lags on the estimation part (the bar a GA should reach).
     Finished {
         model_json: String,
+        #[serde(deserialize_with = "sse_history")]
         history: Vec<f64>,
+        #[serde(
+            default,
+            skip_serializing_if = "Option::is_none",
+            deserialize_with = "optional_sse"
+        )]
         ls_sse: Option<f64>,
         note: String,
     },
     Failed {
         message: String,
     },
+}
+
+impl JobEvent {
+    /// The event as the worker posts it to the page.
+    pub fn to_json(&self) -> Result<String, serde_json::Error> {
+        serde_json::to_string(self)
+    }
+
+    /// An event the worker posted.
+    pub fn from_json(text: &str) -> Result<JobEvent, serde_json::Error> {
+        serde_json::from_str(text)
+    }
+}
+
+/// An SSE, `null` (JSON's writing of a non-finite number) read as +inf.
+fn sse<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+    Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::INFINITY))
+}
+
+/// An optional SSE: absent is `None` (`None` is not written), `null` +inf
+/// (the SSE was not finite).
+fn optional_sse<'de, D: Deserializer<'de>>(d: D) -> Result<Option<f64>, D::Error> {
+    sse(d).map(Some)
+}
+
+/// SSEs per epoch or generation, each `null` read as +inf.
+fn sse_history<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<f64>, D::Error> {
+    let history = Vec::<Option<f64>>::deserialize(d)?;
+    Ok(history
+        .into_iter()
+        .map(|s| s.unwrap_or(f64::INFINITY))
+        .collect())
 }
 
 /// Why a job could not start or go on.

@@ -1,5 +1,6 @@
 //! The job runner's tests: the order scan, the LS yardstick, the MLP's
-//! winner and stages, the RBF that keeps least squares.
+//! winner and stages, the RBF that keeps least squares; the messages'
+//! JSON round trip.
 
 use super::runner::{lags_ls, osa_sse};
 use super::*;
@@ -332,5 +333,80 @@ fn ga_progress_carries_the_best_model_when_it_improves() {
     for (g, b) in bests.iter().enumerate() {
         let last = sent.iter().rev().find(|s| s.0 <= g + 1).expect("one sent");
         assert_eq!(last.1, *b, "generation {}", g + 1);
+    }
+}
+
+/// Floats JSON text must carry exactly: shortest-repr edge cases, the
+/// smallest subnormal, a negative zero.
+const AWKWARD: [f64; 6] = [
+    0.1 + 0.2,
+    1e-300,
+    -0.0,
+    f64::MIN_POSITIVE,
+    5e-324,
+    -123456.789e10,
+];
+
+#[test]
+fn a_request_crosses_as_json_bit_for_bit() {
+    let request = JobRequest {
+        kind: JobKind::Mlp(MlpConfig::default()),
+        u: AWKWARD.to_vec(),
+        y: AWKWARD.iter().rev().copied().collect(),
+        estimation: (1, 5),
+        meta: ModelMeta::default(),
+    };
+    let back = JobRequest::from_json(&request.to_json().unwrap()).unwrap();
+    let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+    assert_eq!(bits(&back.u), bits(&request.u));
+    assert_eq!(bits(&back.y), bits(&request.y));
+    assert_eq!(format!("{back:?}"), format!("{request:?}"));
+}
+
+#[test]
+fn events_cross_as_json_with_infinite_sse_and_absent_options_kept_apart() {
+    let events = [
+        JobEvent::Ready,
+        JobEvent::Progress {
+            done: 1,
+            total: 9,
+            best: f64::INFINITY,
+            mean: Some(f64::INFINITY),
+            stage: None,
+            best_model: None,
+        },
+        JobEvent::Progress {
+            done: 2,
+            total: 9,
+            best: 0.1 + 0.2,
+            mean: None,
+            stage: Some(Stage {
+                start: 1,
+                starts: 3,
+                phase: Training::FreeRun,
+            }),
+            best_model: Some("{\"format\": \"x\"}".into()),
+        },
+        JobEvent::Finished {
+            model_json: "{}".into(),
+            history: [f64::INFINITY].iter().chain(&AWKWARD).copied().collect(),
+            ls_sse: None,
+            note: "n".into(),
+        },
+        JobEvent::Finished {
+            model_json: String::new(),
+            history: Vec::new(),
+            ls_sse: Some(f64::INFINITY),
+            note: String::new(),
+        },
+        JobEvent::Failed {
+            message: "why".into(),
+        },
+    ];
+    for event in events {
+        let text = event.to_json().unwrap();
+        let back = JobEvent::from_json(&text).unwrap();
+        // Debug prints the shortest text that reads back to the same bits.
+        assert_eq!(format!("{back:?}"), format!("{event:?}"), "through {text}");
     }
 }
