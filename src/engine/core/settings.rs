@@ -163,7 +163,7 @@ impl std::error::Error for OutOfRange {}
 impl Setting {
     /// "length (m)" or "segments": the lowercase name with its unit.
     pub fn name(&self) -> String {
-        let label = self.label.to_lowercase();
+        let label = self.label.to_ascii_lowercase();
         if self.unit.is_empty() {
             label
         } else {

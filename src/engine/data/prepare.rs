@@ -250,7 +250,9 @@ impl Recipe {
             if i == MAX_STEPS {
                 return Err(whole(format!("more than {MAX_STEPS} steps")));
             }
-            let lower = part.to_lowercase();
+            // The recipe's words are ASCII; Unicode case mapping would ship
+            // its tables in the page's wasm for nothing.
+            let lower = part.to_ascii_lowercase();
             let words: Vec<&str> = lower.split_whitespace().collect();
             let step = step_of(&words).map_err(|reason| RecipeError {
                 step: i + 1,

@@ -188,7 +188,11 @@ impl Job {
                 let m = fit_frols(&req.u, &req.y, cfg, range.clone())?;
                 // The equation is long: the page shows it beside the terms table.
                 let note = match m.criterion {
-                    Some(c) => format!("{} terms by {}", m.terms.len(), c.key().to_uppercase()),
+                    Some(c) => format!(
+                        "{} terms by {}",
+                        m.terms.len(),
+                        c.key().to_ascii_uppercase()
+                    ),
                     None => format!("{} terms as given", m.terms.len()),
                 };
                 let model = AnyModel::Poly(m);

@@ -209,7 +209,7 @@ impl SweepPlan {
                     key,
                     message: format!(
                         "at {} = {v} {} (value {} of {k}): {}",
-                        spec.label.to_lowercase(),
+                        spec.label.to_ascii_lowercase(),
                         spec.unit,
                         i + 1,
                         e[0].message

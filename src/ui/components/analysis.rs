@@ -61,7 +61,7 @@ pub fn analysis_plots(
         .enumerate()
         .map(|(i, f)| (*f, format!(" mode {}", i + 1)))
         .collect();
-    let what = signal_label(output).to_lowercase();
+    let what = signal_label(output).to_ascii_lowercase();
     let against = if input == "torque" {
         "torque".to_string()
     } else {

@@ -160,7 +160,7 @@ pub fn spectrum_plot(
         LinePlot {
             title: format!(
                 "Power spectral density of {} (Welch, Hann)",
-                signal_label(name).to_lowercase()
+                signal_label(name).to_ascii_lowercase()
             ),
             x_label: "Frequency (Hz)".into(),
             y_label,

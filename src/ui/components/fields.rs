@@ -366,7 +366,10 @@ pub fn SettingField(
 ) -> impl IntoView {
     let (lo, hi) = span.unwrap_or((setting.min, setting.max));
     let id = if id.is_empty() {
-        format!("setting-{}", setting.label.to_lowercase().replace(' ', "-"))
+        format!(
+            "setting-{}",
+            setting.label.to_ascii_lowercase().replace(' ', "-")
+        )
     } else {
         id.to_string()
     };

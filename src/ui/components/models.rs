@@ -174,7 +174,7 @@ pub fn start_job(state: AppState, slot: Slot, kind: JobKind, problem: Problem) {
                 "The background worker stopped after {} of {}: {reason}. Your settings and models are kept; Retry runs the same {} in a new worker.",
                 p.done,
                 p.total,
-                slot.job_name().to_lowercase()
+                slot.job_name().to_ascii_lowercase()
             );
         });
     };
@@ -446,7 +446,7 @@ pub fn JobView(which: Slot, label: &'static str, curve_label: &'static str) -> i
                 <button on:click=move |_| retry_job(state, which)>"Retry"</button>
             </div>
         </Show>
-        <Chart label=curve_label plot=curve file=curve_label.to_lowercase().replace(' ', "-") height=260/>
+        <Chart label=curve_label plot=curve file=curve_label.to_ascii_lowercase().replace(' ', "-") height=260/>
     }
 }
 

@@ -39,9 +39,9 @@ fn curve(m: &PolyModel) -> Option<LinePlot> {
     Some(LinePlot {
         title: format!("{} per number of terms", criterion.label()),
         x_label: "Number of terms".into(),
-        y_label: criterion.key().to_uppercase(),
+        y_label: criterion.key().to_ascii_uppercase(),
         lines: vec![Line::new(
-            criterion.key().to_uppercase(),
+            criterion.key().to_ascii_uppercase(),
             points.clone(),
             PALETTE[0],
         )],

@@ -74,7 +74,7 @@ fn start_sweep(state: AppState, plan: SweepPlan, workers: usize) {
                 job.message = format!(
                     "Swept {} {} values (n = {}, {} s each) in {ms:.0} ms on {} worker{}",
                     job.total,
-                    plan.param.spec().label.to_lowercase(),
+                    plan.param.spec().label.to_ascii_lowercase(),
                     s.segments,
                     s.duration,
                     job.workers,
@@ -131,7 +131,10 @@ fn modes_plot(param: SweepParam, rows: &[(f64, &SweepPoint)]) -> LinePlot {
         .unwrap_or(0);
     let spec = param.spec();
     let mut plot = LinePlot {
-        title: format!("Natural frequencies against {}", spec.label.to_lowercase()),
+        title: format!(
+            "Natural frequencies against {}",
+            spec.label.to_ascii_lowercase()
+        ),
         x_label: format!("{} ({})", spec.label, spec.unit),
         y_label: "Frequency (Hz)".into(),
         ..Default::default()
