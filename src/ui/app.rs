@@ -55,10 +55,13 @@ pub fn App() -> impl IntoView {
     // visit"), so the less the first mount calls, the sooner the result.
     let rest = RwSignal::new(false);
     let mount_rest = move || {
+        super::scheduler::booting(false);
         let key = super::scheduler::key();
         super::scheduler::push_last(key, "the session tools", move || rest.set(true));
     };
     if !restored && state.setup.get_untracked().is_ok() {
+        // Until the result is drawn, what the mount queues waits behind it.
+        super::scheduler::booting(true);
         // First visit: the preset (or the link's settings) is simulated at
         // once, a task after mounting so the page paints first.
         wasm_bindgen_futures::spawn_local(async move {
@@ -103,6 +106,25 @@ pub fn App() -> impl IntoView {
             }
         })
     };
+    // Once settled, the write waits behind the page's queued work (the
+    // draws a change queued) and goes in two pieces of it: the data set
+    // (serialised on its own key, the larger part), then the session.
+    let settled = {
+        let dirty = dirty.clone();
+        let (data_key, session_key) = (super::scheduler::key(), super::scheduler::key());
+        Closure::<dyn FnMut()>::new(move || {
+            super::scheduler::push_last(data_key, "saving the data set", move || {
+                // A refusal is reported by the write that follows.
+                let _ = state.persist_data();
+            });
+            let dirty = dirty.clone();
+            super::scheduler::push_last(session_key, "saving the session", move || {
+                if dirty.replace(false) {
+                    super::store::write(state);
+                }
+            });
+        })
+    };
     let timer = Cell::new(None::<i32>);
     let window = web_sys::window();
     if let Some(w) = &window {
@@ -114,6 +136,8 @@ pub fn App() -> impl IntoView {
             listen(&d, "visibilitychange");
         }
     }
+    // The listeners live as long as the page (the app is never unmounted).
+    write.forget();
     super::store::listen(state);
     Effect::new(move |first: Option<()>| {
         state.texts.track();
@@ -134,7 +158,7 @@ pub fn App() -> impl IntoView {
             }
             timer.set(
                 w.set_timeout_with_callback_and_timeout_and_arguments_0(
-                    write.as_ref().unchecked_ref(),
+                    settled.as_ref().unchecked_ref(),
                     PERSIST_SETTLE_MS,
                 )
                 .ok(),
@@ -192,8 +216,8 @@ pub fn App() -> impl IntoView {
                 Tab::Sweep => view! { <panels::sweep::SweepPanel/> }.into_any(),
             }}
         </main>
-        <super::help::KeyboardHelp/>
         <Show when=move || rest.get()>
+            <super::help::KeyboardHelp/>
             <footer>"FlexArm Lab runs entirely in your browser; nothing is sent anywhere. Rebuilt from SCEFMAS (University of Sheffield)."</footer>
         </Show>
     }

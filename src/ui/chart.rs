@@ -65,9 +65,11 @@ pub fn Chart(
     let figures_id = description_id();
     scheduler::deferred(label, move || {
         let Some(el) = canvas.get() else { return };
-        resized.track();
+        let Some(css_width) = resized.track() else {
+            return;
+        };
         let started = browser::now_ms();
-        let t = plot::fit(&el, width, height);
+        let t = plot::fit(&el, css_width, width, height);
         if text.get_untracked() != t {
             text.set(t);
         }
@@ -206,26 +208,57 @@ fn data_extent(p: &LinePlot) -> Option<(f64, f64)> {
     (lo < hi).then_some((lo, hi))
 }
 
-/// A trigger notified when `canvas`'s CSS width changes (a window resized,
-/// a phone turned; not its height, which the draw sets), for a draw to
-/// track. The observer is disconnected when the owner is cleaned up.
-pub fn width_changes(canvas: NodeRef<leptos::html::Canvas>) -> Trigger {
+/// The CSS width of a canvas as its `ResizeObserver` last reported it, and
+/// a trigger notified when it changes (a window resized, a phone turned;
+/// not its height, which the draw sets), for a draw to track. A draw reads
+/// the width from here, never from the element: reading `clientWidth`
+/// after the page changed forces the browser to lay the whole page out
+/// there and then, and on a first visit each chart's draw did (a quarter
+/// of the cold visit's main thread at 4x CPU slowdown, docs/performance.md).
+/// The observer reports after the browser's own layout, so a chart's first
+/// draw waits for it (the next frame). The observer is disconnected when
+/// the owner is cleaned up.
+#[derive(Clone, Copy)]
+pub struct CssWidth {
+    changed: Trigger,
+    width: StoredValue<Option<i32>>,
+}
+
+impl CssWidth {
+    /// The width, tracked (a draw reading it runs again when it changes);
+    /// `None` until the canvas has been laid out once.
+    pub fn track(&self) -> Option<f64> {
+        self.changed.track();
+        self.width.get_value().map(f64::from)
+    }
+}
+
+pub fn width_changes(canvas: NodeRef<leptos::html::Canvas>) -> CssWidth {
     use wasm_bindgen::JsCast;
     use wasm_bindgen::closure::Closure;
     let changed = Trigger::new();
+    let width = StoredValue::new(None::<i32>);
     let watch = StoredValue::new_local(None::<(web_sys::ResizeObserver, Closure<dyn FnMut()>)>);
     canvas.on_load(move |el| {
-        let last = std::cell::Cell::new(el.client_width());
         let seen = el.clone();
+        // Called after a layout: reading the width here costs nothing.
         let callback = Closure::<dyn FnMut()>::new(move || {
-            let w = seen.client_width();
-            if w != last.replace(w) {
+            let w = Some(seen.client_width());
+            if width.try_get_value() != Some(w) {
+                width.set_value(w);
                 changed.notify();
             }
         });
-        if let Ok(observer) = web_sys::ResizeObserver::new(callback.as_ref().unchecked_ref()) {
-            observer.observe(&el);
-            watch.set_value(Some((observer, callback)));
+        match web_sys::ResizeObserver::new(callback.as_ref().unchecked_ref()) {
+            Ok(observer) => {
+                observer.observe(&el);
+                watch.set_value(Some((observer, callback)));
+            }
+            // No observer (a very old browser): the width as it is now.
+            Err(_) => {
+                width.set_value(Some(el.client_width()));
+                changed.notify();
+            }
         }
     });
     on_cleanup(move || {
@@ -235,5 +268,5 @@ pub fn width_changes(canvas: NodeRef<leptos::html::Canvas>) -> Trigger {
             }
         });
     });
-    changed
+    CssWidth { changed, width }
 }

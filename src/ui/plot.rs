@@ -90,12 +90,12 @@ pub struct LinePlot {
 
 pub(super) type Area = DrawingArea<PageCanvas, Shift>;
 
-/// The sizes to draw `canvas` with at its CSS width and the screen's pixel
-/// ratio, its nominal canvas being `width` × `height`; the canvas is
-/// resized to them (which clears it: a draw follows). A canvas not laid out
-/// (no width yet) keeps its nominal size.
-pub fn fit(canvas: &HtmlCanvasElement, width: u32, height: u32) -> ChartSize {
-    let css_width = canvas.client_width() as f64;
+/// The sizes to draw `canvas` with at its CSS width (`css_width`, from
+/// `chart::CssWidth`: never read from the element, which would force a
+/// layout) and the screen's pixel ratio, its nominal canvas being `width` ×
+/// `height`; the canvas is resized to them (which clears it: a draw
+/// follows). A canvas not laid out (width 0) keeps its nominal size.
+pub fn fit(canvas: &HtmlCanvasElement, css_width: f64, width: u32, height: u32) -> ChartSize {
     let dpr = web_sys::window().map_or(1.0, |w| w.device_pixel_ratio());
     let t = ChartSize::at(width, height, css_width, dpr);
     if canvas.width() != t.width {
@@ -121,6 +121,76 @@ pub(super) fn area(canvas: &HtmlCanvasElement) -> Result<Area, String> {
     let backend =
         PageCanvas::new(canvas).ok_or_else(|| "the canvas has no 2D context".to_string())?;
     Ok(backend.into_drawing_area())
+}
+
+/// Where a legend stands in its plot area.
+#[derive(Clone, Copy)]
+pub(super) enum Corner {
+    UpperRight,
+    LowerLeft,
+    LowerRight,
+}
+
+/// The legend box of a plot area: each entry's mark (a stroke from `from`
+/// to `to` px right of the entry's left edge) and label, in `corner`, laid
+/// out as plotters' series labels are (a 30 px mark column, 10 px margins,
+/// lines 1.25 font sizes apart), on white, with a grey border if `border`.
+/// Drawn here because plotters measures each series label with a `<span>`
+/// added to the page and read back (`FontDesc::box_size`), three times a
+/// label: a forced layout of the whole page each time, most of a chart's
+/// draw when the page has just changed (docs/performance.md). The canvas
+/// measures the text instead (`PageCanvas::estimate_text_size`).
+pub(super) fn draw_legend(
+    area: &Area,
+    entries: &[(&str, ShapeStyle, i32, i32)],
+    corner: Corner,
+    border: bool,
+    t: &ChartSize,
+) -> Result<(), String> {
+    const MARK: i32 = 30;
+    const MARGIN: i32 = 10;
+    if entries.is_empty() {
+        return Ok(());
+    }
+    let err = |e: DrawingAreaErrorKind<_>| e.to_string();
+    let (family, size) = font(t, 12.0);
+    let style: TextStyle = (family, size).into_font().into();
+    let step = size * 1.25;
+    let mut boxes = Vec::with_capacity(entries.len());
+    let (mut w, mut h) = (0, 0);
+    for (i, (label, ..)) in entries.iter().enumerate() {
+        let (dx, dy) = area.estimate_text_size(label, &style).map_err(err)?;
+        let y = (i as f64 * step).round() as i32;
+        w = w.max(dx as i32);
+        h = h.max(y + dy as i32);
+        boxes.push((y, dy as i32));
+    }
+    let (w, h) = (w + MARK + 2 * MARGIN, h + 2 * MARGIN);
+    let (area_w, area_h) = area.dim_in_pixel();
+    let (x, y) = match corner {
+        Corner::UpperRight => (area_w as i32 - w - 5, 5),
+        Corner::LowerLeft => (5, area_h as i32 - h - 5),
+        Corner::LowerRight => (area_w as i32 - w - 5, area_h as i32 - h - 5),
+    };
+    let frame = [(x, y), (x + w, y + h)];
+    area.draw(&Rectangle::new(frame, WHITE.mix(0.85).filled()))
+        .map_err(err)?;
+    if border {
+        area.draw(&Rectangle::new(frame, RGBColor(200, 200, 200)))
+            .map_err(err)?;
+    }
+    for ((label, mark, from, to), (dy, text_h)) in entries.iter().zip(boxes) {
+        let top = y + MARGIN + dy;
+        area.draw(&Text::new(*label, (x + MARGIN + MARK, top), style.clone()))
+            .map_err(err)?;
+        let mid = top + text_h / 2;
+        area.draw(&PathElement::new(
+            vec![(x + MARGIN + from, mid), (x + MARGIN + to, mid)],
+            *mark,
+        ))
+        .map_err(err)?;
+    }
+    Ok(())
 }
 
 /// Design size of a chart's title, px.
@@ -356,7 +426,9 @@ impl LinePlot {
                 .draw_series(std::iter::once(Text::new(label.clone(), (*x, y1), style)))
                 .map_err(err)?;
         }
-        let mut labelled = false;
+        // The legend's entries: label, colour, and where its mark runs
+        // (from, to: px right of the entry's left edge).
+        let mut legend: Vec<(&str, ShapeStyle, i32, i32)> = Vec::new();
         // A joined line is drawn decimated to the plot's pixel columns (at
         // most four points per column: first, min, max, last), so a long
         // record costs what a short one does and looks the same.
@@ -375,22 +447,19 @@ impl LinePlot {
                 decimate_polyline(&pts, (x0, x1), columns, &mut decimated);
                 std::mem::swap(&mut pts, &mut decimated);
             }
-            let anno = if line.stems {
+            if line.stems {
                 chart
                     .draw_series(pts.iter().map(|&(x, y)| {
                         PathElement::new(vec![(x, 0.0), (x, y)], color.stroke_width(2))
                     }))
-                    .map_err(err)?
+                    .map_err(err)?;
             } else {
                 chart
                     .draw_series(LineSeries::new(pts, color.stroke_width(1)))
-                    .map_err(err)?
-            };
+                    .map_err(err)?;
+            }
             if !line.label.is_empty() {
-                labelled = true;
-                anno.label(line.label.clone()).legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 18, y)], color.stroke_width(2))
-                });
+                legend.push((&line.label, color.stroke_width(2), 0, 18));
             }
         }
         for dots in &self.dots {
@@ -411,30 +480,25 @@ impl LinePlot {
                     vec![(x, y - py), (x, y + py)],
                 ]
             });
-            let anno = chart
+            chart
                 .draw_series(strokes.map(|s| PathElement::new(s, color.stroke_width(2))))
                 .map_err(err)?;
             if !dots.label.is_empty() {
-                labelled = true;
-                anno.label(dots.label.clone()).legend(move |(x, y)| {
-                    PathElement::new(vec![(x + 4, y), (x + 14, y)], color.stroke_width(2))
-                });
+                legend.push((&dots.label, color.stroke_width(2), 4, 14));
             }
         }
-        if labelled {
-            chart
-                .configure_series_labels()
-                .position(if self.legend_lower_left {
-                    SeriesLabelPosition::LowerLeft
-                } else {
-                    SeriesLabelPosition::UpperRight
-                })
-                .background_style(WHITE.mix(0.85))
-                .border_style(RGBColor(200, 200, 200))
-                .label_font(font(t, 12.0))
-                .draw()
-                .map_err(err)?;
-        }
+        let corner = if self.legend_lower_left {
+            Corner::LowerLeft
+        } else {
+            Corner::UpperRight
+        };
+        draw_legend(
+            &chart.plotting_area().strip_coord_spec(),
+            &legend,
+            corner,
+            true,
+            t,
+        )?;
         root.present().map_err(err)?;
         Ok(())
     }

@@ -311,13 +311,34 @@ struct Deferred {
 
 thread_local! {
     static DEFERRED: RefCell<HashMap<u64, Rc<Deferred>>> = RefCell::default();
+    /// The first visit's result is not drawn yet ([`booting`]).
+    static BOOTING: Cell<bool> = const { Cell::new(false) };
+}
+
+/// While `on` (a first visit, until its simulated result is drawn), a
+/// deferred effect's first run waits behind what is queued, as
+/// [`push_last`]: the empty frames and previews the first mount queues are
+/// drawn after the result's charts, which the result's arrival queues
+/// ahead of them (a change of what a deferred read is queued as usual).
+pub fn booting(on: bool) {
+    BOOTING.with(|b| b.set(on));
 }
 
 fn wake(key: u64) {
+    wake_as(key, false);
+}
+
+fn wake_as(key: u64, last: bool) {
     let Some(d) = DEFERRED.with(|m| m.borrow().get(&key).cloned()) else {
         return;
     };
-    push(key, d.what, move || run_deferred(&d));
+    let what = d.what;
+    let run = move || run_deferred(&d);
+    if last {
+        push_last(key, what, run);
+    } else {
+        push(key, what, run);
+    }
 }
 
 fn run_deferred(d: &Deferred) {
@@ -347,7 +368,7 @@ pub fn deferred(what: &'static str, run: impl FnMut() + 'static) {
         first: Cell::new(true),
     });
     DEFERRED.with(|m| m.borrow_mut().insert(key, d));
-    wake(key);
+    wake_as(key, BOOTING.with(Cell::get));
     on_cleanup(move || {
         cancel(key);
         if let Some(d) = DEFERRED.with(|m| m.borrow_mut().remove(&key)) {

@@ -7,7 +7,8 @@
 use plotters::prelude::*;
 
 use super::plot::{
-    FONT, NARROW_CSS, PALETTE, TITLE, area, err, extent, font, padded, tick, title_lines,
+    Corner, FONT, NARROW_CSS, PALETTE, TITLE, area, draw_legend, err, extent, font, padded, tick,
+    title_lines,
 };
 use crate::page::chart_figures::number;
 use crate::page::chart_size::ChartSize;
@@ -241,31 +242,32 @@ pub fn draw_arm(
             4,
             RGBColor(120, 130, 140).stroke_width(2),
         ))
-        .map_err(err)?
-        .label("rigid line at θ")
-        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], RGBColor(120, 130, 140)));
+        .map_err(err)?;
     let tip = *bent.last().unwrap_or(&(0.0, 0.0));
     chart
         .draw_series(LineSeries::new(bent, PALETTE[0].stroke_width(4)))
-        .map_err(err)?
-        .label(if deflection_scale == 1.0 {
-            "arm".to_string()
-        } else {
-            format!("arm (deflection ×{deflection_scale:.0})")
-        })
-        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], PALETTE[0].stroke_width(3)));
+        .map_err(err)?;
     chart
         .draw_series([
             Circle::new((0.0, 0.0), 8, PALETTE[4].filled()),
             Circle::new(tip, 6, PALETTE[1].filled()),
         ])
         .map_err(err)?;
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::LowerRight)
-        .background_style(WHITE.mix(0.85))
-        .label_font(font(t, 12.0))
-        .draw()
-        .map_err(err)?;
+    let arm = if deflection_scale == 1.0 {
+        "arm".to_string()
+    } else {
+        format!("arm (deflection ×{deflection_scale:.0})")
+    };
+    let legend = [
+        (
+            "rigid line at θ",
+            RGBColor(120, 130, 140).stroke_width(1),
+            0,
+            18,
+        ),
+        (arm.as_str(), PALETTE[0].stroke_width(3), 0, 18),
+    ];
+    let area = chart.plotting_area().strip_coord_spec();
+    draw_legend(&area, &legend, Corner::LowerRight, false, t)?;
     root.present().map_err(err)
 }

@@ -15,13 +15,18 @@
 // after.
 //
 //     node tests/bench/page.mjs http://127.0.0.1:8080/ [--rates 1,4] [--profile] [--trace] [--first]
+//         [--trace-out FILE] [--profile-out FILE] [--trace-step TEXT] [--profile-step TEXT]
 //
 // `--profile` also takes a CPU profile (CDP Profiler) of the cold first
 // visit at each rate and prints where its time goes, by function;
 // `--trace` a DevTools trace of it, summed over the page's main thread
 // (the lazy compilation of wasm functions on their first call, script,
 // style and layout, paint), wall and thread time; `--first` stops after
-// the cold first visit. The cold visit lets the service worker register
+// the cold first visit. `--trace-out` and `--profile-out` keep the trace
+// and the profile (FILE.<rate>x.json, FILE.<rate>x.cpuprofile: DevTools'
+// Performance panel loads both); `--trace-step` and `--profile-step` take
+// them of the step whose name holds TEXT as well (FILE.step.json,
+// FILE.step.cpuprofile). The cold visit lets the service worker register
 // (a fresh context: its cache is empty), as a student's first visit does.
 import os from "node:os";
 // playwright-core through the link scripts/test makes (tests/e2e/node_modules).
@@ -88,12 +93,43 @@ async function settled(page, timeout = 180000) {
 
 const now = (page) => page.evaluate(() => performance.now());
 
-/** Runs `body` as a step: its time, longest long task and frame gap. */
+/** Runs `body` as a step: its time, longest long task and frame gap.
+ * With `--trace-step TEXT`, a step whose name holds TEXT is traced (the
+ * main thread and the JavaScript and wasm sampled every 0.1 ms) into
+ * `--trace-out`'s file, for DevTools' Performance panel or a script;
+ * with `--profile-step TEXT`, CPU-profiled into `--profile-out`'s. */
 async function step(page, name, body, rows) {
+  const cdp = opt("--trace-step") && name.includes(opt("--trace-step")) ? await page.context().newCDPSession(page) : null;
+  const trace = [];
+  if (cdp) {
+    cdp.on("Tracing.dataCollected", (d) => trace.push(...d.value));
+    await cdp.send("Tracing.start", {
+      traceConfig: { includedCategories: ["devtools.timeline", "v8", "v8.wasm", "v8.execute", "toplevel", "disabled-by-default-v8.cpu_profiler", "disabled-by-default-devtools.timeline"] },
+      transferMode: "ReportEvents",
+    });
+  }
+  const profiled = opt("--profile-step") && name.includes(opt("--profile-step")) ? await page.context().newCDPSession(page) : null;
+  if (profiled) {
+    await profiled.send("Profiler.enable");
+    await profiled.send("Profiler.setSamplingInterval", { interval: 200 });
+    await profiled.send("Profiler.start");
+  }
   const t0 = await now(page);
   await body();
   await settled(page);
   const t1 = await now(page);
+  if (profiled) {
+    const { profile } = await profiled.send("Profiler.stop");
+    (await import("node:fs")).writeFileSync(`${opt("--profile-out", "/tmp/page-step")}.step.cpuprofile`, JSON.stringify(profile));
+    await profiled.detach();
+  }
+  if (cdp) {
+    const done = new Promise((r) => cdp.once("Tracing.tracingComplete", r));
+    await cdp.send("Tracing.end");
+    await done;
+    (await import("node:fs")).writeFileSync(`${opt("--trace-out", "/tmp/page-step")}.step.json`, JSON.stringify({ traceEvents: trace }));
+    await cdp.detach();
+  }
   const { task, gap } = await page.evaluate(([t0, t1]) => {
     const b = window.__bench;
     const task = Math.max(0, ...b.tasks.filter(([s, d]) => s + d >= t0 && s <= t1).map(([, d]) => d));
@@ -157,7 +193,7 @@ async function run(browser, rate) {
     cdp.on("Tracing.dataCollected", (d) => trace.push(...d.value));
     traced = new Promise((r) => cdp.once("Tracing.tracingComplete", r));
     await cdp.send("Tracing.start", {
-      traceConfig: { includedCategories: ["devtools.timeline", "v8", "v8.wasm", "v8.execute", "loading", "toplevel", "blink.user_timing"] },
+      traceConfig: { includedCategories: ["devtools.timeline", "v8", "v8.wasm", "v8.execute", "loading", "toplevel", "blink.user_timing", "disabled-by-default-v8.cpu_profiler"] },
       transferMode: "ReportEvents",
     });
   }
@@ -166,7 +202,11 @@ async function run(browser, rate) {
   await page.goto(URL_);
   await waitStatus(page, /^Simulated 5 s/);
   await settled(page);
-  if (profile === undefined && flag("--profile")) profile = (await cdp.send("Profiler.stop")).profile;
+  if (profile === undefined && flag("--profile")) {
+    profile = (await cdp.send("Profiler.stop")).profile;
+    // For DevTools (Performance panel: load profile) or a script.
+    if (opt("--profile-out")) (await import("node:fs")).writeFileSync(`${opt("--profile-out")}.${rate}x.cpuprofile`, JSON.stringify(profile));
+  }
   const first = await page.evaluate(() => {
     const b = window.__bench;
     const wasm = performance.getEntriesByType("resource").find((e) => e.name.endsWith(".wasm"));
@@ -186,6 +226,9 @@ async function run(browser, rate) {
     await cdp.send("Tracing.end");
     await traced;
     notes.first_visit_main_thread = mainThread(trace, new globalThis.URL(URL_).host, first.result_drawn_ms);
+    if (opt("--trace-out")) {
+      (await import("node:fs")).writeFileSync(`${opt("--trace-out")}.${rate}x.json`, JSON.stringify({ traceEvents: trace }));
+    }
   }
   if (flag("--first")) {
     await context.close();
@@ -282,6 +325,8 @@ async function run(browser, rate) {
 
   await page.getByRole("tab", { name: "Simulation" }).click();
   await settled(page);
+  const payload = page.locator("#field-payload");
+  const p0 = await payload.inputValue();
   await step(page, "live mode: switch on, drag the payload slider (60 moves)", async () => {
     await page.getByRole("switch", { name: "Live" }).check();
     const box = await page.locator("#slider-payload").boundingBox();
@@ -296,6 +341,9 @@ async function run(browser, rate) {
     await page.waitForTimeout(300);
   }, rows);
   await page.getByRole("switch", { name: "Live" }).uncheck();
+  await settled(page);
+  // The arm of the NN and GA steps again, for the pair below.
+  await payload.fill(p0);
   await settled(page);
 
   const v0 = await slices(page);
@@ -312,17 +360,42 @@ async function run(browser, rate) {
 
   // Issue 25: the default NN training and GA run started together, each in
   // a worker of its own, against each alone (the steps above): the pair's
-  // time over the longer one (the aim on 2 cores: under 1.6).
+  // time over the longer one (the aim on 2 cores: under 1.6). The data set
+  // is the page's one current data set, which the live mode replaced: each
+  // section generates its own again first (the arm restored above, so the
+  // same data as alone, and the same model: the statuses' SSE are printed
+  // to compare), the NN's before the pair's clock starts, the GA's while
+  // the network trains, as a student would (its time is printed apart).
+  // The step ends when both sections say "Trained" and both models are
+  // listed, not when one of them is done.
+  const modelRows = () => page.evaluate(() => document.querySelectorAll('[aria-label="Models"] tbody tr').length);
   await page.getByRole("tab", { name: "NN model" }).click();
+  await page.getByRole("button", { name: "Generate data set" }).click();
+  await waitStatus(page, /^Generated \d+ samples/);
   await settled(page);
+  const m0 = await modelRows();
+  const trained = (re) => page.evaluate((src) => [...document.querySelectorAll('[role="status"]')].map((e) => e.textContent).find((t) => new RegExp(src).test(t)) ?? null, re);
   await step(page, "default NN training and GA run together", async () => {
     await page.getByRole("button", { name: "Train network" }).click();
     await page.getByRole("tab", { name: "GA model" }).click();
+    const g0 = await now(page);
+    await page.getByRole("button", { name: "Generate data set" }).click();
+    await waitStatus(page, /^Generated \d+ samples/);
+    notes.pair_ga_data_ms = Math.round((await now(page)) - g0);
     await page.getByRole("button", { name: "Run GA" }).click();
     const running = page.getByRole("list", { name: "Running jobs" });
     await running.getByText("GA run").waitFor();
     await running.waitFor({ state: "detached", timeout: 300000 });
+    await page.waitForFunction((n) => document.querySelectorAll('[aria-label="Models"] tbody tr').length >= n, m0 + 2, { timeout: 60000 });
   }, rows);
+  notes.pair_models_added = (await modelRows()) - m0;
+  notes.pair_ga = await trained("^Trained GA");
+  await page.getByRole("tab", { name: "NN model" }).click();
+  await settled(page);
+  notes.pair_nn = await trained("^Trained MLP");
+  // The same data and seed as alone: the same model, so the same work.
+  const sse = (t) => t?.match(/validation free-run SSE ([\d.e+-]+)/)?.[1] ?? t?.match(/SSE ([\d.e+-]+)/)?.[1];
+  notes.pair_same_nn_model = sse(notes.pair_nn) !== undefined && sse(notes.pair_nn) === sse(notes.nn);
   const ms = (name) => rows.find((r) => r.step === name).ms;
   const [nn, ga, pair] = [ms("default NN training"), ms("default GA run"), ms("default NN training and GA run together")];
   notes.pair = { nn_alone_ms: Math.round(nn), ga_alone_ms: Math.round(ga), pair_ms: Math.round(pair), pair_over_longer: Number((pair / Math.max(nn, ga)).toFixed(2)) };

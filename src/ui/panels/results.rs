@@ -254,9 +254,11 @@ fn Motion3d() -> impl IntoView {
     // Drawn as a piece of the page's work queue, after the section paints.
     scheduler::deferred("3D motion", move || {
         let Some(el) = canvas.get() else { return };
-        resized.track();
+        let Some(css_width) = resized.track() else {
+            return;
+        };
         let started = browser::now_ms();
-        let sizes = plot::fit(&el, SURFACE_SIZE.0, SURFACE_SIZE.1);
+        let sizes = plot::fit(&el, css_width, SURFACE_SIZE.0, SURFACE_SIZE.1);
         if text.get_untracked() != sizes {
             text.set(sizes);
         }
@@ -273,7 +275,7 @@ fn Motion3d() -> impl IntoView {
                     s,
                     elastic.get(),
                     (&t_from.get(), &t_to.get()),
-                    el.client_width() as f64,
+                    css_width,
                     (title, z_label),
                 )
             })
@@ -416,8 +418,10 @@ fn ArmAnimation() -> impl IntoView {
     let figures_id = description_id();
     scheduler::deferred("Arm animation", move || {
         let Some(el) = canvas.get() else { return };
-        resized.track();
-        let t = plot::fit(&el, SURFACE_SIZE.0, SURFACE_SIZE.1);
+        let Some(css_width) = resized.track() else {
+            return;
+        };
+        let t = plot::fit(&el, css_width, SURFACE_SIZE.0, SURFACE_SIZE.1);
         if text.get_untracked() != t {
             text.set(t);
         }

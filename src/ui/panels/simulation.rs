@@ -21,6 +21,7 @@ use crate::ui::components::charts::{spectrum_plot, time_plot};
 use crate::ui::components::fields::{ParamField, kept_choice};
 use crate::ui::panels::live::LiveSwitch;
 use crate::ui::runs::{cancel_simulation, run_simulation};
+use crate::ui::scheduler::Later;
 use crate::ui::state::AppState;
 
 /// Times the bare FD step at n = 200 for the form's arm (the page's figure
@@ -155,40 +156,44 @@ pub fn SimulationPanel() -> impl IntoView {
         let k = output.get();
         Some(spectrum_plot(&sim.data, SIGNALS[k], None, Scale::Decibel, &sim.modes_hz).0)
     });
+    // The form's fieldsets and what stands below the charts mount in
+    // pieces of the page's queue (`Later`), a part a task, so the section's
+    // mount is no long task; on a first visit they mount while the preset
+    // is simulated, and the result's charts are drawn ahead of them.
     view! {
         <section class="panel" aria-label="Simulation">
             <div class="card">
                 <h2>"Flexible manipulator"</h2>
                 <form on:submit=move |ev| { ev.prevent_default(); run_simulation(state, true, true); }>
-                    <fieldset>
+                    <Later what="the arm fields"><fieldset>
                         <legend>"Manipulator"</legend>
                         <ParamField key="length" slider=(0.3, 2.0, 0.01)/>
                         <ParamField key="width"/>
                         <ParamField key="thickness"/>
                         <ParamField key="hub-inertia" slider=(0.0, 0.01, 1e-4)/>
                         <ParamField key="payload" slider=(0.0, 0.2, 0.002)/>
-                    </fieldset>
-                    <fieldset>
+                    </fieldset></Later>
+                    <Later what="the material fields"><fieldset>
                         <legend>"Material"</legend>
                         <ParamField key="damping" slider=(0.0, 0.05, 0.001)/>
                         <ParamField key="youngs-modulus"/>
                         <ParamField key="density"/>
-                    </fieldset>
-                    <fieldset>
+                    </fieldset></Later>
+                    <Later what="the drive fields"><fieldset>
                         <legend>"Hub and drive"</legend>
                         <ParamField key="coulomb-friction"/>
                         <ParamField key="viscous-friction"/>
                         <ParamField key="motor-torque-limit"/>
                         <ParamField key="dead-zone"/>
-                    </fieldset>
-                    <fieldset>
+                    </fieldset></Later>
+                    <Later what="the simulation fields"><fieldset>
                         <legend>"Simulation"</legend>
                         <ParamField key="duration"/>
                         <ParamField key="segments"/>
                         <ParamField key="stability"/>
                         <ParamField key="sample-period"/>
-                    </fieldset>
-                    <fieldset>
+                    </fieldset></Later>
+                    <Later what="the input fields"><fieldset>
                         <legend>"Input"</legend>
                         <div class="field">
                             <label for="excitation">"Excitation"</label>
@@ -215,7 +220,9 @@ pub fn SimulationPanel() -> impl IntoView {
                             <ParamField key="periods"/>
                         </Show>
                         <ParamField key="seed"/>
-                    </fieldset>
+                    </fieldset></Later>
+                    // Last of the form's pieces: once "Simulate" shows, every field does.
+                    <Later what="the form's buttons">
                     <div class="actions">
                         <button type="submit" class="primary" disabled=invalid>"Simulate"</button>
                         <button type="button" on:click=move |_| cancel_simulation(state)
@@ -225,6 +232,7 @@ pub fn SimulationPanel() -> impl IntoView {
                             on:click=move |_| state.load_preset(Preset::SheffieldFriction)>"Friction preset"</button>
                         <LiveSwitch/>
                     </div>
+                    </Later>
                     <Show when=move || state.sim_progress.with(|p| p.is_some())>
                         <div class="progress-row">
                             <div role="progressbar" aria-label="Simulation progress" aria-valuemin="0"
@@ -258,6 +266,9 @@ pub fn SimulationPanel() -> impl IntoView {
                 <Chart label="Time response" plot=plot file="time-response"/>
                 <Chart label="Spectrum" plot=spectrum file="spectrum" height=240/>
                 <p class="muted" aria-label="Trend check">{move || output_check.get()}</p>
+                // Below the fold, and not what a first visit waits for: a
+                // piece of its own, behind the result's charts.
+                <Later what="the excitation preview">
                 <h3>"Excitation preview"</h3>
                 <Chart label="Torque spectrum (preview)" plot=preview file="torque-spectrum-preview" height=200 zoom=false/>
                 <p class="muted" aria-label="Experiment check">{move || preview_check.get()}</p>
@@ -281,6 +292,7 @@ pub fn SimulationPanel() -> impl IntoView {
                         disabled=invalid>"Measure FD speed"</button>
                     <span class="muted" aria-live="polite">{move || speed.get()}</span>
                 </div>
+                </Later>
             </div>
         </section>
     }
