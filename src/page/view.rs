@@ -115,3 +115,45 @@ pub static ROWS: [&Kept; 14] = [
     &PREDICTION,
     &HORIZON,
 ];
+
+/// A CSS hex colour (`#rgb` or `#rrggbb`, spaces around it allowed) as its
+/// red, green and blue bytes: how the charts read style.css's `--chart-*`
+/// properties (a custom property's computed value is the text written).
+pub fn hex_colour(text: &str) -> Option<(u8, u8, u8)> {
+    let hex = text.trim().strip_prefix('#')?;
+    if !hex.bytes().all(|b| b.is_ascii_hexdigit()) {
+        return None;
+    }
+    let digit = |i: usize| u8::from_str_radix(&hex[i..i + 1], 16).ok();
+    let byte = |i: usize| u8::from_str_radix(&hex[i..i + 2], 16).ok();
+    match hex.len() {
+        // #abc is #aabbcc.
+        3 => Some((digit(0)? * 17, digit(1)? * 17, digit(2)? * 17)),
+        6 => Some((byte(0)?, byte(2)?, byte(4)?)),
+        _ => None,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::hex_colour;
+
+    #[test]
+    fn hex_colours_read_as_css_writes_them() {
+        assert_eq!(hex_colour(" #121a21"), Some((0x12, 0x1a, 0x21)));
+        assert_eq!(hex_colour("#FFF"), Some((255, 255, 255)));
+        assert_eq!(hex_colour("#0a0"), Some((0, 0xaa, 0)));
+        for bad in [
+            "",
+            "#",
+            "121a21",
+            "#12345",
+            "#12g",
+            "#1234567",
+            "rgb(1, 2, 3)",
+            "#é12",
+        ] {
+            assert_eq!(hex_colour(bad), None, "{bad}");
+        }
+    }
+}

@@ -173,14 +173,13 @@ pub fn App() -> impl IntoView {
         register_service_worker(update_ready);
         true
     });
+    provide_context(super::embed_dialog::EmbedThis::new());
 
+    // Landmarks: the header (title and session tools), one main holding
+    // everything a section shows (notices, running jobs, the section tabs,
+    // the open section as the tab panel) and the footer, so nothing on the
+    // page is outside a landmark and the tab panel does not replace main.
     view! {
-        <Show when=move || update_ready.get()>
-            <div class="update-banner" role="alert">
-                "A new version of FlexArm Lab is available."
-                <button on:click=move |_| activate_update()>"Update now"</button>
-            </div>
-        </Show>
         <super::help::SkipLink/>
         <header class="app-header">
             <h1>"FlexArm Lab"</h1>
@@ -188,6 +187,13 @@ pub fn App() -> impl IntoView {
             <span class="spacer"></span>
             <super::header_menu::ToolsMenu><Show when=move || rest.get()><SessionTools/></Show></super::header_menu::ToolsMenu>
         </header>
+        <main>
+        <Show when=move || update_ready.get()>
+            <div class="update-banner" role="alert">
+                "A new version of FlexArm Lab is available."
+                <button on:click=move |_| activate_update()>"Update now"</button>
+            </div>
+        </Show>
         <Show when=move || rest.get()><RunningJobs/></Show>
         {move || state.overtaken.get().map(|other| view! {
             <div class="message-banner info" role="alert" aria-label="Another tab">
@@ -205,7 +211,7 @@ pub fn App() -> impl IntoView {
         })}
         <Tabs/>
         <super::scheduler::Status/>
-        <main id="panel" tabindex="-1" role="tabpanel" aria-labelledby=move || format!("tab-{}", state.tab.get().id())>
+        <div id="panel" tabindex="-1" role="tabpanel" aria-labelledby=move || format!("tab-{}", state.tab.get().id())>
             {move || match state.tab.get() {
                 Tab::Simulation => view! { <panels::simulation::SimulationPanel/> }.into_any(),
                 Tab::Results => view! { <panels::results::ResultsPanel/> }.into_any(),
@@ -215,9 +221,15 @@ pub fn App() -> impl IntoView {
                 Tab::Control => view! { <panels::control::ControlPanel/> }.into_any(),
                 Tab::Sweep => view! { <panels::sweep::SweepPanel/> }.into_any(),
             }}
-        </main>
+        </div>
+        // The dialogs are in main (a landmark, as everything shown) and
+        // mount with the rest, after the first result.
         <Show when=move || rest.get()>
             <super::help::KeyboardHelp/>
+            <super::embed_dialog::EmbedDialog/>
+        </Show>
+        </main>
+        <Show when=move || rest.get()>
             <footer>"FlexArm Lab runs entirely in your browser; nothing is sent anywhere. Rebuilt from SCEFMAS (University of Sheffield)."</footer>
         </Show>
     }
@@ -297,7 +309,7 @@ fn Tabs() -> impl IntoView {
         }
     };
     view! {
-        <nav role="tablist" aria-label="Sections" on:keydown=on_key>
+        <div role="tablist" aria-label="Sections" on:keydown=on_key>
             {shown.into_iter().map(|tab| view! {
                 <button role="tab" id=format!("tab-{}", tab.id()) aria-controls="panel"
                     aria-selected=move || (state.tab.get() == tab).to_string()
@@ -306,7 +318,7 @@ fn Tabs() -> impl IntoView {
                     {tab.label()}
                 </button>
             }).collect_view()}
-        </nav>
+        </div>
     }
 }
 
@@ -339,6 +351,7 @@ fn SessionTools() -> impl IntoView {
     view! {
         <nav class="session-tools actions" aria-label="Session">
             <button on:click=copy_link>"Copy link"</button>
+            <super::embed_dialog::EmbedButton/>
             <button on:click=export>"Export session"</button>
             <FileImport label="Import session" input_label="Session file" accept=".json,application/json"
                 max_bytes=crate::page::session::MAX_BYTES as f64 on_import=on_import/>

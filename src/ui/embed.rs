@@ -59,7 +59,7 @@ pub fn lockable(key: &str) -> bool {
 
 /// Applies the frame keys: the sections and the open tab among them, the
 /// locks (at the link's value, `given` its other keys, else the preset's),
-/// the theme; starts the messages. Call after the link's settings are
+/// the theme (`ui::theme`); starts the messages. Call after the link's settings are
 /// applied.
 pub fn start(state: AppState, frame: &Frame, given: &[(String, String)]) -> FrameView {
     let sections: Vec<Tab> = match &frame.sections {
@@ -77,11 +77,7 @@ pub fn start(state: AppState, frame: &Frame, given: &[(String, String)]) -> Fram
         locked: frame.lock.clone(),
     };
     hold_locks(state, &frame.lock, given);
-    if frame.projector
-        && let Some(body) = body()
-    {
-        let _ = body.class_list().add_1("projector");
-    }
+    super::theme::start(frame.theme);
     HOST.with(|h| *h.borrow_mut() = frame.host_origin.clone());
     if frame.host_origin.is_some() {
         announce(state, view.clone());

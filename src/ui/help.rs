@@ -10,7 +10,7 @@ use leptos::prelude::*;
 use wasm_bindgen::JsCast;
 use wasm_bindgen::prelude::*;
 
-/// The link past the header to the open section (`main#panel`).
+/// The link past the header to the open section (`#panel`, the tab panel in main).
 #[component]
 pub fn SkipLink() -> impl IntoView {
     view! { <a class="skip-link" href="#panel">"Skip to the section"</a> }

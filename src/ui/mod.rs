@@ -6,9 +6,11 @@
 //! the browser's tabs share; `slices` runs long
 //! main-thread work a task at a time, `runs` the page's simulation runs over
 //! it; `browser` wraps storage, downloads, the URL and the clock; `embed`
-//! is the page in a course page's frame (sections, locks, host messages),
-//! `help` its keyboard use (skip link, keyboard-help dialog), `header_menu`
-//! the header's tools folded into one button at phone width.
+//! is the page in a course page's frame (sections, locks, host messages)
+//! and `embed_dialog` the "Embed this" dialog that writes its link,
+//! `help` its keyboard use (skip link, keyboard-help dialog), `theme` its
+//! colours (light or dark, the charts' too), `header_menu` the header's
+//! tools folded into one button at phone width.
 
 mod app;
 mod browser;
@@ -16,6 +18,7 @@ mod canvas_backend;
 mod chart;
 mod components;
 mod embed;
+mod embed_dialog;
 mod header_menu;
 mod help;
 mod jobs;
@@ -29,6 +32,7 @@ mod state;
 mod store;
 mod surface;
 mod sweep_pool;
+mod theme;
 pub mod worker;
 
 /// Mounts the app on the page's body, in place of the loading line that

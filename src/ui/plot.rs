@@ -3,7 +3,8 @@
 //! and the 3D surface of y(x, t). Pure drawing: the panels prepare the data.
 //!
 //! Colours are the Okabe–Ito palette, distinguishable with the common forms
-//! of colour blindness.
+//! of colour blindness, on the ground, ink and grid of the page's theme
+//! (`ui::theme::chart`, light or dark).
 //!
 //! Every draw takes a [`ChartSize`] (`page::chart_size`): the canvas's size
 //! and the scale of its fonts, margins and label areas for the CSS width the
@@ -15,6 +16,7 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use super::canvas_backend::PageCanvas;
+use super::theme;
 use crate::engine::signal::stats::decimate_polyline;
 use crate::page::chart_figures::{LineFigures, Series, describe_lines};
 use crate::page::chart_size::{ChartSize, PLOT_MARGIN_X, SMALLEST_TEXT};
@@ -153,8 +155,9 @@ pub(super) fn draw_legend(
         return Ok(());
     }
     let err = |e: DrawingAreaErrorKind<_>| e.to_string();
+    let colours = theme::chart();
     let (family, size) = font(t, 12.0);
-    let style: TextStyle = (family, size).into_font().into();
+    let style: TextStyle = (family, size).into_font().color(&colours.ink);
     let step = size * 1.25;
     let mut boxes = Vec::with_capacity(entries.len());
     let (mut w, mut h) = (0, 0);
@@ -173,10 +176,13 @@ pub(super) fn draw_legend(
         Corner::LowerRight => (area_w as i32 - w - 5, area_h as i32 - h - 5),
     };
     let frame = [(x, y), (x + w, y + h)];
-    area.draw(&Rectangle::new(frame, WHITE.mix(0.85).filled()))
-        .map_err(err)?;
+    area.draw(&Rectangle::new(
+        frame,
+        colours.background.mix(0.85).filled(),
+    ))
+    .map_err(err)?;
     if border {
-        area.draw(&Rectangle::new(frame, RGBColor(200, 200, 200)))
+        area.draw(&Rectangle::new(frame, colours.legend_line))
             .map_err(err)?;
     }
     for ((label, mark, from, to), (dy, text_h)) in entries.iter().zip(boxes) {
@@ -235,7 +241,9 @@ pub(super) fn title_lines(
     let last = lines.pop().unwrap_or_default();
     let mut area = root.clone();
     for line in &lines {
-        area = area.titled(line, (FONT, px)).map_err(err)?;
+        area = area
+            .titled(line, (FONT, px).into_font().color(&theme::chart().ink))
+            .map_err(err)?;
     }
     Ok((px, last, area))
 }
@@ -326,8 +334,9 @@ impl LinePlot {
     /// Draws the chart into `canvas` with the sizes `t`; an empty plot
     /// says "No data yet".
     pub fn draw(&self, canvas: &HtmlCanvasElement, t: &ChartSize) -> Result<(), String> {
+        let colours = theme::chart();
         let root = area(canvas)?;
-        root.fill(&WHITE).map_err(err)?;
+        root.fill(&colours.background).map_err(err)?;
         let transform = |y: f64| -> Option<f64> {
             if self.log_y {
                 (y > 0.0 && y.is_finite()).then(|| y.log10())
@@ -344,7 +353,7 @@ impl LinePlot {
             root.draw(&Text::new(
                 "No data yet",
                 (t.px(20.0) as i32, t.px(30.0) as i32),
-                font(t, 16.0).into_font().color(&RGBColor(86, 100, 111)),
+                font(t, 16.0).into_font().color(&colours.muted),
             ))
             .map_err(err)?;
             root.present().map_err(err)?;
@@ -371,7 +380,7 @@ impl LinePlot {
         let mut chart = ChartBuilder::on(&titled)
             .margin(t.px_u32(8.0))
             .margin_right(t.px_u32(PLOT_RIGHT))
-            .caption(&title, (FONT, title_px))
+            .caption(&title, (FONT, title_px).into_font().color(&colours.ink))
             .x_label_area_size(t.px_u32(38.0))
             .y_label_area_size(t.px_u32(PLOT_LEFT - 8.0))
             .build_cartesian_2d(x0..x1, y0..y1)
@@ -385,9 +394,11 @@ impl LinePlot {
             .y_label_formatter(&|v| if log { log_tick(*v) } else { tick(*v) })
             .x_labels(t.x_labels)
             .y_labels(t.y_labels)
-            .label_style(font(t, 12.0))
-            .axis_desc_style(font(t, 13.0))
-            .light_line_style(RGBColor(236, 240, 243))
+            .label_style(font(t, 12.0).into_font().color(&colours.ink))
+            .axis_desc_style(font(t, 13.0).into_font().color(&colours.ink))
+            .axis_style(colours.ink)
+            .bold_line_style(colours.grid_bold)
+            .light_line_style(colours.grid)
             .draw()
             .map_err(err)?;
         if let Some(b) = self.band {
@@ -397,7 +408,7 @@ impl LinePlot {
                         [(x0, level), (x1, level)],
                         6,
                         4,
-                        RGBColor(213, 94, 0).stroke_width(1),
+                        colours.band.stroke_width(colours.line),
                     ))
                     .map_err(err)?;
             }
@@ -411,12 +422,12 @@ impl LinePlot {
                     [(*x, y0), (*x, y1)],
                     4,
                     4,
-                    RGBColor(120, 130, 140).stroke_width(1),
+                    colours.marker.stroke_width(1),
                 ))
                 .map_err(err)?;
             // A label in the right fifth of the plot ends at its line, so
             // it is not cut off at the edge.
-            let style = font(t, 11.0).into_font().color(&RGBColor(86, 100, 111));
+            let style = font(t, 11.0).into_font().color(&colours.muted);
             let style = if *x > x0 + 0.8 * (x1 - x0) {
                 style.pos(Pos::new(HPos::Right, VPos::Top))
             } else {
@@ -437,7 +448,7 @@ impl LinePlot {
             .max(1);
         let mut decimated = Vec::new();
         for line in &self.lines {
-            let color = line.color;
+            let color = colours.line_colour(line.color);
             let mut pts: Vec<(f64, f64)> = line
                 .points
                 .iter()
@@ -450,12 +461,15 @@ impl LinePlot {
             if line.stems {
                 chart
                     .draw_series(pts.iter().map(|&(x, y)| {
-                        PathElement::new(vec![(x, 0.0), (x, y)], color.stroke_width(2))
+                        PathElement::new(
+                            vec![(x, 0.0), (x, y)],
+                            color.stroke_width(colours.line + 1),
+                        )
                     }))
                     .map_err(err)?;
             } else {
                 chart
-                    .draw_series(LineSeries::new(pts, color.stroke_width(1)))
+                    .draw_series(LineSeries::new(pts, color.stroke_width(colours.line)))
                     .map_err(err)?;
             }
             if !line.label.is_empty() {
@@ -463,7 +477,7 @@ impl LinePlot {
             }
         }
         for dots in &self.dots {
-            let color = dots.color;
+            let color = colours.line_colour(dots.color);
             let pts: Vec<(f64, f64)> = dots
                 .points
                 .iter()
@@ -481,7 +495,9 @@ impl LinePlot {
                 ]
             });
             chart
-                .draw_series(strokes.map(|s| PathElement::new(s, color.stroke_width(2))))
+                .draw_series(
+                    strokes.map(|s| PathElement::new(s, color.stroke_width(colours.line + 1))),
+                )
                 .map_err(err)?;
             if !dots.label.is_empty() {
                 legend.push((&dots.label, color.stroke_width(2), 4, 14));

@@ -2,7 +2,8 @@
 //! displacement over position and time ([`SurfacePlot`], coloured by a
 //! [`ColourMap`]) and its top view at one instant ([`draw_arm`]), drawn
 //! with plotters on the page's canvas backend with the sizes `plot::fit`
-//! gives for the canvas's CSS width (`page::chart_size`).
+//! gives for the canvas's CSS width (`page::chart_size`), in the theme's
+//! colours (`ui::theme::chart`).
 
 use plotters::prelude::*;
 
@@ -10,6 +11,7 @@ use super::plot::{
     Corner, FONT, NARROW_CSS, PALETTE, TITLE, area, draw_legend, err, extent, font, padded, tick,
     title_lines,
 };
+use super::theme;
 use crate::page::chart_figures::number;
 use crate::page::chart_size::ChartSize;
 use crate::page::view::ColourMap;
@@ -82,14 +84,15 @@ impl SurfacePlot<'_> {
     }
 
     pub fn draw(&self, canvas: &HtmlCanvasElement, t: &ChartSize) -> Result<(), String> {
+        let colours = theme::chart();
         let root = area(canvas)?;
-        root.fill(&WHITE).map_err(err)?;
+        root.fill(&colours.background).map_err(err)?;
         let (nx, nt) = (self.x.len(), self.t.len());
         if nx < 2 || nt < 2 || self.z.len() != nx * nt {
             root.draw(&Text::new(
                 "No data yet",
                 (t.px(20.0) as i32, t.px(30.0) as i32),
-                font(t, 16.0),
+                font(t, 16.0).into_font().color(&colours.muted),
             ))
             .map_err(err)?;
             return root.present().map_err(err);
@@ -97,7 +100,7 @@ impl SurfacePlot<'_> {
         // The axes' names on one line as designed, over the bottom margin;
         // where that line is wider than the canvas (a phone), one name a
         // line under the surface, which is drawn above them.
-        let note = font(t, 12.0).into_font().color(&RGBColor(60, 70, 80));
+        let note = font(t, 12.0).into_font().color(&colours.ink);
         let names = self.axis_names();
         let one_line = names.join("   ");
         let (w, h) = root.dim_in_pixel();
@@ -123,7 +126,7 @@ impl SurfacePlot<'_> {
         let (title_px, title, titled) = title_lines(&root, &self.title, t, t.px(10.0))?;
         let mut chart = ChartBuilder::on(&titled)
             .margin(t.px_u32(10.0))
-            .caption(&title, (FONT, title_px))
+            .caption(&title, (FONT, title_px).into_font().color(&colours.ink))
             .build_cartesian_3d(x0..x1, z0..z1, t0..t1)
             .map_err(err)?;
         chart.with_projection(|mut pb| {
@@ -137,11 +140,12 @@ impl SurfacePlot<'_> {
             .x_labels(t.x_labels)
             .y_labels(t.y_labels)
             .z_labels(t.x_labels)
-            .label_style(font(t, 11.0))
+            .label_style(font(t, 11.0).into_font().color(&colours.ink))
+            .bold_grid_style(colours.grid_bold)
             .x_formatter(&|v| tick(*v))
             .y_formatter(&|v| tick(*v))
             .z_formatter(&|v| tick(*v))
-            .light_grid_style(RGBColor(230, 234, 238))
+            .light_grid_style(colours.grid)
             .max_light_lines(3)
             .draw()
             .map_err(err)?;
@@ -199,13 +203,17 @@ pub fn draw_arm(
     time: f64,
     deflection_scale: f64,
 ) -> Result<(), String> {
+    let colours = theme::chart();
     let root = area(canvas)?;
-    root.fill(&WHITE).map_err(err)?;
+    root.fill(&colours.background).map_err(err)?;
     let length = x.last().copied().unwrap_or(1.0).max(1e-9);
     let r = length * 1.15;
     let mut chart = ChartBuilder::on(&root)
         .margin(t.px_u32(10.0))
-        .caption(format!("Top view at t = {time:.3} s"), font(t, TITLE))
+        .caption(
+            format!("Top view at t = {time:.3} s"),
+            font(t, TITLE).into_font().color(&colours.ink),
+        )
         .x_label_area_size(t.px_u32(30.0))
         .y_label_area_size(t.px_u32(50.0))
         .build_cartesian_2d(-r * 0.3..r, -r * 0.65..r * 0.65)
@@ -218,9 +226,11 @@ pub fn draw_arm(
         .y_label_formatter(&|v| tick(*v))
         .x_labels(t.x_labels)
         .y_labels(t.y_labels)
-        .label_style(font(t, 11.0))
-        .axis_desc_style(font(t, 11.0))
-        .light_line_style(RGBColor(240, 243, 246))
+        .label_style(font(t, 11.0).into_font().color(&colours.ink))
+        .axis_desc_style(font(t, 11.0).into_font().color(&colours.ink))
+        .axis_style(colours.ink)
+        .bold_line_style(colours.grid_bold)
+        .light_line_style(colours.grid)
         .draw()
         .map_err(err)?;
     let (c, s) = (theta.cos(), theta.sin());
@@ -240,7 +250,7 @@ pub fn draw_arm(
             rigid,
             6,
             4,
-            RGBColor(120, 130, 140).stroke_width(2),
+            colours.marker.stroke_width(2),
         ))
         .map_err(err)?;
     let tip = *bent.last().unwrap_or(&(0.0, 0.0));
@@ -259,12 +269,7 @@ pub fn draw_arm(
         format!("arm (deflection ×{deflection_scale:.0})")
     };
     let legend = [
-        (
-            "rigid line at θ",
-            RGBColor(120, 130, 140).stroke_width(1),
-            0,
-            18,
-        ),
+        ("rigid line at θ", colours.marker.stroke_width(1), 0, 18),
         (arm.as_str(), PALETTE[0].stroke_width(3), 0, 18),
     ];
     let area = chart.plotting_area().strip_coord_spec();
