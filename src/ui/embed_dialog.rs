@@ -212,9 +212,9 @@ pub fn EmbedDialog() -> impl IntoView {
                             }/>
                         <label for=id>{tab.label()}</label>
                         <button type="button" id=format!("embed-up-{}", tab.id()) aria-label=format!("Move {} up", tab.label())
-                            disabled={i == 0} on:click=move |_| move_by(tab, -1)>"↑"</button>
+                            disabled={i == 0} on:click=move |_| move_by(tab, -1)>"Up"</button>
                         <button type="button" id=format!("embed-down-{}", tab.id()) aria-label=format!("Move {} down", tab.label())
-                            disabled={i + 1 == len} on:click=move |_| move_by(tab, 1)>"↓"</button>
+                            disabled={i + 1 == len} on:click=move |_| move_by(tab, 1)>"Down"</button>
                     </li>
                 }
             })
