@@ -106,8 +106,8 @@ pub fn embed_pairs(
 pub fn iframe_snippet(url: &str, title: &str, height: u32, app_origin: Option<&str>) -> String {
     let mut html = format!(
         "<iframe id=\"flexarm\" src=\"{}\" title=\"{}\" allowfullscreen\n  style=\"width:100%;height:{height}px;border:0\"></iframe>",
-        attribute(url),
-        attribute(title)
+        html_escaped(url),
+        html_escaped(title)
     );
     if let Some(origin) = app_origin {
         html.push_str(&format!(
@@ -118,8 +118,8 @@ pub fn iframe_snippet(url: &str, title: &str, height: u32, app_origin: Option<&s
     html
 }
 
-/// `text` escaped for a double-quoted HTML attribute.
-fn attribute(text: &str) -> String {
+/// `text` escaped for HTML text or a double-quoted attribute.
+pub fn html_escaped(text: &str) -> String {
     let mut out = String::with_capacity(text.len());
     for c in text.chars() {
         match c {

@@ -254,8 +254,9 @@ pub fn draw_arm(
         ))
         .map_err(err)?;
     let tip = *bent.last().unwrap_or(&(0.0, 0.0));
+    let arm_colour = colours.line_colour(PALETTE[0]);
     chart
-        .draw_series(LineSeries::new(bent, PALETTE[0].stroke_width(4)))
+        .draw_series(LineSeries::new(bent, arm_colour.stroke_width(4)))
         .map_err(err)?;
     chart
         .draw_series([
@@ -270,7 +271,7 @@ pub fn draw_arm(
     };
     let legend = [
         ("rigid line at θ", colours.marker.stroke_width(1), 0, 18),
-        (arm.as_str(), PALETTE[0].stroke_width(3), 0, 18),
+        (arm.as_str(), arm_colour.stroke_width(3), 0, 18),
     ];
     let area = chart.plotting_area().strip_coord_spec();
     draw_legend(&area, &legend, Corner::LowerRight, false, t)?;

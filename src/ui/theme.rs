@@ -13,10 +13,11 @@
 use std::cell::Cell;
 
 use leptos::prelude::*;
-use plotters::style::RGBColor;
+use plotters::style::{BLACK, RGBColor};
 use wasm_bindgen::JsCast;
 use wasm_bindgen::prelude::*;
 
+use super::plot::PALETTE;
 use crate::page::frame::Theme;
 use crate::page::view::hex_colour;
 
@@ -91,6 +92,10 @@ pub struct ChartColours {
     /// The ± confidence band.
     pub band: RGBColor,
     pub legend_line: RGBColor,
+    /// The palette's blue on this ground: the Okabe–Ito blue on a light
+    /// chart, a lighter blue on a dark one (the Okabe–Ito blue has 3.4:1
+    /// contrast there, under the 4.5:1 kept for the first line of a chart).
+    pub blue: RGBColor,
     /// Data lines' width in canvas pixels (the projector's are thicker).
     pub line: u32,
 }
@@ -105,15 +110,22 @@ const LIGHT: ChartColours = ChartColours {
     marker: RGBColor(120, 130, 140),
     band: RGBColor(213, 94, 0),
     legend_line: RGBColor(200, 200, 200),
+    blue: PALETTE[0],
     line: 1,
 };
 
 impl ChartColours {
     /// A data line's colour on this ground: the palette's black becomes the
-    /// ink (white on a dark chart); the other Okabe–Ito colours stand out
-    /// on both grounds and are kept, so a line has one colour everywhere.
+    /// ink (white on a dark chart) and its blue the theme's [`blue`](Self::blue);
+    /// the other Okabe–Ito colours stand out on both grounds and are kept.
     pub fn line_colour(&self, c: RGBColor) -> RGBColor {
-        if c == RGBColor(0, 0, 0) { self.ink } else { c }
+        if c == BLACK {
+            self.ink
+        } else if c == PALETTE[0] {
+            self.blue
+        } else {
+            c
+        }
     }
 }
 
@@ -144,6 +156,7 @@ pub fn chart() -> ChartColours {
         marker: colour("--chart-marker", LIGHT.marker),
         band: colour("--chart-band", LIGHT.band),
         legend_line: colour("--chart-legend-line", LIGHT.legend_line),
+        blue: colour("--chart-blue", LIGHT.blue),
         line: read("--chart-line")
             .trim()
             .parse::<u32>()

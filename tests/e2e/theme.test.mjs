@@ -91,3 +91,45 @@ test("theme=dark is not undone by the browser's scheme", async () => {
   assert.deepEqual(watch.errors, []);
   await context.close();
 });
+
+/** WCAG's contrast ratio of two [r, g, b] colours. */
+function contrast(a, b) {
+  const lin = (v) => { v /= 255; return v <= 0.03928 ? v / 12.92 : ((v + 0.055) / 1.055) ** 2.4; };
+  const lum = ([r, g, b]) => 0.2126 * lin(r) + 0.7152 * lin(g) + 0.0722 * lin(b);
+  const [hi, lo] = [lum(a), lum(b)].sort((x, y) => y - x);
+  return (hi + 0.05) / (lo + 0.05);
+}
+
+const hexRgb = (hex) => [1, 3, 5].map((i) => parseInt(hex.trim().slice(i, i + 2), 16));
+
+for (const [scheme, blue] of [["dark", "#238cdc"], ["light", "#0072b2"]]) {
+  test(`the charts' first (blue) line is drawn in the ${scheme} theme's blue, at 4.5:1 or more on the chart's ground`, async () => {
+    const { context, page, watch } = await openPage(`?theme=${scheme}`);
+    await page.getByRole("status").filter({ hasText: "Simulated" }).waitFor({ timeout: 30000 });
+    await chartGround(page, scheme === "dark");
+    const css = await page.evaluate(() => {
+      const s = getComputedStyle(document.body);
+      return { blue: s.getPropertyValue("--chart-blue"), bg: s.getPropertyValue("--chart-bg") };
+    });
+    assert.equal(css.blue.trim(), blue);
+    const ratio = contrast(hexRgb(css.blue), hexRgb(css.bg));
+    assert.ok(ratio >= 4.5, `blue ${css.blue} on ${css.bg}: ${ratio.toFixed(2)}:1`);
+    // The Time response's hub-angle line: its pixels are the theme's blue
+    // (near it, the canvas smooths edges), none the other theme's.
+    const other = scheme === "dark" ? "#0072b2" : "#238cdc";
+    const near = await page.getByRole("img", { name: "Time response", exact: true }).evaluate((c, colours) => {
+      const data = c.getContext("2d").getImageData(0, 0, c.width, c.height).data;
+      const counts = colours.map(() => 0);
+      for (let i = 0; i < data.length; i += 4) {
+        colours.forEach(([r, g, b], k) => {
+          if (Math.hypot(data[i] - r, data[i + 1] - g, data[i + 2] - b) < 12) counts[k] += 1;
+        });
+      }
+      return counts;
+    }, [hexRgb(blue), hexRgb(other)]);
+    assert.ok(near[0] > 100, `pixels of ${blue}: ${near[0]}`);
+    assert.equal(near[1], 0, `pixels of ${other}`);
+    assert.deepEqual(watch.errors, []);
+    await context.close();
+  });
+}
