@@ -33,6 +33,22 @@ pub const PALETTE: [RGBColor; 7] = [
     RGBColor(0, 0, 0),       // black
 ];
 
+/// The palette on the theme's ground (`ui::theme` knows no palette).
+impl theme::ChartColours {
+    /// A data line's colour on this ground: the palette's black becomes the
+    /// ink (white on a dark chart) and its blue the theme's [`blue`](Self::blue);
+    /// the other Okabe–Ito colours stand out on both grounds and are kept.
+    pub fn line_colour(&self, c: RGBColor) -> RGBColor {
+        if c == BLACK {
+            self.ink
+        } else if c == PALETTE[0] {
+            self.blue
+        } else {
+            c
+        }
+    }
+}
+
 pub(super) const FONT: &str = "sans-serif";
 
 /// Design pixels of a line plot's left edge to its plot area (the y label

@@ -13,11 +13,10 @@
 use std::cell::Cell;
 
 use leptos::prelude::*;
-use plotters::style::{BLACK, RGBColor};
+use plotters::style::RGBColor;
 use wasm_bindgen::JsCast;
 use wasm_bindgen::prelude::*;
 
-use super::plot::PALETTE;
 use crate::page::frame::Theme;
 use crate::page::view::hex_colour;
 
@@ -110,24 +109,10 @@ const LIGHT: ChartColours = ChartColours {
     marker: RGBColor(120, 130, 140),
     band: RGBColor(213, 94, 0),
     legend_line: RGBColor(200, 200, 200),
-    blue: PALETTE[0],
+    // The Okabe–Ito blue, `plot::PALETTE[0]`.
+    blue: RGBColor(0, 114, 178),
     line: 1,
 };
-
-impl ChartColours {
-    /// A data line's colour on this ground: the palette's black becomes the
-    /// ink (white on a dark chart) and its blue the theme's [`blue`](Self::blue);
-    /// the other Okabe–Ito colours stand out on both grounds and are kept.
-    pub fn line_colour(&self, c: RGBColor) -> RGBColor {
-        if c == BLACK {
-            self.ink
-        } else if c == PALETTE[0] {
-            self.blue
-        } else {
-            c
-        }
-    }
-}
 
 /// The chart colours of the page now, read from style.css's `--chart-*`
 /// properties on the body (where `theme=projector` sets its own). Tracks
