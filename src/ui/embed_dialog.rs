@@ -263,18 +263,8 @@ pub fn EmbedDialog() -> impl IntoView {
     // A box ticked or a list chosen.
     let on_change = move |ev: leptos::ev::Event| {
         let Some((id, el)) = target(&ev) else { return };
-        let checked = || {
-            js_sys::Reflect::get(&el, &"checked".into())
-                .ok()
-                .and_then(|v| v.as_bool())
-                .unwrap_or(false)
-        };
-        let value = || {
-            js_sys::Reflect::get(&el, &"value".into())
-                .ok()
-                .and_then(|v| v.as_string())
-                .unwrap_or_default()
-        };
+        let checked = || get_prop(&el, "checked").as_bool() == Some(true);
+        let value = || value_of(&el);
         let mut sections = false;
         draft.update_value(|d| {
             if let Some(tab) = id.strip_prefix("embed-section-").and_then(tab_by_id) {
@@ -304,10 +294,7 @@ pub fn EmbedDialog() -> impl IntoView {
     // A text field typed in.
     let on_input = move |ev: leptos::ev::Event| {
         let Some((id, el)) = target(&ev) else { return };
-        let value = js_sys::Reflect::get(&el, &"value".into())
-            .ok()
-            .and_then(|v| v.as_string())
-            .unwrap_or_default();
+        let value = value_of(&el);
         draft.update_value(|d| match id.as_str() {
             "embed-host" => d.host = value,
             "embed-title-field" => d.title = value,
@@ -334,10 +321,7 @@ pub fn EmbedDialog() -> impl IntoView {
             } else {
                 "embed-html"
             };
-            let text = by_id(what)
-                .and_then(|el| js_sys::Reflect::get(&el, &"value".into()).ok())
-                .and_then(|v| v.as_string())
-                .unwrap_or_default();
+            let text = by_id(what).map(|el| value_of(&el)).unwrap_or_default();
             browser::copy_to_clipboard(&text);
             set_text(
                 "embed-copied",
@@ -466,6 +450,17 @@ fn set_class(id: &str, class: &str, on: bool) {
     if let Some(el) = by_id(id) {
         let _ = el.class_list().toggle_with_force(class, on);
     }
+}
+
+/// A property of an element (`undefined` when it has none).
+fn get_prop(el: &web_sys::Element, name: &str) -> JsValue {
+    js_sys::Reflect::get(el, &name.into()).unwrap_or(JsValue::UNDEFINED)
+}
+
+/// The `value` of an input, a list or a text area: the text as it stands
+/// (every one of them has a string value; the draft keeps it as typed).
+fn value_of(el: &web_sys::Element) -> String {
+    get_prop(el, "value").as_string().unwrap_or_default()
 }
 
 /// Sets a property of an element (an input's or a list's `value`, a
