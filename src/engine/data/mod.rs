@@ -86,6 +86,16 @@ pub fn signal_label(name: &str) -> String {
         .map_or_else(|| name.to_string(), |i| SIGNAL_LABELS[i].to_string())
 }
 
+/// A label (taken) as it reads inside a sentence or a title ("Power spectral
+/// density of torque (N·m)"): only its first letter lowered, so the unit
+/// keeps its case (N·m is a newton metre; n·m would be a nano-metre).
+pub fn in_sentence(mut text: String) -> String {
+    if let Some(first) = text.get_mut(0..1) {
+        first.make_ascii_lowercase();
+    }
+    text
+}
+
 /// The SI unit of a simulated signal; `None` for other columns (an
 /// imported file's units are not known).
 pub fn signal_unit(name: &str) -> Option<&'static str> {
@@ -317,6 +327,16 @@ fn leading_comments(text: &str) -> Result<(std::borrow::Cow<'_, str>, String), C
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_label_in_a_sentence_keeps_its_unit_s_case() {
+        assert_eq!(in_sentence(signal_label("torque")), "torque (N·m)");
+        assert_eq!(in_sentence("Young's modulus".into()), "young's modulus");
+        assert_eq!(in_sentence("column1".into()), "column1");
+        assert_eq!(in_sentence("".into()), "");
+        // A first letter outside ASCII is left as it is, not cut.
+        assert_eq!(in_sentence("Ärm (m)".into()), "Ärm (m)");
+    }
 
     #[test]
     fn every_label_carries_its_unit() {

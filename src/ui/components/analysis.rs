@@ -4,7 +4,7 @@
 //! and, in Validation, a linear model's response and its 95 % band drawn
 //! over the estimate.
 
-use crate::engine::data::{DataSet, signal_label};
+use crate::engine::data::{DataSet, in_sentence, signal_label};
 use crate::engine::ident::arx::ArxModel;
 use crate::engine::ident::arx::frf::{arx_magnitude_se, arx_response};
 use crate::engine::signal::frf::{FrequencyResponse, frequency_response};
@@ -61,7 +61,7 @@ pub fn analysis_plots(
         .enumerate()
         .map(|(i, f)| (*f, format!(" mode {}", i + 1)))
         .collect();
-    let what = signal_label(output).to_ascii_lowercase();
+    let what = in_sentence(signal_label(output));
     let against = if input == "torque" {
         "torque".to_string()
     } else {

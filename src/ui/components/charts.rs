@@ -7,7 +7,7 @@
 use std::cell::RefCell;
 use std::rc::Rc;
 
-use crate::engine::data::{DataSet, signal_label, signal_unit};
+use crate::engine::data::{DataSet, in_sentence, signal_label, signal_unit};
 use crate::engine::signal::peaks::Peak;
 use crate::engine::signal::spectrum::{Scale, SpectrumAnalyzer, WelchConfig, power_db};
 use crate::engine::signal::stats::minmax_decimate;
@@ -160,7 +160,7 @@ pub fn spectrum_plot(
         LinePlot {
             title: format!(
                 "Power spectral density of {} (Welch, Hann)",
-                signal_label(name).to_ascii_lowercase()
+                in_sentence(signal_label(name))
             ),
             x_label: "Frequency (Hz)".into(),
             y_label,

@@ -15,6 +15,7 @@ use std::sync::Arc;
 
 use leptos::prelude::*;
 
+use crate::engine::data::in_sentence;
 use crate::engine::sim::params::FieldError;
 use crate::engine::sweep::{
     DEFAULT_SWEEP_MODES, SweepParam, SweepPlan, SweepPoint, SweepResult, SweepText, sweep_field,
@@ -74,7 +75,7 @@ fn start_sweep(state: AppState, plan: SweepPlan, workers: usize) {
                 job.message = format!(
                     "Swept {} {} values (n = {}, {} s each) in {ms:.0} ms on {} worker{}",
                     job.total,
-                    plan.param.spec().label.to_ascii_lowercase(),
+                    in_sentence(plan.param.spec().label.into()),
                     s.segments,
                     s.duration,
                     job.workers,
@@ -133,7 +134,7 @@ fn modes_plot(param: SweepParam, rows: &[(f64, &SweepPoint)]) -> LinePlot {
     let mut plot = LinePlot {
         title: format!(
             "Natural frequencies against {}",
-            spec.label.to_ascii_lowercase()
+            in_sentence(spec.label.into())
         ),
         x_label: format!("{} ({})", spec.label, spec.unit),
         y_label: "Frequency (Hz)".into(),
