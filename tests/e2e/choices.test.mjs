@@ -29,11 +29,20 @@ async function selects(page) {
   });
 }
 
+/** Opens a section as a person does: clicks its tab and waits until it is
+ * all there (the Simulation section mounts a fieldset a task, its buttons
+ * last: docs/interfaces.md, "once Simulate shows, every field of the form
+ * does"). */
+async function showTab(page, tab) {
+  await page.getByRole("tab", { name: tab }).click();
+  if (tab === "Simulation") await page.getByRole("button", { name: "Simulate" }).waitFor();
+}
+
 /** In every tab, picks a non-default option in each select that `pick`
  * allows and that is not yet chosen; returns { tab: { name: value } }. */
 async function chooseAll(page, pick, chosen = {}) {
   for (const tab of TABS) {
-    await page.getByRole("tab", { name: tab }).click();
+    await showTab(page, tab);
     chosen[tab] ??= {};
     // A choice can show further selects (more layers): the list is read
     // again after each choice, until no select is left to choose in.
@@ -54,7 +63,7 @@ async function chooseAll(page, pick, chosen = {}) {
 async function checkAll(page, chosen, when) {
   let checked = 0;
   for (const tab of TABS) {
-    await page.getByRole("tab", { name: tab }).click();
+    await showTab(page, tab);
     const shown = new Map((await selects(page)).map((s) => [s.name, s.value]));
     for (const [name, value] of Object.entries(chosen[tab])) {
       assert.ok(shown.has(name), `${tab}: "${name}" is not shown ${when}`);
@@ -99,7 +108,7 @@ test("every select is wide enough for the text of each of its options", async ()
   const clipped = [];
   let options = 0;
   for (const tab of TABS) {
-    await page.getByRole("tab", { name: tab }).click();
+    await showTab(page, tab);
     const found = await page.evaluate(() => {
       const ctx = document.createElement("canvas").getContext("2d");
       const shown = [...document.querySelectorAll("section.panel select")].filter((s) => s.offsetParent !== null);

@@ -135,6 +135,21 @@ export async function watchJob(page, bar) {
       const b = document.querySelector(`[role="progressbar"][aria-label="${bar}"]`);
       if (b) w.progress.push([Number(b.getAttribute("aria-valuenow")), Number(b.getAttribute("aria-valuemax"))]);
     }).observe(document.body, { subtree: true, childList: true, attributes: true, attributeFilter: ["aria-valuenow"] });
+    // The queue's task count when the job's result arrives (a "Trained …" or
+    // "Swept …" status that was not there before): the result's work is every
+    // task from then until the queue is idle, however many bursts it takes
+    // (a new chart's first draw waits for its layout, a burst of its own).
+    const results = () => [...document.querySelectorAll('[role="status"]')]
+      .map((e) => e.textContent)
+      .filter((t) => /^(Trained|Swept) /.test(t));
+    const before = new Set(results());
+    const seen = new MutationObserver(() => {
+      if (results().some((t) => !before.has(t))) {
+        w.slicesAtResult = Number(document.querySelector(".work-status")?.dataset.slices);
+        seen.disconnect();
+      }
+    });
+    seen.observe(document.body, { subtree: true, childList: true, characterData: true });
   }, bar);
 }
 
@@ -144,12 +159,13 @@ export async function watchJob(page, bar) {
  * 500 ms guard, which a job that fell back onto the main thread would break),
  * its progress arrived while it ran (at least two values strictly between
  * 0 and the total), and the work its result caused went as `minSlices` or
- * more tasks of the page's drawing queue (`data-burst`, docs/interfaces.md
+ * more tasks of the page's drawing queue (`data-slices` from the result's
+ * status until the queue is idle, docs/interfaces.md
  * 4.1). Returns the figures, to print. */
 export async function checkJob(page, what, jobMs, minSlices = 1) {
   // The result's work done: the page's drawing queue empty again.
   await page.waitForFunction(() => document.querySelector(".work-status")?.dataset.busy === "false");
-  const burst = Number(await page.locator(".work-status").getAttribute("data-burst"));
+  const slicesNow = Number(await page.locator(".work-status").getAttribute("data-slices"));
   const w = await page.evaluate(() => {
     window.__job.stop = true;
     return window.__job;
@@ -162,14 +178,17 @@ export async function checkJob(page, what, jobMs, minSlices = 1) {
     frames: gaps.length,
     max_frame_gap_ms: Number(Math.max(0, ...gaps).toFixed(1)),
     progress_totals: [...new Set(w.progress.map(([, max]) => max))],
-    result_slices: burst,
+    result_slices: slicesNow - w.slicesAtResult,
   };
   const between = new Set(w.progress.filter(([now, max]) => now > 0 && now < max).map(([now]) => now));
   assert.ok(between.size >= 2, `${what}: progress seen while it ran: ${JSON.stringify(w.progress)}`);
   assert.ok(longest < 500, `${what}: a main-thread task of ${longest} ms (the job on the main thread?)`);
   assert.ok(longest < jobMs, `${what}: a main-thread task of ${longest} ms during a ${jobMs} ms job`);
-  // The result's work went in slices (ui::scheduler's last burst of tasks).
-  assert.ok(burst >= minSlices, `${what}: the result's work used ${burst} slices, expected ${minSlices} or more`);
+  // The result's work went in slices (tasks of ui::scheduler's queue from
+  // the result's arrival until the queue is idle).
+  assert.ok(Number.isFinite(w.slicesAtResult), `${what}: no result status seen`);
+  const used = slicesNow - w.slicesAtResult;
+  assert.ok(used >= minSlices, `${what}: the result's work used ${used} slices, expected ${minSlices} or more`);
   return figures;
 }
 
