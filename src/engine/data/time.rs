@@ -3,6 +3,7 @@
 //! `t` (see the module docs of `engine::data`).
 
 use super::{CsvError, at, whole};
+use crate::engine::core::stable_sort::sorted_by;
 
 /// Relative uniformity tolerance of `t` steps.
 const T_REL_TOLERANCE: f64 = 1e-6;
@@ -46,9 +47,10 @@ pub(super) fn uniform_period(t: &[f64], unit: f64, lines: &[usize]) -> Result<f6
     }
     // Steps are checked against the median step, so one gap or glitch is
     // reported at its own line rather than shifting a mean onto every step.
-    let mut steps: Vec<f64> = t.windows(2).map(|w| w[1] - w[0]).collect();
-    let mid = steps.len() / 2;
-    let median = *steps.select_nth_unstable_by(mid, f64::total_cmp).1;
+    // Sorted by the engine's one sort: `select_nth_unstable` would link a
+    // selection algorithm (~4 KB of wasm) for this one median.
+    let steps: Vec<f64> = t.windows(2).map(|w| w[1] - w[0]).collect();
+    let median = sorted_by(&steps, f64::total_cmp)[steps.len() / 2];
     // Rounding of two printed values moves a step by up to one last-digit
     // unit, and the median step by as much again; f64 differences of large
     // t lose a few ulps.
