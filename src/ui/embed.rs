@@ -15,12 +15,13 @@ use std::collections::BTreeSet;
 use std::rc::Rc;
 
 use leptos::prelude::*;
-use serde_json::{Value, json};
+use serde::Serialize;
 use wasm_bindgen::JsCast;
 use wasm_bindgen::prelude::*;
 
 use crate::engine::control::Figures;
 use crate::engine::signal::ExcitationKind;
+use crate::engine::validation::Evaluation;
 use crate::page::frame::Frame;
 use crate::page::simulation;
 use crate::ui::components::charts::psd;
@@ -153,16 +154,80 @@ fn post(message: &JsValue) {
     let _ = parent.post_message(message, &origin);
 }
 
-/// Posts an object message of `type` with `fields` (a JSON object).
-fn post_object(kind: &str, mut fields: Value) {
+/// An object message: `type` and `version`, then the message's own fields.
+/// Typed, and written by serde_json's writer as the page's files are: a
+/// `serde_json::Value` built with `json!` linked a second serializer and
+/// its map (docs/performance.md, "Room for issues 27-28").
+#[derive(Serialize)]
+struct Message<'a, F> {
+    #[serde(rename = "type")]
+    kind: &'a str,
+    version: u32,
+    #[serde(flatten)]
+    fields: F,
+}
+
+/// `flexarm:ready`'s fields.
+#[derive(Serialize)]
+struct Ready<'a> {
+    sections: Vec<&'a str>,
+    tab: &'a str,
+}
+
+/// `flexarm:resize`'s field.
+#[derive(Serialize)]
+struct Resize {
+    height: i32,
+}
+
+/// `flexarm:result`'s fields after a simulation.
+#[derive(Serialize)]
+struct SimulationResult<'a> {
+    run: &'a str,
+    modes_hz: &'a [f64],
+    signal: &'a str,
+    peaks: Vec<PeakMessage>,
+}
+
+/// One spectral peak of [`SimulationResult`].
+#[derive(Serialize)]
+struct PeakMessage {
+    freq_hz: f64,
+    level: f64,
+}
+
+/// `flexarm:result`'s fields after a training (`null` where not known).
+#[derive(Serialize)]
+struct ModelResult<'a> {
+    run: &'a str,
+    method: &'a str,
+    structure: &'a str,
+    output: &'a str,
+    free_run_fit_percent: Option<f64>,
+    verdict: Option<&'a str>,
+}
+
+/// `flexarm:result`'s fields after a closed-loop run.
+#[derive(Serialize)]
+struct ControlResult<'a> {
+    run: &'a str,
+    figures: &'a Figures,
+    saturated: bool,
+}
+
+/// Posts an object message of `type` with `fields`.
+fn post_object<F: Serialize>(kind: &str, fields: F) {
     if HOST.with(|h| h.borrow().is_none()) {
         return;
     }
-    if let Some(map) = fields.as_object_mut() {
-        map.insert("type".into(), json!(kind));
-        map.insert("version".into(), json!(VERSION));
-    }
-    if let Ok(v) = js_sys::JSON::parse(&fields.to_string()) {
+    let message = Message {
+        kind,
+        version: VERSION,
+        fields,
+    };
+    if let Ok(text) = serde_json::to_string(&message)
+        && let Ok(v) = js_sys::JSON::parse(&text)
+    {
         post(&v);
     }
 }
@@ -174,10 +239,8 @@ fn announce(state: AppState, view: FrameView) {
     wasm_bindgen_futures::spawn_local(async move {
         super::browser::next_task().await;
         let ids: Vec<&str> = view.sections.iter().map(|t| t.id()).collect();
-        post_object(
-            "flexarm:ready",
-            json!({"sections": ids, "tab": state.tab.get_untracked().id()}),
-        );
+        let tab = state.tab.get_untracked().id();
+        post_object("flexarm:ready", Ready { sections: ids, tab });
         watch_height();
     });
     watch_results(state);
@@ -202,7 +265,7 @@ fn watch_height() {
                 post(&JsValue::from_str(&format!(
                     "{{\"subject\":\"lti.frameResize\",\"height\":{h}}}"
                 )));
-                post_object("flexarm:resize", json!({ "height": h }));
+                post_object("flexarm:resize", Resize { height: h });
             }
         }
     };
@@ -225,17 +288,25 @@ fn watch_results(state: AppState) {
         let Some(sim) = state.simulation.get() else {
             return;
         };
-        let peaks: Vec<Value> = sim
+        let peaks = sim
             .data
             .column(PEAK_SIGNAL)
             .map(|col| psd(col, sim.data.sample_period).1.clone())
             .unwrap_or_default()
             .iter()
-            .map(|p| json!({"freq_hz": p.freq, "level": p.level}))
+            .map(|p| PeakMessage {
+                freq_hz: p.freq,
+                level: p.level,
+            })
             .collect();
         post_object(
             "flexarm:result",
-            json!({"run": "simulation", "modes_hz": sim.modes_hz, "signal": PEAK_SIGNAL, "peaks": peaks}),
+            SimulationResult {
+                run: "simulation",
+                modes_hz: &sim.modes_hz,
+                signal: PEAK_SIGNAL,
+                peaks,
+            },
         );
     });
     let seen = StoredValue::new(None::<BTreeSet<u32>>);
@@ -252,16 +323,17 @@ fn watch_results(state: AppState) {
                 _ => "nn",
             };
             let eval = m.evaluation.as_ref();
+            let passes = |e: &Evaluation| e.correlations.iter().all(|c| c.passed);
             post_object(
                 "flexarm:result",
-                json!({
-                    "run": run,
-                    "method": m.method.key(),
-                    "structure": m.name,
-                    "output": m.output,
-                    "free_run_fit_percent": eval.map(|e| e.test.mpo.fit_percent),
-                    "verdict": eval.map(|e| if e.correlations.iter().all(|c| c.passed) { "passes" } else { "rejected" }),
-                }),
+                ModelResult {
+                    run,
+                    method: m.method.key(),
+                    structure: &m.name,
+                    output: &m.output,
+                    free_run_fit_percent: eval.map(|e| e.test.mpo.fit_percent),
+                    verdict: eval.map(|e| if passes(e) { "passes" } else { "rejected" }),
+                },
             );
         }
         seen.set_value(Some(known));
@@ -273,6 +345,10 @@ fn watch_results(state: AppState) {
 pub fn post_control(figures: &Figures, saturated: bool) {
     post_object(
         "flexarm:result",
-        json!({"run": "control", "figures": figures, "saturated": saturated}),
+        ControlResult {
+            run: "control",
+            figures,
+            saturated,
+        },
     );
 }

@@ -117,6 +117,33 @@ test("no message without host-origin, none to another origin", async () => {
   }
 });
 
+test("a GA training and a closed-loop run each post their result, typed as the contract says", async () => {
+  const { context, page, app, errors } = await openHost("sections=ga,control");
+  await page.waitForFunction(() => window.flexarmMessages.some((m) => m.type === "flexarm:ready"));
+  await app.getByRole("button", { name: "Generate data set" }).click();
+  await app.getByText(/^Generated \d+ samples/).waitFor({ timeout: 60000 });
+  await app.getByRole("button", { name: "Run GA" }).click();
+  await page.waitForFunction(() => window.flexarmMessages.some((m) => m.type === "flexarm:result" && m.run === "ga"),
+    null, { timeout: 120000 });
+  const [ga] = (await messages(page, "flexarm:result")).filter((m) => m.run === "ga");
+  assert.equal(ga.version, 1);
+  assert.equal(ga.method, "ga");
+  assert.ok(ga.structure.length > 0 && ga.output.length > 0, JSON.stringify(ga));
+  assert.ok(ga.free_run_fit_percent === null || Number.isFinite(ga.free_run_fit_percent), JSON.stringify(ga));
+  assert.ok([null, "passes", "rejected"].includes(ga.verdict), JSON.stringify(ga));
+  await app.getByRole("tab", { name: "Control" }).click();
+  await app.getByRole("button", { name: "Run controller" }).click();
+  await page.waitForFunction(() => window.flexarmMessages.some((m) => m.type === "flexarm:result" && m.run === "control"),
+    null, { timeout: 60000 });
+  const [control] = (await messages(page, "flexarm:result")).filter((m) => m.run === "control");
+  assert.equal(control.version, 1);
+  assert.equal(typeof control.saturated, "boolean");
+  assert.equal(typeof control.figures, "object");
+  assert.ok("rise_time" in control.figures && Number.isFinite(control.figures.residual_from), JSON.stringify(control.figures));
+  assert.deepEqual(errors, []);
+  await context.close();
+});
+
 test("Tab from the last control leaves the frame", async () => {
   const { context, page } = await openHost("sections=simulation");
   const frame = page.frames()[1];
