@@ -49,7 +49,7 @@ pub fn App() -> impl IntoView {
         state.error(format!("Link ignored: {}", problems.join("; ")));
     }
     // What the open section does not need (the session tools, the running
-    // jobs line, the footer, the service worker) is mounted after the first
+    // jobs line, the dialogs, the service worker) is mounted after the first
     // result is drawn: on a cold visit every function the page calls first
     // is compiled then, on the page's thread (docs/performance.md, "First
     // visit"), so the less the first mount calls, the sooner the result.
@@ -212,7 +212,11 @@ pub fn App() -> impl IntoView {
         <Tabs/>
         <super::scheduler::Status/>
         <div id="panel" tabindex="-1" role="tabpanel" aria-labelledby=move || format!("tab-{}", state.tab.get().id())>
-            {move || match state.tab.get() {
+            // The open section mounts a task after the shell: on a cold
+            // visit each function the mount calls is compiled on its first
+            // call, and the shell and the section in one task were the
+            // longest task of the visit (docs/performance.md).
+            <super::scheduler::Later what="the section">{move || match state.tab.get() {
                 Tab::Simulation => view! { <panels::simulation::SimulationPanel/> }.into_any(),
                 Tab::Results => view! { <panels::results::ResultsPanel/> }.into_any(),
                 Tab::Nn => view! { <panels::nn::NnPanel/> }.into_any(),
@@ -220,7 +224,7 @@ pub fn App() -> impl IntoView {
                 Tab::Validation => view! { <panels::validation::ValidationPanel/> }.into_any(),
                 Tab::Control => view! { <panels::control::ControlPanel/> }.into_any(),
                 Tab::Sweep => view! { <panels::sweep::SweepPanel/> }.into_any(),
-            }}
+            }}</super::scheduler::Later>
         </div>
         // The dialogs are in main (a landmark, as everything shown) and
         // mount with the rest, after the first result.
@@ -229,9 +233,7 @@ pub fn App() -> impl IntoView {
             <super::embed_dialog::EmbedDialog/>
         </Show>
         </main>
-        <Show when=move || rest.get()>
-            <footer>"FlexArm Lab runs entirely in your browser; nothing is sent anywhere. Rebuilt from SCEFMAS (University of Sheffield)."</footer>
-        </Show>
+        <footer>"FlexArm Lab runs entirely in your browser; nothing is sent anywhere. Rebuilt from SCEFMAS (University of Sheffield)."</footer>
     }
 }
 
