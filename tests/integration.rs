@@ -16,6 +16,7 @@
 //! - control: closed-loop PD, input shaping, saturation
 //! - settings: every setting's edges parse alike on the page and the CLI, in one wording
 //! - identification: LS ARX and MLP free runs on the default FD data
+//! - random_arms: the default MLP against least squares on five seeded random arms (numeric-heavy)
 //! - sweep: parameter sweeps (FD modes against the analytic ones), `flexarm sweep`
 //! - jobs: `flexarm identify` of every method writes the model file the job runner writes
 //! - excitation: `flexarm simulate` with a multisine (its lines exactly at the chosen harmonics) and chirps, bad bands refused
@@ -63,6 +64,8 @@ mod modes;
 mod nn;
 #[path = "integration/prepare.rs"]
 mod prepare;
+#[path = "integration/random_arms.rs"]
+mod random_arms;
 #[path = "integration/settings.rs"]
 mod settings;
 #[path = "integration/signal.rs"]

@@ -137,16 +137,18 @@ fn default_mlp(u: &[f64], y: &[f64], cfg: &MlpConfig) -> (Evaluation, String) {
 /// |-----------------------|----------|----------|----------|
 /// | end acceleration, 10  | 0.00388  | 0.00163  | 0.420    |
 /// | end deflection, 10    | 0.00258  | 0.00025  | 0.096    |
-/// | hub velocity, 12      | 0.00338  | 0.00338  | 1 (LS kept) |
+/// | hub velocity, 12      | 0.00338  | 0.00039  | 0.114    |
 ///
 /// End acceleration: a linear-path start wins the validation free run and
 /// is kept as the output-error ARX of the whole estimation part (0.614
 /// as trained on the training rows; 0.760 while the free-run phase still
 /// stopped on patience; LS-start LM in coefficient space reaches 0.67).
 ///
-/// Hub velocity: the fine-tuned model free-ran the validation rows 20×
-/// better but moved the integrator's pole to 1.00997, and the pole check
-/// refused it, so least squares is kept.
+/// Hub velocity: the output-error ARX's linear path wins since the
+/// validation free run starts afresh at the first validation row (issue
+/// 29). Before, with the run from the first estimation row, the winner's
+/// pole check refused a fine-tuning that had moved the integrator's pole to
+/// 1.00997, and least squares was kept.
 #[test]
 fn default_mlp_free_runs_better_than_least_squares() {
     // (output, lags, largest MLP/LS test RRSE ratio allowed).
@@ -155,7 +157,7 @@ fn default_mlp_free_runs_better_than_least_squares() {
     for (name, n, most) in [
         ("end_acceleration", 10, 0.6),
         ("end_deflection", 10, 0.15),
-        ("hub_velocity", 12, 1.0),
+        ("hub_velocity", 12, 0.15),
     ] {
         let y = d.column(name).unwrap();
         let (_, reference) = ls(u, y, lags(n));
@@ -177,16 +179,7 @@ fn default_mlp_free_runs_better_than_least_squares() {
                 reference.test.mpo.rrse, ev.test.mpo.rrse
             );
             assert!(!ev.mpo_diverged);
-            if most < 1.0 {
-                assert!(ratio <= most, "{name} seed {seed}: ratio {ratio}");
-            } else {
-                assert!(
-                    fit(&ev) >= fit(&reference) - FIT_ROUNDING,
-                    "{name}: {} % < LS {} %",
-                    fit(&ev),
-                    fit(&reference)
-                );
-            }
+            assert!(ratio <= most, "{name} seed {seed}: ratio {ratio}");
         }
     }
 }

@@ -51,10 +51,12 @@ choice! {
     /// rows when there are none); the test part is never seen.
     #[derive(Default)]
     pub enum Selection: "selection" {
-        /// The free-run (model predicted output) SSE of the validation rows,
-        /// the network fed its own past outputs from the first estimation row
-        /// on, so the validation rows judge the end of a free run as long as
-        /// the estimation part (the default).
+        /// The free-run (model predicted output) SSE of the validation rows
+        /// (the default): in the free-run phase and between the starts, a
+        /// run started afresh at the first validation row from the measured
+        /// outputs before it, as the test part's run starts at the split;
+        /// in the one-step phase, the network fed its own past outputs from
+        /// the first estimation row on.
         #[default]
         FreeRun = "free-run" | "freerun" | "mpo" => "Free-run validation error",
         /// The one-step-ahead SSE of the validation rows.
@@ -258,7 +260,9 @@ pub struct EpochReport {
     pub val_sse: f64,
     /// Free-run SSE (normalised units) after the epoch over the validation
     /// rows (the training rows when there are none), of a free run started
-    /// at the first estimation row from the measured outputs before it.
+    /// from the measured outputs before its first row: the first validation
+    /// row in the free-run phase, the first estimation row in the one-step
+    /// phase ([`Selection::FreeRun`]).
     #[serde(default)]
     pub free_run_sse: f64,
     /// LM: μ after the epoch (0 for the other trainers).

@@ -102,10 +102,6 @@ pub struct MlpFit {
     plan: Vec<(StartSpec, bool)>,
     spec: StartSpec,
     ls_score: f64,
-    /// Fresh-start validation free-run SSE of the least-squares ARX.
-    ls_fresh: f64,
-    /// The first validation sample.
-    val_first: usize,
     best: Option<Candidate>,
     done: usize,
     history: Vec<f64>,
@@ -127,18 +123,13 @@ impl MlpFit {
     ) -> Result<MlpFit, IdentError> {
         let exact_ls = StartSpec::exact_ls(cfg.seed);
         // The least-squares ARX of the training rows, scored as every start is.
-        let ls = MlpTrainer::with_start(u, y, cfg, estimation.clone(), exact_ls, 0, None)?;
+        // (In the free-run phase: its score is the run started afresh at
+        // the first validation row, as every start's is at its end.)
+        let mut ls = MlpTrainer::with_start(u, y, cfg, estimation.clone(), exact_ls, 0, None)?;
+        ls.begin_free_run(cfg.selection, 0);
         let ls_score = ls.best_score();
         let (n_train, _) = ls.rows();
         let val_first = estimation.start.max(cfg.lags.start()) + n_train;
-        let ls_fresh = fresh_sse(
-            &ls.model(),
-            u,
-            y,
-            val_first,
-            estimation.end,
-            cfg.lags.start(),
-        );
         let end = estimation.end.min(u.len()).min(y.len());
         let mut plan = Vec::new();
         let mut oe = None;
@@ -186,8 +177,6 @@ impl MlpFit {
             plan,
             spec,
             ls_score,
-            ls_fresh,
-            val_first,
             best: None,
             done: 0,
             history: Vec::new(),
@@ -251,24 +240,18 @@ impl MlpFit {
                 return r;
             }
         }
-        self.trainer.set_selection(self.cfg.selection);
+        if self.trainer.phase() == Training::OneStep {
+            // One-step training: scored as the free-run phases end, on the
+            // run started afresh at the first validation row.
+            self.trainer.begin_free_run(self.cfg.selection, 0);
+        }
         let score = self.trainer.best_score();
         let model = self.trainer.model();
-        // A second opinion on the same rows: the free run started afresh at
-        // the first validation row. A candidate must beat least squares on
-        // it too; and its linearisation must not have a pole beyond
-        // POLE_LIMIT (the free-run fine-tuning of hub velocity moved the
-        // integrator's pole to 1.00997: better on the validation rows, five
-        // times worse than least squares over the longer test half).
-        let fresh = fresh_sse(
-            &model,
-            &self.u,
-            &self.y,
-            self.val_first,
-            self.estimation.end,
-            self.cfg.lags.start(),
-        );
-        if fresh < self.ls_fresh
+        // Its linearisation must not have a pole beyond POLE_LIMIT (the
+        // free-run fine-tuning of hub velocity moved the integrator's pole
+        // to 1.00997 once: better on the validation rows, five times worse
+        // than least squares over the longer test half).
+        if score < self.ls_score
             && stable_linearisation(&model)
             && self.best.as_ref().is_none_or(|b| score < b.score)
         {

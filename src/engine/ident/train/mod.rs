@@ -35,10 +35,20 @@
 //! `max_fail` epochs without a new best (MATLAB's early stopping); the
 //! free-run phase, which runs its whole `free_run_epochs` budget because
 //! its validation error is not monotone, and the choice between starts by
-//! [`Selection`] (default their free-run SSE, the run started at the first
-//! estimation row, so it judges the end of a run as long as the
-//! estimation part). The least-squares start is fitted on the training
-//! rows only. Nothing outside the estimation part is ever used.
+//! [`Selection`] (default their free-run SSE over the validation rows, the
+//! run started afresh at the first validation row from the measured outputs
+//! before it, as the test part's free run starts at the split). The
+//! least-squares start is fitted on the training rows only. Nothing outside
+//! the estimation part is ever used.
+//!
+//! Why afresh (issue 29): a run from the first estimation row scores how a
+//! model continues its own run, which on an arm with undamped modes is not
+//! how it continues from measured outputs. On arm 2 of
+//! `tests/integration/random_arms.rs` the linear fine-tunings scored 860×
+//! better than least squares that way and free-ran the validation rows from
+//! the measured outputs 5× worse; the network kept free-ran the test half at
+//! 1.07× least squares, and at 0.03× once judged afresh. (The one-step
+//! phase's early stopping, under `Selection::FreeRun`, keeps the long run.)
 //!
 //! Why free-run training: least squares minimises the one-step error, and on
 //! noise-free linear arm data a one-step-trained network matches it, no

@@ -130,15 +130,16 @@ fn sse_of(net: &Net, reg: &Regressors, rows: Range<usize>, p: &[f64], buf: &mut 
 
 /// Free run over the rows `0..end`: from the second row on, the past
 /// outputs in the regressor are the network's own predictions (`yhat`, one
-/// per row), the ones before the first row the measured values. Returns
-/// the SSE of the rows `0..split` and of `split..end`; a free run that
-/// overflows scores `+∞`.
+/// per row), the ones before the first row the measured values; with
+/// `restart`, the run starts afresh at `split` (measured outputs before
+/// it). Returns the SSE of the rows `0..split` and of `split..end`; a free
+/// run that overflows scores `+∞`.
 #[allow(clippy::too_many_arguments)]
 fn free_run_sse_of(
     net: &Net,
     reg: &Regressors,
     ny: usize,
-    split: usize,
+    (split, restart): (usize, bool),
     end: usize,
     p: &[f64],
     buf: &mut NetBuffers,
@@ -148,8 +149,9 @@ fn free_run_sse_of(
     let (mut before, mut after) = (0.0, 0.0);
     for k in 0..end {
         x.copy_from_slice(reg.row(k));
+        let from = if restart && k >= split { split } else { 0 };
         // x[j] = y(t-1-j): row k-1-j's prediction once the run has one.
-        for j in 0..ny.min(k) {
+        for j in 0..ny.min(k - from) {
             x[j] = yhat[k - 1 - j];
         }
         let v = net.forward(p, x, buf);
@@ -351,11 +353,14 @@ impl MlpTrainer {
     fn score(&mut self) -> f64 {
         let rows = self.reg.rows();
         let has_val = self.n_train < rows;
+        // The free-run phase and the choice between starts restart the
+        // run at the first validation row (module docs of `train`, issue 29).
+        let restart = self.phase == Training::FreeRun;
         let (train, val) = free_run_sse_of(
             &self.net,
             &self.reg,
             self.cfg.lags.ny,
-            self.n_train,
+            (self.n_train, restart),
             rows,
             &self.params,
             &mut self.buf,
@@ -387,7 +392,7 @@ impl MlpTrainer {
                     &self.net,
                     &self.reg,
                     self.cfg.lags.ny,
-                    self.n_train,
+                    (self.n_train, false),
                     self.n_train,
                     p,
                     &mut self.buf,
