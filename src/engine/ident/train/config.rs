@@ -54,7 +54,7 @@ choice! {
         /// The free-run (model predicted output) SSE of the validation rows
         /// (the default): in the free-run phase and between the starts, a
         /// run started afresh at the first validation row from the measured
-        /// outputs before it, as the test part's run starts at the split;
+        /// outputs before it (a state the training run did not shape);
         /// in the one-step phase, the network fed its own past outputs from
         /// the first estimation row on.
         #[default]

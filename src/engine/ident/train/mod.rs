@@ -37,13 +37,15 @@
 //! its validation error is not monotone, and the choice between starts by
 //! [`Selection`] (default their free-run SSE over the validation rows, the
 //! run started afresh at the first validation row from the measured outputs
-//! before it, as the test part's free run starts at the split). The
-//! least-squares start is fitted on the training rows only. Nothing outside
-//! the estimation part is ever used.
+//! before it). The least-squares start is fitted on the training rows
+//! only. Nothing outside the estimation part is ever used.
 //!
-//! Why afresh (issue 29): a run from the first estimation row scores how a
-//! model continues its own run, which on an arm with undamped modes is not
-//! how it continues from measured outputs. On arm 2 of
+//! Why afresh (issue 29): so the validation rows judge the model from a
+//! state it did not shape. From the first estimation row, the state the run
+//! enters the validation rows with is the end of the training run the
+//! free-run phase fitted, and on an arm with undamped modes a model can
+//! continue its own run well and a run from measured outputs badly. (The
+//! test figure, a run from the first sample, is judged by neither.) On arm 2 of
 //! `tests/integration/random_arms.rs` the linear fine-tunings scored 860×
 //! better than least squares that way and free-ran the validation rows from
 //! the measured outputs 5× worse; the network kept free-ran the test half at
