@@ -107,15 +107,22 @@ pub fn App() -> impl IntoView {
         })
     };
     // Once settled, the write waits behind the page's queued work (the
-    // draws a change queued) and goes in two pieces of it: the data set
-    // (serialised on its own key, the larger part), then the session.
+    // draws a change queued) and goes in three pieces of it: the data set
+    // serialised (on its own key, the larger part), then stored, then the
+    // session.
     let settled = {
         let dirty = dirty.clone();
         let (data_key, session_key) = (super::scheduler::key(), super::scheduler::key());
         Closure::<dyn FnMut()>::new(move || {
             super::scheduler::push_last(data_key, "saving the data set", move || {
-                // A refusal is reported by the write that follows.
-                let _ = state.persist_data();
+                // Serialised in this piece, stored in the next, which runs
+                // before the session's (a later change replaces it, stale).
+                // A refusal is reported by the session's write.
+                if let Some(pending) = state.data_to_persist() {
+                    super::scheduler::push(data_key, "saving the data set", move || {
+                        let _ = state.write_data(pending);
+                    });
+                }
             });
             let dirty = dirty.clone();
             super::scheduler::push_last(session_key, "saving the session", move || {

@@ -36,6 +36,9 @@ thread_local! {
         const { std::cell::RefCell::new(None) };
 }
 
+/// A data set to store and its JSON (`None` for none: the key removed).
+pub type PendingData = (Option<Arc<DataSet>>, Option<String>);
+
 /// The sections of the page, in tab order.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Tab {
@@ -352,10 +355,18 @@ impl AppState {
     }
 
     /// Writes the data set under [`DATA_KEY`] when it changed since the
-    /// last write. A full quota removes the stored data set (an older one
-    /// must not stand for the models trained on this one) and says which
-    /// part was not kept; the rest is written by `ui::store::write`.
+    /// last write: [`Self::data_to_persist`], then [`Self::write_data`].
     pub fn persist_data(&self) -> Result<(), String> {
+        self.data_to_persist()
+            .map_or(Ok(()), |pending| self.write_data(pending))
+    }
+
+    /// The data set and its JSON (`None` for no data set) when it changed
+    /// since the last write; `None` when there is nothing to write. Apart
+    /// from [`Self::write_data`] so the page can do the two in two tasks:
+    /// for a 60 s record (2 MB of JSON) serialising and `setItem` together
+    /// were one task of over 50 ms at 4x CPU slowdown.
+    pub fn data_to_persist(&self) -> Option<PendingData> {
         let data = self.data.get();
         let stored = STORED_DATA.with(|s| match &*s.borrow() {
             Some(Some(d)) => data.as_ref().is_some_and(|n| Arc::ptr_eq(d, n)),
@@ -363,10 +374,21 @@ impl AppState {
             None => false,
         });
         if stored {
-            return Ok(());
+            return None;
         }
-        let written = match &data {
-            Some(d) => browser::save(DATA_KEY, &serde_json::to_string(&**d).unwrap_or_default()),
+        let text = data
+            .as_ref()
+            .map(|d| serde_json::to_string(&**d).unwrap_or_default());
+        Some((data, text))
+    }
+
+    /// Writes what [`Self::data_to_persist`] gave under [`DATA_KEY`]. A
+    /// full quota removes the stored data set (an older one must not stand
+    /// for the models trained on this one) and says which part was not
+    /// kept; the rest is written by `ui::store::write`.
+    pub fn write_data(&self, (data, text): PendingData) -> Result<(), String> {
+        let written = match &text {
+            Some(text) => browser::save(DATA_KEY, text),
             None => browser::remove(DATA_KEY),
         };
         if let Err(e) = written {

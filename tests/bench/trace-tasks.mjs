@@ -49,15 +49,34 @@ function functionNames(file) {
 }
 
 const events = JSON.parse(fs.readFileSync(traceFile)).traceEvents;
-const nav = events.find((e) => e.name === "navigationStart" && e.args?.data?.isLoadingMainFrame);
-if (!nav) throw new Error(`${traceFile}: no navigationStart of the page's main frame`);
+// The page's main thread: the one navigated (a cold visit's trace), or in
+// a step's trace (`--trace-step`, no navigation) the renderer's main
+// thread that ran the most tasks.
+function pageThread() {
+  const nav = events.find((e) => e.name === "navigationStart" && e.args?.data?.isLoadingMainFrame);
+  if (nav) return nav;
+  const runs = new Map();
+  for (const e of events) {
+    if (e.name === "ThreadControllerImpl::RunTask") runs.set(`${e.pid}:${e.tid}`, (runs.get(`${e.pid}:${e.tid}`) || 0) + 1);
+  }
+  const mains = events.filter((e) => e.name === "thread_name" && e.args?.name === "CrRendererMain");
+  const best = mains.sort((a, b) => (runs.get(`${b.pid}:${b.tid}`) || 0) - (runs.get(`${a.pid}:${a.tid}`) || 0))[0];
+  if (!best) throw new Error(`${traceFile}: no renderer main thread`);
+  const ts = Math.min(...events.filter((e) => e.pid === best.pid && e.tid === best.tid && e.ts > 0).map((e) => e.ts));
+  return { pid: best.pid, tid: best.tid, ts };
+}
+const nav = pageThread();
 const main = events.filter((e) => e.pid === nav.pid && e.tid === nav.tid && e.ph === "X" && e.ts >= nav.ts);
 const tasks = main.filter((e) => e.name === "ThreadControllerImpl::RunTask");
 const insideTask = (e) => tasks.some((t) => e.ts >= t.ts && e.ts < t.ts + t.dur);
 const loose = main.filter((e) => e.name === "BlinkScheduler_PerformMicrotaskCheckpoint" && !insideTask(e));
+// The task that starts the trace's CPU profiler (a step's trace begins with
+// it) is the recording's, not the page's.
+const profilerStart = main.filter((e) => e.name === "CpuProfiler::StartProfiling");
+const recording = (t) => profilerStart.some((e) => e.ts >= t.ts && e.ts <= t.ts + t.dur);
 const names = functionNames(wasmFile);
 const ms = (us) => (us / 1000).toFixed(0);
-for (const t of [...tasks, ...loose].sort((a, b) => (b.tdur || 0) - (a.tdur || 0)).slice(0, top)) {
+for (const t of [...tasks, ...loose].filter((t) => !recording(t)).sort((a, b) => (b.tdur || 0) - (a.tdur || 0)).slice(0, top)) {
   const kind = t.name === "ThreadControllerImpl::RunTask" ? "task" : "microtask checkpoint";
   const lazy = main
     .filter((e) => e.name === "wasm.CompileLazy" && e.ts >= t.ts && e.ts <= t.ts + t.dur)
