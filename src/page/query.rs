@@ -190,7 +190,7 @@ pub fn apply<'a>(
 
 /// Whether a number's text stands for something other than `default`.
 fn differs(text: &str, default: f64) -> bool {
-    text.trim().parse::<f64>().ok() != Some(default)
+    crate::engine::core::decimal::parse_f64(text.trim()) != Some(default)
 }
 
 /// The kept settings of `settings` that differ from their defaults, as a

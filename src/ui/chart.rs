@@ -13,6 +13,7 @@ use leptos::prelude::*;
 use super::browser;
 use super::plot::{self, LinePlot, PLOT_LEFT, PLOT_RIGHT};
 use super::scheduler;
+use crate::engine::core::decimal::parse_f64;
 use crate::page::chart_size::ChartSize;
 
 #[component]
@@ -140,9 +141,9 @@ pub fn Chart(
         }
     };
     let apply_typed = move || {
-        let (Ok(a), Ok(b)) = (
-            from_text.get_untracked().trim().parse::<f64>(),
-            to_text.get_untracked().trim().parse::<f64>(),
+        let (Some(a), Some(b)) = (
+            parse_f64(from_text.get_untracked().trim()),
+            parse_f64(to_text.get_untracked().trim()),
         ) else {
             return;
         };

@@ -236,8 +236,8 @@ impl Setting {
     /// Parses text (trimmed): a valid value, or the one wording.
     pub fn parse(&self, text: &str) -> Result<f64, SettingError> {
         let t = text.trim();
-        match t.parse::<f64>() {
-            Ok(v) if self.accepts(v) => Ok(v),
+        match super::decimal::parse_f64(t) {
+            Some(v) if self.accepts(v) => Ok(v),
             _ => Err(self.range_error(t)),
         }
     }

@@ -7,6 +7,8 @@
 //! `,` means comma-separated; else runs of spaces and tabs separate the
 //! fields (MATLAB `save -ascii`, the DaISy archive).
 
+use crate::engine::core::decimal::parse_f64;
+
 /// How the fields of a line are separated.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(super) enum Separator {
@@ -107,10 +109,10 @@ impl Cell {
         } else {
             field.to_owned()
         };
-        match text.parse::<f64>() {
-            Ok(v) if v.is_finite() => Cell::Finite(v, text),
-            Ok(v) => Cell::NonFinite(v),
-            Err(_) => Cell::NotANumber,
+        match parse_f64(&text) {
+            Some(v) if v.is_finite() => Cell::Finite(v, text),
+            Some(v) => Cell::NonFinite(v),
+            None => Cell::NotANumber,
         }
     }
 

@@ -9,6 +9,7 @@ use leptos::prelude::*;
 use serde::Serialize;
 
 use crate::engine::core::choice::Choice;
+use crate::engine::core::decimal::parse_f64;
 use crate::engine::core::settings::Setting;
 use crate::engine::signal::ExcitationKind;
 use crate::engine::sim::params;
@@ -165,7 +166,13 @@ macro_rules! kept_by_parse {
         }
     )*};
 }
-kept_by_parse!(bool, usize, f64);
+kept_by_parse!(bool, usize);
+
+impl KeptValue for f64 {
+    fn from_kept(json: &str) -> Option<f64> {
+        parse_f64(json)
+    }
+}
 
 /// Every choice enum is kept by its key (its JSON text).
 impl<T: Choice> KeptValue for T {

@@ -6,6 +6,7 @@ use std::sync::Arc;
 
 use leptos::prelude::*;
 
+use crate::engine::core::decimal::parse_f64;
 use crate::engine::data::{DataSet, ImportOptions, signal_label};
 use crate::engine::ident::settings::{DATA_FIELDS, field};
 use crate::engine::signal::peaks::{MODE_MATCH_REL, matching_mode};
@@ -310,9 +311,9 @@ fn Motion3d() -> impl IntoView {
         <p class="sr-only" id=figures_id>{move || figures.get()}</p>
         <div class="plot-tools">
             <label>"Azimuth (°) " <input type="number" min="-180" max="180" step="5" class="w4" prop:value=move || azimuth.get().to_string()
-                on:change=move |ev| { if let Ok(v) = event_target_value(&ev).parse::<f64>() { azimuth.set(v.clamp(-180.0, 180.0)) } }/></label>
+                on:change=move |ev| { if let Some(v) = parse_f64(&event_target_value(&ev)) { azimuth.set(v.clamp(-180.0, 180.0)) } }/></label>
             <label>"Elevation (°) " <input type="number" min="0" max="90" step="5" class="w4" prop:value=move || elevation.get().to_string()
-                on:change=move |ev| { if let Ok(v) = event_target_value(&ev).parse::<f64>() { elevation.set(v.clamp(0.0, 90.0)) } }/></label>
+                on:change=move |ev| { if let Some(v) = parse_f64(&event_target_value(&ev)) { elevation.set(v.clamp(0.0, 90.0)) } }/></label>
             <label>"Colour map " <select on:change=move |ev| {
                 let v = event_target_value(&ev);
                 if let Some(c) = ColourMap::ALL.iter().find(|c| c.label() == v) { colours.set(*c) }
@@ -354,16 +355,10 @@ fn surface_rows(
     let s = &sim.surface;
     let nx = s.x.len();
     let t_end = s.times.last().copied().unwrap_or(0.0);
-    let from = from
-        .trim()
-        .parse::<f64>()
-        .ok()
+    let from = parse_f64(from.trim())
         .filter(|v| v.is_finite())
         .unwrap_or(0.0);
-    let to = to
-        .trim()
-        .parse::<f64>()
-        .ok()
+    let to = parse_f64(to.trim())
         .filter(|v| v.is_finite() && *v > from)
         .unwrap_or(t_end);
     // The recorded instants ascend: the range is one run of rows.
@@ -518,10 +513,10 @@ fn ArmAnimation() -> impl IntoView {
         <p class="sr-only" id=figures_id>{move || figures.get()}</p>
         <div class="plot-tools">
             <button on:click=toggle disabled=move || rows() < 2>{move || if playing.get() { "Pause" } else { "Play" }}</button>
-            <label>"Speed " <select on:change=move |ev| { if let Ok(v) = event_target_value(&ev).parse::<f64>() { speed.set(v) } }>
+            <label>"Speed " <select on:change=move |ev| { if let Some(v) = parse_f64(&event_target_value(&ev)) { speed.set(v) } }>
                 {[0.05, 0.1, 0.25, 0.5, 1.0].into_iter().map(|v| view! { <option value=v.to_string() selected=move || speed.get() == v>{format!("{v}×")}</option> }).collect_view()}
             </select></label>
-            <label>"Deflection ×" <select on:change=move |ev| { if let Ok(v) = event_target_value(&ev).parse::<f64>() { magnify.set(v) } }>
+            <label>"Deflection ×" <select on:change=move |ev| { if let Some(v) = parse_f64(&event_target_value(&ev)) { magnify.set(v) } }>
                 {[1.0, 10.0, 50.0].into_iter().map(|v| view! { <option value=v.to_string() selected=move || magnify.get() == v>{format!("{v}")}</option> }).collect_view()}
             </select></label>
             <label class="grow">"Time " <input type="range" min="0" max=move || rows().saturating_sub(1).to_string() step="1"

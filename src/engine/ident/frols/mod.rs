@@ -227,7 +227,7 @@ impl PolyModel {
 /// "5.000000e-1" → "0.5"; "1.234560e2" → "123.456": the shortest decimal
 /// text of the 6 significant digits.
 fn shorten(sci: &str) -> String {
-    let v: f64 = sci.parse().unwrap_or(0.0);
+    let v = crate::engine::core::decimal::parse_f64(sci).unwrap_or(0.0);
     let text = format!("{v}");
     if text.len() <= 12 {
         text
