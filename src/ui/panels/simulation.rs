@@ -253,6 +253,10 @@ pub fn SimulationPanel() -> impl IntoView {
             </div>
             <div class="card">
                 <h2>"Response"</h2>
+                // A piece of its own, ahead of the form's fieldsets (the
+                // result is drawn in its charts): the section's mount was
+                // the longest task of a first visit.
+                <Later what="the response" first=true>
                 <div class="field">
                     <label for="sim-output">"Output"</label>
                     <select id="sim-output" on:change=move |ev| {
@@ -292,6 +296,7 @@ pub fn SimulationPanel() -> impl IntoView {
                         disabled=invalid>"Measure FD speed"</button>
                     <span class="muted" aria-live="polite">{move || speed.get()}</span>
                 </div>
+                </Later>
                 </Later>
             </div>
         </section>
