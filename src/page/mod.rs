@@ -16,6 +16,7 @@ pub mod chart_figures;
 pub mod chart_size;
 pub mod control;
 pub mod data;
+pub mod figures;
 pub mod frame;
 pub mod ga;
 pub mod kept;

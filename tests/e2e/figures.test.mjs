@@ -115,7 +115,7 @@ test("every chart is an image with its figures as its description, as the tables
   const fit = numberAfter(actual, "Fit of the model predicted output on the test part:");
   const header = await page.getByRole("table", { name: "Model comparison" }).getByRole("columnheader").allTextContents();
   const cells = page.getByRole("table", { name: "Model comparison" }).getByRole("row").nth(1).getByRole("cell");
-  sameAsShown(fit, await cells.nth(header.indexOf("Test MPO fit %")).textContent(), "the fit against the table's test MPO fit");
+  sameAsShown(fit, await cells.nth(header.indexOf("Test fit % (free run)")).textContent(), "the fit against the table's test fit (free run)");
   assert.match(d.get("φee correlation"), /95 % confidence band ±[0-9.]+\./);
   assert.deepEqual(watch.errors, []);
   await context.close();

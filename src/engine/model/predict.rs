@@ -120,15 +120,33 @@ pub fn model_predicted_into(
 /// `t < lags.start()` the measured `y[t]` is returned. Values are capped as
 /// the free run's; cost `O(N·k)` model evaluations.
 pub fn k_step_ahead(model: &dyn Predictor, u: &[f64], y: &[f64], k: usize) -> Vec<f64> {
+    let n = u.len().min(y.len());
+    if k.max(1) >= n {
+        return model_predicted(model, u, y, 0);
+    }
+    let start = model.lags().start().min(n);
+    let mut out = y[..start].to_vec();
+    out.extend(k_step_ahead_range(model, u, y, k, start..n));
+    out
+}
+
+/// [`k_step_ahead`]'s predictions at the instants of `range` only (each the
+/// one [`k_step_ahead`] makes; the measured `y[t]` for `t < lags.start()`),
+/// for `k < N`: a figure of the test part costs its own predictions, and a
+/// long record can be predicted a part at a time. Cost `O(len·k)`.
+pub fn k_step_ahead_range(
+    model: &dyn Predictor,
+    u: &[f64],
+    y: &[f64],
+    k: usize,
+    range: std::ops::Range<usize>,
+) -> Vec<f64> {
     let lags = model.lags();
     let n = u.len().min(y.len());
     let start = lags.start().min(n);
+    let (from, to) = (range.start.min(n), range.end.min(n));
     let k = k.max(1);
-    if k >= n {
-        return model_predicted(model, u, y, 0);
-    }
-    let mut out = vec![0.0; n];
-    out[..start].copy_from_slice(&y[..start]);
+    let mut out = Vec::with_capacity(to.saturating_sub(from));
     let max_abs = y[..n]
         .iter()
         .filter(|v| v.is_finite())
@@ -139,7 +157,11 @@ pub fn k_step_ahead(model: &dyn Predictor, u: &[f64], y: &[f64], k: usize) -> Ve
     let mut run = Vec::with_capacity(lags.ny + k);
     let mut y_past = vec![0.0; lags.ny];
     let mut u_past = vec![0.0; lags.nu];
-    for t in start..n {
+    for t in from..to {
+        if t < start {
+            out.push(y[t]);
+            continue;
+        }
         let origin = (t.saturating_sub(k)).max(start.saturating_sub(1));
         let first = origin + 1; // first predicted sample
         let base = first - lags.ny; // sample of run[0]
@@ -159,7 +181,7 @@ pub fn k_step_ahead(model: &dyn Predictor, u: &[f64], y: &[f64], k: usize) -> Ve
             }
             run.push(v);
         }
-        out[t] = run[t - base];
+        out.push(run[t - base]);
     }
     out
 }
@@ -262,6 +284,29 @@ mod tests {
         // Between the two: differs from both.
         let k5 = k_step_ahead(&m, &u, &y, 5);
         assert!(k5 != mpo && k5 != one_step_ahead(&m, &u, &y));
+    }
+
+    #[test]
+    fn k_step_over_a_range_is_k_step_there() {
+        let m = arx(&[1.2, -0.5], &[0.4, 0.3], 2);
+        let n = 60;
+        let u: Vec<f64> = (0..n).map(|k| ((k * 5 % 13) as f64 - 6.0) / 4.0).collect();
+        let y: Vec<f64> = (0..n).map(|k| (k as f64 * 0.3).cos()).collect();
+        for (k, range) in [
+            (1, 30..60),
+            (5, 30..45),
+            (5, 0..60),
+            (20, 45..60),
+            (5, 1..4),
+            (7, 58..70),
+        ] {
+            let all = k_step_ahead(&m, &u, &y, k);
+            let part = k_step_ahead_range(&m, &u, &y, k, range.clone());
+            let want = &all[range.start..range.end.min(n)];
+            assert_eq!(part, want, "k = {k}, {range:?}");
+        }
+        // Before the lags' start (3), the measured outputs.
+        assert_eq!(k_step_ahead_range(&m, &u, &y, 5, 0..3), y[..3]);
     }
 
     #[test]

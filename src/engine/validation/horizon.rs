@@ -13,13 +13,14 @@ use serde::de::{Deserializer, MapAccess, Visitor};
 use serde::ser::{SerializeMap, Serializer};
 use serde::{Deserialize, Serialize};
 use std::fmt;
+use std::ops::Range;
 
-use super::metrics::metrics;
+use super::metrics::rrse_of_sse;
 use crate::engine::model::Predictor;
-use crate::engine::model::predict::k_step_ahead;
+use crate::engine::model::predict::{k_step_ahead, k_step_ahead_range};
 
 /// One horizon: `k` steps ahead, or the free run.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub enum Horizon {
     /// `k ≥ 1` steps ahead.
     Steps(usize),
@@ -111,20 +112,68 @@ pub fn horizon_rrse(
     split: usize,
     horizons: &[Horizon],
 ) -> HorizonRrse {
+    HorizonRrse(
+        horizons
+            .iter()
+            .map(|&h| (h, rrse_at(model, u, y, split, h)))
+            .collect(),
+    )
+}
+
+/// One entry of [`horizon_rrse`]: the test RRSE at horizon `h`. Only the
+/// test part is predicted.
+pub fn rrse_at(model: &dyn Predictor, u: &[f64], y: &[f64], split: usize, h: Horizon) -> f64 {
+    let test = test_part(model, u.len().min(y.len()), split);
+    rrse_of_sse(&y[test.clone()], sse_part(model, u, y, h, test))
+}
+
+/// The test part of a record of `n` samples split at `split`:
+/// `max(split, lags.start())..n`, as `validation::evaluate`'s.
+pub fn test_part(model: &dyn Predictor, n: usize, split: usize) -> Range<usize> {
+    split.min(n).max(model.lags().start().min(n))..n
+}
+
+/// `Σ (y - ŷ)²` of the predictions at horizon `h` at the instants of
+/// `range` (the free run from sample 0, whatever the range). Summed over
+/// consecutive ranges covering the test part and passed to
+/// [`rrse_of_sse`], it is [`rrse_at`] (the page computes a horizon a part
+/// at a time, [`parts`]).
+pub fn sse_part(
+    model: &dyn Predictor,
+    u: &[f64],
+    y: &[f64],
+    h: Horizon,
+    range: Range<usize>,
+) -> f64 {
     let n = u.len().min(y.len());
-    let test = split.min(n).max(model.lags().start().min(n))..n;
-    let rows = horizons
+    let range = range.start.min(n)..range.end.min(n);
+    let p = match h {
+        Horizon::Steps(k) if k < n => k_step_ahead_range(model, &u[..n], &y[..n], k, range.clone()),
+        _ => k_step_ahead(model, &u[..n], &y[..n], n.max(1))[range.clone()].to_vec(),
+    };
+    y[range]
         .iter()
-        .map(|&h| {
-            let k = match h {
-                Horizon::Steps(k) => k,
-                Horizon::Free => n.max(1),
-            };
-            let p = k_step_ahead(model, &u[..n], &y[..n], k);
-            (h, metrics(&y[test.clone()], &p[test.clone()]).rrse)
-        })
-        .collect();
-    HorizonRrse(rows)
+        .zip(&p)
+        .map(|(a, b)| (a - b) * (a - b))
+        .sum()
+}
+
+/// `range` cut into consecutive parts of at most about `budget` model
+/// evaluations each at `k` steps ahead (`k` per instant); one part for the
+/// free run, which is sequential from sample 0.
+pub fn parts(range: Range<usize>, h: Horizon, budget: usize) -> Vec<Range<usize>> {
+    let per = match h {
+        Horizon::Steps(k) => (budget / k.max(1)).max(1),
+        Horizon::Free => range.len().max(1),
+    };
+    let mut out = Vec::new();
+    let mut from = range.start;
+    while from < range.end {
+        let to = (from + per).min(range.end);
+        out.push(from..to);
+        from = to;
+    }
+    out
 }
 
 impl Serialize for HorizonRrse {
@@ -184,5 +233,57 @@ mod tests {
         let back: HorizonRrse = serde_json::from_str(&text).unwrap();
         assert_eq!(back.0[0], (Horizon::Steps(2), 0.5));
         assert!(back.get(Horizon::Free).unwrap().is_nan());
+    }
+
+    #[test]
+    fn parts_summed_give_the_horizon_rrse_of_the_whole_prediction() {
+        use crate::engine::ident::arx::ArxModel;
+        use crate::engine::model::Lags;
+        use crate::engine::validation::metrics::metrics;
+        let m = ArxModel {
+            lags: Lags::new(2, 2, 1),
+            a: vec![1.5, -0.7],
+            b: vec![0.3, 0.1],
+        };
+        let n = 400;
+        let u: Vec<f64> = (0..n).map(|k| ((k * 7 % 11) as f64 - 5.0) / 3.0).collect();
+        // A system near the model, so every horizon's error differs.
+        let mut y = vec![0.0; n];
+        for t in 2..n {
+            y[t] = 1.45 * y[t - 1] - 0.68 * y[t - 2]
+                + 0.3 * u[t - 1]
+                + 0.12 * u[t - 2]
+                + 0.01 * ((t * 13 % 17) as f64 - 8.0);
+        }
+        let split = 150;
+        let test = test_part(&m, n, split);
+        assert_eq!(test, 150..400);
+        for h in DEFAULT_HORIZONS {
+            // The definition: the metric of the whole k-step prediction.
+            let k = match h {
+                Horizon::Steps(k) => k,
+                Horizon::Free => n,
+            };
+            let p = k_step_ahead(&m, &u, &y, k);
+            let want = metrics(&y[test.clone()], &p[test.clone()]).rrse;
+            assert!(
+                (rrse_at(&m, &u, &y, split, h) - want).abs() <= 1e-12 * want,
+                "{h:?}"
+            );
+            let ps = parts(test.clone(), h, 600);
+            // Consecutive, covering the test part, each within the budget.
+            assert_eq!(ps.first().unwrap().start, 150);
+            assert_eq!(ps.last().unwrap().end, 400);
+            assert!(ps.windows(2).all(|w| w[0].end == w[1].start));
+            if let Horizon::Steps(k) = h {
+                assert!(ps.iter().all(|r| r.len() * k <= 600.max(k)), "{h:?}");
+            }
+            let sse: f64 = ps.into_iter().map(|r| sse_part(&m, &u, &y, h, r)).sum();
+            let r = rrse_of_sse(&y[test.clone()], sse);
+            assert!(
+                (r - want).abs() <= 1e-12 * want,
+                "{h:?}: {r} against {want}"
+            );
+        }
     }
 }

@@ -39,6 +39,25 @@ pub(crate) fn f64_or_nan<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Erro
     Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::NAN))
 }
 
+/// The RRSE of predictions whose squared errors against `y` sum to `sse`
+/// (a sum over parts, added up: `validation::horizon`): `sqrt(sse/SST)`,
+/// 0 for a constant `y` predicted exactly, ∞ for a constant `y` missed,
+/// NaN for no samples.
+pub fn rrse_of_sse(y: &[f64], sse: f64) -> f64 {
+    if y.is_empty() {
+        return f64::NAN;
+    }
+    let mean = y.iter().sum::<f64>() / y.len() as f64;
+    let sst: f64 = y.iter().map(|a| (a - mean) * (a - mean)).sum();
+    if sst > 0.0 {
+        (sse / sst).sqrt()
+    } else if sse == 0.0 {
+        0.0
+    } else {
+        f64::INFINITY
+    }
+}
+
 /// Metrics of `y_hat` against `y` over their common length.
 pub fn metrics(y: &[f64], y_hat: &[f64]) -> Metrics {
     let n = y.len().min(y_hat.len());
@@ -53,15 +72,7 @@ pub fn metrics(y: &[f64], y_hat: &[f64]) -> Metrics {
             n,
         };
     }
-    let mean = y.iter().sum::<f64>() / n as f64;
-    let sst: f64 = y.iter().map(|a| (a - mean) * (a - mean)).sum();
-    let rrse = if sst > 0.0 {
-        (sse / sst).sqrt()
-    } else if sse == 0.0 {
-        0.0
-    } else {
-        f64::INFINITY
-    };
+    let rrse = rrse_of_sse(y, sse);
     Metrics {
         rrse,
         fit_percent: 100.0 * (1.0 - rrse),

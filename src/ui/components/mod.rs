@@ -6,7 +6,10 @@
 //! with their job view ([`models`]), the GA section's order selection
 //! chart ([`orders`]), the polynomial NARX model's terms, equation and
 //! criterion curve ([`poly`]), models validated once per data set, in
-//! pieces ([`validated`]). A component depends on the state and the engine, never on a
+//! pieces ([`validated`]), the Validation section's cards of issue 27
+//! ([`validation_figures`]: error against horizon, [`horizon_chart`]),
+//! computed a model a piece ([`per_model`]), their text set as markup
+//! ([`text_table`]). A component depends on the state and the engine, never on a
 //! section (`panels`), so sections do not import each other.
 
 pub mod analysis;
@@ -15,7 +18,11 @@ pub mod confirm;
 pub mod data_chooser;
 pub mod fields;
 pub mod file_import;
+pub mod horizon_chart;
 pub mod models;
 pub mod orders;
+pub mod per_model;
 pub mod poly;
+pub mod text_table;
 pub mod validated;
+pub mod validation_figures;

@@ -479,7 +479,7 @@ pub fn ModelFiles() -> impl IntoView {
     view! {
         <h3>"Models"</h3>
         <table class="data" aria-label="Models">
-            <thead><tr><th>"Model"</th><th>"Data set"</th><th>"Test MPO fit %"</th><th>"max |pole|"</th><th><span class="sr-only">"Actions"</span></th></tr></thead>
+            <thead><tr><th>"Model"</th><th>"Data set"</th><th>"Test fit % (free run)"</th><th>"max |pole|"</th><th><span class="sr-only">"Actions"</span></th></tr></thead>
             <tbody>
                 {move || state.models.get().into_iter().map(|m| {
                     let json = m.file_json.clone();

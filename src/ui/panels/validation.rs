@@ -3,7 +3,8 @@
 //! history, the five correlation tests with their 95 % bands and the
 //! calibrated verdict (its rule and level stated in one line), and a table
 //! comparing every model trained so far (with an ARX model's coefficients
-//! and their standard errors).
+//! and their standard errors); every model's error against horizon
+//! (`components::validation_figures`).
 
 use leptos::prelude::*;
 
@@ -21,6 +22,7 @@ use crate::ui::components::analysis::analysis_plots;
 use crate::ui::components::charts::psd;
 use crate::ui::components::data_chooser::MODEL_OUTPUTS;
 use crate::ui::components::fields::{field_of, kept_choice, kept_number};
+use crate::ui::components::validation_figures::ValidationFigures;
 use crate::ui::plot::{Line, LinePlot, PALETTE};
 use crate::ui::scheduler::Later;
 use crate::ui::state::{AppState, TrainedModel};
@@ -258,6 +260,7 @@ pub fn ValidationPanel() -> impl IntoView {
                 <div class="card"><Later what="SSE history"><Chart label="SSE history" plot=history_plot file="sse-history"/></Later></div>
                 <div class="card"><Later what="Model frequency response"><Chart label="Model frequency response" plot=frf_plot file="model-frequency-response" zoom=true/></Later></div>
             </div>
+            <ValidationFigures/>
             <div class="card">
                 <h2>"Correlation tests (test part, one-step-ahead residuals, 95 % bands)"</h2>
                 <p aria-label="Correlation verdict">{move || {
@@ -324,8 +327,8 @@ fn ModelTable() -> impl IntoView {
     view! {
         <table class="data" aria-label="Model comparison">
             <thead><tr>
-                <th>"Model"</th><th>"Data set"</th><th>"Output"</th><th>"Train OSA fit %"</th><th>"Train MPO fit %"</th>
-                <th>"Test OSA fit %"</th><th>"Test MPO fit %"</th><th>"Test MPO RRSE"</th><th>"Test MPO MSE"</th>
+                <th>"Model"</th><th>"Data set"</th><th>"Output"</th><th>"Train fit % (1 step)"</th><th>"Train fit % (free run)"</th>
+                <th>"Test fit % (1 step)"</th><th>"Test fit % (free run)"</th><th>"Test RRSE (free run)"</th><th>"Test MSE (free run)"</th>
                 <th>"φee"</th><th>"φue"</th><th>"φu²e"</th><th>"φu²e²"</th><th>"φe(eu)"</th><th>"ARX coefficients ± SE"</th><th>"Time (ms)"</th><th>"max |pole|"</th>
             </tr></thead>
             <tbody>
