@@ -1,5 +1,5 @@
-//! The text of the Validation section's figures of issue 27 ("Error
-//! against horizon"), as plain data: notes, tables of text cells
+//! The text of the Validation section's figures of issue 27 ("Model
+//! frequency response", "Error against horizon"), as plain data: notes, tables of text cells
 //! and lists ([`Block`]), built here from the engine's figures and written
 //! as HTML by one function ([`html`], set as a card's markup by
 //! `ui::components::validation_figures`): as Leptos views, each kind of
@@ -106,6 +106,81 @@ fn note(text: String) -> Block {
     Block::Note { label: "", text }
 }
 
+/// Coherence below which the estimate is shaded as unreliable.
+pub const COHERENCE_BAND: f64 = 0.8;
+
+/// "Coherence below 0.8 (shaded): 0.8–1.1 Hz, 8.8–14.1 Hz."
+pub fn bands_text(shaded: &[(f64, f64)]) -> String {
+    let list: Vec<String> = shaded
+        .iter()
+        .map(|(a, b)| format!("{a:.1}–{b:.1} Hz"))
+        .collect();
+    format!(
+        "Coherence below {COHERENCE_BAND} (shaded): {}.",
+        or_none(list)
+    )
+}
+
+fn or_none(v: Vec<String>) -> String {
+    if v.is_empty() {
+        "none".to_string()
+    } else {
+        v.join(", ")
+    }
+}
+
+/// What "Model frequency response" has to say.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ResponseCard<'a> {
+    /// No model trained yet.
+    NoModel,
+    /// Pieces still to compute.
+    Computing(usize),
+    /// The model `name` has none, and why.
+    None { name: &'a str, why: &'a str },
+    /// Drawn: the output's label in a sentence, the lines' labels after the
+    /// estimate's, the low-coherence bands.
+    Drawn {
+        output: &'a str,
+        lines: &'a [String],
+        shaded: &'a [(f64, f64)],
+    },
+}
+
+/// The card's notes: what it shows, its lines named, its low-coherence
+/// bands (the charts' figures as text: a canvas is an image to a screen
+/// reader).
+pub fn response_blocks(r: ResponseCard) -> Vec<Block> {
+    match r {
+        ResponseCard::NoModel => vec![note(
+            "No model yet: each model's frequency response over the estimate from its data appears here once one is trained.".into(),
+        )],
+        ResponseCard::Computing(pending) => vec![note(format!(
+            "Computing the estimate and each model's response: {pending} to go…"
+        ))],
+        ResponseCard::None { name, why } => {
+            vec![note(format!("No frequency response for {name}: {why}."))]
+        }
+        ResponseCard::Drawn {
+            output,
+            lines,
+            shaded,
+        } => vec![
+            note(format!(
+                "Every model of {output} on this data set over the data's estimate; a network has no transfer function, so its line is its free run's response (Pŷu/Puu). Shaded: coherence below {COHERENCE_BAND}, where the estimate is unreliable."
+            )),
+            Block::Note {
+                label: "Model frequency response lines",
+                text: format!("Lines: the estimate; {}.", lines.join("; ")),
+            },
+            Block::Note {
+                label: "Low-coherence bands",
+                text: bands_text(shaded),
+            },
+        ],
+    }
+}
+
 /// "0.2523 (74.8 %)": an RRSE and its fit; small ones in exponent form.
 pub fn rrse_fit(v: f64) -> String {
     let r = if v >= 0.01 {
@@ -186,7 +261,16 @@ mod tests {
 
     #[test]
     fn every_empty_state_says_why() {
-        for b in [horizon_blocks(&[], 0), horizon_blocks(&[], 5)] {
+        for b in [
+            horizon_blocks(&[], 0),
+            horizon_blocks(&[], 5),
+            response_blocks(ResponseCard::NoModel),
+            response_blocks(ResponseCard::Computing(2)),
+            response_blocks(ResponseCard::None {
+                name: "LS",
+                why: "no data to estimate it from",
+            }),
+        ] {
             let [Block::Note { text, .. }] = &b[..] else {
                 panic!("{b:?}")
             };
@@ -213,5 +297,30 @@ mod tests {
         assert_eq!(t.rows[0][1], "0.2500 (75.0 %)");
         assert_eq!(rrse_fit(0.00123), "1.23e-3 (99.9 %)");
         assert_eq!(Horizon::Free.label(), "free run");
+    }
+
+    #[test]
+    fn response_notes_name_the_lines_and_the_bands() {
+        let lines = vec!["GA 8".to_string(), "MLP (its free run)".to_string()];
+        let b = response_blocks(ResponseCard::Drawn {
+            output: "hub angle (rad)",
+            lines: &lines,
+            shaded: &[(0.8, 1.125), (8.8, 14.1)],
+        });
+        assert_eq!(
+            b[1],
+            Block::Note {
+                label: "Model frequency response lines",
+                text: "Lines: the estimate; GA 8; MLP (its free run).".into()
+            }
+        );
+        assert_eq!(
+            b[2],
+            Block::Note {
+                label: "Low-coherence bands",
+                text: "Coherence below 0.8 (shaded): 0.8–1.1 Hz, 8.8–14.1 Hz.".into()
+            }
+        );
+        assert_eq!(bands_text(&[]), "Coherence below 0.8 (shaded): none.");
     }
 }

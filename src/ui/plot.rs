@@ -104,6 +104,10 @@ pub struct LinePlot {
     /// Figures for the chart's text alternative that its lines do not
     /// name (a spectrum's peaks, a prediction's fit), one sentence each.
     pub notes: Vec<String>,
+    /// Shaded x intervals `(from, to)` behind the lines (where the
+    /// coherence is low), named in the legend by `shaded_label`.
+    pub shaded: Vec<(f64, f64)>,
+    pub shaded_label: String,
 }
 
 pub(super) type Area = DrawingArea<PageCanvas, Shift>;
@@ -417,6 +421,19 @@ impl LinePlot {
             .light_line_style(colours.grid)
             .draw()
             .map_err(err)?;
+        let shade = RGBColor(255, 214, 153).mix(0.45);
+        if !self.shaded.is_empty() {
+            chart
+                .draw_series(
+                    self.shaded
+                        .iter()
+                        .filter(|(a, b)| *b >= x0 && *a <= x1)
+                        .map(|&(a, b)| {
+                            Rectangle::new([(a.max(x0), y0), (b.min(x1), y1)], shade.filled())
+                        }),
+                )
+                .map_err(err)?;
+        }
         if let Some(b) = self.band {
             for level in [b, -b] {
                 chart
@@ -456,6 +473,9 @@ impl LinePlot {
         // The legend's entries: label, colour, and where its mark runs
         // (from, to: px right of the entry's left edge).
         let mut legend: Vec<(&str, ShapeStyle, i32, i32)> = Vec::new();
+        if !self.shaded.is_empty() && !self.shaded_label.is_empty() {
+            legend.push((&self.shaded_label, shade.stroke_width(10), 0, 18));
+        }
         // A joined line is drawn decimated to the plot's pixel columns (at
         // most four points per column: first, min, max, last), so a long
         // record costs what a short one does and looks the same.

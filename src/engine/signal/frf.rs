@@ -105,6 +105,42 @@ pub fn frequency_response(
     out
 }
 
+/// The frequency bands where the coherence `γ²` is below `threshold` (or
+/// undefined), as `(from, to)` in Hz: each band runs half a bin either side
+/// of its bins, so a shaded band covers the bins it stands for. Bins at and
+/// after `skip` only (the DC bin, whose mean is removed per segment, is
+/// meaningless).
+pub fn low_coherence_bands(
+    freqs: &[f64],
+    coherence: &[f64],
+    threshold: f64,
+    skip: usize,
+) -> Vec<(f64, f64)> {
+    let n = freqs.len().min(coherence.len());
+    if n < 2 {
+        return Vec::new();
+    }
+    let half = 0.5 * (freqs[1] - freqs[0]);
+    let mut out: Vec<(f64, f64)> = Vec::new();
+    let mut open: Option<f64> = None;
+    for k in skip.min(n)..n {
+        // NaN (no power) counts as low: nothing there is coherent.
+        let low = coherence[k].is_nan() || coherence[k] < threshold;
+        match (low, open) {
+            (true, None) => open = Some((freqs[k] - half).max(freqs[skip.min(n - 1)])),
+            (false, Some(from)) => {
+                out.push((from, freqs[k] - half));
+                open = None;
+            }
+            _ => {}
+        }
+    }
+    if let Some(from) = open {
+        out.push((from, freqs[n - 1]));
+    }
+    out
+}
+
 /// `n_d` of the module notes for `segments` windows `w` stepped by `step`.
 fn effective_averages(w: &[f64], step: usize, segments: usize) -> f64 {
     let k = segments as f64;
@@ -132,6 +168,19 @@ fn effective_averages(w: &[f64], step: usize, segments: usize) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn low_coherence_bands_cover_their_bins() {
+        let f = [0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0];
+        let g = [0.1, 0.9, 0.5, f64::NAN, 0.95, 0.99, 0.2];
+        let b = low_coherence_bands(&f, &g, 0.8, 1);
+        assert_eq!(b, vec![(1.5, 3.5), (5.5, 6.0)]);
+        // A band opening at the first bin kept starts there, not before.
+        let b = low_coherence_bands(&f, &[0.0, 0.1, 0.9, 0.9, 0.9, 0.9, 0.9], 0.8, 1);
+        assert_eq!(b, vec![(1.0, 1.5)]);
+        assert!(low_coherence_bands(&f, &[1.0; 7], 0.8, 1).is_empty());
+        assert!(low_coherence_bands(&[0.0], &[0.0], 0.8, 0).is_empty());
+    }
 
     #[test]
     fn degenerate_inputs_are_empty_not_panics() {

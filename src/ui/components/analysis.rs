@@ -1,12 +1,12 @@
-//! Data analysis plots shared by Results and Validation: the coherence and
+//! Data analysis plots of the Results section: the coherence and
 //! the nonparametric frequency response of an output against the torque
-//! (`engine::signal::frf`), with the analytic modes marked on simulated data
-//! and, in Validation, a linear model's response and its 95 % band drawn
-//! over the estimate.
+//! (`engine::signal::frf`), with the analytic modes marked on simulated data;
+//! the estimate itself is shared with Validation's every-model response
+//! (`model_responses`).
+
+use std::rc::Rc;
 
 use crate::engine::data::{DataSet, in_sentence, signal_label};
-use crate::engine::ident::arx::ArxModel;
-use crate::engine::ident::arx::frf::{arx_magnitude_se, arx_response};
 use crate::engine::signal::frf::{FrequencyResponse, frequency_response};
 use crate::engine::signal::spectrum::{WelchConfig, magnitude_db};
 use crate::ui::components::charts::with_analyzer;
@@ -29,31 +29,33 @@ pub fn input_of<'a>(data: &'a DataSet, output: &str) -> Option<&'a str> {
         .find(|n| *n != output && *n != "t")
 }
 
-/// `(coherence, frequency response)` of `output` against the input of
-/// `data`; `None` when the output is the input or a column is missing.
-/// `model`: a linear model and its coefficients' covariance, drawn over the
-/// estimate with `±1.96 SE` where the covariance is known.
-pub fn analysis_plots(
-    data: &DataSet,
-    output: &str,
-    modes: &[f64],
-    model: Option<(&ArxModel, Option<&[f64]>)>,
-) -> Option<(LinePlot, LinePlot)> {
-    let input = input_of(data, output)?;
-    if input == output {
-        return None;
-    }
+/// The nonparametric estimate `H = Pyu/Puu` of `output` against `input`
+/// (Welch, once per record: `ui::memo_cache`); `None` when a column is
+/// missing or the record is too short for three bins.
+pub fn estimate(data: &DataSet, input: &str, output: &str) -> Option<Rc<FrequencyResponse>> {
     let (u, y) = (data.column(input)?, data.column(output)?);
-    let dt = data.sample_period;
-    // Estimated once per record (ui::memo_cache).
+    estimate_of(u, y, data.sample_period)
+}
+
+/// [`estimate`] of `y` against `u` sampled every `dt` s (a network's free
+/// run against its input: `H = Pŷu/Puu`).
+pub fn estimate_of(u: &[f64], y: &[f64], dt: f64) -> Option<Rc<FrequencyResponse>> {
     let est = FRFS.with(|c| {
         c.get_or(record_key(&[u, y], dt), || {
             with_analyzer(|an| frequency_response(an, u, y, dt, &WelchConfig::default()))
         })
     });
-    if est.freqs.len() < 3 {
+    (est.freqs.len() >= 3).then_some(est)
+}
+
+/// `(coherence, frequency response)` of `output` against the input of
+/// `data`; `None` when the output is the input or a column is missing.
+pub fn analysis_plots(data: &DataSet, output: &str, modes: &[f64]) -> Option<(LinePlot, LinePlot)> {
+    let input = input_of(data, output)?;
+    if input == output {
         return None;
     }
+    let est = estimate(data, input, output)?;
     // Skip DC: the mean is removed per segment, so its bin is meaningless.
     let f = &est.freqs[1..];
     let markers: Vec<(f64, String)> = modes
@@ -86,7 +88,7 @@ pub fn analysis_plots(
         markers: markers.clone(),
         ..Default::default()
     };
-    let mut lines = vec![Line::new(
+    let lines = vec![Line::new(
         "estimate H = Pyu/Puu",
         f.iter()
             .zip(&est.h[1..])
@@ -94,33 +96,6 @@ pub fn analysis_plots(
             .collect(),
         PALETTE[0],
     )];
-    if let Some((m, cov)) = model {
-        let h = arx_response(m, f, dt);
-        lines.push(Line::new(
-            "model",
-            f.iter()
-                .zip(&h)
-                .map(|(f, h)| (*f, magnitude_db(h.norm())))
-                .collect(),
-            PALETTE[1],
-        ));
-        if let Some(cov) = cov {
-            let se = arx_magnitude_se(m, cov, f, dt);
-            for (sign, label) in [(1.0, "model ± 1.96 SE"), (-1.0, "")] {
-                lines.push(Line::new(
-                    label,
-                    f.iter()
-                        .zip(&h)
-                        .zip(&se)
-                        .map(|((f, h), s)| (*f, h.norm() + sign * 1.96 * s))
-                        .filter(|(_, v)| *v > 0.0)
-                        .map(|(f, v)| (f, magnitude_db(v)))
-                        .collect(),
-                    PALETTE[3],
-                ));
-            }
-        }
-    }
     let frf = LinePlot {
         title: format!("Frequency response: {what} / {against} (magnitude)"),
         x_label: "Frequency (Hz)".into(),
@@ -143,7 +118,7 @@ pub fn AnalysisCharts(
     let state = expect_context::<crate::ui::state::AppState>();
     let plots = Memo::new(move |_| {
         let data = state.data.get()?;
-        analysis_plots(&data, &signal_name.get(), &modes.get(), None)
+        analysis_plots(&data, &signal_name.get(), &modes.get())
     });
     let coherence = Signal::derive(move || plots.get().map(|p| p.0));
     let frf = Signal::derive(move || plots.get().map(|p| p.1));

@@ -7,7 +7,8 @@
 //! chart ([`orders`]), the polynomial NARX model's terms, equation and
 //! criterion curve ([`poly`]), models validated once per data set, in
 //! pieces ([`validated`]), the Validation section's cards of issue 27
-//! ([`validation_figures`]: error against horizon, [`horizon_chart`]),
+//! ([`validation_figures`]: every model's frequency response,
+//! [`model_responses`], error against horizon, [`horizon_chart`]),
 //! computed a model a piece ([`per_model`]), their text set as markup
 //! ([`text_table`]). A component depends on the state and the engine, never on a
 //! section (`panels`), so sections do not import each other.
@@ -19,6 +20,7 @@ pub mod data_chooser;
 pub mod fields;
 pub mod file_import;
 pub mod horizon_chart;
+pub mod model_responses;
 pub mod models;
 pub mod orders;
 pub mod per_model;

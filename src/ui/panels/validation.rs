@@ -3,8 +3,8 @@
 //! history, the five correlation tests with their 95 % bands and the
 //! calibrated verdict (its rule and level stated in one line), and a table
 //! comparing every model trained so far (with an ARX model's coefficients
-//! and their standard errors); every model's error against horizon
-//! (`components::validation_figures`).
+//! and their standard errors); every model's frequency response and error
+//! against horizon (`components::validation_figures`).
 
 use leptos::prelude::*;
 
@@ -18,7 +18,6 @@ use crate::engine::validation::{Correlation, LEVEL, RULE};
 use crate::page::chart_figures::number;
 use crate::page::view::{self as rows, Prediction};
 use crate::ui::chart::Chart;
-use crate::ui::components::analysis::analysis_plots;
 use crate::ui::components::charts::psd;
 use crate::ui::components::data_chooser::MODEL_OUTPUTS;
 use crate::ui::components::fields::{field_of, kept_choice, kept_number};
@@ -184,27 +183,6 @@ pub fn ValidationPanel() -> impl IntoView {
             ..Default::default()
         })
     });
-    // A linear model's response over the nonparametric estimate of its data.
-    let frf_plot = Signal::derive(move || {
-        let m = selected.get()?;
-        let data = m.validation_data.clone()?;
-        let (model, _) = model_of(&m)?;
-        let cov = m
-            .evaluation
-            .as_ref()
-            .and_then(|e| e.coefficients.as_ref())
-            .map(|c| c.covariance.clone());
-        let arx = match &model {
-            AnyModel::Arx(a) => Some((a, cov.as_deref())),
-            _ => None,
-        };
-        let (_, mut plot) = analysis_plots(&data, &m.output, &[], arx)?;
-        if arx.is_none() {
-            plot.title
-                .push_str(" — a linear model's response is drawn for ARX models");
-        }
-        Some(plot)
-    });
     let select_output = move |output: &'static str| {
         let id = state
             .models
@@ -258,9 +236,8 @@ pub fn ValidationPanel() -> impl IntoView {
                 <div class="card"><Later what="Prediction error"><Chart label="Prediction error" plot=error_plot file="prediction-error"/></Later></div>
                 <div class="card"><Later what="Spectra compared"><Chart label="Spectra compared" plot=spectra_plot file="spectra-compared" zoom=true/></Later></div>
                 <div class="card"><Later what="SSE history"><Chart label="SSE history" plot=history_plot file="sse-history"/></Later></div>
-                <div class="card"><Later what="Model frequency response"><Chart label="Model frequency response" plot=frf_plot file="model-frequency-response" zoom=true/></Later></div>
             </div>
-            <ValidationFigures/>
+            <ValidationFigures selected=selected/>
             <div class="card">
                 <h2>"Correlation tests (test part, one-step-ahead residuals, 95 % bands)"</h2>
                 <p aria-label="Correlation verdict">{move || {
