@@ -101,6 +101,10 @@ pub struct LinePlot {
     /// The legend in the lower left corner instead of the upper right (for
     /// falling curves, whose upper right holds the markers' labels).
     pub legend_lower_left: bool,
+    /// No numbers under the x axis: its markers name every x that means
+    /// something (the horizons of "Error against horizon", whose log10
+    /// positions would read as horizons).
+    pub x_numbers_hidden: bool,
     /// Figures for the chart's text alternative that its lines do not
     /// name (a spectrum's peaks, a prediction's fit), one sentence each.
     pub notes: Vec<String>,
@@ -412,7 +416,7 @@ impl LinePlot {
             .y_desc(&self.y_label)
             .x_label_formatter(&|v| tick(*v))
             .y_label_formatter(&|v| if log { log_tick(*v) } else { tick(*v) })
-            .x_labels(t.x_labels)
+            .x_labels(if self.x_numbers_hidden { 0 } else { t.x_labels })
             .y_labels(t.y_labels)
             .label_style(font(t, 12.0).into_font().color(&colours.ink))
             .axis_desc_style(font(t, 13.0).into_font().color(&colours.ink))

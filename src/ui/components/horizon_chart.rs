@@ -157,7 +157,9 @@ fn horizon_plot(cs: &[(String, HorizonRrse)]) -> Option<LinePlot> {
             })
             .collect(),
         log_y: true,
-        // Every horizon marked and named: the axis numbers are log10.
+        // Every horizon marked and named at the top; the axis's own numbers
+        // (log10 of the steps) would read as horizons, so none are drawn.
+        x_numbers_hidden: true,
         markers: DEFAULT_HORIZONS
             .iter()
             .map(|h| {
