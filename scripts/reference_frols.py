@@ -21,17 +21,7 @@ from sysidentpy.basis_function import Polynomial
 from sysidentpy.model_structure_selection import FROLS
 from sysidentpy.parameter_estimation import LeastSquares
 
-
-def read(path, output):
-    with open(path) as f:
-        lines = [l for l in f if not l.startswith("#")]
-    header = lines[0].strip().split(",")
-    data = np.array([[float(v) for v in l.split(",")] for l in lines[1:]])
-    return data[:, header.index("torque")], data[:, header.index(output)]
-
-
-def rrse(y, p):
-    return float(np.sqrt(np.sum((y - p) ** 2) / np.sum((y - y.mean()) ** 2)))
+from reference_common import read, rrse
 
 
 def main():

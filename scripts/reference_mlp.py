@@ -20,22 +20,12 @@ import sys
 import numpy as np
 from scipy.optimize import least_squares
 
-
-def read(path, output):
-    with open(path) as f:
-        lines = [l for l in f if not l.startswith("#")]
-    header = lines[0].strip().split(",")
-    data = np.array([[float(v) for v in l.split(",")] for l in lines[1:]])
-    return data[:, header.index("torque")], data[:, header.index(output)]
+from reference_common import read, rrse
 
 
 def regressors(u, y, k, rows):
     """[y(t-1) .. y(t-k), u(t-1) .. u(t-k)] for t in rows."""
     return np.array([np.concatenate([y[t - k:t][::-1], u[t - k:t][::-1]]) for t in rows])
-
-
-def rrse(y, p):
-    return float(np.sqrt(np.sum((y - p) ** 2) / np.sum((y - y.mean()) ** 2)))
 
 
 def free_run(predict, u, y, k, start, end):
